@@ -1,0 +1,36 @@
+"""Stage 0: designs — validated dataclasses, TOML I/O and the shipped presets."""
+
+from .io import design_from_dict, design_to_dict, dumps_toml, load_design, save_design
+from .presets import DEFAULT_PRESET, load_preset, preset_names, preset_text
+from .spec import (
+    BodySpec,
+    DampingSpec,
+    EngineSpec,
+    GearMachineSettings,
+    GearSetBlank,
+    GearSetDesign,
+    LoadSpec,
+    MeshSpec,
+    PinionMachineSettings,
+)
+
+__all__ = [
+    "BodySpec",
+    "DampingSpec",
+    "EngineSpec",
+    "GearMachineSettings",
+    "GearSetBlank",
+    "GearSetDesign",
+    "LoadSpec",
+    "MeshSpec",
+    "PinionMachineSettings",
+    "DEFAULT_PRESET",
+    "design_from_dict",
+    "design_to_dict",
+    "dumps_toml",
+    "load_design",
+    "load_preset",
+    "preset_names",
+    "preset_text",
+    "save_design",
+]

@@ -1,0 +1,32 @@
+"""Where the effective mesh point comes from: explicit, TCA or pitch cone ([mesh] source)."""
+
+from __future__ import annotations
+
+from ..design.spec import GearSetDesign
+from .vectors import MeshPoint, simple_mesh_normal
+
+__all__ = ["resolve_mesh_point"]
+
+
+def resolve_mesh_point(design: GearSetDesign, *, simple: bool = False) -> MeshPoint:
+    """The effective mesh point and normal in S_f that the dynamic model uses.
+
+    ``source = "explicit"`` takes ``point_mm``/``normal``; ``"tca"`` runs the tooth contact
+    analysis on the machine settings (mean contact point and normal); ``"pitch_cone"`` the
+    pitch-cone synthesis from the blank data.  With ``simple=True`` the normal is replaced
+    by the earlier simple model's (0, 0, ∓1) (drive/coast), at the same point.
+    """
+    source = design.mesh.source
+    if source == "explicit":
+        point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
+    elif source == "tca":
+        from ..tca import tca_mesh_point  # lazy: the TCA stage is heavier
+
+        point = tca_mesh_point(design)
+    else:
+        from ..geometry import pitch_cone_mesh_point
+
+        point = pitch_cone_mesh_point(design)
+    if simple:
+        point = MeshPoint(position=point.position, normal=simple_mesh_normal(design.mesh.side))
+    return point

@@ -1,0 +1,205 @@
+"""Mesh vectors h of the effective mesh point (eqs 12-14, 30) and the body frames.
+
+Frames (docs/conventions.md):
+
+* S_f: origin at the pinion crossing point O_f; pinion axis = y_f; gear axis parallel to
+  x_f through (0, 0, +E); z_f up.  The mesh point P and the normal n are given in S_f.
+* S_1 (pinion): origin at the pinion centroid C_1 = (0, y_p, 0); axes parallel to S_f.
+* S_2 (gear): origin at the gear centroid C_2 = (x_g, 0, E); X_2 = -y_f, Y_2 = +x_f,
+  Z_2 = +z_f (the default, option "a") or X_2 = -y_f, Y_2 = -x_f, Z_2 = -z_f (option "b").
+
+Each body rotates about its own Y.  The centroids lie at the feet of the mesh point on
+the axes, shifted by ``centroid_axial_offset`` away from the crossing point.
+
+The dynamic transmission error is δ = h2·q2 − h1·q1 (eq. 14) with q_l = (x, y, z, w_x,
+w_y, w_z) of body l in S_l; in physical coordinates h_l = (n_l, R_l × n_l).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+
+__all__ = [
+    "MeshPoint",
+    "MeshVectors",
+    "GEAR_FRAMES",
+    "gear_frame",
+    "mesh_vectors",
+    "simple_mesh_normal",
+    "mirrored_coast_normal",
+]
+
+#: S_2 axes (columns: X_2, Y_2, Z_2 in S_f) for the two documented right-handed choices
+GEAR_FRAMES: dict[str, NDArray[np.float64]] = {
+    "a": np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
+    "b": np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]),
+}
+
+_MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeshPoint:
+    """Effective mesh point and line of action in the fixed frame S_f."""
+
+    position: NDArray[np.float64]  # [m], shape (3,)
+    normal: NDArray[np.float64]  # [-], unit, shape (3,); sign as in docs/conventions.md
+
+    def __post_init__(self) -> None:
+        p = np.asarray(self.position, dtype=float)
+        n = np.asarray(self.normal, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise DesignError(f"MeshPoint: position={self.position!r}, expected 3 finite numbers [m]")
+        if n.shape != (3,) or not np.all(np.isfinite(n)):
+            raise DesignError(f"MeshPoint: normal={self.normal!r}, expected 3 finite numbers")
+        norm = float(np.linalg.norm(n))
+        if not np.isclose(norm, 1.0, atol=1e-3):
+            raise DesignError(f"MeshPoint: |normal|={norm:.4f}, expected a unit vector")
+        object.__setattr__(self, "position", p)
+        object.__setattr__(self, "normal", n / norm)
+
+
+def gear_frame(option: str = "a") -> NDArray[np.float64]:
+    """Rotation matrix Λ_2 (columns = S_2 axes in S_f) for S_2 option "a" or "b"."""
+    if option not in GEAR_FRAMES:
+        raise DesignError(f"gear_frame: option={option!r}, expected 'a' or 'b'")
+    return GEAR_FRAMES[option].copy()
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeshVectors:
+    """Mesh geometry seen from the two bodies (physical coordinates, SI).
+
+    Body index l = 1 pinion, 2 gear.  Vectors in body frames S_l unless named ``_f``.
+    """
+
+    mesh_point: MeshPoint  # P, n in S_f
+    offset: float  # E [m]
+    pinion_centroid_f: NDArray[np.float64]  # C_1 in S_f [m]
+    gear_centroid_f: NDArray[np.float64]  # C_2 in S_f [m]
+    pinion_frame: NDArray[np.float64]  # Λ_1, columns = S_1 axes in S_f
+    gear_frame: NDArray[np.float64]  # Λ_2
+    r1: NDArray[np.float64]  # R^(1) = Λ_1ᵀ(P − C_1) [m]
+    r2: NDArray[np.float64]  # R^(2) [m]
+    n1: NDArray[np.float64]  # n in S_1 [-]
+    n2: NDArray[np.float64]  # n in S_2 [-]
+    h1: NDArray[np.float64]  # (n1, R1 × n1), [-, m], eq. 13 physical form
+    h2: NDArray[np.float64]  # (n2, R2 × n2)
+    radii1: NDArray[np.float64]  # rotational radii (R_x, R_y, R_z) of body 1 [m]
+    radii2: NDArray[np.float64]  # rotational radii of body 2 [m]
+
+    @property
+    def v(self) -> NDArray[np.float64]:
+        """14-vector with δ = vᵀq: {0, −h1, 0, h2} (eq. 14; physical coordinates)."""
+        return np.concatenate(([0.0], -self.h1, [0.0], self.h2))
+
+    def h_scaled(self, body: int) -> NDArray[np.float64]:
+        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, λ_j / R_j)."""
+        h, radii = (self.h1, self.radii1) if body == 1 else (self.h2, self.radii2)
+        return np.concatenate((h[:3], h[3:] / radii))
+
+    def meshing_ratio(self) -> float:
+        """λ_y of the pinion about its axis over λ of the gear about its axis [-].
+
+        For a kinematically consistent mesh point this is close to N1/N2 (dynamics.md §3.2).
+        """
+        p, n = self.mesh_point.position, self.mesh_point.normal
+        lam1 = np.cross(p, n)[1]
+        lam2 = np.cross(p - np.array([0.0, 0.0, self.offset]), n)[0]
+        return float(lam1 / lam2)
+
+
+def simple_mesh_normal(side: str) -> NDArray[np.float64]:
+    """The earlier simple model's line of action: (0, 0, −1) drive, (0, 0, +1) coast."""
+    if side not in ("drive", "coast"):
+        raise DesignError(f"simple_mesh_normal: side={side!r}, expected 'drive' or 'coast'")
+    return np.array([0.0, 0.0, -1.0 if side == "drive" else 1.0])
+
+
+def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64],
+                          offset: float) -> NDArray[np.float64]:
+    """Approximate coast normal: the drive normal mirrored about the pitch plane at P.
+
+    Assumption A9 of docs/assumptions.md (same pressure angle on both flanks).  The pitch
+    plane normal is r̂ ∝ t1 × t2 with t_l the circumferential directions of the two
+    bodies at P.  [m], [-] -> [-]
+    """
+    p = np.asarray(point, float)
+    n = np.asarray(normal, float)
+    t1 = np.cross([0.0, 1.0, 0.0], p)
+    t2 = np.cross([1.0, 0.0, 0.0], p - np.array([0.0, 0.0, offset]))
+    r = np.cross(t1, t2)
+    norm = np.linalg.norm(r)
+    if norm < 1e-12:
+        raise DesignError("mirrored_coast_normal: the mesh point lies on an axis")
+    r /= norm
+    nc = n - 2.0 * np.dot(n, r) * r
+    return nc / np.linalg.norm(nc)
+
+
+def _radii(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([np.hypot(r[1], r[2]), np.hypot(r[0], r[2]), np.hypot(r[0], r[1])])
+
+
+def mesh_vectors(
+    design: GearSetDesign,
+    mesh_point: MeshPoint | None = None,
+    *,
+    gear_frame_option: str = "a",
+) -> MeshVectors:
+    """Mesh vectors h1, h2 (eq. 13) of a design.
+
+    ``mesh_point`` overrides the design's explicit point and normal (used for the TCA and
+    pitch-cone sources and for the simple-model switch).
+    """
+    if mesh_point is None:
+        if design.mesh.point is None or design.mesh.normal is None:
+            raise DesignError(
+                f'[mesh] source = "{design.mesh.source}": resolve the mesh point first'
+                " (hypoid_exu.mesh.resolve_mesh_point)"
+            )
+        mesh_point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
+    p, n = mesh_point.position, mesh_point.normal
+    e = design.offset_m
+    # pinion: foot of P on the y_f axis, shifted away from the crossing point O_f
+    sign_p = 1.0 if p[1] >= 0.0 else -1.0
+    c1 = np.array([0.0, p[1] + sign_p * design.pinion.centroid_axial_offset, 0.0])
+    # gear: foot of P on the gear axis (t, 0, E), shifted away from its crossing point
+    sign_g = 1.0 if p[0] >= 0.0 else -1.0
+    c2 = np.array([p[0] + sign_g * design.gear.centroid_axial_offset, 0.0, e])
+    lam1 = np.eye(3)
+    lam2 = gear_frame(gear_frame_option)
+    r1, r2 = lam1.T @ (p - c1), lam2.T @ (p - c2)
+    n1, n2 = lam1.T @ n, lam2.T @ n
+    h1 = np.concatenate((n1, np.cross(r1, n1)))  # eq. 12b, 13 (physical)
+    h2 = np.concatenate((n2, np.cross(r2, n2)))
+    radii1, radii2 = _radii(r1), _radii(r2)
+    for name, radii in (("pinion", radii1), ("gear", radii2)):
+        if np.any(radii < _MIN_RADIUS):
+            raise DesignError(
+                f"[mesh] point_mm = {list(np.round(p * 1e3, 4))}: lies on an axis plane of the"
+                f" {name} (rotational radius {radii.min() * 1e3:.3g} mm); expected a point off"
+                " the axes"
+            )
+    return MeshVectors(
+        mesh_point=mesh_point,
+        offset=e,
+        pinion_centroid_f=c1,
+        gear_centroid_f=c2,
+        pinion_frame=lam1,
+        gear_frame=lam2,
+        r1=r1,
+        r2=r2,
+        n1=n1,
+        n2=n2,
+        h1=h1,
+        h2=h2,
+        radii1=radii1,
+        radii2=radii2,
+    )
