@@ -1,0 +1,1 @@
+"""Command line interface (``hypoid-exu``); see :func:`hypoid_exu.cli.main.main`."""
