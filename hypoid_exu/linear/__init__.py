@@ -1,0 +1,13 @@
+"""Stage 4a: the linear 14-DOF modal module (system matrices, modes, FRFs)."""
+
+from .modal import ModalResult, modal_analysis
+from .system import DOF_LABELS, ENERGY_GROUPS, LinearSystem, build_linear_system
+
+__all__ = [
+    "DOF_LABELS",
+    "ENERGY_GROUPS",
+    "LinearSystem",
+    "ModalResult",
+    "build_linear_system",
+    "modal_analysis",
+]

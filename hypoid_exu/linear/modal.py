@@ -1,0 +1,115 @@
+"""Eigenmodes, modal damping, modal index T_r (Table 4) and modal strain energy (Fig. 5)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import NDArray
+
+from ..errors import ConvergenceError
+from .describe import describe_mode
+from .system import ENERGY_GROUPS, LinearSystem
+
+__all__ = ["ModalResult", "modal_analysis"]
+
+_RIGID_REL = 1e-6  # ω_r below this fraction of ω_max counts as a rigid-body mode
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModalResult:
+    """Undamped modes of a :class:`LinearSystem` (columns mass-normalised, ΦᵀMΦ = I)."""
+
+    omega: NDArray[np.float64]  # (n_modes,) [rad/s], ascending
+    modes: NDArray[np.float64]  # (n_dof, n_modes), in the system's coordinates
+    damping_ratio: NDArray[np.float64]  # (n_modes,) ξ_r = φᵀCφ/(2ω_r) [-], 0 for rigid
+    mesh_deformation: NDArray[np.float64]  # (n_modes,) T̃_r = |φ_rᵀ v| [m / sqrt(kg)]
+    modal_index: NDArray[np.float64]  # (n_modes,) T_r = T̃_r / max over elastic modes [-]
+    strain_energy: NDArray[np.float64]  # (n_modes, 7) fractions of ENERGY_GROUPS
+    kinetic_energy: NDArray[np.float64]  # (n_modes, n_dof) fractions φ_ir² M_ii / Σ
+    descriptions: tuple[str, ...]  # words of Table 4, e.g. "out-of-phase torsion, ..."
+    n_rigid: int  # number of rigid-body modes (1 for the free driveline)
+    dof_labels: tuple[str, ...]
+    energy_groups: tuple[str, ...] = ENERGY_GROUPS
+    design_name: str = ""
+
+    @property
+    def frequencies_hz(self) -> NDArray[np.float64]:
+        """Natural frequencies [Hz]."""
+        return self.omega / (2.0 * np.pi)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``hypoid-exu modal --json`` object of docs/design-file.md."""
+        return {
+            "design": self.design_name,
+            "frequencies_hz": [float(f) for f in self.frequencies_hz],
+            "modal_index": [float(t) for t in self.modal_index],
+            "damping_ratio": [float(z) for z in self.damping_ratio],
+            "strain_energy_groups": list(self.energy_groups),
+            "strain_energy": [[float(e) for e in row] for row in self.strain_energy],
+            "descriptions": list(self.descriptions),
+        }
+
+
+def modal_analysis(system: LinearSystem) -> ModalResult:
+    """Solve K φ = ω² M φ (symmetric generalised problem) and the modal quantities.
+
+    T_r is the modal mesh deformation |φ_rᵀ v| normalised to 1 over the elastic modes
+    (correction C21); the strain energy of group g is φ_rᵀ K_g φ_r / ω_r².
+    """
+    m, k = system.mass, system.stiffness
+    try:
+        w2, phi = scipy.linalg.eigh(k, m)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ConvergenceError(f"modal analysis of {system.design_name!r}: eigen solve failed"
+                               f" ({exc})") from None
+    omega = np.sqrt(np.clip(w2, 0.0, None))
+    # deterministic sign: the largest-magnitude entry of each mode is positive
+    idx = np.argmax(np.abs(phi), axis=0)
+    phi = phi * np.sign(phi[idx, np.arange(phi.shape[1])])
+    rigid = omega < _RIGID_REL * omega.max()
+    n_rigid = int(rigid.sum())
+    elastic = ~rigid
+
+    c = system.damping
+    zeta = np.zeros_like(omega)
+    cm = np.einsum("ir,ij,jr->r", phi, c, phi)
+    zeta[elastic] = cm[elastic] / (2.0 * omega[elastic])
+
+    t_tilde = np.abs(phi.T @ system.v)
+    t_tilde[rigid] = 0.0
+    t_max = t_tilde[elastic].max() if elastic.any() else 1.0
+    modal_index = t_tilde / t_max if t_max > 0 else np.zeros_like(t_tilde)
+
+    energy = np.zeros((len(omega), len(system.energy_group_matrices)))
+    for g, kg in enumerate(system.energy_group_matrices):
+        energy[:, g] = np.einsum("ir,ij,jr->r", phi, kg, phi)
+    energy[elastic] /= (omega[elastic] ** 2)[:, None]
+    energy[rigid] = 0.0
+    energy = np.clip(energy, 0.0, None)  # K_g are PSD: negatives are round-off
+    sums = energy.sum(axis=1, keepdims=True)
+    energy = np.divide(energy, sums, out=np.zeros_like(energy), where=sums > 0)
+
+    kin = (phi**2 * np.diag(m)[:, None]).T  # (n_modes, n_dof); columns mass-normalised
+    kin /= kin.sum(axis=1, keepdims=True)
+
+    descriptions = tuple(
+        "rigid-body rotation of the driveline" if rigid[r]
+        else describe_mode(kin[r], energy[r], system.dof_labels)
+        for r in range(len(omega))
+    )
+    return ModalResult(
+        omega=omega,
+        modes=phi,
+        damping_ratio=zeta,
+        mesh_deformation=t_tilde,
+        modal_index=modal_index,
+        strain_energy=energy,
+        kinetic_energy=kin,
+        descriptions=descriptions,
+        n_rigid=n_rigid,
+        dof_labels=system.dof_labels,
+        design_name=system.design_name,
+    )

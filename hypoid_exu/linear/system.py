@@ -1,0 +1,223 @@
+"""The 14-DOF linear time-invariant hypoid driveline model (eqs 16-21, corrected).
+
+Coordinates (physical, SI; docs/conventions.md)::
+
+    q = {w_E, x1, y1, z1, w_x1, w_y1, w_z1, w_o, x2, y2, z2, w_x2, w_y2, w_z2}
+
+translations [m] and rotations [rad] of each body in its own frame S_l; w_E and w_o are
+the engine and load rotations about the pinion and gear axes.  The paper's R-scaled
+coordinates (eq. 19) multiply each rotation by its rotational radius; they are obtained
+with :meth:`LinearSystem.scaled` as an explicit change of coordinates q_s = S q.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..mesh.resolve import resolve_mesh_point
+from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
+
+__all__ = [
+    "DOF_LABELS",
+    "ENERGY_GROUPS",
+    "LinearSystem",
+    "build_linear_system",
+    "modal_damping_matrix",
+]
+
+#: labels of the 14 coordinates, in order
+DOF_LABELS: tuple[str, ...] = (
+    "wE", "x1", "y1", "z1", "wx1", "wy1", "wz1",
+    "wo", "x2", "y2", "z2", "wx2", "wy2", "wz2",
+)
+#: the seven strain-energy groups of Fig. 5, in order
+ENERGY_GROUPS: tuple[str, ...] = (
+    "pinion_translation", "gear_translation", "pinion_torsion", "gear_torsion",
+    "pinion_bending", "gear_bending", "mesh",
+)
+
+_BODY = (slice(0, 7), slice(7, 14))  # body 1 with w_E, body 2 with w_o
+
+
+@dataclass(frozen=True, kw_only=True)
+class LinearSystem:
+    """M q'' + C q' + K q = f, with K = K_e (mesh) + K_b (supports and shafts).
+
+    All matrices are 14×14 in the coordinates named by ``dof_labels`` (physical unless
+    ``is_scaled``).  ``v`` gives the dynamic transmission error δ = vᵀq (eq. 14).
+    """
+
+    mass: NDArray[np.float64]  # M [kg, kg m^2]
+    stiffness: NDArray[np.float64]  # K = K_e + K_b [N/m, N m/rad, N/rad]
+    damping: NDArray[np.float64]  # C [N s/m ...]
+    mesh_stiffness_matrix: NDArray[np.float64]  # K_e = K_m v vᵀ
+    support_stiffness_matrix: NDArray[np.float64]  # K_b (bearings, bending, shafts)
+    energy_group_matrices: tuple[NDArray[np.float64], ...]  # K_g, g = 1..7 (sum = K)
+    v: NDArray[np.float64]  # (14,) mesh deformation vector
+    mesh_stiffness: float  # K_m [N/m]
+    mesh_damping_coefficient: float  # C_m [N s/m] of the mesh spring (0 for "modal")
+    damping_model: str  # "stiffness_proportional" | "modal"
+    beta: float  # [s] for stiffness-proportional damping
+    modal_damping_ratio: float  # [-] for "modal"
+    mesh: MeshVectors  # geometry the matrices were built from
+    scaling: NDArray[np.float64]  # (14,) diag of S (R_j for rotations, 1 for translations)
+    is_scaled: bool = False
+    dof_labels: tuple[str, ...] = field(default=DOF_LABELS)
+    design_name: str = ""
+
+    @property
+    def n_dof(self) -> int:
+        return self.mass.shape[0]
+
+    def body_slices(self) -> tuple[slice, slice]:
+        """Index ranges of the two 7-DOF blocks (pinion with w_E, gear with w_o)."""
+        return _BODY
+
+    def scaled(self) -> LinearSystem:
+        """The same system in the paper's R-scaled coordinates q_s = S q (eq. 19).
+
+        Matrices transform as S⁻¹ A S⁻¹ and v as S⁻¹ v; frequencies, modal indices and
+        energy fractions are unchanged.
+        """
+        if self.is_scaled:
+            return self
+        si = 1.0 / self.scaling
+        t = lambda a: si[:, None] * a * si[None, :]  # noqa: E731
+        return replace(
+            self,
+            mass=t(self.mass),
+            stiffness=t(self.stiffness),
+            damping=t(self.damping),
+            mesh_stiffness_matrix=t(self.mesh_stiffness_matrix),
+            support_stiffness_matrix=t(self.support_stiffness_matrix),
+            energy_group_matrices=tuple(t(k) for k in self.energy_group_matrices),
+            v=si * self.v,
+            is_scaled=True,
+        )
+
+    def physical(self) -> LinearSystem:
+        """The same system in physical coordinates (inverse of :meth:`scaled`)."""
+        if not self.is_scaled:
+            return self
+        s = self.scaling
+        t = lambda a: s[:, None] * a * s[None, :]  # noqa: E731
+        return replace(
+            self,
+            mass=t(self.mass),
+            stiffness=t(self.stiffness),
+            damping=t(self.damping),
+            mesh_stiffness_matrix=t(self.mesh_stiffness_matrix),
+            support_stiffness_matrix=t(self.support_stiffness_matrix),
+            energy_group_matrices=tuple(t(k) for k in self.energy_group_matrices),
+            v=s * self.v,
+            is_scaled=False,
+        )
+
+
+def _support_blocks(design: GearSetDesign) -> list[NDArray[np.float64]]:
+    """Strain-energy group matrices 1-6 in physical coordinates (eqs 20-21, C6-C8)."""
+    n = len(DOF_LABELS)
+    groups = [np.zeros((n, n)) for _ in range(6)]
+    for body, spec, off in ((0, design.pinion, 0), (1, design.gear, 7)):
+        trans = groups[body]  # 1/2: translation supports, axial along the body's own y
+        trans[off + 1, off + 1] = spec.lateral_stiffness  # x
+        trans[off + 2, off + 2] = spec.axial_stiffness  # y (axis, A4)
+        trans[off + 3, off + 3] = spec.lateral_stiffness  # z
+        tors = groups[2 + body]  # 3/4: torsional shaft [k, -k; -k, k] on (w_E|w_o, w_y)
+        k = spec.shaft_torsional_stiffness
+        i, j = off, off + 5
+        tors[i, i] += k
+        tors[j, j] += k
+        tors[i, j] -= k
+        tors[j, i] -= k
+        bend = groups[4 + body]  # 5/6: shaft-bearing tilt about both radial axes
+        bend[off + 4, off + 4] = spec.bending_stiffness
+        bend[off + 6, off + 6] = spec.bending_stiffness
+    return groups
+
+
+def modal_damping_matrix(mass: NDArray[np.float64], stiffness: NDArray[np.float64],
+                         ratio: float) -> NDArray[np.float64]:
+    """C = M Φ diag(2 ξ ω_r) Φᵀ M: constant modal damping ratio ξ on every elastic mode."""
+    import scipy.linalg
+
+    w2, phi = scipy.linalg.eigh(stiffness, mass)
+    omega = np.sqrt(np.clip(w2, 0.0, None))
+    mp = mass @ phi
+    return (mp * (2.0 * ratio * omega)) @ mp.T
+
+
+def build_linear_system(
+    design: GearSetDesign,
+    *,
+    mesh_point: MeshPoint | None = None,
+    simple_mesh: bool = False,
+    scaled: bool = False,
+    gear_frame_option: str = "a",
+) -> LinearSystem:
+    """Assemble M, K, C of the 14-DOF model of a design.
+
+    Parameters
+    ----------
+    design : the validated design (SI).
+    mesh_point : effective mesh point and normal in S_f; default from ``[mesh] source``.
+    simple_mesh : use the earlier simple model's normal (0, 0, ∓1) at the same point.
+    scaled : return the paper's R-scaled coordinates (eq. 19) instead of physical ones.
+    gear_frame_option : S_2 axes, "a" (default) or "b" (docs/conventions.md).
+    """
+    if mesh_point is None:
+        mesh_point = resolve_mesh_point(design, simple=simple_mesh)
+    elif simple_mesh:
+        from ..mesh.vectors import simple_mesh_normal
+
+        mesh_point = MeshPoint(position=mesh_point.position,
+                               normal=simple_mesh_normal(design.mesh.side))
+    mv = mesh_vectors(design, mesh_point, gear_frame_option=gear_frame_option)
+    p, g = design.pinion, design.gear
+    mass = np.diag([
+        design.engine.inertia, p.mass, p.mass, p.mass,
+        p.transverse_inertia, p.polar_inertia, p.transverse_inertia,
+        design.load.inertia, g.mass, g.mass, g.mass,
+        g.transverse_inertia, g.polar_inertia, g.transverse_inertia,
+    ])
+    km = design.mesh.stiffness
+    v = mv.v
+    k_mesh = km * np.outer(v, v)  # eq. 16/30: K_e = K_m v vᵀ
+    groups = _support_blocks(design)
+    k_support = sum(groups[1:], groups[0].copy())
+    stiffness = k_mesh + k_support
+    model = design.damping.model
+    if model == "stiffness_proportional":
+        beta = design.damping.beta
+        damping = beta * stiffness
+        c_mesh = beta * km
+        ratio = 0.0
+    else:
+        beta = 0.0
+        ratio = design.damping.ratio
+        damping = modal_damping_matrix(mass, stiffness, ratio)
+        c_mesh = 0.0
+    scaling = np.concatenate(([mv.radii1[1]], np.ones(3), mv.radii1,
+                              [mv.radii2[1]], np.ones(3), mv.radii2))
+    system = LinearSystem(
+        mass=mass,
+        stiffness=stiffness,
+        damping=damping,
+        mesh_stiffness_matrix=k_mesh,
+        support_stiffness_matrix=k_support,
+        energy_group_matrices=tuple(groups) + (k_mesh,),
+        v=v,
+        mesh_stiffness=km,
+        mesh_damping_coefficient=c_mesh,
+        damping_model=model,
+        beta=beta,
+        modal_damping_ratio=ratio,
+        mesh=mv,
+        scaling=scaling,
+        design_name=design.name,
+    )
+    return system.scaled() if scaled else system
