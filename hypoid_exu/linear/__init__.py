@@ -11,3 +11,14 @@ __all__ = [
     "build_linear_system",
     "modal_analysis",
 ]
+
+from .frf import (  # noqa: E402
+    FRFResult,
+    TransferMatrices,
+    dynamic_compliance,
+    frequency_response,
+    transfer_matrices,
+)
+
+__all__ += ["FRFResult", "TransferMatrices", "dynamic_compliance", "frequency_response",
+            "transfer_matrices"]

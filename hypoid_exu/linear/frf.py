@@ -1,0 +1,199 @@
+"""Forced response: dynamic compliance H(ω) (eq. 26), mesh/bearing transfer matrices
+G, R, G_b, R_b (eqs 27-29 as corrected), dynamic mesh force F_δ and dynamic TE (eq. 31).
+
+Everything is vectorised over frequency.  Array layout: ``(n_out, n_in, n_freq)``.
+Coordinates are those of the :class:`~hypoid_exu.linear.system.LinearSystem` given
+(physical, or R-scaled for the paper's normalised figures).
+
+Sign conventions (docs/conventions.md): the TE excitation enters as F_int = −D_m ε v
+(from the mesh energy ½K_m(δ + ε)²); the mesh force on body 1 is +F_δ h̄1, on body 2
+−F_δ h̄2; the bearing force is the force of the supports (and shafts) on the body,
+−D_b q.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import DesignError
+from .modal import ModalResult, modal_analysis
+from .system import LinearSystem
+
+__all__ = [
+    "FRFResult",
+    "TransferMatrices",
+    "dynamic_compliance",
+    "frequency_response",
+    "transfer_matrices",
+]
+
+_METHODS = ("modal", "direct")
+
+
+def _check_freq(freq_hz: Any) -> NDArray[np.float64]:
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
+        raise DesignError(f"freq_hz = {freq_hz!r}: expected finite frequencies > 0 [Hz]")
+    return f
+
+
+def _element_damping(system: LinearSystem, omega: NDArray[np.float64],
+                     matrix: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """D = K + iωC for an element matrix (mesh or supports); (n, n, n_freq).
+
+    With stiffness-proportional damping C = βK element by element; with modal damping
+    the elements carry no damping of their own (it acts through H).
+    """
+    factor = 1.0 + 1j * omega * system.beta
+    return matrix[:, :, None] * factor[None, None, :]
+
+
+def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "modal",
+                       modal: ModalResult | None = None) -> NDArray[np.complex128]:
+    """H(ω) of the elastic modes, (n_dof, n_dof, n_freq) [m/N ...].
+
+    ``modal``: Σ_{elastic r} φ_r φ_rᵀ / (ω_r² − ω² + 2iξ_r ω ω_r) (eq. 26), valid for
+    proportional damping.  ``direct``: Pᵀ (K − ω²M + iωC)⁻¹ P with P = I − M Φ_0 Φ_0ᵀ
+    removing the rigid-body modes Φ_0 — the same quantity without the modal assumption.
+    """
+    if method not in _METHODS:
+        raise DesignError(f"method = {method!r}: expected one of {', '.join(_METHODS)}")
+    f = _check_freq(freq_hz)
+    omega = 2.0 * np.pi * f
+    modal = modal if modal is not None else modal_analysis(system)
+    r0 = modal.n_rigid
+    phi = modal.modes[:, r0:]
+    if method == "modal":
+        wr, zr = modal.omega[r0:], modal.damping_ratio[r0:]
+        den = wr[:, None] ** 2 - omega[None, :] ** 2 + 2j * zr[:, None] * omega[None, :] * wr[:, None]
+        return np.einsum("ir,jr,rf->ijf", phi, phi, 1.0 / den)
+    m, k, c = system.mass, system.stiffness, system.damping
+    z = (k[None] - omega[:, None, None] ** 2 * m[None] + 1j * omega[:, None, None] * c[None])
+    inv = np.linalg.inv(z)  # batched over frequency
+    phi0 = modal.modes[:, :r0]
+    proj = np.eye(system.n_dof) - m @ phi0 @ phi0.T
+    h = np.einsum("ki,fkl,lj->ijf", proj, inv, proj)
+    return h
+
+
+@dataclass(frozen=True, kw_only=True)
+class TransferMatrices:
+    """Mesh and bearing transfer matrices of one body pair (eqs 27-29), each (7, 7, n_freq).
+
+    Index l = 1 pinion block (w_E, x1 … w_z1), l = 2 gear block (w_o, x2 … w_z2).
+    ``g[l-1]`` = G⁽ˡ⁾, ``r[l-1][k-1]`` = R⁽ˡᵏ⁾, ``gb[l-1]`` = G_b⁽ˡ⁾, ``rb[l-1][k-1]`` = R_b⁽ˡᵏ⁾.
+    """
+
+    freq_hz: NDArray[np.float64]
+    g: tuple[NDArray[np.complex128], NDArray[np.complex128]]
+    r: tuple[tuple[NDArray[np.complex128], ...], ...]
+    gb: tuple[NDArray[np.complex128], NDArray[np.complex128]]
+    rb: tuple[tuple[NDArray[np.complex128], ...], ...]
+    block_labels: tuple[tuple[str, ...], tuple[str, ...]]
+
+    def component(self, name: str, body: int, out: str, inp: str,
+                  source: int = 1) -> NDArray[np.complex128]:
+        """One component, e.g. ``component("g", 1, "x", "wy")`` = G⁽¹⁾_{x−wy}.
+
+        ``out``/``inp`` are local labels without the body digit: x, y, z, wx, wy, wz and
+        "w" for the engine/load coordinate.  ``source`` is k for R and R_b.
+        """
+        labels = ("w", "x", "y", "z", "wx", "wy", "wz")
+        for what, lab in (("out", out), ("inp", inp)):
+            if lab not in labels:
+                raise DesignError(f"{what} = {lab!r}: expected one of {', '.join(labels)}")
+        i, j = labels.index(out), labels.index(inp)
+        if name in ("g", "gb"):
+            return getattr(self, name)[body - 1][i, j]
+        if name in ("r", "rb"):
+            return getattr(self, name)[body - 1][source - 1][i, j]
+        raise DesignError(f"name = {name!r}: expected g, r, gb or rb")
+
+
+def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
+                      h: NDArray[np.complex128] | None = None,
+                      modal: ModalResult | None = None) -> TransferMatrices:
+    """G⁽ˡ⁾, R⁽ˡᵏ⁾, G_b⁽ˡ⁾, R_b⁽ˡᵏ⁾ for l, k = 1, 2 (eqs 28-29 as corrected, C13-C19)."""
+    f = _check_freq(freq_hz)
+    omega = 2.0 * np.pi * f
+    if h is None:
+        h = dynamic_compliance(system, f, modal=modal)
+    d_e = _element_damping(system, omega, system.mesh_stiffness_matrix)
+    d_b = _element_damping(system, omega, system.support_stiffness_matrix)
+    b = system.body_slices()
+    D = [[d_e[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
+    H = [[h[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
+    mm = lambda x, y: np.einsum("ikf,kjf->ijf", x, y)  # noqa: E731  per-frequency product
+    g, r, gb, rb = [], [], [], []
+    for l_ in range(2):
+        a1 = mm(D[l_][0], H[0][0]) + mm(D[l_][1], H[1][0])  # D_l1 H11 + D_l2 H21
+        a2 = mm(D[l_][0], H[0][1]) + mm(D[l_][1], H[1][1])  # D_l1 H12 + D_l2 H22
+        g.append(D[l_][0] - mm(a1, D[0][0]) - mm(a2, D[1][0]))  # eq. 28e (C18)
+        r.append((-a1, -a2))  # eq. 28b/c (C16, C17)
+        dbl = d_b[b[l_], b[l_]]
+        gb.append(-mm(dbl, mm(H[l_][0], D[0][0]) + mm(H[l_][1], D[1][0])))  # eq. 29 (C19)
+        rb.append((-mm(dbl, H[l_][0]), -mm(dbl, H[l_][1])))
+    labels = system.dof_labels
+    return TransferMatrices(freq_hz=f, g=(g[0], g[1]), r=tuple(r), gb=(gb[0], gb[1]),
+                            rb=tuple(rb), block_labels=(labels[b[0]], labels[b[1]]))
+
+
+@dataclass(frozen=True, kw_only=True)
+class FRFResult:
+    """Response to a transmission-error excitation ε(ω) of unit amplitude.
+
+    ``mesh_force_per_te`` = F_δ/ε [N/m] (eq. 31); ``dte_per_te`` = δ_d/ε [-];
+    ``response_per_te`` = Q/ε (n_dof, n_freq); ``bearing_force_per_te`` = −D_b Q/ε
+    (n_dof, n_freq): force (or moment) of the supports and shafts on each coordinate.
+    """
+
+    freq_hz: NDArray[np.float64]
+    mesh_force_per_te: NDArray[np.complex128]
+    dte_per_te: NDArray[np.complex128]
+    response_per_te: NDArray[np.complex128]
+    bearing_force_per_te: NDArray[np.complex128]
+    compliance: NDArray[np.complex128]  # H (n_dof, n_dof, n_freq)
+    dof_labels: tuple[str, ...]
+    is_scaled: bool
+    mesh_stiffness: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "freq_hz": self.freq_hz.tolist(),
+            "mesh_force_per_um_te_N_abs": (np.abs(self.mesh_force_per_te) * 1e-6).tolist(),
+            "mesh_force_per_te_phase_deg": np.degrees(np.angle(self.mesh_force_per_te)).tolist(),
+            "dte_per_te_abs": np.abs(self.dte_per_te).tolist(),
+        }
+
+
+def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "modal",
+                       modal: ModalResult | None = None) -> FRFResult:
+    """F_δ/ε, δ_d/ε, the response and the bearing forces per unit TE (eq. 31).
+
+    F_δ/ε = D_m [1 − D_m vᵀH v], D_m = K_m + iωC_m; δ_d/ε = −D_m vᵀH v.
+    """
+    f = _check_freq(freq_hz)
+    omega = 2.0 * np.pi * f
+    h = dynamic_compliance(system, f, method=method, modal=modal)
+    v = system.v
+    d_m = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    hv = np.einsum("ijf,j->if", h, v)
+    vhv = v @ hv
+    q = -d_m[None, :] * hv  # Q/ε, F_int = −D_m ε v
+    d_b = _element_damping(system, omega, system.support_stiffness_matrix)
+    fb = -np.einsum("ijf,jf->if", d_b, q)
+    return FRFResult(
+        freq_hz=f,
+        mesh_force_per_te=d_m * (1.0 - d_m * vhv),
+        dte_per_te=-d_m * vhv,
+        response_per_te=q,
+        bearing_force_per_te=fb,
+        compliance=h,
+        dof_labels=system.dof_labels,
+        is_scaled=system.is_scaled,
+        mesh_stiffness=system.mesh_stiffness,
+    )
