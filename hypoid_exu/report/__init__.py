@@ -1,0 +1,1 @@
+"""Reports: the paper's reference values and the ``reproduce`` report."""

@@ -1,0 +1,52 @@
+"""CSV tables, written completely or not at all."""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_csv", "write_text_atomic", "curves_to_columns"]
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write a text file through a temporary file and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_csv(path: Path, columns: Mapping[str, Sequence[float]]) -> None:
+    """One column per key (header = key, with its unit), equal lengths."""
+    names = list(columns)
+    data = [np.asarray(columns[n], dtype=float) for n in names]
+    lengths = {len(d) for d in data}
+    if len(lengths) != 1:
+        raise ValueError(f"write_csv {path}: columns of unequal length {sorted(lengths)}")
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(names)
+    for row in zip(*data, strict=True):
+        writer.writerow([f"{x:.9g}" for x in row])
+    write_text_atomic(path, buf.getvalue())
+
+
+def curves_to_columns(freq_hz, curves: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """freq_hz, then |c| and phase [deg] of each complex curve."""
+    cols: dict[str, np.ndarray] = {"freq_hz": np.asarray(freq_hz)}
+    for label, y in curves.items():
+        cols[f"abs({label})"] = np.abs(y)
+        cols[f"phase_deg({label})"] = np.degrees(np.angle(y))
+    return cols
