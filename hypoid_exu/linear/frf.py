@@ -69,15 +69,17 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     phi = modal.modes[:, r0:]
     if method == "modal":
         wr, zr = modal.omega[r0:], modal.damping_ratio[r0:]
-        den = wr[:, None] ** 2 - omega[None, :] ** 2 + 2j * zr[:, None] * omega[None, :] * wr[:, None]
-        return np.einsum("ir,jr,rf->ijf", phi, phi, 1.0 / den)
+        den = wr[None, :] ** 2 - omega[:, None] ** 2 + 2j * zr[None, :] * omega[:, None] * wr[None, :]
+        n = system.n_dof
+        outer = (phi.T[:, :, None] * phi.T[:, None, :]).reshape(len(wr), n * n)  # φ_r φ_rᵀ
+        hf = ((1.0 / den) @ outer).reshape(len(f), n, n)  # one BLAS call over frequency
+        return np.moveaxis(hf, 0, -1)
     m, k, c = system.mass, system.stiffness, system.damping
     z = (k[None] - omega[:, None, None] ** 2 * m[None] + 1j * omega[:, None, None] * c[None])
     inv = np.linalg.inv(z)  # batched over frequency
     phi0 = modal.modes[:, :r0]
     proj = np.eye(system.n_dof) - m @ phi0 @ phi0.T
-    h = np.einsum("ki,fkl,lj->ijf", proj, inv, proj)
-    return h
+    return np.moveaxis(proj.T @ inv @ proj, 0, -1)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -122,21 +124,35 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
     omega = 2.0 * np.pi * f
     if h is None:
         h = dynamic_compliance(system, f, modal=modal)
-    d_e = _element_damping(system, omega, system.mesh_stiffness_matrix)
-    d_b = _element_damping(system, omega, system.support_stiffness_matrix)
+    # The mesh is the single spring K_e = K_m v vᵀ (eq. 30), so with D = (1 + iωβ) K the
+    # products of eqs 28-29 collapse to outer products with w = vᵀH (dynamics.md 10):
+    #   D_l1 H1k + D_l2 H2k = D_m v_l w_kᵀ,  G(l) = (F_δ/ε) v_l v_1ᵀ,
+    #   H_l1 D11 + H_l2 D21 = D_m (H v)_l v_1ᵀ.
+    hf = np.moveaxis(h, -1, 0)  # (n_freq, 14, 14)
+    v, km = system.v, system.mesh_stiffness
+    fac = 1.0 + 1j * omega * system.beta
+    d_m = km * fac  # D_m with C_m = β K_m (zero element damping for the modal model)
+    hv = np.tensordot(hf, v, axes=([2], [0]))  # H v, (n_freq, 14)
+    w = hv  # vᵀH = (H v)ᵀ: H is symmetric (M, K, C are; reciprocity is tested)
+    fd = d_m * (1.0 - d_m * np.einsum("fi,i->f", w, v))  # F_δ/ε, eq. 31
+    kb = system.support_stiffness_matrix
     b = system.body_slices()
-    D = [[d_e[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
-    H = [[h[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
-    mm = lambda x, y: np.einsum("ikf,kjf->ijf", x, y)  # noqa: E731  per-frequency product
+    back = lambda x: np.moveaxis(x, 0, -1)  # noqa: E731  (n_freq, 7, 7) -> (7, 7, n_freq)
+    outer = lambda a, c: a[:, :, None] * c[:, None, :]  # noqa: E731  per-frequency a cᵀ
+    # K_b H per frequency as (H K_b)ᵀ: H is symmetric (M, K, C are; reciprocity is tested),
+    # and H K_b is a single BLAS call on the contiguous stack
+    nf, n = hf.shape[0], hf.shape[1]
+    kbh = (np.ascontiguousarray(hf).reshape(nf * n, n) @ kb).reshape(nf, n, n).transpose(0, 2, 1)
     g, r, gb, rb = [], [], [], []
+    v1 = v[b[0]]
     for l_ in range(2):
-        a1 = mm(D[l_][0], H[0][0]) + mm(D[l_][1], H[1][0])  # D_l1 H11 + D_l2 H21
-        a2 = mm(D[l_][0], H[0][1]) + mm(D[l_][1], H[1][1])  # D_l1 H12 + D_l2 H22
-        g.append(D[l_][0] - mm(a1, D[0][0]) - mm(a2, D[1][0]))  # eq. 28e (C18)
-        r.append((-a1, -a2))  # eq. 28b/c (C16, C17)
-        dbl = d_b[b[l_], b[l_]]
-        gb.append(-mm(dbl, mm(H[l_][0], D[0][0]) + mm(H[l_][1], D[1][0])))  # eq. 29 (C19)
-        rb.append((-mm(dbl, H[l_][0]), -mm(dbl, H[l_][1])))
+        vl = d_m[:, None] * v[b[l_]][None, :]
+        g.append(back(fd[:, None, None] * np.outer(v[b[l_]], v1)[None]))  # eq. 28e (C18)
+        r.append((back(-outer(vl, w[:, b[0]])), back(-outer(vl, w[:, b[1]]))))  # 28b/c
+        kbl = kb[b[l_], b[l_]]
+        dbhd = (fac * d_m)[:, None] * (hv[:, b[l_]] @ kbl.T)  # D_bl (H_l1 D11 + H_l2 D21)/v1ᵀ
+        gb.append(back(-outer(dbhd, np.broadcast_to(v1, dbhd.shape))))  # eq. 29 (C19)
+        rb.append(tuple(back(-fac[:, None, None] * kbh[:, b[l_], b[k]]) for k in range(2)))
     labels = system.dof_labels
     return TransferMatrices(freq_hz=f, g=(g[0], g[1]), r=tuple(r), gb=(gb[0], gb[1]),
                             rb=tuple(rb), block_labels=(labels[b[0]], labels[b[1]]))

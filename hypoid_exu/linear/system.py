@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
+from ..errors import DesignError
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
 
@@ -40,7 +41,8 @@ ENERGY_GROUPS: tuple[str, ...] = (
     "pinion_bending", "gear_bending", "mesh",
 )
 
-_BODY = (slice(0, 7), slice(7, 14))  # body 1 with w_E, body 2 with w_o
+_BODY = (slice(0, 7), slice(7, 14))
+_MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling  # body 1 with w_E, body 2 with w_o
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -85,6 +87,13 @@ class LinearSystem:
         """
         if self.is_scaled:
             return self
+        if np.any(self.scaling < _MIN_RADIUS):
+            i = int(np.argmin(self.scaling))
+            raise DesignError(
+                f"R-scaling: rotational radius of {self.dof_labels[i]} is"
+                f" {self.scaling[i] * 1e3:.3g} mm (mesh point on an axis plane of the body);"
+                " expected > 1e-3 mm — use physical coordinates for this design"
+            )
         si = 1.0 / self.scaling
         t = lambda a: si[:, None] * a * si[None, :]  # noqa: E731
         return replace(

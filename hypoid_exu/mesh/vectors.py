@@ -41,7 +41,6 @@ GEAR_FRAMES: dict[str, NDArray[np.float64]] = {
     "b": np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]),
 }
 
-_MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -180,13 +179,6 @@ def mesh_vectors(
     h1 = np.concatenate((n1, np.cross(r1, n1)))  # eq. 12b, 13 (physical)
     h2 = np.concatenate((n2, np.cross(r2, n2)))
     radii1, radii2 = _radii(r1), _radii(r2)
-    for name, radii in (("pinion", radii1), ("gear", radii2)):
-        if np.any(radii < _MIN_RADIUS):
-            raise DesignError(
-                f"[mesh] point_mm = {list(np.round(p * 1e3, 4))}: lies on an axis plane of the"
-                f" {name} (rotational radius {radii.min() * 1e3:.3g} mm); expected a point off"
-                " the axes"
-            )
     return MeshVectors(
         mesh_point=mesh_point,
         offset=e,

@@ -1,0 +1,20 @@
+"""``hypoid-exu reproduce``: the main job — every stage on the paper's baseline."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..report.reproduce import reproduce
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("reproduce", help="run every stage on the paper's baseline, write report.md")
+    p.add_argument("--out", default="reproduce-out", metavar="DIR",
+                   help="output folder (default reproduce-out)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    report = reproduce(args.out)
+    print(f"wrote {report} and its figures")
+    return 0

@@ -1,0 +1,1 @@
+"""Figures (matplotlib, Agg backend, imported lazily inside each function's module)."""

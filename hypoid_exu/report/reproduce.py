@@ -1,0 +1,123 @@
+"""``hypoid-exu reproduce``: every stage that exists, run on the paper's baseline, with
+the paper's values beside ours in ``report.md``.
+
+Stages are sections; each writes its figures and tables into the output folder and
+returns Markdown.  The folder is filled completely or not at all: everything is built in
+a temporary sibling folder and moved in at the end.
+"""
+
+from __future__ import annotations
+
+import importlib
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+
+from ..design import load_preset
+from ..linear import build_linear_system, modal_analysis
+from .paper import TABLE4
+from .tables import write_text_atomic
+
+__all__ = ["reproduce", "linear_section", "OPTIONAL_SECTIONS"]
+
+#: sections contributed by other stages: (module, function), skipped if not installed
+OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
+    ("hypoid_exu.report.tca_section", "tca_section"),
+    ("hypoid_exu.report.time_domain_section", "time_domain_section"),
+)
+
+
+def _table4_rows(name: str) -> list[str]:
+    m = modal_analysis(build_linear_system(load_preset(name)))
+    rows = []
+    for r, (t_p, f_p, desc_p) in TABLE4.items():
+        f, t = m.frequencies_hz[r - 1], m.modal_index[r - 1]
+        rows.append(f"| {r} | {f_p:.1f} | {f:.2f} | {(f / f_p - 1) * 100:+.2f} % | {t_p:.3f} |"
+                    f" {t:.3f} | {desc_p} | {m.descriptions[r - 1]} |")
+    return rows
+
+
+def linear_section(out: Path) -> str:
+    """Table 4, Fig. 5 energies and Figs 4, 6-8 of the linear module."""
+    from ..cli.frf import frequency_grid, write_frf_outputs
+    from ..cli.modes import write_modes_outputs
+
+    lines = ["## Linear 14-DOF modal module (Table 4, Figs 4-8)", ""]
+    head = ("| mode | paper f [Hz] | ours f [Hz] | error | paper T_r | ours T_r |"
+            " paper description | ours |")
+    sep = "|---|---|---|---|---|---|---|---|"
+    for name, note in (
+        ("cheng-lim-2001", "Table 4 reproduction set: I_py = 0.0094 kg m², pinion centroid"
+                           " +1.1 mm (assumptions A5, A6 of docs/assumptions.md)"),
+        ("cheng-lim-2001-table3", "Table 3 taken literally: I_py = 0.0083 kg m², centroids at"
+                                  " the foot points — does not reproduce Table 4"),
+    ):
+        lines += [f"### Table 4 — preset `{name}`", "", note, "", head, sep,
+                  *_table4_rows(name), ""]
+    design = load_preset("cheng-lim-2001")
+    m = modal_analysis(build_linear_system(design))
+    lines += ["### Fig. 5 — modal strain-energy fractions (`cheng-lim-2001`)", "",
+              "| mode | f [Hz] | " + " | ".join(m.energy_groups) + " |",
+              "|---|---|" + "---|" * len(m.energy_groups)]
+    for r in TABLE4:
+        e = m.strain_energy[r - 1]
+        lines.append(f"| {r} | {m.frequencies_hz[r - 1]:.1f} | "
+                     + " | ".join(f"{x:.3f}" for x in e) + " |")
+    modes = write_modes_outputs(design, out)
+    summary = write_frf_outputs(design, frequency_grid(20.0, 4000.0, 3981), out)
+    lines += ["", f"Critical modes drawn (largest T_r): {modes}.", "",
+              "![Fig. 4 mode shapes](fig4_mode_shapes.png)", "",
+              "![Fig. 5 strain energy](fig5_strain_energy.png)", "",
+              "### Figs 6-8 — transfer functions (R-scaled, normalised to K_m)", "",
+              "Damping: stiffness-proportional, β = 4.48e-6 s (2 % at 1419.7 Hz); the paper"
+              " gives no damping value, so peak heights are ours, peak frequencies are the"
+              " model's.", "",
+              "| F_δ peak [Hz] | |F_δ| per µm TE [N] |", "|---|---|"]
+    lines += [f"| {f:.1f} | {a:.1f} |" for f, a in zip(summary["mesh_force_peaks_hz"],
+                                                      summary["mesh_force_peaks_N_per_um"],
+                                                      strict=True)]
+    lines += [""] + [f"![{k}]({k}.png)" for k in (
+        "fig6_G1_per_torsional_te", "fig7a_R11_x", "fig7b_R11_y", "fig7c_R11_z",
+        "fig8a_R11_wx", "fig8b_R11_wy", "fig8c_R11_wz", "mesh_force_per_um_te",
+        "pinion_axial_bearing_force")] + [""]
+    return "\n".join(lines)
+
+
+def _optional_sections() -> list[tuple[str, Callable[[Path], str]]]:
+    found = []
+    for module_name, func in OPTIONAL_SECTIONS:
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name == module_name:
+                continue
+            raise
+        found.append((module_name, getattr(module, func)))
+    return found
+
+
+def reproduce(out_dir: str | Path) -> Path:
+    """Run every stage on the baseline; write figures, CSV and ``report.md`` into out_dir."""
+    out = Path(out_dir)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
+    try:
+        parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
+                 "Paper values beside ours. Assumptions: docs/assumptions.md.", "",
+                 linear_section(work)]
+        for _, section in _optional_sections():
+            parts.append(section(work))
+        write_text_atomic(work / "report.md", "\n".join(parts))
+        out.mkdir(parents=True, exist_ok=True)
+        for item in work.iterdir():
+            target = out / item.name
+            if target.is_dir():
+                shutil.rmtree(target)
+            item.replace(target)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return out / "report.md"
+
+

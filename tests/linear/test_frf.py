@@ -1,0 +1,159 @@
+"""Forced response: identities of dynamics.md 10 and 12.8, limits and reciprocity."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from hypoid_exu.errors import DesignError
+from hypoid_exu.linear import (
+    build_linear_system,
+    dynamic_compliance,
+    frequency_response,
+    modal_analysis,
+    transfer_matrices,
+)
+
+FREQ = np.concatenate([np.linspace(20.0, 4000.0, 400), [206.52, 1419.34, 3121.12]])
+
+
+@pytest.fixture(scope="module", params=[False, True], ids=["physical", "scaled"])
+def system(request, baseline):
+    return build_linear_system(baseline, scaled=request.param)
+
+
+def _rel(a, b):
+    return np.max(np.abs(a - b)) / np.max(np.abs(b))
+
+
+def test_modal_sum_equals_direct_solve(system):
+    hm = dynamic_compliance(system, FREQ, method="modal")
+    hd = dynamic_compliance(system, FREQ, method="direct")
+    assert _rel(hm, hd) < 1e-10  # proportional damping: identical (prototype 9e-15)
+
+
+def test_modal_damping_modal_sum_equals_direct(baseline):
+    d = replace(baseline, damping=replace(baseline.damping, model="modal", ratio=0.02))
+    s = build_linear_system(d)
+    assert _rel(dynamic_compliance(s, FREQ), dynamic_compliance(s, FREQ, method="direct")) < 1e-9
+
+
+def test_reciprocity(system):
+    h = dynamic_compliance(system, FREQ)
+    assert np.allclose(h, np.transpose(h, (1, 0, 2)), rtol=0, atol=1e-12 * np.abs(h).max())
+
+
+def test_mesh_force_low_and_high_frequency_limits(baseline, linear_ref):
+    s = build_linear_system(baseline)
+    km = s.mesh_stiffness
+    ref = linear_ref["low_frequency_limit"]
+    r = frequency_response(s, [ref["freq_hz"]])
+    # prototype 3.96e-4 at 20 Hz (foot-point variant 4.0e-4): 3 %
+    assert abs(r.mesh_force_per_te[0]) / km == pytest.approx(ref["value"], rel=0.03)
+    f = np.array([0.01, 0.1, 1.0])
+    low = np.abs(frequency_response(s, f).mesh_force_per_te) / km
+    assert np.all(np.diff(low) > 0) and low[0] < 1e-8  # F_delta -> 0 as w -> 0 (~w^2)
+    hi = frequency_response(s, [1e6]).mesh_force_per_te[0]
+    dm = km * (1 + 1j * 2 * np.pi * 1e6 * s.beta)
+    assert abs(hi / dm - 1) < 1e-2  # F_delta -> D_m as w -> infinity
+
+
+def test_rank_one_identities(system):
+    frf = frequency_response(system, FREQ)
+    tm = transfer_matrices(system, FREQ, h=frf.compliance)
+    v = system.v
+    h1b = -v[:7]  # padded h1 (0, h1)
+    h2b = v[7:]
+    fd = frf.mesh_force_per_te
+    g1 = fd[None, None, :] * np.outer(h1b, h1b)[:, :, None]
+    g2 = -fd[None, None, :] * np.outer(h2b, h1b)[:, :, None]
+    assert _rel(tm.g[0], g1) < 1e-10  # G(1) = (F_d/eps) h1ᵀh1 (dynamics.md 10)
+    assert _rel(tm.g[1], g2) < 1e-10  # G(2) = -(F_d/eps) h2ᵀh1
+    omega = 2 * np.pi * FREQ
+    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    vh = np.einsum("i,ijf->jf", v, frf.compliance)
+    r11 = dm[None, None, :] * h1b[:, None, None] * vh[None, :7, :]
+    assert _rel(tm.r[0][0], r11) < 1e-10  # R(11) = D_m h1ᵀ (vᵀH)_block1
+
+
+def test_dte_and_mesh_force_consistent(system):
+    frf = frequency_response(system, FREQ)
+    omega = 2 * np.pi * FREQ
+    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    # F_delta = D_m (delta + eps) with delta = vᵀQ
+    assert _rel(frf.mesh_force_per_te, dm * (frf.dte_per_te + 1.0)) < 1e-12
+    assert _rel(frf.dte_per_te, system.v @ frf.response_per_te) < 1e-12
+
+
+def test_direct_forced_solution_matches(system):
+    """Solve (K − ω²M + iωC) Q = −D_m v at one frequency directly."""
+    f = 1419.34
+    w = 2 * np.pi * f
+    frf = frequency_response(system, [f])
+    z = system.stiffness - w**2 * system.mass + 1j * w * system.damping
+    dm = system.mesh_stiffness + 1j * w * system.mesh_damping_coefficient
+    q = np.linalg.solve(z, -dm * system.v)
+    # the direct solution contains the rigid mode, which produces no mesh deformation
+    assert system.v @ q == pytest.approx(frf.dte_per_te[0], rel=1e-9)
+    assert np.allclose((-(system.support_stiffness_matrix * (1 + 1j * w * system.beta)) @ q)[1:7],
+                       frf.bearing_force_per_te[1:7, 0], rtol=1e-8, atol=1e-9 * np.abs(q).max())
+
+
+def test_scaling_changes_components_not_physics(baseline):
+    phys = build_linear_system(baseline)
+    scal = build_linear_system(baseline, scaled=True)
+    fp, fs = frequency_response(phys, FREQ), frequency_response(scal, FREQ)
+    assert _rel(fs.mesh_force_per_te, fp.mesh_force_per_te) < 1e-10
+    tp, ts = transfer_matrices(phys, FREQ), transfer_matrices(scal, FREQ)
+    s1 = phys.scaling[:7]
+    # G_s = S⁻¹ G_p S⁻¹ (dynamics.md 4)
+    assert _rel(ts.g[0], tp.g[0] / s1[:, None, None] / s1[None, :, None]) < 1e-10
+
+
+def test_simple_mesh_drive_coast_identical_frf(baseline):
+    drive = build_linear_system(baseline, simple_mesh=True, scaled=True)
+    coast = build_linear_system(replace(baseline, mesh=replace(baseline.mesh, side="coast")),
+                                simple_mesh=True, scaled=True)
+    a, b = frequency_response(drive, FREQ), frequency_response(coast, FREQ)
+    assert _rel(np.abs(a.mesh_force_per_te), np.abs(b.mesh_force_per_te)) < 1e-10
+    ta, tb = transfer_matrices(drive, FREQ), transfer_matrices(coast, FREQ)
+    assert _rel(np.abs(ta.g[0]), np.abs(tb.g[0])) < 1e-10
+
+
+def test_gear_frame_option_same_magnitudes(baseline):
+    a = build_linear_system(baseline, gear_frame_option="a")
+    b = build_linear_system(baseline, gear_frame_option="b")
+    fa, fb = frequency_response(a, FREQ), frequency_response(b, FREQ)
+    assert _rel(fa.mesh_force_per_te, fb.mesh_force_per_te) < 1e-10
+    assert _rel(np.abs(fa.bearing_force_per_te), np.abs(fb.bearing_force_per_te)) < 1e-10
+
+
+def test_peaks_at_natural_frequencies(baseline):
+    from scipy.signal import find_peaks
+
+    s = build_linear_system(baseline)
+    f = np.linspace(100, 4000, 39001)
+    fd = np.abs(frequency_response(s, f).mesh_force_per_te)
+    pk, _ = find_peaks(fd)
+    fn = modal_analysis(s).frequencies_hz
+    for r in (2, 4, 8, 12):
+        # a lightly damped peak lies within 0.5 % of its natural frequency
+        assert np.min(np.abs(f[pk] / fn[r - 1] - 1)) < 5e-3, r
+
+
+@pytest.mark.parametrize("bad", [[0.0], [-5.0], [np.nan], []])
+def test_bad_frequencies(baseline, bad):
+    s = build_linear_system(baseline)
+    with pytest.raises(DesignError, match="freq_hz"):
+        frequency_response(s, bad)
+
+
+def test_component_lookup(baseline):
+    s = build_linear_system(baseline, scaled=True)
+    tm = transfer_matrices(s, FREQ[:3])
+    assert np.array_equal(tm.component("g", 1, "x", "wy"), tm.g[0][1, 5])
+    assert np.array_equal(tm.component("r", 2, "wz", "y", source=1), tm.r[1][0][6, 2])
+    with pytest.raises(DesignError, match="out = 'q'"):
+        tm.component("g", 1, "q", "wy")
