@@ -1,0 +1,74 @@
+"""The Exudyn model of the hypoid transmission (the only sub-package importing exudyn).
+
+Importing it binds ``mbs.CreateHypoidGearMesh`` through Exudyn's plugin hook
+(``exudyn.misc.extensionRegistry``, exudyn >= 1.13); the plain functions
+:func:`CreateHypoidGearMesh`, :func:`create_hypoid_gear_mesh` and
+:func:`create_hypoid_transmission` work without it.
+"""
+
+from __future__ import annotations
+
+import exudyn
+
+from .connector import (
+    CONNECTOR_KINDS,
+    CreateHypoidGearMesh,
+    MeshConnectorHandles,
+    create_hypoid_gear_mesh,
+    create_reference_mesh_connector,
+)
+from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
+from .linearize import LinearizedModel, linearize
+from .model import (
+    ExudynModel,
+    SensorHandles,
+    TransmissionHandles,
+    build_model,
+    create_hypoid_transmission,
+    mesh_force_law,
+)
+from .simulate import TimeResponse, simulate
+
+__all__ = [
+    "CONNECTOR_KINDS",
+    "CreateHypoidGearMesh",
+    "ExudynModel",
+    "LinearizedModel",
+    "MODEL_COORDINATE_LABELS",
+    "MeshConnectorHandles",
+    "SensorHandles",
+    "TimeResponse",
+    "TransmissionHandles",
+    "build_model",
+    "create_hypoid_gear_mesh",
+    "create_hypoid_transmission",
+    "create_reference_mesh_connector",
+    "linearize",
+    "mesh_force_law",
+    "mesh_vector_model",
+    "paper_from_model_matrix",
+    "simulate",
+    "PLUGIN_BOUND",
+]
+
+
+def _install_plugin() -> bool:
+    """Bind mbs.CreateHypoidGearMesh; False on exudyn < 1.13 (plain function only)."""
+    try:
+        from exudyn.misc.extensionRegistry import extends, install
+    except ImportError:  # pragma: no cover - exudyn < 1.13
+        return False
+    if hasattr(exudyn.MainSystem, "CreateHypoidGearMesh"):
+        return True
+
+    @extends(exudyn.MainSystem, name="CreateHypoidGearMesh")
+    def _MainSystemCreateHypoidGearMesh(mbs, **kwargs):  # noqa: N802
+        return CreateHypoidGearMesh(mbs, **kwargs)
+
+    _MainSystemCreateHypoidGearMesh.__doc__ = CreateHypoidGearMesh.__doc__
+    install()
+    return True
+
+
+#: True when ``mbs.CreateHypoidGearMesh`` is available
+PLUGIN_BOUND: bool = _install_plugin()

@@ -1,0 +1,229 @@
+"""The hypoid mesh connector: K_m b bᵀ, C_m b bᵀ and the TE excitation ε(t) in Exudyn.
+
+The connector is an ``ObjectGenericODE2`` on the node coordinates of the pinion and gear
+Rxyz nodes (exudyn-notes.md §1, §7.3).  Its constant stiffness and damping matrices are
+the tangent of the mesh force law (:mod:`hypoid_exu.mesh.force_law`), so the solver's
+Jacobian and Exudyn's linearization see them exactly; its ``forceUserFunction`` adds the
+rest of the law, −r(δ, δ̇, ε, ε̇) b, with r = ``law.residual_force`` (K_m ε + C_m ε̇ for
+the linear law).  The user function exists in two forms:
+
+* ``"symbolic"`` — recorded once with ``exudyn.symbolic`` and evaluated in C++;
+* ``"python"`` — a plain Python function (for users' own force laws).
+
+:func:`CreateHypoidGearMesh` is also bound as ``mbs.CreateHypoidGearMesh`` through
+Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn ≥ 1.13).
+:func:`create_reference_mesh_connector` is the built-in emulation used as the speed
+reference (an ``ObjectConnectorRigidBodySpringDamper`` along n, valid at zero speed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import exudyn as exu
+import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import (
+    MarkerBodyRigid,
+    ObjectConnectorRigidBodySpringDamper,
+    ObjectGenericODE2,
+)
+
+from ..errors import DesignError, SimulationError
+from ..mesh.force_law import LinearMeshForceLaw, TEExcitation
+
+__all__ = [
+    "CONNECTOR_KINDS",
+    "MeshConnectorHandles",
+    "CreateHypoidGearMesh",
+    "create_hypoid_gear_mesh",
+    "create_reference_mesh_connector",
+    "resolve_connector_kind",
+]
+
+#: user-function forms of the mesh connector ("auto": symbolic when ε(t) allows it)
+CONNECTOR_KINDS = ("symbolic", "python", "auto")
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeshConnectorHandles:
+    """Indices and live objects of one mesh connector."""
+
+    object_number: Any  # exu.ObjectIndex of the ObjectGenericODE2 (or RBSD for "builtin")
+    node_numbers: tuple[Any, Any]  # pinion, gear node
+    kind: str  # "symbolic" | "python" | "builtin"
+    mesh_vector: np.ndarray  # b (12,) on the node coordinates: δ = b·q
+    force_law: LinearMeshForceLaw
+    excitation: TEExcitation
+    # symbolic UF objects / Python closures: must live as long as mbs (notes §9 item 5)
+    keep_alive: list = field(default_factory=list, repr=False)
+    marker_numbers: tuple = ()
+
+
+def resolve_connector_kind(kind: str, excitation: TEExcitation) -> str:
+    """Return "symbolic" or "python"; "auto" picks symbolic when ε(t) can be recorded."""
+    if kind not in CONNECTOR_KINDS:
+        raise DesignError(f"mesh connector: kind={kind!r}, expected one of"
+                          f" {', '.join(CONNECTOR_KINDS)}")
+    if kind == "auto":
+        return "symbolic" if excitation.symbolic else "python"
+    if kind == "symbolic" and not excitation.symbolic:
+        raise DesignError(f"mesh connector: {type(excitation).__name__} has no symbolic form;"
+                          " use kind='python' (or 'auto')")
+    return kind
+
+
+def _force_function(b: np.ndarray, law: LinearMeshForceLaw, excitation: TEExcitation,
+                    xp: Any):
+    """forceUserFunction(mbs, t, itemNumber, q, q_t) -> 12 generalised forces.
+
+    Written once for both forms: ``xp`` is numpy (Python UF) or exudyn.symbolic (recorded).
+    """
+    nb = [-float(x) for x in b]
+    if xp is np:
+        nb_arr = np.asarray(nb)
+
+        def uf_mesh_python(mbs, t, itemNumber, q, q_t):  # noqa: N803 (Exudyn signature)
+            r = law.residual_force(0.0, 0.0, excitation.value(t, np), excitation.rate(t, np))
+            return nb_arr * r
+
+        return uf_mesh_python
+
+    def uf_mesh_symbolic(mbs, t, itemNumber, q, q_t):  # noqa: N803
+        r = law.residual_force(0.0, 0.0, excitation.value(t, xp), excitation.rate(t, xp))
+        return [bi * r for bi in nb]
+
+    return uf_mesh_symbolic
+
+
+def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
+                            mesh_vector: Any, force_law: LinearMeshForceLaw,
+                            excitation: TEExcitation, kind: str = "auto",
+                            name: str = "hypoidMesh") -> MeshConnectorHandles:
+    """Add the mesh connector between two Rxyz rigid-body nodes.
+
+    Parameters
+    ----------
+    mbs : exudyn MainSystem.
+    pinion_node, gear_node : node indices of the two 6-coordinate rigid-body nodes.
+    mesh_vector : b (12,) with δ = b·[q_pinion, q_gear] on the node coordinates
+        ([-] for displacements, [m] for angles); see
+        :func:`hypoid_exu.mbs.frames.mesh_vector_model`.
+    force_law : the mesh force law (tangent stiffness/damping + residual).
+    excitation : the TE ε(t).
+    kind : "symbolic" (C++), "python" or "auto".
+    """
+    b = np.asarray(mesh_vector, dtype=float).ravel()
+    if b.shape != (12,) or not np.all(np.isfinite(b)):
+        raise DesignError(f"mesh connector: mesh_vector has shape {b.shape}, expected 12 finite"
+                          " values")
+    kind = resolve_connector_kind(kind, excitation)
+    bb = np.outer(b, b)
+    keep: list = []
+    if kind == "python":
+        uf = _force_function(b, force_law, excitation, np)
+    else:
+        try:
+            uf = CreateSymbolicUserFunction(mbs, _force_function(b, force_law, excitation,
+                                                                 exu.symbolic),
+                                            "forceUserFunction", itemTypeName="ObjectGenericODE2")
+        except (TypeError, ValueError, RuntimeError) as exc:
+            raise SimulationError(f"mesh connector: recording the symbolic user function failed"
+                                  f" ({exc}); use kind='python'") from None
+    keep.append(uf)
+    obj = mbs.AddObject(ObjectGenericODE2(
+        name=name,
+        nodeNumbers=[pinion_node, gear_node],
+        massMatrix=np.zeros((12, 12)),
+        stiffnessMatrix=force_law.tangent_stiffness * bb,
+        dampingMatrix=force_law.tangent_damping * bb,
+        forceVector=np.zeros(12),
+        forceUserFunction=uf,
+    ))
+    return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
+                                kind=kind, mesh_vector=b, force_law=force_law,
+                                excitation=excitation, keep_alive=keep)
+
+
+def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: Any,  # noqa: N802,N803
+                         stiffness: float, damping: float = 0.0,
+                         excitation: TEExcitation | None = None,
+                         userFunction: str = "auto",  # noqa: N803
+                         name: str = "hypoidMesh") -> MeshConnectorHandles:
+    """Exudyn-style builder of the hypoid mesh connector (also ``mbs.CreateHypoidGearMesh``).
+
+    Args:
+        mbs: the MainSystem where the connector is created.
+        pinionNode: node index of the pinion (6-coordinate rigid-body node, Rxyz).
+        gearNode: node index of the gear.
+        meshVector: 12 values b with δ = b·[q_pinion, q_gear] (node coordinates).
+        stiffness: mesh stiffness K_m [N/m].
+        damping: mesh damping C_m [N s/m].
+        excitation: TE ε(t) (``hypoid_exu.mesh.force_law.HarmonicTE`` ...); None: ε = 0.
+        userFunction: "symbolic" (C++), "python" or "auto".
+        name: object name.
+
+    Returns:
+        MeshConnectorHandles with the object index, the UF kind and the live UF objects.
+
+    Example:
+        >>> import hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
+        >>> h = mbs.CreateHypoidGearMesh(pinionNode=nP, gearNode=nG, meshVector=b,
+        ...                             stiffness=6e8, damping=2.7e3,
+        ...                             excitation=HarmonicTE(frequencies=(800.,),
+        ...                                                   amplitudes=(1e-6,)))
+    """
+    if excitation is None:
+        from ..mesh.force_law import UserTE
+
+        excitation = UserTE(function=lambda t, xp: 0.0 * t, max_frequency=1.0,
+                            rate_function=lambda t, xp: 0.0 * t, symbolic=True)
+    return create_hypoid_gear_mesh(
+        mbs, pinion_node=pinionNode, gear_node=gearNode, mesh_vector=meshVector,
+        force_law=LinearMeshForceLaw(stiffness=float(stiffness), damping=float(damping)),
+        excitation=excitation, kind=userFunction, name=name)
+
+
+def create_reference_mesh_connector(mbs: Any, *, pinion_body: Any, gear_body: Any,
+                                    pinion_rotation: np.ndarray, gear_rotation: np.ndarray,
+                                    pinion_contact_local: np.ndarray,
+                                    gear_contact_local: np.ndarray, normal_global: np.ndarray,
+                                    force_law: LinearMeshForceLaw, excitation: TEExcitation,
+                                    pinion_node: Any = None, gear_node: Any = None,
+                                    ) -> MeshConnectorHandles:
+    """Built-in emulation of the linear mesh (speed reference; zero mean speed only).
+
+    An ``ObjectConnectorRigidBodySpringDamper`` between the contact points on both bodies
+    with its joint x axis along n and only K_m, C_m on that axis; ε enters as
+    ``offset[0] = −ε(t)``, set once per step in a Python preStep function (it replaces
+    any other preStep function of ``mbs``).  The C_m ε̇ term is not represented.
+    """
+    n = np.asarray(normal_global, float)
+    n = n / np.linalg.norm(n)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e2 = np.cross(n, helper)
+    e2 /= np.linalg.norm(e2)
+    joint = np.column_stack([n, e2, np.cross(n, e2)])  # joint frame -> global, x = n
+    m0 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=pinion_body, localHT=exu.HT(
+        rotation=pinion_rotation.T @ joint, translation=np.asarray(pinion_contact_local, float))))
+    m1 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=gear_body, localHT=exu.HT(
+        rotation=gear_rotation.T @ joint, translation=np.asarray(gear_contact_local, float))))
+    k6 = np.zeros((6, 6))
+    k6[0, 0] = force_law.tangent_stiffness
+    d6 = np.zeros((6, 6))
+    d6[0, 0] = force_law.tangent_damping
+    obj = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+        markerNumbers=[m0, m1], stiffness=k6, damping=d6,
+        useIntrinsicFormulation=False))
+
+    def pre_step(mbs_, t):
+        mbs_.SetObjectParameter(obj, "offset", [-float(excitation.value(t)), 0.0, 0.0, 0.0,
+                                                 0.0, 0.0])
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
+                                kind="builtin", mesh_vector=np.zeros(12), force_law=force_law,
+                                excitation=excitation, keep_alive=[pre_step],
+                                marker_numbers=(m0, m1))

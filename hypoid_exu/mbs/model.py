@@ -1,0 +1,278 @@
+"""Builder of the 14-DOF hypoid transmission in Exudyn (dynamics.md, exudyn-notes.md).
+
+* pinion and gear: 6-DOF rigid bodies on ``RotationRxyz`` nodes, local z' along the
+  rotation axis, placed at their centroids (Exudyn global = Q·S_f, :mod:`.frames`);
+* bearings: ``ObjectConnectorRigidBodySpringDamper`` to ground, non-intrinsic, joint
+  z' along the shaft, stiffness diag(lateral, lateral, axial, bending, bending, 0);
+* engine and load: ``Node1D`` + ``ObjectRotationalMass1D`` joined to the spin
+  coordinate ψ2 by ``ObjectConnectorCoordinateSpringDamper`` torsional shafts;
+* the hypoid mesh connector of :mod:`.connector`;
+* damping: C = βK element by element (``stiffness_proportional``).  The linear module's
+  ``modal`` damping has no element form and is refused with a DesignError.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import (
+    MarkerBodyRigid,
+    MarkerNodeCoordinate,
+    Node1D,
+    ObjectConnectorCoordinateSpringDamper,
+    ObjectConnectorRigidBodySpringDamper,
+    ObjectGround,
+    ObjectRotationalMass1D,
+    SensorNode,
+    SensorObject,
+)
+from exudyn.rigidBodyUtilities import RigidBodyInertia
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+from ..mesh.force_law import LinearMeshForceLaw, TEExcitation
+from ..mesh.resolve import resolve_mesh_point
+from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
+from .connector import (
+    MeshConnectorHandles,
+    create_hypoid_gear_mesh,
+    create_reference_mesh_connector,
+)
+from .frames import (
+    GLOBAL_FROM_SF,
+    body_rotation_matrix,
+    mesh_vector_model,
+    paper_from_model_matrix,
+)
+
+__all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel",
+           "create_hypoid_transmission", "build_model", "mesh_force_law"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensorHandles:
+    """Sensor indices (all ``storeInternal``; columns [t, values...])."""
+
+    pinion_coordinates: Any  # 6 node coordinates
+    pinion_velocities: Any
+    gear_coordinates: Any
+    gear_velocities: Any
+    engine: Any  # Node1D coordinate and velocity
+    engine_velocity: Any
+    load: Any
+    load_velocity: Any
+    pinion_bearing_force: Any  # connector ForceLocal (joint frame x',y',z') [N]
+    gear_bearing_force: Any
+    pinion_displacement: Any  # body centroid displacement, global [m]
+    gear_displacement: Any
+
+
+@dataclass(frozen=True, kw_only=True)
+class TransmissionHandles:
+    """Every index of the built transmission (nodes, objects, markers, sensors)."""
+
+    ground: Any
+    pinion_body: Any
+    pinion_node: Any
+    gear_body: Any
+    gear_node: Any
+    engine_node: Any
+    engine_mass: Any
+    load_node: Any
+    load_mass: Any
+    pinion_bearing: Any
+    gear_bearing: Any
+    engine_shaft: Any
+    load_shaft: Any
+    markers: dict[str, Any]
+    mesh: MeshConnectorHandles
+    sensors: SensorHandles | None
+    mesh_vectors: MeshVectors
+    paper_from_model: np.ndarray  # T (14×14): q_paper = T q_model
+    pinion_rotation: np.ndarray  # A_1 (Exudyn local -> global)
+    gear_rotation: np.ndarray
+    beta: float  # [s] stiffness-proportional damping factor
+
+
+def mesh_force_law(design: GearSetDesign) -> LinearMeshForceLaw:
+    """The linear mesh law of a design: K_m and C_m = βK_m (stiffness-proportional only)."""
+    if design.damping.model != "stiffness_proportional":
+        raise DesignError(
+            f'[damping] model = "{design.damping.model}": the Exudyn model needs element'
+            ' damping; use model = "stiffness_proportional" with beta_s (modal damping is'
+            " linear-module only)")
+    return LinearMeshForceLaw(stiffness=design.mesh.stiffness,
+                              damping=design.damping.beta * design.mesh.stiffness)
+
+
+def _cone(radius: float, length: float, color: list[float]) -> list:
+    import exudyn.graphics as graphics
+
+    contour = [[-0.5 * length, 0.0], [-0.5 * length, radius], [0.5 * length, 0.6 * radius],
+               [0.5 * length, 0.0]]
+    return [graphics.SolidOfRevolution(pAxis=[0.0, 0.0, 0.0], vAxis=[0.0, 0.0, 1.0],
+                                       contour=contour, color=color, nTiles=32)]
+
+
+def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
+                               excitation: TEExcitation,
+                               connector: str = "auto",
+                               mesh_point: MeshPoint | None = None,
+                               sensors: bool = True,
+                               graphics: bool = False) -> TransmissionHandles:
+    """Add the hypoid transmission of ``design`` to ``mbs``; return all indices.
+
+    ``connector``: "symbolic", "python", "auto" (mesh user-function form) or "builtin"
+    (the RigidBodySpringDamper emulation of :func:`create_reference_mesh_connector`).
+    """
+    law = mesh_force_law(design)
+    beta = design.damping.beta
+    if mesh_point is None:
+        mesh_point = resolve_mesh_point(design)
+    mv = mesh_vectors(design, mesh_point)
+    a1 = body_rotation_matrix(mv.pinion_frame)
+    a2 = body_rotation_matrix(mv.gear_frame)
+    c1 = GLOBAL_FROM_SF @ mv.pinion_centroid_f
+    c2 = GLOBAL_FROM_SF @ mv.gear_centroid_f
+    p, g = design.pinion, design.gear
+
+    ground = mbs.AddObject(ObjectGround())
+    bodies = {}
+    for key, spec, a, c, color in (("pinion", p, a1, c1, [0.8, 0.3, 0.2, 1.0]),
+                                   ("gear", g, a2, c2, [0.3, 0.4, 0.8, 1.0])):
+        radius = mv.radii1[1] if key == "pinion" else mv.radii2[1]
+        gfx = _cone(radius, 0.3 * radius + 0.01, color) if graphics else []
+        inertia = RigidBodyInertia(mass=spec.mass, inertiaTensor=np.diag(
+            [spec.transverse_inertia, spec.transverse_inertia, spec.polar_inertia]))
+        d = mbs.CreateRigidBody(name=key, inertia=inertia, referencePosition=c,
+                                referenceRotationMatrix=a, nodeType=exu.NodeType.RotationRxyz,
+                                graphicsDataList=gfx, returnDict=True)
+        bodies[key] = (d["bodyNumber"], d["nodeNumber"])
+
+    markers: dict[str, Any] = {}
+    bearings = {}
+    for key, spec, a, c in (("pinion", p, a1, c1), ("gear", g, a2, c2)):
+        body, _node = bodies[key]
+        k6 = np.diag([spec.lateral_stiffness, spec.lateral_stiffness, spec.axial_stiffness,
+                      spec.bending_stiffness, spec.bending_stiffness, 0.0])
+        m0 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground,
+                                           localHT=exu.HT(rotation=a, translation=c)))
+        m1 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
+                                           localHT=exu.HT(rotation=np.eye(3),
+                                                          translation=np.zeros(3))))
+        markers[f"{key}_bearing_ground"] = m0
+        markers[f"{key}_bearing_body"] = m1
+        bearings[key] = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
+            name=f"{key}Bearing", markerNumbers=[m0, m1], stiffness=k6, damping=beta * k6,
+            useIntrinsicFormulation=False))
+
+    rot = {}
+    for key, inertia, spec in (("engine", design.engine.inertia, p),
+                               ("load", design.load.inertia, g)):
+        body_key = "pinion" if key == "engine" else "gear"
+        node = mbs.AddNode(Node1D(name=key, referenceCoordinates=[0.0],
+                                  initialCoordinates=[0.0], initialVelocities=[0.0]))
+        mass = mbs.AddObject(ObjectRotationalMass1D(name=f"{key}Inertia", nodeNumber=node,
+                                                    inertia=inertia))
+        me = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+        ms = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=bodies[body_key][1], coordinate=5))
+        markers[f"{key}_coordinate"] = me
+        markers[f"{body_key}_spin"] = ms
+        k = spec.shaft_torsional_stiffness
+        shaft = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+            name=f"{key}Shaft", markerNumbers=[me, ms], stiffness=k, damping=beta * k))
+        rot[key] = (node, mass, shaft)
+
+    if connector == "builtin":
+        pos = GLOBAL_FROM_SF @ mv.mesh_point.position
+        mesh = create_reference_mesh_connector(
+            mbs, pinion_body=bodies["pinion"][0], gear_body=bodies["gear"][0],
+            pinion_rotation=a1, gear_rotation=a2,
+            pinion_contact_local=a1.T @ (pos - c1), gear_contact_local=a2.T @ (pos - c2),
+            normal_global=GLOBAL_FROM_SF @ mv.mesh_point.normal, force_law=law,
+            excitation=excitation, pinion_node=bodies["pinion"][1],
+            gear_node=bodies["gear"][1])
+    else:
+        mesh = create_hypoid_gear_mesh(mbs, pinion_node=bodies["pinion"][1],
+                                       gear_node=bodies["gear"][1],
+                                       mesh_vector=mesh_vector_model(mv), force_law=law,
+                                       excitation=excitation, kind=connector)
+
+    sensor_handles = None
+    if sensors:
+        def node_sensor(node, ovt):
+            return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
+                                            writeToFile=False, outputVariableType=ovt))
+
+        ovt = exu.OutputVariableType
+        sensor_handles = SensorHandles(
+            pinion_coordinates=node_sensor(bodies["pinion"][1], ovt.Coordinates),
+            pinion_velocities=node_sensor(bodies["pinion"][1], ovt.Coordinates_t),
+            gear_coordinates=node_sensor(bodies["gear"][1], ovt.Coordinates),
+            gear_velocities=node_sensor(bodies["gear"][1], ovt.Coordinates_t),
+            engine=node_sensor(rot["engine"][0], ovt.Coordinates),
+            engine_velocity=node_sensor(rot["engine"][0], ovt.Coordinates_t),
+            load=node_sensor(rot["load"][0], ovt.Coordinates),
+            load_velocity=node_sensor(rot["load"][0], ovt.Coordinates_t),
+            pinion_bearing_force=mbs.AddSensor(SensorObject(
+                objectNumber=bearings["pinion"], storeInternal=True, writeToFile=False,
+                outputVariableType=ovt.ForceLocal)),
+            gear_bearing_force=mbs.AddSensor(SensorObject(
+                objectNumber=bearings["gear"], storeInternal=True, writeToFile=False,
+                outputVariableType=ovt.ForceLocal)),
+            pinion_displacement=node_sensor(bodies["pinion"][1], ovt.Displacement),
+            gear_displacement=node_sensor(bodies["gear"][1], ovt.Displacement),
+        )
+
+    return TransmissionHandles(
+        ground=ground, pinion_body=bodies["pinion"][0], pinion_node=bodies["pinion"][1],
+        gear_body=bodies["gear"][0], gear_node=bodies["gear"][1],
+        engine_node=rot["engine"][0], engine_mass=rot["engine"][1],
+        load_node=rot["load"][0], load_mass=rot["load"][1],
+        pinion_bearing=bearings["pinion"], gear_bearing=bearings["gear"],
+        engine_shaft=rot["engine"][2], load_shaft=rot["load"][2], markers=markers,
+        mesh=mesh, sensors=sensor_handles, mesh_vectors=mv,
+        paper_from_model=paper_from_model_matrix(mv), pinion_rotation=a1, gear_rotation=a2,
+        beta=beta,
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExudynModel:
+    """A built and assembled Exudyn model of one design (owns its SystemContainer)."""
+
+    system_container: Any  # exu.SystemContainer (keeps mbs alive)
+    mbs: Any  # exu.MainSystem
+    handles: TransmissionHandles
+    design: GearSetDesign
+    excitation: TEExcitation
+    connector: str
+    graphics: bool = False
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    def model_coordinate_indices(self) -> np.ndarray:
+        """ODE2 indices of the 14 model coordinates (order of frames.MODEL_COORDINATE_LABELS)."""
+        if "idx" not in self._cache:
+            h, m = self.handles, self.mbs
+            ip, ig = m.GetNodeODE2Index(h.pinion_node), m.GetNodeODE2Index(h.gear_node)
+            idx = [m.GetNodeODE2Index(h.engine_node)] + [ip + i for i in range(6)]
+            idx += [m.GetNodeODE2Index(h.load_node)] + [ig + i for i in range(6)]
+            self._cache["idx"] = np.asarray(idx, dtype=int)
+        return self._cache["idx"]
+
+
+def build_model(design: GearSetDesign, *, excitation: TEExcitation, connector: str = "auto",
+                mesh_point: MeshPoint | None = None, sensors: bool = True,
+                graphics: bool = False) -> ExudynModel:
+    """New SystemContainer + MainSystem with the transmission of ``design``, assembled."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    handles = create_hypoid_transmission(mbs, design, excitation=excitation,
+                                         connector=connector, mesh_point=mesh_point,
+                                         sensors=sensors, graphics=graphics)
+    mbs.Assemble()
+    return ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
+                       excitation=excitation, connector=handles.mesh.kind, graphics=graphics)

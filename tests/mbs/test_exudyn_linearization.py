@@ -1,0 +1,103 @@
+"""Pinning test: Exudyn's linearization of the built model = the linear module's M, K.
+
+Reference: the independent numpy linear module (hypoid_exu.linear) of the same design.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.exudyn
+exu = pytest.importorskip("exudyn")
+
+from hypoid_exu.design import load_preset  # noqa: E402
+from hypoid_exu.errors import DesignError  # noqa: E402
+from hypoid_exu.linear import build_linear_system, modal_analysis  # noqa: E402
+from hypoid_exu.mbs import build_model, linearize  # noqa: E402
+from hypoid_exu.mesh.force_law import HarmonicTE  # noqa: E402
+
+REF = json.loads((Path(__file__).parents[1] / "data" / "exudyn_reference.json").read_text())
+EXC = HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,))
+
+
+@pytest.fixture(scope="module")
+def design():
+    return load_preset("cheng-lim-2001")
+
+
+@pytest.fixture(scope="module")
+def linear(design):
+    system = build_linear_system(design)
+    return system, modal_analysis(system)
+
+
+def test_modal_damping_refused(design):
+    from dataclasses import replace
+
+    from hypoid_exu.design.spec import DampingSpec
+
+    bad = replace(design, damping=DampingSpec(model="modal", ratio=0.02))
+    with pytest.raises(DesignError, match="modal damping is linear-module only"):
+        build_model(bad, excitation=EXC)
+
+
+@pytest.mark.parametrize("connector", ["symbolic", "python", "builtin"])
+def test_matrices_and_eigenfrequencies(design, linear, connector):
+    system, modal = linear
+    lin = linearize(build_model(design, excitation=EXC, connector=connector, sensors=False))
+    # M: both sides hold the same diagonal inertias; only round-off of the mapping T
+    np.testing.assert_allclose(lin.mass, system.mass, rtol=0, atol=1e-12 * system.mass.max())
+    # K: Exudyn's numerical differentiation (relative epsilon 1e-7) of the bearing
+    # connectors is exact for linear springs; measured 1.3e-15 of max|K|
+    np.testing.assert_allclose(lin.stiffness, system.stiffness, rtol=0,
+                               atol=1e-9 * np.abs(system.stiffness).max())
+    # D = βK element by element; the UF connectors' numerically differentiated residual
+    # leaves ~3e-10 of max|D| (measured), far below any effect on the response
+    np.testing.assert_allclose(lin.damping, system.damping, rtol=0,
+                               atol=1e-8 * np.abs(system.damping).max())
+    # issue 3 acceptance: 1e-6 relative over the 13 elastic modes (measured 3e-14)
+    f_lin = modal.frequencies_hz
+    rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)
+    assert rel.max() < 1e-6
+    # rigid mode: numerically ~1e-4 Hz; excluded by index (exudyn-notes §9 item 13)
+    assert lin.frequencies_hz[0] < 0.2
+
+
+def test_golden_critical_frequencies(design):
+    lin = linearize(build_model(design, excitation=EXC, sensors=False))
+    ref = REF["linear_golden_frequencies_hz"]
+    f = lin.frequencies_hz[np.array(ref["modes"]) - 1]
+    # golden values are given to ±0.2 Hz (dynamics.md §13.2)
+    np.testing.assert_allclose(f, ref["values"], atol=0.2)
+
+
+def test_plugin_hook_and_handles(design):
+    import hypoid_exu.mbs as hm
+
+    assert hm.PLUGIN_BOUND
+    model = build_model(design, excitation=EXC, sensors=False)
+    h = model.handles
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    # a second mesh through the bound method, on freshly created nodes
+    n1 = mbs.AddNode(exu.itemInterface.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
+    n2 = mbs.AddNode(exu.itemInterface.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
+    mh = mbs.CreateHypoidGearMesh(pinionNode=n1, gearNode=n2, meshVector=h.mesh.mesh_vector,
+                                  stiffness=6e8, damping=1.0, excitation=EXC,
+                                  userFunction="python")
+    assert mh.kind == "python" and mh.keep_alive
+    for idx in (h.pinion_body, h.gear_body, h.pinion_bearing, h.gear_bearing,
+                h.engine_shaft, h.load_shaft, h.mesh.object_number):
+        assert int(idx) >= 0
+
+
+def test_sampled_te_needs_python(design):
+    from hypoid_exu.mesh.force_law import SampledTE
+
+    exc = SampledTE(time_step=1e-4, values=np.zeros(10))
+    with pytest.raises(DesignError, match="no symbolic form"):
+        build_model(design, excitation=exc, connector="symbolic", sensors=False)
+    model = build_model(design, excitation=exc, connector="auto", sensors=False)
+    assert model.connector == "python"
