@@ -157,3 +157,41 @@ def test_component_lookup(baseline):
     assert np.array_equal(tm.component("r", 2, "wz", "y", source=1), tm.r[1][0][6, 2])
     with pytest.raises(DesignError, match="out = 'q'"):
         tm.component("g", 1, "q", "wy")
+
+
+def _generic_eqs_28_29(system, f):
+    """Eqs 28-29 (as corrected) term by term at one frequency, with full D blocks."""
+    w = 2 * np.pi * f
+    z = system.stiffness - w**2 * system.mass + 1j * w * system.damping
+    modal = modal_analysis(system)
+    phi0 = modal.modes[:, : modal.n_rigid]
+    proj = np.eye(14) - system.mass @ phi0 @ phi0.T
+    h = proj.T @ np.linalg.solve(z, proj)
+    fac = 1 + 1j * w * system.beta
+    de, db = system.mesh_stiffness_matrix * fac, system.support_stiffness_matrix * fac
+    b = (slice(0, 7), slice(7, 14))
+    D = [[de[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
+    H = [[h[b[i], b[j]] for j in range(2)] for i in range(2)]  # noqa: N806
+    out = {}
+    for l_ in range(2):
+        a1 = D[l_][0] @ H[0][0] + D[l_][1] @ H[1][0]
+        a2 = D[l_][0] @ H[0][1] + D[l_][1] @ H[1][1]
+        out[("g", l_)] = D[l_][0] - a1 @ D[0][0] - a2 @ D[1][0]
+        out[("r", l_, 0)], out[("r", l_, 1)] = -a1, -a2
+        dbl = db[b[l_], b[l_]]
+        out[("gb", l_)] = -dbl @ (H[l_][0] @ D[0][0] + H[l_][1] @ D[1][0])
+        out[("rb", l_, 0)], out[("rb", l_, 1)] = -dbl @ H[l_][0], -dbl @ H[l_][1]
+    return out
+
+
+@pytest.mark.parametrize("f", [35.0, 352.31, 1419.34, 3800.0])
+def test_vectorised_transfer_matrices_equal_generic_equations(system, f):
+    """The fast path uses the single-mesh closed forms; check it against eqs 28-29."""
+    tm = transfer_matrices(system, [f])
+    ref = _generic_eqs_28_29(system, f)
+    for l_ in range(2):
+        assert _rel(tm.g[l_][:, :, 0], ref[("g", l_)]) < 1e-9
+        assert _rel(tm.gb[l_][:, :, 0], ref[("gb", l_)]) < 1e-9
+        for k in range(2):
+            assert _rel(tm.r[l_][k][:, :, 0], ref[("r", l_, k)]) < 1e-9
+            assert _rel(tm.rb[l_][k][:, :, 0], ref[("rb", l_, k)]) < 1e-9

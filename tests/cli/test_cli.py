@@ -1,0 +1,86 @@
+"""Command line: JSON contract, tables, output files, exit codes."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from hypoid_exu.cli.main import main
+
+
+def _json(capsys):
+    return json.loads(capsys.readouterr().out)
+
+
+def test_modal_json_table4(capsys, linear_ref):
+    assert main(["modal", "--preset", "cheng-lim-2001", "--json"]) == 0
+    d = _json(capsys)
+    paper = linear_ref["paper_table4"]
+    f = np.array(d["frequencies_hz"])
+    idx = np.array(paper["modes"]) - 1
+    assert d["design"] == "cheng-lim-2001"
+    assert f[0] < 1e-3 and np.all(np.diff(f) >= 0)
+    assert np.all(np.abs(f[idx] / paper["freq_hz"] - 1) < 5e-3)  # issue: within 0.5 %
+    assert np.all(np.abs(np.array(d["modal_index"])[idx] - paper["modal_index"]) <= 5e-3)
+    assert np.allclose(np.array(d["strain_energy"])[1:].sum(axis=1), 1.0, atol=1e-10)
+    assert len(d["descriptions"]) == 14 and len(d["damping_ratio"]) == 14
+
+
+def test_modal_table3_json(capsys, linear_ref):
+    assert main(["modal", "--preset", "cheng-lim-2001-table3", "--json"]) == 0
+    f = np.array(_json(capsys)["frequencies_hz"])[np.array([2, 4, 8, 12, 14]) - 1]
+    assert np.allclose(f, linear_ref["cheng-lim-2001-table3"]["freq_hz"], atol=0.2)  # +-0.2 Hz
+
+
+def test_modal_table_for_people(capsys):
+    assert main(["modal"]) == 0  # default preset
+    out = capsys.readouterr().out
+    assert "paper" in out and "206.3" in out and "out-of-phase torsion, pinion yaw motion" in out
+
+
+def test_modal_from_file_and_simple_mesh(tmp_path, capsys):
+    assert main(["design", "show", "cheng-lim-2001"]) == 0
+    path = tmp_path / "d.toml"
+    path.write_text(capsys.readouterr().out)
+    assert main(["modal", str(path), "--simple-mesh", "--json"]) == 0
+    f = _json(capsys)["frequencies_hz"]
+    assert f[1] == pytest.approx(219.2, abs=0.1)  # dynamics.md 12.6 (simple model, 0.0094)
+
+
+def test_frf_writes_csv_and_png(tmp_path, capsys):
+    out = tmp_path / "frf"
+    assert main(["frf", "--out", str(out), "--points", "400", "--json"]) == 0
+    summary = _json(capsys)
+    for key in ("fig6_G1_per_torsional_te", "fig7b_R11_y", "fig8b_R11_wy",
+                "mesh_force_per_um_te", "pinion_axial_bearing_force"):
+        assert (out / f"{key}.csv").is_file() and (out / f"{key}.png").stat().st_size > 1000
+    with open(out / "fig6_G1_per_torsional_te.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][0] == "freq_hz" and "abs(G(1)_x-wy)" in rows[0] and len(rows) == 401
+    assert summary["mesh_force_peaks_hz"]
+
+
+def test_frf_bad_range(tmp_path, capsys):
+    assert main(["frf", "--out", str(tmp_path), "--fmin", "100", "--fmax", "50"]) == 2
+    assert "fmin" in capsys.readouterr().err
+
+
+def test_modes_figures(tmp_path, capsys):
+    assert main(["modes", "--out", str(tmp_path), "--modes", "2,14"]) == 0
+    assert (tmp_path / "fig4_mode_shapes.png").is_file()
+    assert (tmp_path / "fig5_strain_energy.png").is_file()
+    assert main(["modes", "--out", str(tmp_path), "--modes", "1"]) == 2  # rigid: not a shape
+    assert "elastic mode numbers" in capsys.readouterr().err
+
+
+def test_design_and_preset_together_rejected(capsys):
+    assert main(["modal", "x.toml", "--preset", "cheng-lim-2001"]) == 2
+    assert "give one" in capsys.readouterr().err
+
+
+def test_no_command_and_help(capsys):
+    assert main([]) == 2
+    assert main(["--help"]) == 0
