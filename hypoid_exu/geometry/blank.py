@@ -1,0 +1,136 @@
+"""Gear blank boundaries: is a contact point on the tooth? (spec tca.md §12)
+
+Checks are made in the gear axial section.  With the gear pitch apex at x_O2 on the gear
+axis (from the pitch cone), w = x_O2 − x_f runs along the gear axis into the body and
+R = √(y_f² + (z_f − E)²) is the distance from the gear axis; then
+
+    A = w cos Γ2 + R sin Γ2      cone distance along the pitch generatrix
+    h = −w sin Γ2 + R cos Γ2     height above the pitch cone (+ toward the gear tip)
+
+The tooth occupies A ∈ [A_m2 − F/2, A_m2 + F/2] (face width) and
+h ∈ [h_low(A), h_face(A)]:
+
+* face cone:  h_face(A) = h_am + (A − A_m2)·tan(δ_a2 − Γ2)   (gear tip);
+* root cone:  h_root(A) = −h_fm − (A − A_m2)·tan(Γ2 − δ_f2)   (gear root);
+* the pinion tip stays a clearance c above the gear root: h_low = h_root + c, with the
+  Gleason-type clearance c = (h_am + h_fm)/9 (i.e. c = 0.125 × working depth).
+
+The mean addendum/dedendum h_am, h_fm follow from the outer values of ``[gearset]``
+(measured at the outer cone distance A_m2 + F/2) along the face and root cones.  The
+pinion blank has no data in Table 1 beyond what this check implies: its root is the
+gear tip side (covered by h_face) and its tip the clearance line (h_low); besides, the
+blade parameters must be >= 0 (a point below the cutter tip cannot be cut).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetBlank
+from ..errors import DesignError
+from ..units import MM
+
+__all__ = ["BlankCheck", "GearBlank", "gear_blank"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class BlankCheck:
+    """Where a point lies relative to the tooth: cone distance A [m], height h [m]."""
+
+    cone_distance: float
+    height: float
+    inside: bool
+    reason: str  # "" when inside
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"cone_distance_mm": self.cone_distance / MM, "height_mm": self.height / MM,
+                "inside": self.inside, "reason": self.reason}
+
+
+@dataclass(frozen=True, kw_only=True)
+class GearBlank:
+    """Gear tooth limits in the axial section (lengths [m], angles [rad])."""
+
+    offset: float  # E
+    apex_x: float  # x_f of the gear pitch apex
+    pitch_angle: float  # Γ2
+    mean_cone_distance: float  # A_m2
+    face_width: float  # F
+    mean_addendum: float  # h_am
+    mean_dedendum: float  # h_fm
+    face_angle: float  # δ_a2
+    root_angle: float  # δ_f2
+    clearance: float  # c
+
+    def section(self, point: NDArray[np.float64]) -> tuple[float, float]:
+        """(A, h) [m] of a point in S_f."""
+        w = self.apex_x - float(point[0])
+        r = math.hypot(float(point[1]), float(point[2]) - self.offset)
+        sg, cg = math.sin(self.pitch_angle), math.cos(self.pitch_angle)
+        return w * cg + r * sg, -w * sg + r * cg
+
+    def limits(self, cone_distance: float) -> tuple[float, float]:
+        """(h_low, h_face) [m] at cone distance A."""
+        da = cone_distance - self.mean_cone_distance
+        h_face = self.mean_addendum + da * math.tan(self.face_angle - self.pitch_angle)
+        h_root = -self.mean_dedendum - da * math.tan(self.pitch_angle - self.root_angle)
+        return h_root + self.clearance, h_face
+
+    def check(self, point: NDArray[np.float64], *, tol: float = 0.0) -> BlankCheck:
+        """Check a point in S_f [m]; ``tol`` [m] widens every limit."""
+        a, h = self.section(point)
+        lo, hi = self.limits(a)
+        a_lo = self.mean_cone_distance - 0.5 * self.face_width
+        a_hi = self.mean_cone_distance + 0.5 * self.face_width
+        reason = ""
+        if a < a_lo - tol:
+            reason = f"beyond the toe (cone distance {a / MM:.3f} < {a_lo / MM:.3f} mm)"
+        elif a > a_hi + tol:
+            reason = f"beyond the heel (cone distance {a / MM:.3f} > {a_hi / MM:.3f} mm)"
+        elif h > hi + tol:
+            reason = (f"beyond the gear tip (height {h / MM:.3f} > face cone"
+                      f" {hi / MM:.3f} mm)")
+        elif h < lo - tol:
+            reason = (f"below the pinion tip line (height {h / MM:.3f} <"
+                      f" {lo / MM:.3f} mm, gear root + clearance)")
+        return BlankCheck(cone_distance=a, height=h, inside=not reason, reason=reason)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "apex_x_mm": self.apex_x / MM,
+            "pitch_angle_rad": self.pitch_angle,
+            "mean_cone_distance_mm": self.mean_cone_distance / MM,
+            "face_width_mm": self.face_width / MM,
+            "mean_addendum_mm": self.mean_addendum / MM,
+            "mean_dedendum_mm": self.mean_dedendum / MM,
+            "clearance_mm": self.clearance / MM,
+        }
+
+
+def gear_blank(gearset: GearSetBlank, *, apex_x: float, pitch_angle: float) -> GearBlank:
+    """Blank limits from ``[gearset]`` and the pitch cone (apex x_f [m], Γ2 [rad])."""
+    half = 0.5 * gearset.face_width
+    h_am = gearset.gear_addendum - half * math.tan(gearset.gear_face_angle - pitch_angle)
+    h_fm = gearset.gear_dedendum - half * math.tan(pitch_angle - gearset.gear_root_angle)
+    if not (gearset.gear_root_angle < pitch_angle < gearset.gear_face_angle):
+        raise DesignError(
+            f"[gearset] gear_root_angle_rad = {gearset.gear_root_angle:.4f},"
+            f" gear_face_angle_rad = {gearset.gear_face_angle:.4f}: expected root <"
+            f" pitch angle {pitch_angle:.4f} < face (from the pitch cone)"
+        )
+    if h_am <= 0.0 or h_fm <= 0.0:
+        raise DesignError(
+            f"[gearset] gear_addendum_mm/gear_dedendum_mm: mean addendum {h_am / MM:.3f} mm,"
+            f" mean dedendum {h_fm / MM:.3f} mm; expected both > 0"
+        )
+    return GearBlank(
+        offset=gearset.offset, apex_x=apex_x, pitch_angle=pitch_angle,
+        mean_cone_distance=gearset.mean_cone_distance, face_width=gearset.face_width,
+        mean_addendum=h_am, mean_dedendum=h_fm, face_angle=gearset.gear_face_angle,
+        root_angle=gearset.gear_root_angle, clearance=(h_am + h_fm) / 9.0,
+    )

@@ -1,0 +1,60 @@
+"""Frames and elementary rotations of the TCA (spec tca.md §3, §8).
+
+* S_f (Table 2 frame): pinion axis +y_f through O_f, gear axis parallel to x_f through
+  (0, 0, +E), pinion offset below the gear axis (assumption T1).
+* Appendix A frames ("frame A"): r_T = P_AT r_A with P_AT = [[0,0,1],[1,0,0],[0,1,0]].
+* Drive senses: pinion about −y_f by φ1′, gear about −x_f by φ2′ (§3.3).
+
+All matrices are 3×3 rotations (numpy arrays); translations are carried separately.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "P_AT",
+    "R_GEAR_0",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "pinion_to_fixed",
+    "gear_to_fixed",
+]
+
+#: frame A -> frame T (S_f): x_A -> y_T, y_A -> z_T, z_A -> x_T  (§3.2)
+P_AT: NDArray[np.float64] = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+#: S_2 -> S_f at φ2′ = 0: x_2 -> +y_f, y_2 -> −z_f, z_2 -> −x_f  (§8.2)
+R_GEAR_0: NDArray[np.float64] = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+
+
+def rot_x(a: float) -> NDArray[np.float64]:
+    """Right-handed rotation by ``a`` [rad] about x."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a: float) -> NDArray[np.float64]:
+    """Right-handed rotation by ``a`` [rad] about y."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(a: float) -> NDArray[np.float64]:
+    """Right-handed rotation by ``a`` [rad] about z."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def pinion_to_fixed(phi1: float) -> NDArray[np.float64]:
+    """Rotation part of M_f1(φ1′) = Trans(0, H1, 0)·Rot_y(−φ1′)·P_AT (§8.1)."""
+    return rot_y(-phi1) @ P_AT
+
+
+def gear_to_fixed(phi2: float) -> NDArray[np.float64]:
+    """Rotation part of M_f2(φ2′) = Trans(0, 0, E)·Rot_x(−φ2′)·R_0 (§8.2)."""
+    return rot_x(-phi2) @ R_GEAR_0

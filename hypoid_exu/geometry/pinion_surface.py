@@ -1,0 +1,172 @@
+"""The generated left-hand pinion (cradle-type generator, tilted head; spec tca.md §5–§7).
+
+Chain (Appendix A, corrected):
+
+    r_1(u1, θ1, φc) = M_w1p(R_a φc) · M_pn · M_nm1 · M_m1c(φc) · M_cb · M_bt1 · r_t1(u1, θ1)
+
+and the pinion tooth surface is the envelope {r_1 : f(u1, θ1, φc) = 0} with the
+equation of meshing of the generation f = n_1 · ∂r_1/∂φc (§6).  u1 [m] runs along the
+outside blade from its tip (pinion root); θ1 [rad] is the cutter angle; φc [rad] the
+cradle angle from the basic position.  n_1 points into pinion material.
+
+In S_f (pinion axis +y_f, §8.1) the pinion frame S_1 is turned by φ1′ about −y_f and
+its origin sits at (0, H1, 0): reading (ii) of assumption T5, H1 = the pinion pitch apex.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import PinionMachineSettings
+from ..errors import DesignError
+from ..units import MM
+from .frames import P_AT, rot_x, rot_y, rot_z
+from .gear_surface import FormateGear
+
+__all__ = ["GeneratedPinion", "generated_pinion", "complementary_pinion_settings"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class GeneratedPinion:
+    """Concave flank of a generated pinion, ready for evaluation.
+
+    ``cutter_rotation``/``cutter_translation``: S_t1 -> cradle frame at φc = 0
+    (M_cb·M_bt1) [-], [m]; ``machine_rotation``/``machine_translation``: cradle -> S_1
+    at φ1 = 0 (M_pn·M_nm1) [-], [m]; ``ratio_of_roll`` R_a [-] (φ1 = R_a φc);
+    ``point_radius`` r_P [m]; ``blade_angle`` α_P [rad]; ``apex_y`` H1 [m].
+    """
+
+    cutter_rotation: NDArray[np.float64]
+    cutter_translation: NDArray[np.float64]
+    machine_rotation: NDArray[np.float64]
+    machine_translation: NDArray[np.float64]
+    ratio_of_roll: float
+    point_radius: float
+    blade_angle: float
+    apex_y: float
+
+    def __post_init__(self) -> None:
+        for name in ("cutter_rotation", "cutter_translation", "machine_rotation",
+                     "machine_translation"):
+            arr = np.array(getattr(self, name), dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    def cutter_point(self, u1: float, theta1: float) -> tuple[NDArray, NDArray]:
+        """Point [m] and unit normal (into the pinion) on the outside blade cone (A5, A6)."""
+        sa, ca = math.sin(self.blade_angle), math.cos(self.blade_angle)
+        c, s = math.cos(theta1), math.sin(theta1)
+        rho = self.point_radius + u1 * sa
+        return np.array([rho * c, rho * s, -u1 * ca]), np.array([ca * c, ca * s, sa])
+
+    def _machine(self, u1: float, theta1: float, phic: float):
+        rt, nt = self.cutter_point(u1, theta1)
+        rz = rot_z(-phic)  # M_m1c (A9)
+        pm = rz @ (self.cutter_rotation @ rt + self.cutter_translation)
+        nm = rz @ (self.cutter_rotation @ nt)
+        q = self.machine_rotation @ pm + self.machine_translation
+        m = self.machine_rotation @ nm
+        return pm, nm, q, m
+
+    def point(self, u1: float, theta1: float, phic: float) -> tuple[NDArray, NDArray]:
+        """Point [m] and unit normal in the pinion frame S_1 (pinion turned by R_a φc)."""
+        _, _, q, m = self._machine(u1, theta1, phic)
+        rx = rot_x(self.ratio_of_roll * phic)  # M_w1p (A12a)
+        return rx @ q, rx @ m
+
+    def meshing(self, u1: float, theta1: float, phic: float) -> float:
+        """Generation meshing function f = n_1·∂r_1/∂φc [m] (§6); zero on the pinion."""
+        pm, nm, q, m = self._machine(u1, theta1, phic)
+        # ∂r/∂φc = R_a e_x × q + B(−e_z × p_m); dotted with m = B n_m:
+        return float(self.ratio_of_roll * (q[1] * m[2] - q[2] * m[1])
+                     - (pm[0] * nm[1] - pm[1] * nm[0]))
+
+    def point_fixed(self, u1: float, theta1: float, phic: float, phi1: float
+                    ) -> tuple[NDArray, NDArray]:
+        """Point [m] and unit normal in S_f, pinion turned by φ1′ [rad] about −y_f (§8.1)."""
+        _, _, q, m = self._machine(u1, theta1, phic)
+        rot = rot_y(self.ratio_of_roll * phic - phi1) @ P_AT
+        return rot @ q + np.array([0.0, self.apex_y, 0.0]), rot @ m
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "ratio_of_roll": self.ratio_of_roll,
+            "point_radius_mm": self.point_radius / MM,
+            "blade_angle_rad": self.blade_angle,
+            "apex_y_mm": self.apex_y / MM,
+        }
+
+
+def generated_pinion(settings: PinionMachineSettings, apex_y: float, *,
+                     cutter_tilt: float | None = None) -> GeneratedPinion:
+    """Build the pinion concave flank from ``[pinion_machine]`` (§5, reading ii of T5).
+
+    ``apex_y`` H1 [m]: y_f of the S_1 origin (the pinion pitch apex); ``cutter_tilt`` [rad]
+    overrides ``settings.cutter_tilt`` (not in Table 1, calibrated: T4).
+    """
+    tilt = settings.cutter_tilt if cutter_tilt is None else cutter_tilt
+    ci, si = math.cos(tilt), math.sin(tilt)
+    m_bt1 = np.array([[ci, 0.0, si], [0.0, 1.0, 0.0], [-si, 0.0, ci]])  # A7
+    j, q_ang, s_r = settings.basic_swivel_angle, settings.basic_cradle_angle, \
+        settings.radial_setting
+    m_cb = rot_z(0.5 * math.pi + j - q_ang)  # A8, left hand (upper sign), TC4
+    cutter_translation = np.array([s_r * math.cos(q_ang), -s_r * math.sin(q_ang), 0.0])
+    g = settings.machine_root_angle
+    cg, sg = math.cos(g), math.sin(g)
+    m_pn = np.array([[cg, 0.0, sg], [0.0, 1.0, 0.0], [-sg, 0.0, cg]])  # A11, T6
+    machine_translation = m_pn @ np.array([0.0, settings.blank_offset, -settings.sliding_base]) \
+        + np.array([settings.machine_center_to_back, 0.0, 0.0])  # A10, TC3, reading (ii)
+    return GeneratedPinion(
+        cutter_rotation=m_cb @ m_bt1,
+        cutter_translation=cutter_translation,
+        machine_rotation=m_pn,
+        machine_translation=machine_translation,
+        ratio_of_roll=settings.ratio_of_roll,
+        point_radius=settings.point_radius,
+        blade_angle=settings.blade_angle,
+        apex_y=apex_y,
+    )
+
+
+def complementary_pinion_settings(gear: FormateGear, ratio: float) -> PinionMachineSettings:
+    """Ideal complementary ("Formate-mate") pinion settings of a gear flank (§7).
+
+    The cradle axis is the gear axis (γ_m1 = 0, E_m = E, X_P = 0, with H1 = 0), the
+    generating surface is the gear cutter cone itself (α = α_G, r = r_G, axis reversed)
+    and R_a = N2/N1 = ``ratio``.  A pinion cut so is conjugate to the gear: line contact
+    and zero transmission error.  Only the convex (inside-blade) gear flank maps onto the
+    outside-blade pinion cutter of the chain.
+    """
+    if gear.flank != "convex":
+        raise DesignError(
+            "complementary_pinion_settings: only the convex gear flank (inside blade) has a"
+            " complementary concave pinion flank in this chain"
+        )
+    # S_2 -> cradle frame at φc = 0: diag(1, −1, −1), shifted by X_B along z (§7)
+    w = np.diag([1.0, -1.0, -1.0])
+    centre = w @ gear.translation
+    axis = -(w @ gear.rotation[:, 2])  # pinion cutter axis = reversed gear cutter axis
+    sliding_base = -centre[2]
+    radial = math.hypot(centre[0], centre[1])
+    cradle = math.atan2(-centre[1], centre[0])
+    tilt = math.acos(max(-1.0, min(1.0, axis[2])))
+    swivel = math.atan2(axis[1], axis[0]) - 0.5 * math.pi + cradle
+    swivel = math.remainder(swivel, 2.0 * math.pi)
+    return PinionMachineSettings(
+        blade_angle=gear.blade_angle,
+        machine_root_angle=0.0,
+        machine_center_to_back=0.0,
+        point_radius=gear.point_radius,
+        basic_swivel_angle=swivel,
+        radial_setting=radial,
+        basic_cradle_angle=cradle,
+        blank_offset=gear.offset,
+        sliding_base=sliding_base,
+        ratio_of_roll=ratio,
+        cutter_tilt=tilt,
+    )

@@ -1,0 +1,27 @@
+"""Stage 2: tooth contact analysis (TCA) from machine settings (spec tca.md)."""
+
+from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
+from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
+from .solve import FTOL, RESIDUAL_TOL, XTOL, ContactPoint, ContactSolver, CorrectorResult
+from .system import ContactSystem
+from .transmission_error import SinglePairTE, te_envelope, transfer_point
+
+__all__ = [
+    "FTOL",
+    "RESIDUAL_TOL",
+    "STEPS_PER_PITCH",
+    "XTOL",
+    "ContactPoint",
+    "ContactSolver",
+    "ContactSystem",
+    "CorrectorResult",
+    "SinglePairTE",
+    "TCAMeshVectors",
+    "TCAResult",
+    "run_tca",
+    "run_tca_surfaces",
+    "tca_mesh_point",
+    "tca_mesh_vectors",
+    "te_envelope",
+    "transfer_point",
+]

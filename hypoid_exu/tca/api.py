@@ -1,0 +1,120 @@
+"""Design-level entry points of the TCA: cached run, mesh point, mesh vectors.
+
+``run_tca(design)`` is cached per (blank data, machine settings, side, options): the
+dynamics commands (modal, frf, simulate) may ask for the mesh point many times.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearMachineSettings, GearSetBlank, GearSetDesign, PinionMachineSettings
+from ..errors import DesignError
+from ..geometry.surfaces import tooth_surfaces
+from ..units import DEG
+from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
+
+__all__ = ["run_tca", "tca_mesh_point", "TCAMeshVectors", "tca_mesh_vectors"]
+
+
+@functools.lru_cache(maxsize=32)
+def _run_cached(gearset: GearSetBlank, gear_machine: GearMachineSettings,
+                pinion_machine: PinionMachineSettings, side: str, cutter_tilt: float | None,
+                steps_per_pitch: int, strict_blank: bool) -> TCAResult:
+    # a minimal carrier for tooth_surfaces (it reads only these three tables)
+    carrier = _Carrier(gearset=gearset, gear_machine=gear_machine, pinion_machine=pinion_machine)
+    surfaces = tooth_surfaces(carrier, side=side, cutter_tilt=cutter_tilt)  # type: ignore[arg-type]
+    return run_tca_surfaces(surfaces, steps_per_pitch=steps_per_pitch, strict_blank=strict_blank)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Carrier:
+    gearset: GearSetBlank
+    gear_machine: GearMachineSettings
+    pinion_machine: PinionMachineSettings
+
+
+def run_tca(design: GearSetDesign, *, side: str | None = None, cutter_tilt: float | None = None,
+            steps_per_pitch: int = STEPS_PER_PITCH, strict_blank: bool = False) -> TCAResult:
+    """Tooth contact analysis of a design from its machine settings (cached).
+
+    ``side`` defaults to ``[mesh] side``; ``cutter_tilt`` [rad] overrides
+    ``[pinion_machine] cutter_tilt_rad``; ``strict_blank`` turns contact off the tooth
+    inside the working cycle into a ContactError.
+    """
+    missing = [n for n in ("gearset", "gear_machine", "pinion_machine")
+               if getattr(design, n) is None]
+    if missing:
+        raise DesignError(
+            "TCA: the design has no " + ", ".join(f"[{m}]" for m in missing)
+            + " table (the TCA needs [gearset], [gear_machine] and [pinion_machine])"
+        )
+    side = design.mesh.side if side is None else side
+    tilt = None if cutter_tilt is None else float(cutter_tilt)
+    return _run_cached(design.gearset, design.gear_machine, design.pinion_machine, side, tilt,
+                       int(steps_per_pitch), bool(strict_blank))
+
+
+def tca_mesh_point(design: GearSetDesign):
+    """The TCA mean contact point and Table-2-sign normal in S_f, as a MeshPoint.
+
+    Coast raises DesignError (the convex-pinion settings are not in Table 1).
+    """
+    from ..mesh.vectors import MeshPoint
+
+    res = run_tca(design)
+    if not (np.all(np.isfinite(res.mean.point)) and np.all(np.isfinite(res.mean.normal))):
+        raise DesignError("TCA: non-finite mean contact point")  # pragma: no cover
+    return MeshPoint(position=res.mean.point.copy(), normal=res.mean.normal.copy())
+
+
+@dataclass(frozen=True, kw_only=True)
+class TCAMeshVectors:
+    """Mesh vectors h1, h2 (eq. 13, physical form) along the working-cycle path."""
+
+    roll: NDArray[np.float64]  # pinion roll from φ1* [rad], (n,)
+    h1: NDArray[np.float64]  # (n, 6) [-, m]
+    h2: NDArray[np.float64]  # (n, 6)
+    h1_mean: NDArray[np.float64]  # (6,) mean over the cycle (uniform in roll)
+    h2_mean: NDArray[np.float64]
+    h1_at_mean: NDArray[np.float64]  # (6,) at the mean contact point
+    h2_at_mean: NDArray[np.float64]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "roll_deg": [float(v) / DEG for v in self.roll],
+            "h1": self.h1.tolist(), "h2": self.h2.tolist(),
+            "h1_mean": self.h1_mean.tolist(), "h2_mean": self.h2_mean.tolist(),
+            "h1_at_mean": self.h1_at_mean.tolist(), "h2_at_mean": self.h2_at_mean.tolist(),
+        }
+
+
+def tca_mesh_vectors(design: GearSetDesign, result: TCAResult | None = None) -> TCAMeshVectors:
+    """h(φ) along the path of contact and their mean: the input of the dynamic model.
+
+    The body centroids follow mesh_vectors' rule for each point (axis feet of the point).
+    The mean is the trapezoidal average over the working cycle.
+    """
+    from ..mesh.vectors import MeshPoint, mesh_vectors
+
+    res = run_tca(design) if result is None else result
+    h1, h2 = [], []
+    for cp in res.path:
+        mv = mesh_vectors(design, MeshPoint(position=cp.point, normal=cp.normal))
+        h1.append(mv.h1)
+        h2.append(mv.h2)
+    a1, a2 = np.array(h1), np.array(h2)
+    roll = res.path_roll
+    span = roll[-1] - roll[0]
+    m1 = np.trapezoid(a1, roll, axis=0) / span
+    m2 = np.trapezoid(a2, roll, axis=0) / span
+    mv0 = mesh_vectors(design, MeshPoint(position=res.mean.point, normal=res.mean.normal))
+    if not (np.all(np.isfinite(a1)) and np.all(np.isfinite(a2))):
+        raise DesignError("TCA: non-finite mesh vectors along the path")
+    return TCAMeshVectors(roll=roll.copy(), h1=a1, h2=a2, h1_mean=m1, h2_mean=m2,
+                          h1_at_mean=mv0.h1, h2_at_mean=mv0.h2)
