@@ -69,7 +69,8 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     phi = modal.modes[:, r0:]
     if method == "modal":
         wr, zr = modal.omega[r0:], modal.damping_ratio[r0:]
-        den = wr[None, :] ** 2 - omega[:, None] ** 2 + 2j * zr[None, :] * omega[:, None] * wr[None, :]
+        om = omega[:, None]
+        den = wr[None, :] ** 2 - om**2 + 2j * zr[None, :] * om * wr[None, :]
         n = system.n_dof
         outer = (phi.T[:, :, None] * phi.T[:, None, :]).reshape(len(wr), n * n)  # φ_r φ_rᵀ
         hf = ((1.0 / den) @ outer).reshape(len(f), n, n)  # one BLAS call over frequency

@@ -42,7 +42,8 @@ ENERGY_GROUPS: tuple[str, ...] = (
 )
 
 _BODY = (slice(0, 7), slice(7, 14))
-_MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling  # body 1 with w_E, body 2 with w_o
+# body 1 with w_E, body 2 with w_o
+_MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling
 
 
 @dataclass(frozen=True, kw_only=True)

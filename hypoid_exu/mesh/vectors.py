@@ -54,7 +54,8 @@ class MeshPoint:
         p = np.asarray(self.position, dtype=float)
         n = np.asarray(self.normal, dtype=float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
-            raise DesignError(f"MeshPoint: position={self.position!r}, expected 3 finite numbers [m]")
+            raise DesignError(
+                f"MeshPoint: position={self.position!r}, expected 3 finite numbers [m]")
         if n.shape != (3,) or not np.all(np.isfinite(n)):
             raise DesignError(f"MeshPoint: normal={self.normal!r}, expected 3 finite numbers")
         norm = float(np.linalg.norm(n))

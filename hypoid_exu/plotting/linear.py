@@ -98,7 +98,7 @@ def plot_mode_shapes(system, modal, modes: Sequence[int], path: Path) -> None:
                   (mv.gear_centroid_f, mv.gear_frame, phi[8:14]))
         # scale: largest point displacement drawn as 15 mm
         disp = []
-        for c, lam, q in bodies:
+        for _c, _lam, q in bodies:
             for s in (-half, half):
                 p_local = np.array([0.0, s, 0.0])
                 disp.append(np.linalg.norm(q[:3] + np.cross(q[3:], p_local)))

@@ -128,7 +128,8 @@ def test_rigid_supports_give_torsional_model(baseline):
     f = modal_analysis(build_linear_system(d)).frequencies_hz
     mv = mesh_vectors(d)
     l1, l2 = mv.h1[4], mv.h2[4]
-    km, k1, k2 = d.mesh.stiffness, d.pinion.shaft_torsional_stiffness, d.gear.shaft_torsional_stiffness
+    km = d.mesh.stiffness
+    k1, k2 = d.pinion.shaft_torsional_stiffness, d.gear.shaft_torsional_stiffness
     vt = np.array([0.0, -l1, 0.0, l2])
     k = km * np.outer(vt, vt)
     k[np.ix_([0, 1], [0, 1])] += k1 * np.array([[1, -1], [-1, 1]])
