@@ -14,7 +14,6 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from .paper import TABLE4
