@@ -2,6 +2,7 @@
 
 from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
 from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
+from .conjugate import ConjugateCheck, conjugate_self_test
 from .solve import FTOL, RESIDUAL_TOL, XTOL, ContactPoint, ContactSolver, CorrectorResult
 from .system import ContactSystem
 from .transmission_error import SinglePairTE, te_envelope, transfer_point
@@ -11,6 +12,7 @@ __all__ = [
     "RESIDUAL_TOL",
     "STEPS_PER_PITCH",
     "XTOL",
+    "ConjugateCheck",
     "ContactPoint",
     "ContactSolver",
     "ContactSystem",
@@ -18,6 +20,7 @@ __all__ = [
     "SinglePairTE",
     "TCAMeshVectors",
     "TCAResult",
+    "conjugate_self_test",
     "run_tca",
     "run_tca_surfaces",
     "tca_mesh_point",

@@ -1,0 +1,145 @@
+"""``hypoid-exu tca``: mean contact point and normal from the machine settings (TCA), or the
+pitch-cone mesh alone, beside both rows of Table 2; TE plot (Fig. 2), contact path."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ..errors import DesignError
+from ..units import ARCSEC, DEG, MM
+from .common import (
+    add_design_arguments,
+    atomic_write_text,
+    design_from_args,
+    prepare_out_dir,
+    print_json,
+)
+
+__all__ = ["register", "run", "path_csv"]
+
+_TABLE2 = {
+    "paper pitch cone": ((-40.31, 142.31, 2.532), (-0.1896, -0.7468, -0.6474)),
+    "paper TCA": ((-40.32, 140.51, 2.702), (-0.1797, -0.7448, -0.6426)),
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("tca", help="tooth contact analysis: mean mesh point/normal, TE, path")
+    add_design_arguments(p)
+    p.add_argument("--method", choices=("tca", "pitch-cone"), default="tca",
+                   help="tca (machine settings) or pitch-cone ([gearset] + gear cutter radius)")
+    p.add_argument("--spiral-angle-deg", type=float, default=None, metavar="DEG",
+                   help="override [gearset] pinion_mean_spiral_angle_deg (pitch cone)")
+    p.add_argument("--side", choices=("drive", "coast"), default=None,
+                   help="flank pair (default: [mesh] side); TCA supports drive only")
+    p.add_argument("--strict-blank", action="store_true",
+                   help="fail if the contact leaves the tooth inside the working cycle")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", metavar="DIR", help="write tca_te.png, tca_contact_path.png,"
+                   " tca_path.csv")
+    p.set_defaults(func=run)
+
+
+def path_csv(result) -> str:
+    """The working-cycle path of contact as CSV text (mm, deg, arcsec)."""
+    head = ("pinion_roll_deg,x_mm,y_mm,z_mm,n_x,n_y,n_z,te_arcsec,gear_roll_deg,"
+            "cone_distance_mm,height_mm,on_tooth")
+    rows = [head]
+    for roll, cp, te, ok in zip(result.path_roll, result.path, result.path_te,
+                                result.path_on_tooth, strict=True):
+        p, n = cp.point / MM, cp.normal
+        a = cp.blank.cone_distance / MM if cp.blank else float("nan")
+        h = cp.blank.height / MM if cp.blank else float("nan")
+        rows.append(f"{roll / DEG:.6f},{p[0]:.6f},{p[1]:.6f},{p[2]:.6f},{n[0]:.7f},{n[1]:.7f},"
+                    f"{n[2]:.7f},{te / ARCSEC:.5f},{cp.gear_roll / DEG:.6f},{a:.5f},{h:.5f},"
+                    f"{int(bool(ok))}")
+    return "\n".join(rows) + "\n"
+
+
+def _angle(n: np.ndarray, ref: tuple[float, float, float]) -> float:
+    r = np.asarray(ref, float)
+    r = r / np.linalg.norm(r)
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(n @ r)))))
+
+
+def _row(label: str, p_mm, n) -> str:
+    return (f"  {label:<18} ({p_mm[0]:9.3f}, {p_mm[1]:9.3f}, {p_mm[2]:8.3f})"
+            f"   ({n[0]:8.4f}, {n[1]:8.4f}, {n[2]:8.4f})")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..geometry import pitch_cone_from_design
+
+    design = design_from_args(args)
+    side = args.side or design.mesh.side
+    beta = None if args.spiral_angle_deg is None else args.spiral_angle_deg * DEG
+    pc = pitch_cone_from_design(design, pinion_spiral_angle=beta)
+    pc_normal = pc.normal(side)
+    if args.method == "pitch-cone":
+        if args.json:
+            print_json({"design": design.name, "method": "pitch_cone", "side": side,
+                        "pitch_cone_point_mm": [float(v) / MM for v in pc.point],
+                        "pitch_cone_normal": [float(v) for v in pc_normal],
+                        "pitch_cone": pc.to_dict()})
+            return 0
+        print(f"{design.name}: pitch-cone mesh ({side}), pinion spiral angle"
+              f" {pc.pinion_spiral_angle / DEG:.3f} deg, pressure angle"
+              f" {pc.pressure_angle / DEG:.2f} deg")
+        print("  method              point [mm]                          normal")
+        print(_row("ours pitch cone", pc.point / MM, pc_normal))
+        for label, (p, n) in _TABLE2.items():
+            print(_row(label, p, n))
+        print(f"  gear spiral {pc.gear_spiral_angle / DEG:.3f} deg, pitch angles"
+              f" {pc.pinion_pitch_angle / DEG:.3f} / {pc.gear_pitch_angle / DEG:.3f} deg")
+        return 0
+    if beta is not None:
+        raise DesignError(
+            "--spiral-angle-deg: the machine settings are for one spiral angle; use"
+            " --method pitch-cone to vary it"
+        )
+    from ..tca import run_tca, tca_mesh_vectors
+
+    res = run_tca(design, side=side, strict_blank=args.strict_blank)
+    out = None
+    if args.out:
+        from ..geometry.surfaces import tooth_surfaces
+        from ..plotting.tca import save_tca_figures
+
+        out = prepare_out_dir(args.out)
+        save_tca_figures(res, out, tooth_surfaces(design, side=side).blank)
+        atomic_write_text(out / "tca_path.csv", path_csv(res))
+    if args.json:
+        d = res.to_dict()
+        d["design"] = design.name
+        d["method"] = "tca"
+        mv = tca_mesh_vectors(design, res)
+        d["mesh_h1_mean"] = mv.h1_mean.tolist()
+        d["mesh_h2_mean"] = mv.h2_mean.tolist()
+        print_json(d)
+        return 0
+    print(f"{design.name}: TCA ({side}), mean position = TE apex at pinion roll"
+          f" {res.mean_pinion_roll / DEG:.4f} deg, gear roll {res.mean_gear_roll / DEG:.4f} deg")
+    print("  method              point [mm]                          normal")
+    print(_row("ours TCA", res.mean.point / MM, res.mean.normal))
+    print(_row("ours pitch cone", pc.point / MM, pc_normal))
+    for label, (p, n) in _TABLE2.items():
+        print(_row(label, p, n))
+    p_tca, n_tca = _TABLE2["paper TCA"]
+    dist = float(np.linalg.norm(res.mean.point / MM - np.array(p_tca)))
+    print(f"  TCA vs paper TCA row: |dr| = {dist:.3f} mm, normal angle"
+          f" {_angle(res.mean.normal, n_tca):.3f} deg")
+    a, b = res.transfer_rolls
+    print(f"  ratio over one mesh cycle {res.ratio:.6f} (N2/N1 = {res.gear_teeth}/"
+          f"{res.pinion_teeth}); TE peak-to-peak {res.te_peak_to_peak / ARCSEC:.2f} arcsec;"
+          f" transfer at {a / DEG:+.2f} / {b / DEG:+.2f} deg")
+    if res.off_tooth:
+        r0, why = res.off_tooth[0]
+        print(f"  note: {len(res.off_tooth)} working-cycle point(s) off the tooth, first at"
+              f" {r0 / DEG:+.2f} deg: {why}")
+    if out is not None:
+        print(f"  wrote {out / 'tca_te.png'}, {out / 'tca_contact_path.png'},"
+              f" {out / 'tca_path.csv'}")
+    return 0

@@ -1,0 +1,106 @@
+"""Figures of the TCA: transmission error over three mesh cycles (Fig. 2) and the path of
+contact on the gear flank.  matplotlib is imported here only (lazily), with Agg."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..units import ARCSEC, DEG, MM
+
+__all__ = ["plot_te", "plot_contact_path", "save_tca_figures"]
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, path: Path) -> None:
+    plt = _plt()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
+    try:
+        fig.savefig(tmp, dpi=110)
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+        plt.close(fig)
+
+
+def plot_te(result: Any, ax: Any = None) -> Any:
+    """TE envelope (eq. 11) and each pair's curve, in degrees over pinion roll (Fig. 2)."""
+    plt = _plt()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.0, 4.0))
+    roll = result.te_roll / DEG
+    for curve in result.te_pairs:
+        ok = np.isfinite(curve)
+        if np.any(ok):
+            ax.plot(roll[ok], curve[ok] / DEG, color="0.7", lw=0.8)
+    ax.plot(roll, result.te / DEG, color="C0", lw=1.8, label="unloaded TE (envelope)")
+    pp = result.te_peak_to_peak / ARCSEC
+    ax.set_xlabel("pinion roll angle from the mean position [deg]")
+    ax.set_ylabel("transmission error [deg]")
+    ax.set_title(f"Kinematic transmission error, three mesh cycles (p-p {pp:.2f} arcsec)")
+    lo = float(np.min(result.te)) / DEG
+    ax.set_ylim(lo * 1.6, -lo * 0.4)
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="lower center", fontsize=8)
+    return ax
+
+
+def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
+    """Path of contact on the gear flank in the axial section: cone distance A vs height h.
+
+    ``blank`` (a GearBlank) draws the tooth outline (face width, face cone, pinion tip
+    line).  Working-cycle points are solid; other solved points of the pair are grey.
+    """
+    plt = _plt()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.0, 4.0))
+    if blank is not None:
+        a = np.linspace(blank.mean_cone_distance - 0.5 * blank.face_width,
+                        blank.mean_cone_distance + 0.5 * blank.face_width, 50)
+        lo = np.array([blank.limits(v)[0] for v in a])
+        hi = np.array([blank.limits(v)[1] for v in a])
+        ax.plot(a / MM, hi / MM, "k-", lw=1.0, label="gear tip (face cone)")
+        ax.plot(a / MM, lo / MM, "k--", lw=1.0, label="pinion tip line")
+        ax.vlines([a[0] / MM, a[-1] / MM], lo[[0, -1]] / MM, hi[[0, -1]] / MM, colors="k", lw=1)
+        m = [(p.blank.cone_distance, p.blank.height) for p in result.marched if p.blank]
+        if m:
+            arr = np.array(m) / MM
+            ax.plot(arr[:, 0], arr[:, 1], ".", color="0.7", ms=3, label="pair, outside cycle")
+        w = np.array([(p.blank.cone_distance, p.blank.height) for p in result.path]) / MM
+        ax.plot(w[:, 0], w[:, 1], "o-", color="C3", ms=3, label="path of contact (cycle)")
+        ax.plot([result.mean.blank.cone_distance / MM], [result.mean.blank.height / MM],
+                "k*", ms=10, label="mean contact")
+        ax.set_xlabel("gear cone distance A [mm]")
+        ax.set_ylabel("height above the pitch cone h [mm]")
+    ax.set_title("Path of contact on the gear convex flank")
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="best", fontsize=7)
+    return ax
+
+
+def save_tca_figures(result: Any, out_dir: Path, blank: Any = None) -> dict[str, Path]:
+    """Write ``tca_te.png`` (Fig. 2) and ``tca_contact_path.png``; return their paths."""
+    plt = _plt()
+    out = Path(out_dir)
+    paths = {"te": out / "tca_te.png", "path": out / "tca_contact_path.png"}
+    fig, ax = plt.subplots(figsize=(7.0, 4.0))
+    plot_te(result, ax)
+    fig.tight_layout()
+    _save(fig, paths["te"])
+    fig, ax = plt.subplots(figsize=(7.0, 4.5))
+    plot_contact_path(result, blank, ax)
+    fig.tight_layout()
+    _save(fig, paths["path"])
+    return paths
