@@ -15,7 +15,8 @@ from ..errors import HypoidExuError
 __all__ = ["main", "build_parser", "SUBCOMMANDS"]
 
 #: subcommand modules of hypoid_exu.cli, in the order of the help text
-SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "tca", "simulate", "reproduce")
+SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "study", "tca", "simulate",
+               "reproduce")
 
 
 def build_parser() -> argparse.ArgumentParser:

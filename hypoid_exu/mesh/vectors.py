@@ -128,7 +128,10 @@ def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64
 
     Assumption A9 of docs/assumptions.md (same pressure angle on both flanks).  The pitch
     plane normal is r̂ ∝ t1 × t2 with t_l the circumferential directions of the two
-    bodies at P.  [m], [-] -> [-]
+    bodies at P.  The result is signed like every normal of the package — outward from
+    the pinion flank in contact (here the convex flank), so its circumferential part is
+    opposite to the drive normal's, as in the simple model's (0, 0, ∓1); the mirrored
+    vector itself, −n_c, is the same line of action.  [m], [-] -> [-]
     """
     p = np.asarray(point, float)
     n = np.asarray(normal, float)
@@ -140,7 +143,7 @@ def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64
         raise DesignError("mirrored_coast_normal: the mesh point lies on an axis")
     r /= norm
     nc = n - 2.0 * np.dot(n, r) * r
-    return nc / np.linalg.norm(nc)
+    return -nc / np.linalg.norm(nc)
 
 
 def _radii(r: NDArray[np.float64]) -> NDArray[np.float64]:

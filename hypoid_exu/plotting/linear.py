@@ -3,6 +3,7 @@ modal strain energy bars (Fig. 5).  matplotlib is imported here only, with Agg."
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -52,7 +53,7 @@ def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray],
         ax.set_yscale("log")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
+    ax.set_title("\n".join(textwrap.fill(line, 95) for line in title.split("\n")), fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -19,7 +19,7 @@ from ..linear import build_linear_system, modal_analysis
 from .paper import TABLE4
 from .tables import write_text_atomic
 
-__all__ = ["reproduce", "linear_section", "OPTIONAL_SECTIONS"]
+__all__ = ["reproduce", "linear_section", "studies_section", "OPTIONAL_SECTIONS"]
 
 #: sections contributed by other stages: (module, function), skipped if not installed
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
@@ -84,6 +84,34 @@ def linear_section(out: Path) -> str:
     return "\n".join(lines)
 
 
+def studies_section(out: Path) -> str:
+    """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
+    from ..cli.frf import frequency_grid
+    from ..cli.study import run_study, write_sweep_outputs
+
+    design = load_preset("cheng-lim-2001")
+    freq = frequency_grid(20.0, 4000.0, 3981)
+    lines = ["## Parametric studies (Figs 9-13)", ""]
+    for which, title in (("spiral-angle", "Pinion spiral angle β₁ (Figs 9-12)"),
+                         ("drive-coast", "Drive vs coast (Fig. 13)")):
+        result = run_study(design, which, freq)
+        files = write_sweep_outputs(result, out)
+        lines += [f"### {title}", "", result.note + ".", "",
+                  "| case | critical modes | f [Hz] | T_r | peak F_δ per µm [N] |",
+                  "|---|---|---|---|---|"]
+        for c in result.cases:
+            lines.append(f"| {c.label} | {', '.join(map(str, c.critical_modes))} | "
+                         + " / ".join(f"{f:.1f}" for f in c.critical_freq_hz) + " | "
+                         + " / ".join(f"{t:.3f}" for t in c.critical_modal_index)
+                         + f" | {abs(c.mesh_force_per_um).max():.0f} |")
+        lines += [""] + [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
+    lines += ["The paper reports the critical modes lowered by about 10 % per 5° of β₁ and,"
+              " for drive, a higher F_δ peak at the highest resonance but lower peaks at the"
+              " other resonances than coast. Compare with the table above; the coast mesh"
+              " is an approximation (A9).", ""]
+    return "\n".join(lines)
+
+
 def _optional_sections() -> list[tuple[str, Callable[[Path], str]]]:
     found = []
     for module_name, func in OPTIONAL_SECTIONS:
@@ -105,7 +133,7 @@ def reproduce(out_dir: str | Path) -> Path:
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
                  "Paper values beside ours. Assumptions: docs/assumptions.md.", "",
-                 linear_section(work)]
+                 linear_section(work), studies_section(work)]
         for _, section in _optional_sections():
             parts.append(section(work))
         write_text_atomic(work / "report.md", "\n".join(parts))

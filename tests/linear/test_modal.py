@@ -122,7 +122,9 @@ def test_mirrored_coast_golden(baseline, linear_ref):
     ref = linear_ref["coast_mirrored_fitted_optimum"]
     p, n = baseline.mesh.point, baseline.mesh.normal
     nc = mirrored_coast_normal(p, n, baseline.offset_m)
-    assert np.allclose(nc, ref["normal"], atol=1e-4)  # printed to 4 decimals
+    # printed to 4 decimals; the spec prints the mirrored vector, we return it signed
+    # outward from the pinion convex flank (docs/conventions.md): the same line of action
+    assert np.allclose(-nc, ref["normal"], atol=1e-4)
     opt = replace(baseline, pinion=replace(baseline.pinion, polar_inertia=0.00941,
                                            transverse_inertia=0.004705))
     m = modal_analysis(build_linear_system(opt, mesh_point=MeshPoint(position=p, normal=nc)))
