@@ -171,7 +171,7 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, float):
         if not math.isfinite(value):
             raise DesignError(f"cannot write non-finite value {value!r} to TOML")
-        return repr(round(value, 12))
+        return repr(value)  # shortest repr: reads back bit for bit
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     raise DesignError(f"cannot write {value!r} to TOML")

@@ -113,8 +113,6 @@ def check_field(where: str, key: str, kind: str, value: Any) -> Any:
         raise fail("a finite number > 0")
     if kind == "nonnegative" and not x >= 0.0:
         raise fail("a finite number >= 0")
-    if kind == "finite":
-        pass
     if kind == "fraction" and not (0.0 <= x < 1.0):
         raise fail("a number in [0, 1)")
     if kind == "angle" and not abs(x) < 2.0 * math.pi:
@@ -197,9 +195,22 @@ class MeshSpec(_Validated):
             raise DesignError(f"[mesh] {missing}: missing, required when source = \"explicit\"")
         super().__post_init__()
         n = np.asarray(self.normal, float)
-        unit = n / np.linalg.norm(n)
+        norm = float(np.linalg.norm(n))
+        # normalise; a vector that is already unit to rounding is kept bit for bit, so
+        # that a design written and read back compares equal
+        unit = n.copy() if abs(norm - 1.0) <= 4e-16 else n / norm
         unit.setflags(write=False)
         object.__setattr__(self, "normal", unit)
+
+    def _key(self) -> tuple:
+        vec = lambda a: None if a is None else tuple(float(x) for x in a)  # noqa: E731
+        return (self.source, vec(self.point), vec(self.normal), self.stiffness, self.side)
+
+    def __eq__(self, other: object) -> bool:  # arrays compare by value
+        return isinstance(other, MeshSpec) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
 
 @dataclass(frozen=True, kw_only=True)

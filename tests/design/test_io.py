@@ -112,6 +112,7 @@ def test_round_trip_through_toml(name):
 
     d = load_preset(name)
     again = design_from_dict(tomllib.loads(dumps_toml(design_to_dict(d))))
+    assert again == d and hash(again) == hash(d)  # frozen designs compare by value
     a, b = design_to_dict(d), design_to_dict(again)
     assert a.keys() == b.keys()
     for sec in a:
