@@ -33,6 +33,8 @@ __all__ = ["ContactPoint", "ContactSolver", "CorrectorResult", "XTOL", "FTOL", "
 XTOL = 1e-12
 #: residual stop of the analytic solver, max |F| in mm and rad: 1e-12 mm = 1 fm
 FTOL = 1e-12
+#: gear roll offsets [rad] tried by the cold start around the pitch-point gear angle
+_COLD_GEAR_OFFSETS = tuple(d * DEG for d in (0.0, -2.0, 2.0, -4.0, 4.0, -6.0, 6.0))
 #: a solve is accepted if max |F| (mm, rad) is below this: 1e-9 mm = 1 pm in position
 RESIDUAL_TOL = 1e-9
 
@@ -326,27 +328,39 @@ class ContactSolver:
         pp = root(pinion_eq, [u1, th1, 0.0], method="hybr")
         u1, th1, phi1 = pp.x if pp.success else (u1, th1, 0.0)
 
-        # 3. full system, φ2′ fixed, φ1′ free: LM, then hybr
-        def swapped(y: NDArray[np.float64]) -> NDArray[np.float64]:
-            x = np.array([y[0], y[1], y[2], y[3], y[4], phi2])
-            return cs.residual(x, y[5])
+        # 3. full system, φ2′ fixed, φ1′ free: LM, then hybr.  If no tangency is found at
+        #    the pitch-point gear angle, retry a few gear angles around it (the contact
+        #    of mismatched settings can sit several degrees of roll away).
+        phi2_base = phi2
+        best = (math.inf, None, phi2)
+        for dphi2 in _COLD_GEAR_OFFSETS:
+            phi2_try = phi2 + dphi2
 
-        y0 = np.array([u1, th1, 0.0, u2, th2, phi1])
-        with np.errstate(all="raise"):
-            try:
-                lm = least_squares(swapped, y0, method="lm", xtol=1e-14, ftol=1e-14)
-                hy = root(swapped, lm.x, method="hybr", options={"xtol": XTOL})
-                res = float(np.max(np.abs(swapped(hy.x))))
-            except (FloatingPointError, ValueError, ZeroDivisionError) as exc:
-                raise ConvergenceError(
-                    f"TCA cold start near the pitch point: the iteration failed ({exc})"
-                ) from exc
-        if res > RESIDUAL_TOL:
+            def swapped(y: NDArray[np.float64], phi2_try: float = phi2_try) -> NDArray:
+                x = np.array([y[0], y[1], y[2], y[3], y[4], phi2_try])
+                return cs.residual(x, y[5])
+
+            y0 = np.array([u1, th1, 0.0, u2, th2, phi1 + dphi2 * surf.ratio])
+            with np.errstate(all="raise"):
+                try:
+                    lm = least_squares(swapped, y0, method="lm", xtol=1e-14, ftol=1e-14)
+                    hy = root(swapped, lm.x, method="hybr", options={"xtol": XTOL})
+                    res = float(np.max(np.abs(swapped(hy.x))))
+                except (FloatingPointError, ValueError, ZeroDivisionError):
+                    continue
+            if res < best[0]:
+                best = (res, hy.x, phi2_try)
+            if res <= RESIDUAL_TOL:
+                break
+        res, y, phi2 = best
+        if y is None or res > RESIDUAL_TOL:
             raise ConvergenceError(
-                "TCA cold start near the pitch point: no contact found (max |F| ="
-                f" {res:.3g}); the machine settings give no tangency near the design point"
+                "TCA cold start: no tangency of the flanks for gear roll angles within"
+                f" ±{max(_COLD_GEAR_OFFSETS) / DEG:.0f} deg of the pitch point"
+                f" (gear roll {phi2_base / DEG:.3f} deg; best max |F| = {res:.3g}): the machine"
+                " settings"
+                " give no contact near the design point"
             )
-        y = hy.x
         return float(y[5]), np.array([y[0], y[1], y[2], y[3], y[4], phi2])
 
 
