@@ -1,0 +1,92 @@
+"""``reproduce`` section for the TCA stage: Table 2 (paper rows vs ours) and Fig. 2."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..units import ARCSEC, DEG, MM
+
+__all__ = ["tca_section"]
+
+_PAPER = {
+    "pitch cone": ((-40.31, 142.31, 2.532), (-0.1896, -0.7468, -0.6474)),
+    "proposed (TCA)": ((-40.32, 140.51, 2.702), (-0.1797, -0.7448, -0.6426)),
+}
+#: spec tca.md §19.6: peak-to-peak TE of the reference prototype, same tilt
+_TE_REF_ARCSEC = 12.02
+
+
+def _fmt(p, n) -> str:
+    return (f"{p[0]:.3f} | {p[1]:.3f} | {p[2]:.3f} | {n[0]:.4f} | {n[1]:.4f} | {n[2]:.4f}")
+
+
+def _angle(a, b) -> float:
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    b = np.asarray(b, float) / np.linalg.norm(b)
+    return math.degrees(math.acos(min(1.0, float(a @ b))))
+
+
+def tca_section(out_dir: Path) -> str:
+    """Run the baseline TCA and pitch cone on the presets; write Fig. 2 and the contact
+    path plot into ``out_dir``; return the Markdown section."""
+    from ..design import load_preset
+    from ..geometry import pitch_cone_from_design
+    from ..geometry.surfaces import tooth_surfaces
+    from ..plotting.tca import save_tca_figures
+    from ..tca import conjugate_self_test, run_tca
+
+    out = Path(out_dir)
+    design = load_preset("cheng-lim-2001-tca")
+    res = run_tca(design)
+    pc = pitch_cone_from_design(load_preset("cheng-lim-2001-pitch-cone"))
+    figs = save_tca_figures(res, out, tooth_surfaces(design).blank)
+    conj = conjugate_self_test(design)
+    ours = {"pitch cone": (pc.point / MM, pc.normal_drive),
+            "proposed (TCA)": (res.mean.point / MM, res.mean.normal)}
+    lines = [
+        "## Tooth contact analysis (Table 2, Fig. 2)", "",
+        "Presets `cheng-lim-2001-pitch-cone` and `cheng-lim-2001-tca`; frame S_f of"
+        " docs/tca.md; the pinion cutter tilt 0.3210 rad is not in Table 1 and is"
+        " calibrated (assumption T4).", "",
+        "### Table 2 — effective mesh point and normal", "",
+        "| method | source | x [mm] | y [mm] | z [mm] | n_x | n_y | n_z | Δr [mm] | ∠n [deg] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, (p_paper, n_paper) in _PAPER.items():
+        p, n = ours[name]
+        dr = float(np.linalg.norm(np.asarray(p) - p_paper))
+        lines.append(f"| {name} | paper | {_fmt(p_paper, n_paper)} | | |")
+        lines.append(f"| {name} | ours | {_fmt(p, n)} | {dr:.3f} | {_angle(n, n_paper):.3f} |")
+    lines += [
+        "",
+        "The printed pitch-cone n_z is misprinted (|n| = 1.0064); our normal is a unit"
+        " vector from α = 21.1° (T11), so only n_x, n_y are compared"
+        f" (Δn_x = {pc.normal_drive[0] + 0.1896:+.5f}, Δn_y = {pc.normal_drive[1] + 0.7468:+.5f}).",
+        "The TCA mean position is the TE apex (T10): pinion roll"
+        f" {res.mean_pinion_roll / DEG:.4f}°, gear roll {res.mean_gear_roll / DEG:.4f}°.",
+        "",
+        "### Fig. 2 — kinematic transmission error over three mesh cycles", "",
+        f"![TE]({figs['te'].name})", "",
+        f"![contact path]({figs['path'].name})", "",
+        f"* TE peak-to-peak: **{res.te_peak_to_peak / ARCSEC:.2f} arcsec**"
+        f" ({res.te_peak_to_peak / DEG:.5f}°); spec reference {_TE_REF_ARCSEC} arcsec"
+        f" ({(res.te_peak_to_peak / ARCSEC / _TE_REF_ARCSEC - 1) * 100:+.1f} %). The paper's"
+        " Fig. 2 data are not in the text, so no paper number is compared.",
+        f"* Transfer points {res.transfer_rolls[0] / DEG:+.2f}° /"
+        f" {res.transfer_rolls[1] / DEG:+.2f}°;"
+        f" ratio over one mesh cycle {res.ratio:.9f} (43/10 = 4.3).",
+        f"* Meshing equation on the path: max |n·v12| = {res.max_normal_relative_velocity:.2e}"
+        " m/rad; conjugate self-test max |TE| ="
+        f" {conj.max_abs_te / ARCSEC:.2e} arcsec.",
+    ]
+    if res.off_tooth:
+        r0 = min(r for r, _ in res.off_tooth)
+        lines.append(
+            f"* {len(res.off_tooth)} working-cycle points lie beyond the gear face cone (from"
+            f" {r0 / DEG:+.2f}° to {max(r for r, _ in res.off_tooth) / DEG:+.2f}°): with this"
+            " tilt calibration the contact reaches the gear tip before the transfer; the TE"
+            " is computed from the extended surfaces, as in the paper (no edge contact).")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,49 @@
+"""``hypoid-exu tca``: JSON contract (design-file.md), files, errors."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from hypoid_exu.cli.main import main
+
+
+def test_tca_json_keys(capsys, tmp_path):
+    assert main(["tca", "--preset", "cheng-lim-2001-tca", "--json", "--out", str(tmp_path)]) == 0
+    d = json.loads(capsys.readouterr().out)
+    for key in ("mean_point_mm", "mean_normal", "pitch_cone_point_mm", "pitch_cone_normal",
+                "ratio", "te_peak_to_peak_arcsec"):
+        assert key in d
+    n = len(d["path_pinion_roll_deg"])
+    assert n > 10 and n == len(d["path_point_mm"]) == len(d["path_normal"]) \
+        == len(d["path_te_arcsec"])
+    for name in ("tca_te.png", "tca_contact_path.png", "tca_path.csv"):
+        assert (tmp_path / name).stat().st_size > 0
+    assert (tmp_path / "tca_path.csv").read_text().count("\n") == n + 1
+
+
+def test_tca_table(capsys):
+    assert main(["tca", "--preset", "cheng-lim-2001"]) == 0
+    out = capsys.readouterr().out
+    assert "paper TCA" in out and "paper pitch cone" in out and "ours TCA" in out
+
+
+@pytest.mark.parametrize("beta", ["41", "51"])
+def test_pitch_cone_only(capsys, beta):
+    assert main(["tca", "--method", "pitch-cone", "--json", "--spiral-angle-deg", beta]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert set(d) >= {"pitch_cone_point_mm", "pitch_cone_normal"}
+    assert d["pitch_cone"]["pinion_spiral_angle_deg"] == pytest.approx(float(beta))
+
+
+def test_coast_tca_is_a_clean_error(capsys):
+    assert main(["tca", "--side", "coast"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "coast" in err
+
+
+def test_pitch_cone_coast(capsys):
+    assert main(["tca", "--method", "pitch-cone", "--side", "coast", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["pitch_cone_normal"][2] > 0.0
