@@ -44,9 +44,15 @@ HANDS = ("left", "right")
 _UNIT_TOL = 1e-3  # |n| may differ from 1 by this much (design-file.md)
 
 
-def _f(toml: str, kind: str, factor: float = 1.0, *, default: Any = None, unit: str = "-"):
-    """Field with its TOML key, kind of check, unit factor and optional default."""
+def _f(toml: str, kind: str, factor: float = 1.0, *, default: Any = None, unit: str = "-",
+       optional: bool = False):
+    """Field with its TOML key, kind of check, unit factor and optional default.
+
+    ``optional=True``: the field may be absent (default None).
+    """
     meta = {"toml": toml, "kind": kind, "factor": factor, "unit": unit}
+    if optional:
+        return field(default=None, metadata={**meta, "has_default": True})
     if default is None:
         return field(metadata=meta)
     if isinstance(default, (list, np.ndarray)):
@@ -177,9 +183,11 @@ class MeshSpec(_Validated):
 
     _section = "mesh"
     source: str = _f("source", "choice:" + "|".join(MESH_SOURCES), default="explicit")
-    point: NDArray[np.float64] | None = _f("point_mm", "vec3", MM, unit="m")  # [m] in S_f
-    normal: NDArray[np.float64] | None = _f("normal", "unit_vec3")  # [-] line of action
     stiffness: float = _f("stiffness_N_per_m", "positive", unit="N/m")  # K_m [N/m]
+    #: [m] in S_f; required for source = "explicit", ignored otherwise
+    point: NDArray[np.float64] | None = _f("point_mm", "vec3", MM, unit="m", optional=True)
+    #: [-] unit line of action; required for source = "explicit"
+    normal: NDArray[np.float64] | None = _f("normal", "unit_vec3", optional=True)
     side: str = _f("side", "choice:" + "|".join(MESH_SIDES), default="drive")
 
     def __post_init__(self) -> None:

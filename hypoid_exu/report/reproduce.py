@@ -52,6 +52,10 @@ def linear_section(out: Path) -> str:
                            " +1.1 mm (assumptions A5, A6 of docs/assumptions.md)"),
         ("cheng-lim-2001-table3", "Table 3 taken literally: I_py = 0.0083 kg m², centroids at"
                                   " the foot points — does not reproduce Table 4"),
+        ("cheng-lim-2001-tca", "The whole chain: mesh point and normal from the tooth contact"
+                               " analysis of the Table 1 machine settings, then the dynamics"),
+        ("cheng-lim-2001-pitch-cone", "Mesh point and normal from the pitch-cone method"
+                                      " (Table 2, row 1)"),
     ):
         lines += [f"### Table 4 — preset `{name}`", "", note, "", head, sep,
                   *_table4_rows(name), ""]

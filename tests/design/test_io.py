@@ -164,3 +164,17 @@ def test_designs_lists_presets(capsys):
     assert main(["designs"]) == 0
     out = capsys.readouterr().out
     assert "cheng-lim-2001 (default)" in out and "cheng-lim-2001-table3" in out
+
+
+@pytest.mark.parametrize("source", ["tca", "pitch_cone"])
+def test_computed_mesh_sources_need_no_point(source):
+    import tomllib
+
+    data = tomllib.loads(BASE)
+    data["mesh"]["source"] = source
+    del data["mesh"]["point_mm"], data["mesh"]["normal"]
+    d = design_from_dict(data)
+    assert d.mesh.source == source and d.mesh.point is None and d.mesh.normal is None
+    explicit = dict(data, mesh=dict(data["mesh"], source="explicit"))
+    with pytest.raises(DesignError, match=r'\[mesh\] point_mm: missing, required when source'):
+        design_from_dict(explicit)
