@@ -52,6 +52,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except HypoidExuError as exc:
         print(f"hypoid-exu {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into e.g. `head`: stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover
