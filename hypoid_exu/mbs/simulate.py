@@ -102,12 +102,15 @@ def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
 
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,
              solver: str = "generalized_alpha", spectral_radius: float = 1.0,
-             verbose: bool = False) -> TimeResponse:
+             write_every: int = 1, verbose: bool = False) -> TimeResponse:
     """Integrate ``model`` from rest over [0, end_time] with fixed ``step`` [s].
 
-    Sensors are recorded every step on [record_from, end_time] (record_from is rounded
-    to a whole number of steps).  Exudyn's console output is off unless ``verbose``.
+    Sensors are recorded every ``write_every`` steps on [record_from, end_time]
+    (record_from is rounded to a whole number of steps).  Exudyn's console output is off
+    unless ``verbose``.
     """
+    if not (isinstance(write_every, int) and write_every >= 1):
+        raise SimulationError(f"simulate: {write_every=}, expected a whole number >= 1")
     if not (math.isfinite(step) and step > 0.0):
         raise SimulationError(f"simulate: {step=}, expected > 0 [s]")
     if not (math.isfinite(end_time) and end_time > step):
@@ -137,7 +140,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
             sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=cur),
                                     configuration=ini)
         s2 = solver_settings(step=step, start=t_rec, end=t_rec + n_rec * step,
-                             write_period=step, solver=solver,
+                             write_period=write_every * step, solver=solver,
                              spectral_radius=spectral_radius, verbose=verbose)
         t0 = time.perf_counter()
         _solve(model, s2, solver)

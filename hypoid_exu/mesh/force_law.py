@@ -38,6 +38,7 @@ __all__ = [
     "SampledTE",
     "UserTE",
     "multisine_te",
+    "sampled_on_grid",
 ]
 
 
@@ -189,13 +190,18 @@ def multisine_te(f_min_hz: float, f_max_hz: float, *, resolution_hz: float,
 class SampledTE(TEExcitation):
     """ε(t) sampled on a uniform grid t_i = start + i·time_step, linearly interpolated.
 
-    Before the first sample ε = values[0], after the last ε = values[-1].  Numpy only
-    (no symbolic form): use it with the Python connector.
+    ``rates`` (optional, same length) are samples of ε̇, interpolated the same way; without
+    them ε̇ is the slope of the interpolation.  With ``periodic=True`` the samples are one
+    period (length·time_step) repeated forever; otherwise ε holds its end values outside
+    the grid.  Numpy only (no symbolic form): use it with the Python connector.
     """
 
     time_step: float  # [s]
     values: NDArray[np.float64]  # [m]
+    rates: NDArray[np.float64] | None = None  # [m/s]
     start: float = 0.0  # [s]
+    periodic: bool = False
+    max_frequency: float | None = None  # [Hz], default the Nyquist frequency of the grid
     symbolic: bool = field(default=False, init=False)
 
     def __post_init__(self) -> None:
@@ -205,25 +211,75 @@ class SampledTE(TEExcitation):
         if not (math.isfinite(self.time_step) and self.time_step > 0.0):
             raise DesignError(f"SampledTE: time_step={self.time_step!r}, expected > 0 [s]")
         object.__setattr__(self, "values", v)
+        if self.rates is not None:
+            r = np.asarray(self.rates, dtype=float).ravel()
+            if r.shape != v.shape or not np.all(np.isfinite(r)):
+                raise DesignError("SampledTE: rates must be finite, one per value [m/s]")
+            object.__setattr__(self, "rates", r)
+        if self.periodic:  # close the period for interpolation
+            object.__setattr__(self, "_v", np.append(v, v[0]))
+            r = self.rates
+            object.__setattr__(self, "_r", None if r is None else np.append(r, r[0]))
+        else:
+            object.__setattr__(self, "_v", v)
+            object.__setattr__(self, "_r", self.rates)
+        object.__setattr__(self, "_grid", self.start + self.time_step * np.arange(
+            self._v.size))
 
-    def _grid(self) -> NDArray[np.float64]:
-        return self.start + self.time_step * np.arange(self.values.size)
+    def _local(self, t: Any) -> Any:
+        if not self.periodic:
+            return t
+        period = self.time_step * self.values.size
+        return self.start + np.mod(np.asarray(t, float) - self.start, period)
 
     def value(self, t: Any, xp: Any = np) -> Any:
-        out = np.interp(t, self._grid(), self.values)
+        out = np.interp(self._local(t), self._grid, self._v)
         return float(out) if np.ndim(out) == 0 else out
 
     def rate(self, t: Any, xp: Any = np) -> Any:
-        slope = np.diff(self.values) / self.time_step
-        i = np.clip(np.floor((np.asarray(t, float) - self.start) / self.time_step), 0,
+        tl = np.asarray(self._local(t), float)
+        if self._r is not None:
+            out = np.interp(tl, self._grid, self._r)
+            return float(out) if np.ndim(out) == 0 else out
+        slope = np.diff(self._v) / self.time_step
+        i = np.clip(np.floor((tl - self.start) / self.time_step), 0,
                     slope.size - 1).astype(int)
-        inside = (np.asarray(t) >= self.start) & (np.asarray(t) <= self._grid()[-1])
+        inside = (tl >= self.start) & (tl <= self._grid[-1])
         out = np.where(inside, slope[i], 0.0)
         return float(out) if np.ndim(out) == 0 else out
 
     @property
     def max_frequency_hz(self) -> float:
-        return 0.5 / self.time_step  # Nyquist of the samples
+        return self.max_frequency or 0.5 / self.time_step  # Nyquist of the samples
+
+
+def sampled_on_grid(excitation: TEExcitation, *, time_step: float, period: float
+                    ) -> SampledTE:
+    """A periodic excitation tabulated on a step grid (one period, exact ε and ε̇ samples).
+
+    Used to run a many-line multi-sine at the cost of one table look-up per call.
+    """
+    n = int(round(period / time_step))
+    if n < 2 or abs(n * time_step - period) > 1e-9 * period:
+        raise DesignError(f"sampled_on_grid: period {period} s is not a whole number of steps"
+                          f" of {time_step} s")
+    values = rates = None
+    if isinstance(excitation, HarmonicTE):
+        k = np.asarray(excitation.frequencies) * period
+        if np.allclose(k, np.round(k), rtol=0, atol=1e-9) and k.max() < n / 2:
+            # lines on the period's DFT grid: one inverse FFT instead of n·lines sines
+            spec = np.zeros(n // 2 + 1, complex)
+            ph = np.asarray(excitation.amplitudes) * np.exp(
+                1j * (np.asarray(excitation.phases) - math.pi / 2))
+            ki = np.round(k).astype(int)
+            np.add.at(spec, ki, ph * n / 2)
+            values = np.fft.irfft(spec, n)
+            rates = np.fft.irfft(spec * 2j * math.pi * np.arange(spec.size) / period, n)
+    if values is None:
+        t = time_step * np.arange(n)
+        values, rates = excitation.value(t), excitation.rate(t)
+    return SampledTE(time_step=time_step, values=values, rates=rates,
+                     periodic=True, max_frequency=excitation.max_frequency_hz)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,0 +1,105 @@
+"""``hypoid-exu simulate``: Exudyn time-domain TE response compared with the linear FRF."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..errors import DesignError
+from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="Exudyn time integration under TE excitation, FFT vs linear FRF",
+        description="Integrates the Exudyn model (implicit generalized-alpha, rho_inf = 1)"
+        " under a harmonic TE at each frequency (one run each) or one broadband multi-sine;"
+        " the step follows the FRF slope at the excited frequency, the settling time the"
+        " modal damping; the steady state is analysed with a coherent FFT.")
+    add_design_arguments(p)
+    exc = p.add_mutually_exclusive_group(required=True)
+    exc.add_argument("--te-harmonic", metavar="F1,F2,...",
+                     help="excitation frequencies [Hz], one run each")
+    exc.add_argument("--te-broadband", metavar="FMIN:FMAX",
+                     help="one multi-sine run over the band [Hz]; FRF estimated from the data")
+    p.add_argument("--amplitude-um", type=float, default=1.0,
+                   help="TE amplitude per line (harmonic) or RMS (broadband) [um]; default 1")
+    p.add_argument("--connector", choices=("auto", "symbolic", "python"), default="auto",
+                   help="mesh user-function form (default auto: symbolic when possible)")
+    p.add_argument("--step", type=float, metavar="S",
+                   help="time step [s] (default: automatic, reported)")
+    p.add_argument("--duration", type=float, metavar="S",
+                   help="simulated time [s] (harmonic; default: settling + window)")
+    p.add_argument("--resolution-hz", type=float, default=1.0,
+                   help="broadband line spacing [Hz] (default 1)")
+    p.add_argument("--out", metavar="DIR", help="folder for CSV, PNG and JSON files")
+    p.add_argument("--no-plots", action="store_true", help="no PNG files")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--verbose", action="store_true", help="Exudyn's own solver output")
+    p.set_defaults(func=run)
+
+
+def _frequencies(text: str) -> list[float]:
+    try:
+        freqs = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise DesignError(f"--te-harmonic {text!r}: expected comma-separated numbers [Hz]")
+    if not freqs:
+        raise DesignError(f"--te-harmonic {text!r}: expected at least one frequency [Hz]")
+    return freqs
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..linear import build_linear_system
+    from ..mbs.broadband import parse_band, run_broadband
+    from ..mbs.harmonic import run_harmonic_study
+    from ..post.outputs import write_broadband_outputs, write_harmonic_outputs
+
+    design = design_from_args(args)
+    amp = args.amplitude_um
+    if not (amp > 0 and amp < float("inf")):
+        raise DesignError(f"--amplitude-um {amp!r}: expected a finite number > 0 [um]")
+    if args.te_broadband:
+        band = parse_band(args.te_broadband)
+        if args.duration is not None:
+            raise DesignError("--duration applies to --te-harmonic only (broadband runs wait"
+                              " for the modal decay and record two periods)")
+        res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=args.resolution_hz,
+                            connector="python" if args.connector == "auto" else args.connector,
+                            step=args.step, verbose=args.verbose)
+        files = (write_broadband_outputs(res, design.name, prepare_out_dir(args.out),
+                                         plots=not args.no_plots) if args.out else [])
+        if args.json:
+            print_json({"design": design.name, **res.to_dict(), "files": files})
+        else:
+            print(f"design {design.name}: broadband {band[0]:g}-{band[1]:g} Hz,"
+                  f" {res.response.steps} steps of {res.response.step:.3g} s,"
+                  f" {res.response.wall_s:.1f} s wall")
+            for pk in res.peaks:
+                print(f"  peak {pk['peak_hz']:8.1f} Hz: |H1| {pk['estimate_abs'] * 1e-6:9.3f}"
+                      f" vs modal {pk['reference_abs'] * 1e-6:9.3f} N/um"
+                      f" ({100 * pk['relative_error']:+.3f} %)")
+        return 0
+    study = run_harmonic_study(design, _frequencies(args.te_harmonic), amplitude=amp * 1e-6,
+                               connector=args.connector, step=args.step,
+                               duration=args.duration, verbose=args.verbose)
+    files = []
+    if args.out:
+        files = write_harmonic_outputs(study, build_linear_system(design),
+                                       prepare_out_dir(args.out), plots=not args.no_plots)
+    if args.json:
+        print_json({**study.to_dict(), "files": files})
+    else:
+        print(f"design {design.name}: TE {amp:g} um, connector {study.connector}")
+        print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]   rel. err   phase [deg]"
+              "     steps    step [s]")
+        for r in study.runs:
+            c = r.comparison.mesh_force
+            print(f"  {r.comparison.freq_hz:7.1f}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
+                  f"  {c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}"
+                  f"  {r.response.steps:8d}  {r.response.step:10.3g}")
+            for note in r.plan.notes:
+                print(f"    note: {note}")
+        if files:
+            print(f"wrote {len(files)} files to {args.out}")
+    return 0

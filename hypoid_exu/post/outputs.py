@@ -1,0 +1,111 @@
+"""Files of a time-domain run: CSV time histories and summaries, PNG figures, JSON.
+
+Every file is written completely or not at all (temporary file, then rename).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..linear.frf import frequency_response
+from ..linear.system import LinearSystem
+from .spectrum import amplitude_spectrum
+
+__all__ = ["write_harmonic_outputs", "write_broadband_outputs", "write_json"]
+
+
+def _write_csv(path: Path, columns: dict[str, Any]) -> None:
+    from ..report.tables import write_csv
+
+    write_csv(path, columns)
+
+
+def write_json(path: Path, obj: Any) -> None:
+    from ..cli.common import atomic_write_text
+
+    atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+
+
+def _tag(freq_hz: float) -> str:
+    return f"{freq_hz:.1f}".replace(".", "p") + "Hz"
+
+
+def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
+                           plots: bool = True) -> list[str]:
+    """Per frequency: ``simulate_<f>Hz.csv`` (window time history) and ``.png``; plus
+    ``simulate_summary.csv`` and ``simulate.json``.  Returns the file names."""
+    files: list[str] = []
+    fmax = max(r.comparison.freq_hz for r in study.runs)
+    fgrid = np.linspace(10.0, max(4000.0, 1.3 * fmax), 3000)
+    frf_curve = np.abs(frequency_response(system, fgrid).mesh_force_per_te)
+    for run in study.runs:
+        c, resp, plan = run.comparison, run.response, run.plan
+        n = plan.window_periods * plan.steps_per_period
+        cols = {k: v[-n:] for k, v in resp.to_columns().items()}
+        name = f"simulate_{_tag(c.freq_hz)}"
+        _write_csv(out / f"{name}.csv", cols)
+        files.append(f"{name}.csv")
+        if plots:
+            from ..plotting.time_domain import plot_harmonic_run
+
+            spec = amplitude_spectrum(cols["time_s"], cols["mesh_force_N"], window="rect")
+            mf = c.mesh_force
+            plot_harmonic_run(
+                time=cols["time_s"], mesh_force=cols["mesh_force_N"], te=cols["te_m"],
+                spectrum_freq_hz=spec.freq_hz, spectrum_amplitude=spec.amplitude,
+                frf_freq_hz=fgrid, frf_amplitude=frf_curve * c.te_amplitude,
+                freq_hz=c.freq_hz, amplitude_td=mf.amplitude, amplitude_frf=mf.amplitude_frf,
+                title=(f"{study.design_name}: TE {c.te_amplitude * 1e6:g} µm at {c.freq_hz:g}"
+                       f" Hz, error {100 * mf.relative_error:+.3f} %,"
+                       f" {mf.phase_error_deg:+.3f}°"),
+                path=out / f"{name}.png")
+            files.append(f"{name}.png")
+    summary: dict[str, list[float]] = {"freq_hz": []}
+    for run in study.runs:
+        summary["freq_hz"].append(run.comparison.freq_hz)
+        for oname, o in run.comparison.outputs.items():
+            u = o.unit
+            summary.setdefault(f"{oname}_amplitude_{u}", []).append(o.amplitude)
+            summary.setdefault(f"{oname}_amplitude_frf_{u}", []).append(o.amplitude_frf)
+            summary.setdefault(f"{oname}_relative_error", []).append(o.relative_error)
+            summary.setdefault(f"{oname}_phase_error_deg", []).append(o.phase_error_deg)
+        summary.setdefault("steps", []).append(run.response.steps)
+        summary.setdefault("step_s", []).append(run.response.step)
+        summary.setdefault("wall_s", []).append(run.response.wall_s)
+    _write_csv(out / "simulate_summary.csv", summary)
+    files.append("simulate_summary.csv")
+    write_json(out / "simulate.json", study.to_dict())
+    files.append("simulate.json")
+    return files
+
+
+def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
+                            plots: bool = True) -> list[str]:
+    """``simulate_broadband.csv`` (H1 vs modal FRF per line), ``.png`` and ``.json``."""
+    est = run.estimate
+    _write_csv(out / "simulate_broadband.csv", {
+        "freq_hz": est.freq_hz,
+        "h1_abs_N_per_m": np.abs(est.h1),
+        "h1_phase_deg": np.degrees(np.angle(est.h1)),
+        "modal_frf_abs_N_per_m": np.abs(run.reference),
+        "modal_frf_phase_deg": np.degrees(np.angle(run.reference)),
+        "coherence": est.coherence,
+    })
+    files = ["simulate_broadband.csv"]
+    if plots:
+        from ..plotting.time_domain import plot_frf_estimate
+
+        plot_frf_estimate(freq_hz=est.freq_hz, estimate=est.h1, reference=run.reference,
+                          peaks_hz=[p["peak_hz"] for p in run.peaks],
+                          title=(f"{design_name}: broadband TE {run.band_hz[0]:g}-"
+                                 f"{run.band_hz[1]:g} Hz, max peak error"
+                                 f" {100 * run.max_peak_error():.2f} %"),
+                          path=out / "simulate_broadband.png")
+        files.append("simulate_broadband.png")
+    write_json(out / "simulate_broadband.json", {"design": design_name, **run.to_dict()})
+    files.append("simulate_broadband.json")
+    return files
