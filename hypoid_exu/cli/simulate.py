@@ -43,7 +43,8 @@ def _frequencies(text: str) -> list[float]:
     try:
         freqs = [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        raise DesignError(f"--te-harmonic {text!r}: expected comma-separated numbers [Hz]")
+        raise DesignError(f"--te-harmonic {text!r}: expected comma-separated numbers"
+                          " [Hz]") from None
     if not freqs:
         raise DesignError(f"--te-harmonic {text!r}: expected at least one frequency [Hz]")
     return freqs

@@ -64,7 +64,8 @@ def parse_band(text: str) -> tuple[float, float]:
     try:
         lo, hi = (float(x) for x in text.split(":"))
     except ValueError:
-        raise DesignError(f"--te-broadband {text!r}: expected FMIN:FMAX in Hz, e.g. 50:4000")
+        raise DesignError(f"--te-broadband {text!r}: expected FMIN:FMAX in Hz,"
+                          " e.g. 50:4000") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
         raise DesignError(f"--te-broadband {text!r}: expected 0 < FMIN < FMAX [Hz]")
     return lo, hi

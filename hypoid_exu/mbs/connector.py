@@ -85,14 +85,15 @@ def _force_function(b: np.ndarray, law: LinearMeshForceLaw, excitation: TEExcita
         nb_arr = np.asarray(nb)
 
         def uf_mesh_python(mbs, t, itemNumber, q, q_t):  # noqa: N803 (Exudyn signature)
-            r = law.residual_force(0.0, 0.0, excitation.value(t, np), excitation.rate(t, np))
-            return nb_arr * r
+            return nb_arr * law.excitation_residual(excitation, t, np)
 
         return uf_mesh_python
 
     def uf_mesh_symbolic(mbs, t, itemNumber, q, q_t):  # noqa: N803
-        r = law.residual_force(0.0, 0.0, excitation.value(t, xp), excitation.rate(t, xp))
-        return [bi * r for bi in nb]
+        # one expression per component with b_i folded into the law's coefficients, so
+        # each component is a single sine per harmonic.  (esym.Vector * Real would
+        # share one expression but crashes exudyn 1.13.6 for vectors longer than 7.)
+        return [law.excitation_residual(excitation, t, xp, scale=bi) for bi in nb]
 
     return uf_mesh_symbolic
 
@@ -124,10 +125,13 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
     if kind == "python":
         uf = _force_function(b, force_law, excitation, np)
     else:
+        py_function = _force_function(b, force_law, excitation, exu.symbolic)
+        # the recorded expression references the constant esym.Vector held by the closure:
+        # keep the closure (and so the vector) alive with the handles, or Exudyn crashes
+        keep.append(py_function)
         try:
-            uf = CreateSymbolicUserFunction(mbs, _force_function(b, force_law, excitation,
-                                                                 exu.symbolic),
-                                            "forceUserFunction", itemTypeName="ObjectGenericODE2")
+            uf = CreateSymbolicUserFunction(mbs, py_function, "forceUserFunction",
+                                            itemTypeName="ObjectGenericODE2")
         except (TypeError, ValueError, RuntimeError) as exc:
             raise SimulationError(f"mesh connector: recording the symbolic user function failed"
                                   f" ({exc}); use kind='python'") from None

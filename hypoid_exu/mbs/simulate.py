@@ -124,7 +124,8 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         raise SimulationError(f"simulate: recording window [{t_rec}, {end_time}] s holds < 2"
                               " steps")
     mbs = model.mbs
-    exu.SetWriteToConsole(bool(verbose))
+    previous = exu.config.printToConsole
+    exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (notes §10)
     wall = 0.0
     try:
         if n_settle > 0:
@@ -146,7 +147,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         _solve(model, s2, solver)
         wall += time.perf_counter() - t0
     finally:
-        exu.SetWriteToConsole(True)
+        exu.config.printToConsole = previous
     return _collect(model, step=step, steps=n_settle + n_rec, record_from=t_rec, wall=wall,
                     solver=solver)
 

@@ -73,6 +73,16 @@ class LinearMeshForceLaw:
         """F_δ − K_t δ − C_t δ̇ [N]: the part a connector with tangent matrices must add."""
         return self.stiffness * te + self.damping * te_rate
 
+    def excitation_residual(self, excitation: TEExcitation, t: Any, xp: Any = np, *,
+                            scale: float = 1.0) -> Any:
+        """scale·residual_force at ε(t), ε̇(t), for a law whose residual is linear in ε.
+
+        Evaluated through :meth:`TEExcitation.linear_combination`, i.e. one sine per
+        harmonic (the form the connector's user functions use) [N].
+        """
+        return excitation.linear_combination(t, xp, scale * self.stiffness,
+                                             scale * self.damping)
+
 
 class TEExcitation:
     """Transmission error ε(t) [m] and its rate ε̇(t) [m/s].
@@ -88,6 +98,10 @@ class TEExcitation:
 
     def rate(self, t: Any, xp: Any = np) -> Any:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def linear_combination(self, t: Any, xp: Any, c_value: float, c_rate: float) -> Any:
+        """c_value·ε(t) + c_rate·ε̇(t)."""
+        return c_value * self.value(t, xp) + c_rate * self.rate(t, xp)
 
     @property
     def max_frequency_hz(self) -> float:  # pragma: no cover - abstract
@@ -144,6 +158,16 @@ class HarmonicTE(TEExcitation):
         for f, a, p in zip(self.frequencies, self.amplitudes, self.phases, strict=True):
             w = 2.0 * math.pi * f
             out = out + a * w * xp.cos(w * t + p)
+        return out
+
+    def linear_combination(self, t: Any, xp: Any, c_value: float, c_rate: float) -> Any:
+        """c_value·ε + c_rate·ε̇ = Σ_k A_k ρ_k sin(ω_k t + φ_k + ψ_k): one sine per line."""
+        out = 0.0
+        for f, a, p in zip(self.frequencies, self.amplitudes, self.phases, strict=True):
+            w = 2.0 * math.pi * f
+            rho = math.hypot(c_value, c_rate * w)
+            psi = math.atan2(c_rate * w, c_value)
+            out = out + (a * rho) * xp.sin(w * t + (p + psi))
         return out
 
     @property
