@@ -1,0 +1,72 @@
+"""Report section of ``hypoid-exu reproduce``: the Exudyn model against the linear module.
+
+Runs (about 15 s) the eigenfrequency comparison and a quick harmonic check at three
+critical modes on the default preset, writes its PNG files into ``out_dir`` and returns
+a Markdown section with the tables.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["time_domain_section", "QUICK_FREQUENCIES_HZ"]
+
+QUICK_FREQUENCIES_HZ = (799.8, 1419.7, 3120.8)
+_EIGEN_TOL = 1e-6  # issue 3 acceptance
+_AMP_TOL, _PHASE_TOL = 0.01, 2.0  # issue 3 acceptance
+
+
+def time_domain_section(out_dir: Path) -> str:
+    """Markdown section "Exudyn time domain"; PNGs written into ``out_dir``."""
+    from ..design import DEFAULT_PRESET, load_preset
+    from ..linear import build_linear_system, modal_analysis
+    from ..mbs import build_model, linearize
+    from ..mbs.harmonic import run_harmonic_study
+    from ..mesh.force_law import HarmonicTE
+    from ..plotting.time_domain import plot_eigen_comparison
+    from ..post.outputs import write_harmonic_outputs
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    design = load_preset(DEFAULT_PRESET)
+    system = build_linear_system(design)
+    f_lin = modal_analysis(system).frequencies_hz
+    model = build_model(design, excitation=HarmonicTE(frequencies=(100.0,), amplitudes=(1e-6,)),
+                        sensors=False)
+    f_exu = linearize(model).frequencies_hz
+    rel = np.abs(f_exu[1:] / f_lin[1:] - 1.0)
+    plot_eigen_comparison(linear_hz=f_lin, exudyn_hz=f_exu,
+                          title=f"{design.name}: Exudyn vs linear eigenfrequencies",
+                          path=out_dir / "exudyn_eigenfrequencies.png")
+    study = run_harmonic_study(design, QUICK_FREQUENCIES_HZ, amplitude=1e-6)
+    files = write_harmonic_outputs(study, system, out_dir)
+    lines = [
+        "## Exudyn time domain",
+        "",
+        f"Exudyn {model.connector} mesh connector on `{design.name}`; linearization by Exudyn"
+        " (`ComputeODE2Eigenvalues`) vs the linear module, and harmonic TE of 1 µm in the"
+        " time domain (generalized-α, ρ∞ = 1, coherent FFT) vs the linear FRF.",
+        "",
+        f"Eigenfrequencies: max relative error over the 13 elastic modes {rel.max():.2e}"
+        f" (acceptance {_EIGEN_TOL:g}): **{'pass' if rel.max() < _EIGEN_TOL else 'FAIL'}**."
+        " ![eigenfrequencies](exudyn_eigenfrequencies.png)",
+        "",
+        "| mode | linear [Hz] | Exudyn [Hz] | rel. error |",
+        "|---|---|---|---|",
+    ]
+    lines += [f"| {i + 1} | {a:.3f} | {b:.3f} | {abs(b / a - 1) if a > 0 else 0:.1e} |"
+              for i, (a, b) in enumerate(zip(f_lin, f_exu, strict=True))]
+    lines += ["", "| f [Hz] | \\|F_δ\\| Exudyn [N] | \\|F_δ\\| FRF [N] | rel. error | phase"
+              " error [°] | steps | step [s] | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for r in study.runs:
+        c = r.comparison.mesh_force
+        ok = abs(c.relative_error) <= _AMP_TOL and abs(c.phase_error_deg) <= _PHASE_TOL
+        lines.append(f"| {r.comparison.freq_hz:g} | {c.amplitude:.5g} | {c.amplitude_frf:.5g}"
+                     f" | {c.relative_error:+.2e} | {c.phase_error_deg:+.3f} |"
+                     f" {r.response.steps} | {r.response.step:.3g} |"
+                     f" {'pass' if ok else 'FAIL'} |")
+    lines += ["", "Acceptance: 1 % in amplitude, 2° in phase. Figures: "
+              + ", ".join(f"![{f}]({f})" for f in files if f.endswith(".png")), ""]
+    return "\n".join(lines)

@@ -1,0 +1,70 @@
+"""Scenario: harmonic TE response at the five critical modes and between them.
+
+What: for each frequency, integrate the Exudyn model (generalized-α, ρ∞ = 1) under a
+harmonic TE of 1 µm from rest, with the step chosen from the FRF slope and the settling
+time from the modal damping; take the coherent FFT of the steady state and compare
+|F_δ| and its phase (and δ_d, pinion bearing forces) with the linear FRF.
+Expected outcome: |F_δ| within 1 % and phase within 2° at 206.3, 351.8, 799.8, 1419.7,
+3120.8 Hz and at 150, 269.4, 530.4, 1065.6, 2104.9 Hz (measured ≤ 0.2 % / 0.14°).
+Reference: hypoid_exu.linear.frequency_response with the same damping (C = βK).
+
+``run(params)`` is a pure parameter function for ``exudyn.processing.ParameterVariation``
+(params: freq_hz, amplitude_um, preset, connector).
+Run: /work/venv/bin/python scenarios/harmonic_te_response.py [--parallel] [--json]
+Exit code 0 if the self-check passes, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+CRITICAL_HZ = [206.3, 351.8, 799.8, 1419.7, 3120.8]
+BETWEEN_HZ = [150.0, 269.4, 530.4, 1065.6, 2104.9]
+AMPLITUDE_TOL = 0.01  # issue 3
+PHASE_TOL_DEG = 2.0  # issue 3
+
+
+def run(params: dict) -> dict:
+    """Pure: one harmonic run; params {"freq_hz", "amplitude_um"=1, "preset", "connector"}."""
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.mbs.harmonic import run_harmonic
+
+    design = load_preset(params.get("preset", "cheng-lim-2001"))
+    r = run_harmonic(design, float(params["freq_hz"]),
+                     amplitude=float(params.get("amplitude_um", 1.0)) * 1e-6,
+                     connector=params.get("connector", "auto"))
+    return r.to_dict()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="harmonic TE: time domain vs linear FRF")
+    ap.add_argument("--parallel", action="store_true",
+                    help="exudyn ParameterVariation with multiprocessing (2 workers)")
+    ap.add_argument("--connector", default="auto", choices=("auto", "symbolic", "python"))
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    from exudyn.processing import ParameterVariation
+
+    freqs = CRITICAL_HZ + BETWEEN_HZ
+    _, results = ParameterVariation(run, parameters={"freq_hz": freqs},
+                                    parameterFunctionData={},
+                                    useMultiProcessing=args.parallel, numberOfThreads=2,
+                                    showProgress=False)
+    ok = all(abs(r["relative_error"]) <= AMPLITUDE_TOL
+             and abs(r["phase_error_deg"]) <= PHASE_TOL_DEG for r in results)
+    if args.json:
+        print(json.dumps({"results": results, "passed": ok}))
+    else:
+        print("  f [Hz]   |F_d| Exudyn [N]   |F_d| FRF [N]   rel. err   phase err [deg]")
+        for r in results:
+            print(f"  {r['freq_hz']:7.1f}  {r['mesh_force_amplitude_N']:15.5g}"
+                  f"  {r['mesh_force_amplitude_frf_N']:14.5g}  {r['relative_error']:+9.2e}"
+                  f"  {r['phase_error_deg']:+10.4f}")
+        print(f"tolerance {AMPLITUDE_TOL:.0%} / {PHASE_TOL_DEG}°: {'PASS' if ok else 'FAIL'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
