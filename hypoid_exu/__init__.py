@@ -28,6 +28,31 @@ from .mesh import MeshPoint, MeshVectors, mesh_vectors, resolve_mesh_point
 
 __version__ = "0.1.0"
 
+#: stages imported on first use: ``hypoid_exu.tca``, ``.geometry``, ``.post``, ``.studies``
+#: and ``.mbs`` (the only one that imports exudyn) stay out of the numeric core's import
+_LAZY_STAGES = ("geometry", "tca", "mbs", "post", "studies")
+#: names re-exported from the lazily imported stages
+_LAZY_NAMES = {
+    "pitch_cone_from_design": "geometry",
+    "run_tca": "tca",
+    "tca_mesh_point": "tca",
+    "build_model": "mbs",
+    "simulate": "mbs",
+    "linearize": "mbs",
+    "spiral_angle_study": "studies",
+    "drive_coast_study": "studies",
+}
+
+
+def __getattr__(name: str):
+    import importlib
+
+    if name in _LAZY_STAGES:
+        return importlib.import_module(f".{name}", __name__)
+    if name in _LAZY_NAMES:
+        return getattr(importlib.import_module(f".{_LAZY_NAMES[name]}", __name__), name)
+    raise AttributeError(f"module 'hypoid_exu' has no attribute {name!r}")
+
 __all__ = [
     "DEFAULT_PRESET",
     "ContactError",
