@@ -56,7 +56,8 @@ def time_domain_section(out_dir: Path) -> str:
         "| mode | linear [Hz] | Exudyn [Hz] | rel. error |",
         "|---|---|---|---|",
     ]
-    lines += [f"| {i + 1} | {a:.3f} | {b:.3f} | {abs(b / a - 1) if a > 0 else 0:.1e} |"
+    lines += [f"| {i + 1} | {a:.3f} | {b:.3f} | "
+              + (f"{abs(b / a - 1):.1e} |" if i > 0 else "rigid mode |")
               for i, (a, b) in enumerate(zip(f_lin, f_exu, strict=True))]
     lines += ["", "| f [Hz] | \\|F_δ\\| Exudyn [N] | \\|F_δ\\| FRF [N] | rel. error | phase"
               " error [°] | steps | step [s] | verdict |", "|---|---|---|---|---|---|---|---|"]
