@@ -95,26 +95,17 @@ class LinearSystem:
                 f" {self.scaling[i] * 1e3:.3g} mm (mesh point on an axis plane of the body);"
                 " expected > 1e-3 mm — use physical coordinates for this design"
             )
-        si = 1.0 / self.scaling
-        t = lambda a: si[:, None] * a * si[None, :]  # noqa: E731
-        return replace(
-            self,
-            mass=t(self.mass),
-            stiffness=t(self.stiffness),
-            damping=t(self.damping),
-            mesh_stiffness_matrix=t(self.mesh_stiffness_matrix),
-            support_stiffness_matrix=t(self.support_stiffness_matrix),
-            energy_group_matrices=tuple(t(k) for k in self.energy_group_matrices),
-            v=si * self.v,
-            is_scaled=True,
-        )
+        return self._transformed(1.0 / self.scaling, is_scaled=True)
 
     def physical(self) -> LinearSystem:
         """The same system in physical coordinates (inverse of :meth:`scaled`)."""
         if not self.is_scaled:
             return self
-        s = self.scaling
-        t = lambda a: s[:, None] * a * s[None, :]  # noqa: E731
+        return self._transformed(self.scaling, is_scaled=False)
+
+    def _transformed(self, d: NDArray[np.float64], *, is_scaled: bool) -> LinearSystem:
+        """Coordinates q' = q / d: matrices A -> D A D, v -> D v with D = diag(d)."""
+        t = lambda a: d[:, None] * a * d[None, :]  # noqa: E731
         return replace(
             self,
             mass=t(self.mass),
@@ -123,8 +114,8 @@ class LinearSystem:
             mesh_stiffness_matrix=t(self.mesh_stiffness_matrix),
             support_stiffness_matrix=t(self.support_stiffness_matrix),
             energy_group_matrices=tuple(t(k) for k in self.energy_group_matrices),
-            v=s * self.v,
-            is_scaled=False,
+            v=d * self.v,
+            is_scaled=is_scaled,
         )
 
 

@@ -10,39 +10,22 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["plot_frf_curves", "plot_strain_energy", "plot_mode_shapes", "save_figure"]
+from .figure import pyplot, save_figure
+
+__all__ = ["plot_frf_curves", "plot_strain_energy", "plot_mode_shapes"]
 
 _GROUP_SHORT = ("p-trans", "g-trans", "p-tors", "g-tors", "p-bend", "g-bend", "mesh")
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
-def save_figure(fig, path: Path) -> None:
-    """Save completely or not at all (temporary file, then rename) and close."""
-    plt = _plt()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    try:
-        fig.savefig(tmp, dpi=110)
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-        plt.close(fig)
 
 
 def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray], *,
                     title: str, ylabel: str, path: Path, logy: bool = True,
                     markers: Sequence[float] = ()) -> None:
     """Magnitude of each complex curve over frequency [Hz]; dashed lines at ``markers``."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     styles = ("-", "--", "-.", ":")
     for i, (label, y) in enumerate(curves.items()):
@@ -63,7 +46,7 @@ def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray],
 def plot_strain_energy(modal, modes: Sequence[int], path: Path,
                        paper_freq: Mapping[int, float] | None = None) -> None:
     """Fig. 5: modal strain-energy fractions of the 7 groups for the given mode numbers."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, len(modes), figsize=(2.6 * len(modes), 3.2), sharey=True)
     axes = np.atleast_1d(axes)
     for ax, r in zip(axes, modes, strict=True):
@@ -88,7 +71,7 @@ def plot_mode_shapes(system, modal, modes: Sequence[int], path: Path) -> None:
 
     ``system`` must be in physical coordinates.
     """
-    plt = _plt()
+    plt = pyplot()
     mv = system.mesh
     fig = plt.figure(figsize=(3.2 * len(modes), 3.4))
     half = 0.04  # [m] drawn half-length of each body's axis

@@ -9,35 +9,18 @@ from typing import Any
 import numpy as np
 
 from ..units import ARCSEC, DEG, MM
+from .figure import pyplot, save_figure
 
 __all__ = ["plot_te", "plot_contact_path", "save_tca_figures"]
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
-def _save(fig: Any, path: Path) -> None:
-    plt = _plt()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    try:
-        fig.savefig(tmp, dpi=110)
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-        plt.close(fig)
 
 
 def plot_te(result: Any, ax: Any = None) -> Any:
     """TE envelope (eq. 11) and each pair's curve, in degrees over pinion roll (Fig. 2)."""
-    plt = _plt()
+    plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(7.0, 4.0))
     roll = result.te_roll / DEG
@@ -63,7 +46,7 @@ def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
     ``blank`` (a GearBlank) draws the tooth outline (face width, face cone, pinion tip
     line).  Working-cycle points are solid; other solved points of the pair are grey.
     """
-    plt = _plt()
+    plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(7.0, 4.0))
     if blank is not None:
@@ -92,15 +75,15 @@ def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
 
 def save_tca_figures(result: Any, out_dir: Path, blank: Any = None) -> dict[str, Path]:
     """Write ``tca_te.png`` (Fig. 2) and ``tca_contact_path.png``; return their paths."""
-    plt = _plt()
+    plt = pyplot()
     out = Path(out_dir)
     paths = {"te": out / "tca_te.png", "path": out / "tca_contact_path.png"}
     fig, ax = plt.subplots(figsize=(7.0, 4.0))
     plot_te(result, ax)
     fig.tight_layout()
-    _save(fig, paths["te"])
+    save_figure(fig, paths["te"])
     fig, ax = plt.subplots(figsize=(7.0, 4.5))
     plot_contact_path(result, blank, ax)
     fig.tight_layout()
-    _save(fig, paths["path"])
+    save_figure(fig, paths["path"])
     return paths

@@ -1,7 +1,7 @@
 """Figures of the Exudyn time-domain runs: time history, spectrum over the FRF, FRF estimate.
 
 matplotlib is imported lazily with the Agg backend; every figure is written completely
-or not at all (:func:`hypoid_exu.plotting.linear.save_figure`).
+or not at all (:func:`hypoid_exu.plotting.figure.save_figure`).
 """
 
 from __future__ import annotations
@@ -12,22 +12,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from .figure import pyplot, save_figure
+
 __all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison"]
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path: Path) -> None:
-    from .linear import save_figure
-
-    save_figure(fig, path)
 
 
 def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float64],
@@ -37,7 +24,7 @@ def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
                       freq_hz: float, amplitude_td: float, amplitude_frf: float,
                       title: str, path: Path) -> None:
     """Top: F_δ(t) and ε(t) over the analysis window; bottom: spectrum over |FRF|·|ε|."""
-    plt = _plt()
+    plt = pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5))
     n_show = min(len(time), int(round(6 / (freq_hz * (time[1] - time[0])))) + 1)
     a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2, label="F_δ (Exudyn) [N]")
@@ -66,14 +53,14 @@ def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     a2.grid(True, which="both", alpha=0.3)
     a2.legend(fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_frf_estimate(*, freq_hz: NDArray[np.float64], estimate: NDArray[np.complex128],
                       reference: NDArray[np.complex128], peaks_hz: Sequence[float],
                       title: str, path: Path) -> None:
     """|H1| from the time data over the modal FRF, F_δ per µm TE [N/µm]."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.semilogy(freq_hz, np.abs(reference) * 1e-6, lw=1.4, label="modal FRF (linear module)")
     ax.semilogy(freq_hz, np.abs(estimate) * 1e-6, "--", lw=1.0,
@@ -86,13 +73,13 @@ def plot_frf_estimate(*, freq_hz: NDArray[np.float64], estimate: NDArray[np.comp
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[np.float64],
                           title: str, path: Path) -> None:
     """Relative deviation of Exudyn's eigenfrequencies from the linear module's (elastic)."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     modes = np.arange(2, len(linear_hz) + 1)
     rel = np.abs(exudyn_hz[1:] / linear_hz[1:] - 1.0)
@@ -104,4 +91,4 @@ def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    save_figure(fig, path)
