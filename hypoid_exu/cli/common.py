@@ -53,7 +53,18 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 def prepare_out_dir(path: str | Path) -> Path:
-    """Create the output folder (parents included) and return it."""
+    """Create the output folder (parents included) and return it; a path that cannot
+    be a folder gives one clear error line, before any computing."""
+    from ..errors import DesignError
+
     out = Path(path)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise DesignError(f"--out {str(out)!r}: exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DesignError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})")\
+            from None
+    if not os.access(out, os.W_OK):
+        raise DesignError(f"--out {str(out)!r}: the folder is not writable")
     return out

@@ -84,3 +84,12 @@ def test_design_and_preset_together_rejected(capsys):
 def test_no_command_and_help(capsys):
     assert main([]) == 2
     assert main(["--help"]) == 0
+
+
+def test_bad_output_folder_fails_before_computing(tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    assert main(["frf", "--out", str(afile)]) == 2
+    assert "exists and is not a folder" in capsys.readouterr().err
+    assert main(["modes", "--out", str(afile / "sub")]) == 2
+    assert "cannot create the folder" in capsys.readouterr().err
