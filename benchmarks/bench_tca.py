@@ -2,17 +2,21 @@
 
 Both solve the same contact system (spec tca.md §9, the same residual code) at the same
 pinion roll angles (the baseline path: one mesh cycle of 72 steps of 0.5° from the mean
-position) to the same tolerance (hybr xtol = 1e-12, spec §9), in the same process:
+position), in the same process, and both stop on the same test: max |F| <= 1e-12 (mm,
+rad), or hybr's xtol = 1e-12 (spec §9) if that comes first:
 
 * reference (the paper's method): ``scipy.optimize.root(method='hybr')`` with MINPACK's
-  forward-difference Jacobian, started from the previous solution (spec §10 step 5);
-* ours: the same MINPACK hybrid method with the analytic Jacobian, a cubic Hermite
-  predictor from the last two solutions and their tangents, and a residual stop
-  max |F| <= 1e-12 (mm, rad).
+  forward-difference Jacobian, started from the previous solution (spec §10 step 5),
+  with the residual stop added;
+* ours (``ContactSolver.correct``): a cubic Hermite predictor from the last two
+  solutions and their tangents, then chord-Newton steps with the analytic Jacobian at
+  the predicted point (falling back to hybr with the analytic Jacobian if a step does
+  not halve max |F|).
 
-A second reference ("reference + same stop") adds our residual stop to the
-forward-difference solver, so the ratio against it isolates Jacobian + predictor.
-All solutions agree to < 1e-9 (mm, rad).  The last line is JSON with "ratio".
+The headline ``"ratio"`` (JSON, last line) is ours vs that same-tolerance reference.
+``"ratio_vs_reference_xtol_only"`` is against the plain reference that stops only on
+xtol (it iterates on at the round-off floor, so it flatters us).  All solutions agree
+to < 1e-9 (mm, rad).
 
     /work/venv/bin/python benchmarks/bench_tca.py [--repeat N]
 """
@@ -81,18 +85,22 @@ def _ours(solver: ContactSolver, rolls, phi_s, x_s):
     return np.array(out), nfev
 
 
-def _best(fn, repeat: int):
-    best, value = math.inf, None
+def _best_interleaved(fns: dict, repeat: int) -> dict:
+    """Best-of-``repeat`` wall time per function, the functions taking turns in each
+    round (so a load change on shared cores hits all of them alike)."""
+    best = {k: math.inf for k in fns}
+    value = {}
     for _ in range(repeat):
-        t = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, value
+        for k, fn in fns.items():
+            t = time.perf_counter()
+            value[k] = fn()
+            best[k] = min(best[k], time.perf_counter() - t)
+    return {k: (best[k], value[k]) for k in fns}
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args(argv)
     design = load_preset("cheng-lim-2001-tca")
     res = run_tca(design)
@@ -118,24 +126,26 @@ def main(argv=None) -> int:
         return np.vstack([a, b]), na + nb
 
     n = neg.size + pos.size
-    t_ref, (x_ref, nf_ref) = _best(lambda: run_ref(False), args.repeat)
-    t_ref2, (x_ref2, nf_ref2) = _best(lambda: run_ref(True), args.repeat)
-    t_ours, (x_ours, nf_ours) = _best(run_ours, args.repeat)
+    timed = _best_interleaved({"ref": lambda: run_ref(False), "ref2": lambda: run_ref(True),
+                               "ours": run_ours}, args.repeat)
+    t_ref, (x_ref, nf_ref) = timed["ref"]
+    t_ref2, (x_ref2, nf_ref2) = timed["ref2"]
+    t_ours, (x_ours, nf_ours) = timed["ours"]
     agree = float(max(np.max(np.abs(x_ref - x_ours)), np.max(np.abs(x_ref2 - x_ours))))
     rate = {k: n / t for k, t in (("ref", t_ref), ("ref2", t_ref2), ("ours", t_ours))}
     print(f"path: {n} contact solves over one mesh cycle, xtol = {XTOL:g}, best of"
           f" {args.repeat}")
-    print(f"reference  root(hybr), FD Jacobian, previous start : {rate['ref']:8.0f} solves/s,"
-          f" {nf_ref / n:5.2f} residual evaluations/solve")
-    print(f"reference + same residual stop (1e-12)             : {rate['ref2']:8.0f} solves/s,"
-          f" {nf_ref2 / n:5.2f} evaluations/solve")
-    print(f"ours       hybr, analytic Jacobian, Hermite start  : {rate['ours']:8.0f} solves/s,"
-          f" {nf_ours / n:5.2f} evaluations/solve")
+    print(f"reference  root(hybr), FD Jacobian, max|F| <= 1e-12 : {rate['ref2']:8.0f} solves/s,"
+          f" {nf_ref2 / n:5.2f} residual evaluations/solve")
+    print(f"reference, xtol stop only (secondary)              : {rate['ref']:8.0f} solves/s,"
+          f" {nf_ref / n:5.2f} evaluations/solve")
+    print(f"ours       Hermite start, chord Newton, analytic J  : {rate['ours']:8.0f} solves/s,"
+          f" {nf_ours / n:5.2f} evaluations/solve (1 with Jacobian)")
     print(f"max |x_ours - x_ref| = {agree:.2e} (mm, rad)")
-    ratio = rate["ours"] / rate["ref"]
-    ratio_same_stop = rate["ours"] / rate["ref2"]
-    print(json.dumps({"ratio": round(ratio, 3), "ratio_vs_reference_with_same_stop":
-                      round(ratio_same_stop, 3), "solves": n, "max_solution_difference": agree}))
+    ratio = rate["ours"] / rate["ref2"]  # same path, same tolerance
+    ratio_xtol = rate["ours"] / rate["ref"]
+    print(json.dumps({"ratio": round(ratio, 3), "ratio_vs_reference_xtol_only":
+                      round(ratio_xtol, 3), "solves": n, "max_solution_difference": agree}))
     return 0
 
 

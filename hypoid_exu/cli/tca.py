@@ -116,8 +116,9 @@ def run(args: argparse.Namespace) -> int:
         d["design"] = design.name
         d["method"] = "tca"
         mv = tca_mesh_vectors(design, res)
-        d["mesh_h1_mean"] = mv.h1_mean.tolist()
+        d["mesh_h1_mean"] = mv.h1_mean.tolist()  # on-tooth points only
         d["mesh_h2_mean"] = mv.h2_mean.tolist()
+        d["mesh_mean_points"] = int(np.count_nonzero(mv.on_tooth))
         print_json(d)
         return 0
     print(f"{design.name}: TCA ({side}), mean position = TE apex at pinion roll"
@@ -133,12 +134,14 @@ def run(args: argparse.Namespace) -> int:
           f" {_angle(res.mean.normal, n_tca):.3f} deg")
     a, b = res.transfer_rolls
     print(f"  ratio over one mesh cycle {res.ratio:.6f} (N2/N1 = {res.gear_teeth}/"
-          f"{res.pinion_teeth}); TE peak-to-peak {res.te_peak_to_peak / ARCSEC:.2f} arcsec;"
+          f"{res.pinion_teeth}, by the transfer-point construction); TE peak-to-peak"
+          f" {res.te_peak_to_peak / ARCSEC:.2f} arcsec;"
           f" transfer at {a / DEG:+.2f} / {b / DEG:+.2f} deg")
     if res.off_tooth:
         r0, why = res.off_tooth[0]
         print(f"  note: {len(res.off_tooth)} working-cycle point(s) off the tooth, first at"
-              f" {r0 / DEG:+.2f} deg: {why}")
+              f" {r0 / DEG:+.2f} deg: {why}; kept in the TE and path, left out of the mean"
+              " mesh vectors")
     if out is not None:
         print(f"  wrote {out / 'tca_te.png'}, {out / 'tca_contact_path.png'},"
               f" {out / 'tca_path.csv'}")

@@ -49,8 +49,18 @@ def tca_section(out_dir: Path) -> str:
     lines = [
         "## Tooth contact analysis (Table 2, Fig. 2)", "",
         "Presets `cheng-lim-2001-pitch-cone` and `cheng-lim-2001-tca`; frame S_f of"
-        " docs/tca.md; the pinion cutter tilt 0.3210 rad is not in Table 1 and is"
-        " calibrated (assumption T4).", "",
+        " docs/tca.md.", "",
+        "**Calibrated, not predicted.** The agreement with the paper's TCA mean point and"
+        " pitch-cone normal rests on two calibrated values: the pinion cutter tilt 0.3210"
+        " rad (T4, not in Table 1, fitted so the TE-apex contact is nearest the paper's"
+        " TCA point) and the pitch-cone pressure angle 21.1° (T11, fitted to the printed"
+        " n_x, n_y; the ISO rule's 20.87° would move the normal by 0.23°). Only the"
+        " angle between our TCA normal and the paper's and the residual distance of the"
+        " one-parameter point fit (below) are independent checks. The TCA is very"
+        " sensitive (docs/tca.md): tilt 0.318 rad puts the contact beyond the gear tip at"
+        " the mean position, 0.325 rad leaves the TE without an apex, ±0.0015 rad moves"
+        " the mean point 7–13 mm; a radial setting −0.3 / +0.3 mm gives no working cycle /"
+        " no contact on the tooth, ±0.05 mm moves the mean point about 4 mm.", "",
         "### Table 2 — effective mesh point and normal", "",
         "| method | source | x [mm] | y [mm] | z [mm] | n_x | n_y | n_z | Δr [mm] | ∠n [deg] |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -71,13 +81,16 @@ def tca_section(out_dir: Path) -> str:
         "### Fig. 2 — kinematic transmission error over three mesh cycles", "",
         f"![TE]({figs['te'].name})", "",
         f"![contact path]({figs['path'].name})", "",
-        f"* TE peak-to-peak: **{res.te_peak_to_peak / ARCSEC:.2f} arcsec**"
-        f" ({res.te_peak_to_peak / DEG:.5f}°); spec reference {_TE_REF_ARCSEC} arcsec"
-        f" ({(res.te_peak_to_peak / ARCSEC / _TE_REF_ARCSEC - 1) * 100:+.1f} %). The paper's"
+        f"* TE peak-to-peak (apex − TE at the transfer points):"
+        f" **{res.te_peak_to_peak / ARCSEC:.2f} arcsec**"
+        f" ({res.te_peak_to_peak / DEG:.5f}°); spec prototype {_TE_REF_ARCSEC} arcsec for"
+        f" the same tilt ({(res.te_peak_to_peak / ARCSEC / _TE_REF_ARCSEC - 1) * 100:+.1f} %,"
+        " inside the spec's ±0.5 arcsec band). The paper's"
         " Fig. 2 data are not in the text, so no paper number is compared.",
         f"* Transfer points {res.transfer_rolls[0] / DEG:+.2f}° /"
         f" {res.transfer_rolls[1] / DEG:+.2f}°;"
-        f" ratio over one mesh cycle {res.ratio:.9f} (43/10 = 4.3).",
+        f" ratio over one mesh cycle {res.ratio:.9f} (43/10 = 4.3; true by the"
+        " transfer-point construction, the kinematic checks are in the test suite).",
         f"* Meshing equation on the path: max |n·v12| = {res.max_normal_relative_velocity:.2e}"
         " m/rad; conjugate self-test max |TE| ="
         f" {conj.max_abs_te / ARCSEC:.2e} arcsec.",
@@ -88,5 +101,6 @@ def tca_section(out_dir: Path) -> str:
             f"* {len(res.off_tooth)} working-cycle points lie beyond the gear face cone (from"
             f" {r0 / DEG:+.2f}° to {max(r for r, _ in res.off_tooth) / DEG:+.2f}°): with this"
             " tilt calibration the contact reaches the gear tip before the transfer; the TE"
-            " is computed from the extended surfaces, as in the paper (no edge contact).")
+            " is computed from the extended surfaces, as in the paper (no edge contact); the"
+            " mean mesh vectors leave these points out.")
     return "\n".join(lines) + "\n"

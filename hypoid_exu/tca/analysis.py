@@ -62,7 +62,8 @@ class TCAResult:
     te_roll: NDArray[np.float64]  # three mesh cycles, [rad] from φ1*
     te: NDArray[np.float64]  # unloaded TE envelope [rad]
     te_pairs: NDArray[np.float64]  # per-pair curves, −inf where a pair has no contact
-    te_peak_to_peak: float  # [rad]
+    te_peak_to_peak: float  # apex TE − TE at the transfer points [rad]
+    transfer_te: float  # single-pair TE e_0 at the transfer points (= the envelope minimum) [rad]
     off_tooth: tuple[tuple[float, str], ...]  # (roll [rad] from φ1*, reason) in the cycle
     n_solves: int
     n_evaluations: int  # residual evaluations of all corrector solves
@@ -75,6 +76,26 @@ class TCAResult:
     def pitch(self) -> float:
         """Pinion angular pitch 2π/N1 [rad]."""
         return 2.0 * math.pi / self.pinion_teeth
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """Plain-text warnings about the result (empty if the whole cycle is on the tooth).
+
+        Working-cycle points off the tooth are kept in the path and the TE (computed on
+        the extended flanks, as the paper's TCA, which has no blank limits) but left out
+        of the mean mesh vectors of :func:`tca_mesh_vectors`.
+        """
+        if not self.off_tooth:
+            return ()
+        rolls = [r for r, _ in self.off_tooth]
+        reasons = sorted({why.split(" (", 1)[0] for _, why in self.off_tooth})
+        return (
+            f"{len(self.off_tooth)} of {len(self.path)} working-cycle path points (pinion roll"
+            f" {min(rolls) / DEG:+.2f} to {max(rolls) / DEG:+.2f} deg from the mean position)"
+            f" are off the tooth ({'; '.join(reasons)}): they stay in the path and the TE"
+            " (extended flanks, no edge contact) and are flagged in path_on_tooth; the mean"
+            " mesh vectors (mesh_h1_mean, mesh_h2_mean) leave them out",
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (design-file.md keys; mm, deg, arcsec)."""
@@ -91,6 +112,7 @@ class TCAResult:
             "nominal_ratio": self.gear_teeth / self.pinion_teeth,
             "transfer_rolls_deg": [t / DEG for t in self.transfer_rolls],
             "te_peak_to_peak_arcsec": self.te_peak_to_peak / ARCSEC,
+            "transfer_te_arcsec": self.transfer_te / ARCSEC,
             "te_pinion_roll_deg": [float(v) / DEG for v in self.te_roll],
             "te_arcsec": [float(v) / ARCSEC for v in self.te],
             "path_pinion_roll_deg": [float(v) / DEG for v in self.path_roll],
@@ -104,6 +126,7 @@ class TCAResult:
                 None if p.blank is None else p.blank.height / MM for p in self.path],
             "off_tooth": [{"pinion_roll_deg": r / DEG, "reason": why}
                           for r, why in self.off_tooth],
+            "warnings": list(self.warnings),
             "mean_contact": self.mean.to_dict(),
             "n_solves": self.n_solves,
             "n_evaluations": self.n_evaluations,
@@ -248,10 +271,22 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
     # ratio over one full mesh cycle, from the solved contacts at a and b = a + pitch
     d_gear = float(ends[1][1][5] - ends[0][1][5])
     ratio_cycle = (b - a) / d_gear
-    te_roll = np.linspace(-1.5 * pitch, 1.5 * pitch, 3 * steps_per_pitch + 1)
+    # TE grid: uniform steps over three mesh cycles plus every transfer point in range
+    # (the envelope minima, which a uniform grid steps over)
+    grid = np.linspace(-1.5 * pitch, 1.5 * pitch, 3 * steps_per_pitch + 1)
+    kinks = [t + k * pitch for t in (a, b) for k in range(-3, 4)]
+    kinks = [t for t in kinks if grid[0] < t < grid[-1]
+             and np.min(np.abs(grid - t)) > 1e-9]
+    te_roll = np.unique(np.concatenate([grid, kinks]))
+    te_roll = te_roll[np.concatenate([[True], np.diff(te_roll) > 1e-9])]
     te, curves = te_envelope(e0, pitch, te_roll)
     if not np.all(np.isfinite(te)):
         raise ContactError("TCA: non-finite transmission error")
+    # p-p = apex − transfer value: e_0 is concave on the cycle, so its maximum is the apex
+    # (e_0(0) = 0, on the grid) and the envelope minimum is at the transfer points
+    spline = e0.spline
+    transfer_te = float(min(spline(a), spline(b)))
+    pp = float(max(float(te.max()), float(spline(0.0))) - min(transfer_te, float(te.min())))
     res = max(c.residual for c in path)
     nv = max(abs(c.normal_relative_velocity) for c in path)
     pc = surfaces.pitch_cone
@@ -275,7 +310,8 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
         te_roll=te_roll,
         te=te,
         te_pairs=curves,
-        te_peak_to_peak=float(te.max() - te.min()),
+        te_peak_to_peak=pp,
+        transfer_te=transfer_te,
         off_tooth=off,
         n_solves=n_sol,
         n_evaluations=n_ev,

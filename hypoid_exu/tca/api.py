@@ -63,7 +63,10 @@ def run_tca(design: GearSetDesign, *, side: str | None = None, cutter_tilt: floa
 def tca_mesh_point(design: GearSetDesign):
     """The TCA mean contact point and Table-2-sign normal in S_f, as a MeshPoint.
 
-    Coast raises DesignError (the convex-pinion settings are not in Table 1).
+    This is the single contact at the mean position (the TE apex, T10), not an average
+    over the path, so off-tooth points of the working cycle do not enter it; the apex
+    contact itself is checked to be on the tooth (ContactError otherwise).  Coast raises
+    DesignError (the convex-pinion settings are not in Table 1).
     """
     from ..mesh.vectors import MeshPoint
 
@@ -75,12 +78,17 @@ def tca_mesh_point(design: GearSetDesign):
 
 @dataclass(frozen=True, kw_only=True)
 class TCAMeshVectors:
-    """Mesh vectors h1, h2 (eq. 13, physical form) along the working-cycle path."""
+    """Mesh vectors h1, h2 (eq. 13, physical form) along the working-cycle path.
+
+    ``h1``/``h2`` hold every path point, on the tooth or not (``on_tooth`` flags them);
+    ``h1_mean``/``h2_mean`` average only the on-tooth part of the cycle.
+    """
 
     roll: NDArray[np.float64]  # pinion roll from φ1* [rad], (n,)
     h1: NDArray[np.float64]  # (n, 6) [-, m]
     h2: NDArray[np.float64]  # (n, 6)
-    h1_mean: NDArray[np.float64]  # (6,) mean over the cycle (uniform in roll)
+    on_tooth: NDArray[np.bool_]  # (n,) the path point lies on both flanks (blank check)
+    h1_mean: NDArray[np.float64]  # (6,) mean over the on-tooth cycle (uniform in roll)
     h2_mean: NDArray[np.float64]
     h1_at_mean: NDArray[np.float64]  # (6,) at the mean contact point
     h2_at_mean: NDArray[np.float64]
@@ -89,6 +97,7 @@ class TCAMeshVectors:
         return {
             "roll_deg": [float(v) / DEG for v in self.roll],
             "h1": self.h1.tolist(), "h2": self.h2.tolist(),
+            "on_tooth": [bool(v) for v in self.on_tooth],
             "h1_mean": self.h1_mean.tolist(), "h2_mean": self.h2_mean.tolist(),
             "h1_at_mean": self.h1_at_mean.tolist(), "h2_at_mean": self.h2_at_mean.tolist(),
         }
@@ -98,7 +107,12 @@ def tca_mesh_vectors(design: GearSetDesign, result: TCAResult | None = None) -> 
     """h(φ) along the path of contact and their mean: the input of the dynamic model.
 
     The body centroids follow mesh_vectors' rule for each point (axis feet of the point).
-    The mean is the trapezoidal average over the working cycle.
+    The mean is the trapezoidal average over the working cycle **leaving out the points
+    off the tooth** (``TCAResult.path_on_tooth`` false, e.g. beyond the gear tip): only
+    intervals between two on-tooth points count, divided by their total roll span.  If
+    no such interval exists the mean is the value at the mean contact (always on the
+    tooth).  The dynamics' mean mesh point (:func:`tca_mesh_point`) is the apex contact
+    and does not use this average.
     """
     from ..mesh.vectors import MeshPoint, mesh_vectors
 
@@ -110,11 +124,21 @@ def tca_mesh_vectors(design: GearSetDesign, result: TCAResult | None = None) -> 
         h2.append(mv.h2)
     a1, a2 = np.array(h1), np.array(h2)
     roll = res.path_roll
-    span = roll[-1] - roll[0]
-    m1 = np.trapezoid(a1, roll, axis=0) / span
-    m2 = np.trapezoid(a2, roll, axis=0) / span
+    on = np.asarray(res.path_on_tooth, bool)
     mv0 = mesh_vectors(design, MeshPoint(position=res.mean.point, normal=res.mean.normal))
+    # trapezoid weights of the intervals whose both ends are on the tooth
+    keep = on[:-1] & on[1:]
+    dr = np.diff(roll) * keep
+    span = float(dr.sum())
+    if span > 0.0:
+        w = np.zeros(roll.size)
+        w[:-1] += 0.5 * dr
+        w[1:] += 0.5 * dr
+        m1, m2 = (w @ a1) / span, (w @ a2) / span
+    else:
+        m1, m2 = mv0.h1.copy(), mv0.h2.copy()
     if not (np.all(np.isfinite(a1)) and np.all(np.isfinite(a2))):
         raise DesignError("TCA: non-finite mesh vectors along the path")
-    return TCAMeshVectors(roll=roll.copy(), h1=a1, h2=a2, h1_mean=m1, h2_mean=m2,
+    return TCAMeshVectors(roll=roll.copy(), h1=a1, h2=a2, on_tooth=on.copy(),
+                          h1_mean=m1, h2_mean=m2,
                           h1_at_mean=mv0.h1, h2_at_mean=mv0.h2)

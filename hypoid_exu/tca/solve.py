@@ -35,6 +35,8 @@ XTOL = 1e-12
 FTOL = 1e-12
 #: gear roll offsets [rad] tried by the cold start around the pitch-point gear angle
 _COLD_GEAR_OFFSETS = tuple(d * DEG for d in (0.0, -2.0, 2.0, -4.0, 4.0, -6.0, 6.0))
+#: chord-Newton steps tried before falling back to hybr
+_CHORD_STEPS = 6
 #: a solve is accepted if max |F| (mm, rad) is below this: 1e-9 mm = 1 pm in position
 RESIDUAL_TOL = 1e-9
 
@@ -135,6 +137,11 @@ class ContactSolver:
         ``ftol`` (MINPACK itself only tests the step size, which for this
         ill-conditioned system, cond ≈ 1e6, keeps iterating at the round-off floor).
         Finite-difference mode is plain ``root(method='hybr')`` (the paper's method).
+
+        Analytic mode first tries a few chord-Newton steps with the Jacobian at the start
+        (for a predicted start on a path this is all hybrj would do: its first dogleg
+        step is the full Newton step), and falls back to hybr from ``x0`` as soon as a
+        step fails to halve max |F|.  The fallback's evaluations are counted too.
         """
         cs = self.system
         memo: dict[str, Any] = {"x": None, "f": None, "j": None, "first": None, "nfev": 0,
@@ -165,7 +172,12 @@ class ContactSolver:
         message = ""
         with np.errstate(all="raise"):
             try:
-                if self.analytic:
+                quick = self._chord_newton(phi1, x0, memo) if self.analytic else None
+                if quick is not None:
+                    x, res = quick
+                    message = f"chord Newton: max |F| <= ftol = {self.ftol:g}"
+                    nfev = memo["nfev"]
+                elif self.analytic:
                     try:
                         sol = root(fun, x0, args=(phi1,), jac=jac, method="hybr",
                                    options={"xtol": self.xtol})
@@ -200,6 +212,31 @@ class ContactSolver:
                 tangent = None
         return CorrectorResult(x=x, nfev=nfev, residual=res, message=message,
                                start_tangent=tangent)
+
+    def _chord_newton(self, phi1: float, x0: NDArray[np.float64], memo: dict[str, Any]
+                      ) -> tuple[NDArray[np.float64], float] | None:
+        """Chord-Newton corrector: (x, max |F|) if it reaches ``ftol``, else None."""
+        cs = self.system
+        f, jm, dphi, *_ = cs.evaluate(x0, phi1)
+        memo["nfev"] += 1
+        # hybr's fallback start is served from memory: F and ∂F/∂x at x0
+        memo.update(first=(jm, dphi), j=jm, first_x=x0.copy(), x=x0.copy(), f=f)
+        fmax = float(np.max(np.abs(f)))
+        x = x0
+        try:
+            for _ in range(_CHORD_STEPS):
+                if fmax <= self.ftol:
+                    return x, fmax
+                x = x - np.linalg.solve(jm, f)
+                f = cs.residual(x, phi1)
+                memo["nfev"] += 1
+                new = float(np.max(np.abs(f)))
+                if not new < 0.5 * fmax:
+                    return None
+                fmax = new
+        except (FloatingPointError, np.linalg.LinAlgError):
+            return None
+        return (x, fmax) if fmax <= self.ftol else None
 
     # -- finished contact point ---------------------------------------------------------
     def contact(self, phi1: float, x: NDArray[np.float64], sol_info: tuple, *,

@@ -16,6 +16,13 @@ def test_tca_json_keys(capsys, tmp_path):
                 "ratio", "te_peak_to_peak_arcsec"):
         assert key in d
     n = len(d["path_pinion_roll_deg"])
+    # the baseline has 6 working-cycle points beyond the gear tip: one top-level warning,
+    # the points stay flagged in the path and are left out of the mean mesh vectors
+    assert len(d["warnings"]) == 1 and "off the tooth" in d["warnings"][0]
+    n_off = d["path_on_tooth"].count(False)
+    assert n_off == len(d["off_tooth"]) == 6
+    assert d["mesh_mean_points"] == n - n_off
+    assert d["te_peak_to_peak_arcsec"] == pytest.approx(-min(d["te_arcsec"]), abs=1e-9)
     assert n > 10 and n == len(d["path_point_mm"]) == len(d["path_normal"]) \
         == len(d["path_te_arcsec"])
     for name in ("tca_te.png", "tca_contact_path.png", "tca_path.csv"):
