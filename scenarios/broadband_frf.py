@@ -34,7 +34,7 @@ def run(params: dict) -> dict:
     if params.get("out"):
         from pathlib import Path
 
-        from hypoid_exu.post.outputs import write_broadband_outputs
+        from hypoid_exu.report.time_domain_outputs import write_broadband_outputs
 
         out["files"] = write_broadband_outputs(res, design.name, Path(params["out"]))
     return out

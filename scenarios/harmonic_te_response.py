@@ -5,7 +5,8 @@ harmonic TE of 1 µm from rest, with the step chosen from the FRF slope and the 
 time from the modal damping; take the coherent FFT of the steady state and compare
 |F_δ| and its phase (and δ_d, pinion bearing forces) with the linear FRF.
 Expected outcome: |F_δ| within 1 % and phase within 2° at 206.3, 351.8, 799.8, 1419.7,
-3120.8 Hz and at 150, 269.4, 530.4, 1065.6, 2104.9 Hz (measured ≤ 0.2 % / 0.14°).
+3120.8 Hz, between the peaks at 269.4, 373.1, 530.4, 1065.6, 2104.9 Hz and below the
+first peak at 20, 100 and 150 Hz (measured ≤ 0.2 % / 0.14°).
 Reference: hypoid_exu.linear.frequency_response with the same damping (C = βK).
 
 ``run(params)`` is a pure parameter function for ``exudyn.processing.ParameterVariation``
@@ -21,7 +22,9 @@ import json
 import sys
 
 CRITICAL_HZ = [206.3, 351.8, 799.8, 1419.7, 3120.8]
-BETWEEN_HZ = [150.0, 269.4, 530.4, 1065.6, 2104.9]
+# strictly between adjacent peaks of |F_δ/ε| (tests/data/exudyn_reference.json)
+BETWEEN_HZ = [269.4, 373.1, 530.4, 1065.6, 2104.9]
+LOW_HZ = [20.0, 100.0, 150.0]  # below the first peak (206.3 Hz)
 AMPLITUDE_TOL = 0.01  # issue 3
 PHASE_TOL_DEG = 2.0  # issue 3
 
@@ -47,7 +50,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     from exudyn.processing import ParameterVariation
 
-    freqs = CRITICAL_HZ + BETWEEN_HZ
+    freqs = CRITICAL_HZ + BETWEEN_HZ + LOW_HZ
     _, results = ParameterVariation(run, parameters={"freq_hz": freqs},
                                     parameterFunctionData={},
                                     useMultiProcessing=args.parallel, numberOfThreads=2,

@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 from ..errors import DesignError
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+
+#: default of --max-steps (hypoid_exu.post.planning.DEFAULT_MAX_STEPS, not imported here to
+#: keep ``hypoid-exu --help`` light)
+_DEFAULT_MAX_STEPS = 5_000_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -32,6 +37,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulated time [s] (harmonic; default: settling + window)")
     p.add_argument("--resolution-hz", type=float, default=1.0,
                    help="broadband line spacing [Hz] (default 1)")
+    p.add_argument("--max-steps", type=float, default=_DEFAULT_MAX_STEPS, metavar="N",
+                   help="refuse a run (per frequency) planned with more steps than this,"
+                   f" before integrating (default {_DEFAULT_MAX_STEPS:.0e}, about a minute)")
     p.add_argument("--out", metavar="DIR", help="folder for CSV, PNG and JSON files")
     p.add_argument("--no-plots", action="store_true", help="no PNG files")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -50,16 +58,32 @@ def _frequencies(text: str) -> list[float]:
     return freqs
 
 
+def _positive(name: str, value: float | None, unit: str) -> None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise DesignError(f"{name} {value!r}: expected a finite number > 0 [{unit}]")
+
+
+def _max_steps(value: float) -> int:
+    if not (math.isfinite(value) and value >= 1 and value == int(value)):
+        raise DesignError(f"--max-steps {value!r}: expected a whole number >= 1")
+    return int(value)
+
+
 def run(args: argparse.Namespace) -> int:
     from ..linear import build_linear_system
     from ..mbs.broadband import parse_band, run_broadband
     from ..mbs.harmonic import run_harmonic_study
-    from ..post.outputs import write_broadband_outputs, write_harmonic_outputs
+    from ..report.time_domain_outputs import write_broadband_outputs, write_harmonic_outputs
 
-    design = design_from_args(args)
     amp = args.amplitude_um
-    if not (amp > 0 and amp < float("inf")):
-        raise DesignError(f"--amplitude-um {amp!r}: expected a finite number > 0 [um]")
+    _positive("--amplitude-um", amp, "um")
+    _positive("--step", args.step, "s")
+    _positive("--duration", args.duration, "s")
+    _positive("--resolution-hz", args.resolution_hz, "Hz")
+    max_steps = _max_steps(args.max_steps)
+    design = design_from_args(args)
+    # a bad --out fails now, not after the runs; the files are written all or none
+    out = prepare_out_dir(args.out) if args.out else None
     if args.te_broadband:
         band = parse_band(args.te_broadband)
         if args.duration is not None:
@@ -67,9 +91,9 @@ def run(args: argparse.Namespace) -> int:
                               " for the modal decay and record two periods)")
         res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=args.resolution_hz,
                             connector="python" if args.connector == "auto" else args.connector,
-                            step=args.step, verbose=args.verbose)
-        files = (write_broadband_outputs(res, design.name, prepare_out_dir(args.out),
-                                         plots=not args.no_plots) if args.out else [])
+                            step=args.step, max_steps=max_steps, verbose=args.verbose)
+        files = (write_broadband_outputs(res, design.name, out, plots=not args.no_plots)
+                 if out else [])
         if args.json:
             print_json({"design": design.name, **res.to_dict(), "files": files})
         else:
@@ -83,11 +107,12 @@ def run(args: argparse.Namespace) -> int:
         return 0
     study = run_harmonic_study(design, _frequencies(args.te_harmonic), amplitude=amp * 1e-6,
                                connector=args.connector, step=args.step,
-                               duration=args.duration, verbose=args.verbose)
+                               duration=args.duration, max_steps=max_steps,
+                               verbose=args.verbose)
     files = []
-    if args.out:
-        files = write_harmonic_outputs(study, build_linear_system(design),
-                                       prepare_out_dir(args.out), plots=not args.no_plots)
+    if out:
+        files = write_harmonic_outputs(study, build_linear_system(design), out,
+                                       plots=not args.no_plots)
     if args.json:
         print_json({**study.to_dict(), "files": files})
     else:
@@ -96,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
               "     steps    step [s]")
         for r in study.runs:
             c = r.comparison.mesh_force
-            print(f"  {r.comparison.freq_hz:7.1f}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
+            print(f"  {r.comparison.freq_hz:7.5g}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
                   f"  {c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}"
                   f"  {r.response.steps:8d}  {r.response.step:10.3g}")
             for note in r.plan.notes:

@@ -2,7 +2,9 @@
 
 The multi-sine (Schroeder phases, equal lines on a grid of ``resolution_hz``) is
 periodic with T = 1/resolution.  The run waits until every elastic mode has decayed by
-``transient_tol`` (ln(1/tol)/min ξ_r ω_r, rounded up to whole periods), then records
+``transient_tol`` (ln(1/tol)/min σ̃_r at the trapezoidal rule's decay rates for the
+step, rounded up to whole periods; :func:`hypoid_exu.post.planning.plan_broadband`), then
+records
 ``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
 segments) estimates F_δ/ε, which is compared with the linear module's modal FRF at the
 lines nearest the resonance peaks.
@@ -17,13 +19,13 @@ from typing import Any
 import numpy as np
 
 from ..design.spec import GearSetDesign
-from ..errors import DesignError, SimulationError
+from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
 from ..mesh.force_law import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
-from ..post.planning import DEFAULT_TRANSIENT_TOL, decay_settling_time
+from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
 from .model import build_model, mesh_force_law
 from .simulate import TimeResponse, simulate
 
@@ -31,9 +33,6 @@ __all__ = ["BroadbandRun", "run_broadband", "parse_band", "CRITICAL_MODES"]
 
 #: the five critical modes of Table 4 (1-based mode numbers)
 CRITICAL_MODES = (2, 4, 8, 12, 14)
-_PEAK_STEP_TOL = 0.02  # allowed warp/ξ_r at each resonance in the band (measured 0.3 % at the
-# peaks, acceptance 3 %)
-_OVERSAMPLE = 2.5  # recorded samples per period of the highest line, at least
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -75,36 +74,22 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                   rms: float = 1e-6, resolution_hz: float = 1.0, periods: int = 2,
                   connector: str = "auto", step: float | None = None,
                   transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                  max_steps: int = DEFAULT_MAX_STEPS,
                   verbose: bool = False) -> BroadbandRun:
-    """Multi-sine TE of RMS ``rms`` [m] over ``band_hz``; H1 estimate vs modal FRF."""
+    """Multi-sine TE of RMS ``rms`` [m] over ``band_hz``; H1 estimate vs modal FRF.
+
+    The run is planned by :func:`hypoid_exu.post.planning.plan_broadband` (which refuses
+    runs above ``max_steps`` steps) before the signal is built or anything integrated.
+    """
     if not (math.isfinite(rms) and rms > 0):
         raise DesignError(f"TE RMS = {rms!r}: expected a finite number > 0 [m]")
-    if not (isinstance(periods, int) and periods >= 1):
-        raise DesignError(f"{periods=}: expected a whole number >= 1")
     mesh_force_law(design)
-    exc = multisine_te(band_hz[0], band_hz[1], resolution_hz=resolution_hz, rms_m=rms)
     system = build_linear_system(design)
     modal = modal_analysis(system)
-    f_top = max(exc.frequencies)
-    # step: warp (ωh)²/12 ≤ tol·ξ_r at each elastic mode inside the band
-    r0 = modal.n_rigid
-    w_r, z_r = modal.omega[r0:], modal.damping_ratio[r0:]
-    inside = w_r <= 2 * math.pi * band_hz[1] * 1.05
-    h_auto = float(np.min(np.sqrt(12 * _PEAK_STEP_TOL * z_r[inside]) / w_r[inside])) \
-        if inside.any() else 1.0 / (20 * f_top)
-    h_auto = min(h_auto, 1.0 / (20 * f_top))
-    period = 1.0 / resolution_hz
-    h_try = h_auto if step is None else step
-    if h_try > 1.0 / (20 * f_top):
-        raise SimulationError(f"step {h_try:.3g} s cannot resolve the {f_top:g} Hz line (need"
-                              f" <= {1.0 / (20 * f_top):.3g} s)")
-    n_per = math.ceil(period / h_try - 1e-9)
-    h = period / n_per
-    every = max(1, int(math.floor(1.0 / (2 * _OVERSAMPLE * f_top * h))))
-    while n_per % every:
-        every -= 1
-    settle = math.ceil(decay_settling_time(modal, transient_tol=transient_tol) / period
-                       - 1e-9) * period
+    plan = plan_broadband(modal, band_hz, resolution_hz=resolution_hz, periods=periods,
+                          step=step, transient_tol=transient_tol, max_steps=max_steps)
+    exc = multisine_te(band_hz[0], band_hz[1], resolution_hz=resolution_hz, rms_m=rms)
+    h, period, every, settle = plan.step, plan.period_s, plan.write_every, plan.settle_s
     # thousands of lines: tabulate one period on the step grid (exact at the step times
     # where GA evaluates the force) and use the Python connector's table look-up
     table = sampled_on_grid(exc, time_step=h, period=period)

@@ -20,9 +20,15 @@ from ..linear.modal import modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..mesh.force_law import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
-from ..post.planning import DEFAULT_STEP_TOL, DEFAULT_TRANSIENT_TOL, HarmonicPlan, plan_harmonic
+from ..post.planning import (
+    DEFAULT_MAX_STEPS,
+    DEFAULT_STEP_TOL,
+    DEFAULT_TRANSIENT_TOL,
+    HarmonicPlan,
+    plan_harmonic,
+)
 from .model import build_model, mesh_force_law
-from .simulate import TimeResponse, simulate
+from .simulate import TimeResponse, newton_absolute_tolerance, simulate
 
 __all__ = ["HarmonicRun", "HarmonicStudy", "run_harmonic", "run_harmonic_study",
            "STEADY_TOL"]
@@ -77,15 +83,20 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                  connector: str = "auto", step: float | None = None,
                  duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                  transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                 max_steps: int = DEFAULT_MAX_STEPS,
                  system: LinearSystem | None = None, check_steady: bool = True,
                  verbose: bool = False) -> HarmonicRun:
-    """One harmonic TE run ε = amplitude·sin(2πft) [m] and its FRF comparison."""
+    """One harmonic TE run ε = amplitude·sin(2πft) [m] and its FRF comparison.
+
+    The plan (:func:`hypoid_exu.post.planning.plan_harmonic`) refuses runs longer than
+    ``max_steps`` steps before the model is built.
+    """
     _check_amplitude(amplitude)
     mesh_force_law(design)  # refuses modal damping with a clear message
     system = system or build_linear_system(design)
     modal = modal_analysis(system)
     plan = plan_harmonic(system, freq_hz, step=step, duration=duration, step_tol=step_tol,
-                         transient_tol=transient_tol, modal=modal)
+                         transient_tol=transient_tol, max_steps=max_steps, modal=modal)
     exc = HarmonicTE(frequencies=(freq_hz,), amplitudes=(amplitude,))
     model = build_model(design, excitation=exc, connector=connector)
     resp = simulate(model, step=plan.step, end_time=plan.duration_s,
@@ -102,9 +113,14 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     comp = compare_harmonic(time=resp.time[sl], te=resp.te[sl], signals=signals, frf=frf,
                             freq_hz=freq_hz)
     if check_steady and comp.steady_residual > STEADY_TOL:
+        resolution = newton_absolute_tolerance(model) / 100.0  # ≈ eps·K·|x_ref| [N]
+        amp = comp.mesh_force.amplitude
+        why = (f"; |F_δ| = {amp:.3g} N is close to the solver's force resolution"
+               f" ≈ {resolution:.2g} N: use a larger TE amplitude or a higher frequency"
+               if amp < 100 * resolution else "; increase the duration")
         raise SimulationError(
             f"{freq_hz:g} Hz: the response is not steady in the analysis window (residual"
-            f" {comp.steady_residual:.3g} > {STEADY_TOL}); increase the duration")
+            f" {comp.steady_residual:.3g} > {STEADY_TOL}){why}")
     return HarmonicRun(plan=plan, comparison=comp, response=resp)
 
 
@@ -112,8 +128,12 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
                        connector: str = "auto", step: float | None = None,
                        duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                        transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                       max_steps: int = DEFAULT_MAX_STEPS,
                        verbose: bool = False) -> HarmonicStudy:
-    """:func:`run_harmonic` for each frequency (validated up front, before any run)."""
+    """:func:`run_harmonic` for each frequency (validated up front, before any run).
+
+    ``max_steps`` caps the steps of each run (a plan above it is refused before any run).
+    """
     _check_amplitude(amplitude)
     f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
@@ -123,10 +143,11 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     modal = modal_analysis(system)
     for fi in f:  # bad step/duration are reported before any time is spent
         plan_harmonic(system, float(fi), step=step, duration=duration, step_tol=step_tol,
-                      transient_tol=transient_tol, modal=modal)
+                      transient_tol=transient_tol, max_steps=max_steps, modal=modal)
     runs = tuple(run_harmonic(design, float(fi), amplitude=amplitude, connector=connector,
                               step=step, duration=duration, step_tol=step_tol,
-                              transient_tol=transient_tol, system=system, verbose=verbose)
+                              transient_tol=transient_tol, max_steps=max_steps,
+                              system=system, verbose=verbose)
                  for fi in f)
     return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
                          connector=runs[0].response.connector, runs=runs)

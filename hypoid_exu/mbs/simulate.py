@@ -5,6 +5,17 @@ storing sensor data; the recording phase [record_from, end_time] stores every st
 (``writePeriod = step``).  The second phase restarts from the end state of the first
 (coordinates and velocities copied to the initial configuration, ``startTime`` moved),
 which keeps memory bounded for long settling times.
+
+Solver settings (:func:`solver_settings`): a fixed step (``adaptiveStep = False``: Exudyn
+must never shrink the step silently, the coherent FFT and the reported step count rely on
+it) and modified Newton on the constant Jacobian of this linear(ised) model.  Newton stops
+at a relative residual reduction of 1e-8 or at an absolute residual below
+:func:`newton_absolute_tolerance`, set a factor 100 above the round-off floor of the
+residual (eps·K·|x_ref|: forces from stiffnesses K acting on coordinates measured from
+reference positions |x_ref|).  Exudyn's default 1e-10 N is below that floor for this
+model (≈1e-8 N), so at low excitation frequencies, where the per-step residual is tiny,
+Newton stalled at a relative error just above 1e-8 and the step was cut.  A step that
+still fails raises :class:`SimulationError` with the time and the excitation.
 """
 
 from __future__ import annotations
@@ -22,9 +33,15 @@ from ..errors import SimulationError
 from .frames import LOCAL_FROM_PAPER
 from .model import ExudynModel
 
-__all__ = ["TimeResponse", "simulate", "solver_settings", "SOLVERS"]
+__all__ = ["TimeResponse", "simulate", "solver_settings", "newton_absolute_tolerance",
+           "SOLVERS", "DEFAULT_NEWTON_ABSOLUTE_TOLERANCE", "NEWTON_RELATIVE_TOLERANCE"]
 
 SOLVERS = ("generalized_alpha", "rk44")
+NEWTON_RELATIVE_TOLERANCE = 1e-8  # residual reduction per step (Exudyn's default)
+#: absolute Newton tolerance [N] when no model is at hand (e.g. benchmarks): 100× the
+#: round-off floor for stiffnesses ≤ 1e9 N/m at ≤ 0.5 m from the origin
+DEFAULT_NEWTON_ABSOLUTE_TOLERANCE = 1e-5
+_ROUND_OFF_FACTOR = 100.0  # absolute tolerance / round-off floor of the residual
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -65,10 +82,31 @@ class TimeResponse:
         return cols
 
 
+def newton_absolute_tolerance(model: ExudynModel) -> float:
+    """Absolute Newton tolerance [N] of a model: 100 × eps × max K × max |x_ref|.
+
+    K runs over the mesh and bearing translational stiffnesses [N/m], |x_ref| over the
+    body reference positions and the mesh point [m]: the residual of a force K·(x_ref + u)
+    − K·x_ref cannot be evaluated better than ≈ eps·K·|x_ref|.
+    """
+    d, mv = model.design, model.handles.mesh_vectors
+    k_max = max(d.mesh.stiffness, d.pinion.lateral_stiffness, d.pinion.axial_stiffness,
+                d.gear.lateral_stiffness, d.gear.axial_stiffness)
+    x_ref = max(float(np.linalg.norm(mv.pinion_centroid_f)),
+                float(np.linalg.norm(mv.gear_centroid_f)),
+                float(np.linalg.norm(mv.mesh_point.position)), 1e-3)
+    return _ROUND_OFF_FACTOR * float(np.finfo(float).eps) * k_max * x_ref
+
+
 def solver_settings(*, step: float, start: float, end: float, write_period: float,
                     solver: str = "generalized_alpha", spectral_radius: float = 1.0,
+                    absolute_tolerance: float = DEFAULT_NEWTON_ABSOLUTE_TOLERANCE,
                     verbose: bool = False) -> Any:
-    """Quiet Exudyn settings (exudyn-notes.md §10): no files, no statistics."""
+    """Quiet Exudyn settings (exudyn-notes.md §10): no files, no statistics; fixed step.
+
+    ``absolute_tolerance`` is Newton's absolute residual tolerance [N] (see the module
+    docstring; :func:`simulate` passes :func:`newton_absolute_tolerance` of its model).
+    """
     if solver not in SOLVERS:
         raise SimulationError(f"solver={solver!r}: expected one of {', '.join(SOLVERS)}")
     s = exu.SimulationSettings()
@@ -76,11 +114,14 @@ def solver_settings(*, step: float, start: float, end: float, write_period: floa
     ti.startTime = start
     ti.endTime = end
     ti.numberOfSteps = max(1, int(round((end - start) / step)))
+    ti.adaptiveStep = False  # never shrink the step silently (coherent FFT, step count)
     ti.verboseMode = 1 if verbose else 0
     if solver == "generalized_alpha":
         ti.generalizedAlpha.spectralRadius = spectral_radius
         ti.generalizedAlpha.computeInitialAccelerations = True
         ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = NEWTON_RELATIVE_TOLERANCE
+        ti.newton.absoluteTolerance = absolute_tolerance
     s.solution.file.write = False
     s.solution.sensors.writePeriod = write_period
     s.show.statistics = False
@@ -89,15 +130,32 @@ def solver_settings(*, step: float, start: float, end: float, write_period: floa
     return s
 
 
+def _describe(model: ExudynModel) -> str:
+    freqs = model.excitation.frequencies_hz
+    if not freqs:
+        return f"{type(model.excitation).__name__} excitation"
+    if len(freqs) <= 3:
+        return "TE at " + ", ".join(f"{f:g}" for f in freqs) + " Hz"
+    return f"TE of {len(freqs)} lines {min(freqs):g}-{max(freqs):g} Hz"
+
+
 def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
     kind = (exu.DynamicSolverType.GeneralizedAlpha if solver == "generalized_alpha"
             else exu.DynamicSolverType.RK44)
     try:
         ok = model.mbs.SolveDynamic(settings, solverType=kind)
-    except exu.ExudynError as exc:
-        raise SimulationError(f"Exudyn time integration failed: {exc}") from None
-    if ok is False:
-        raise SimulationError("Exudyn time integration did not converge")
+        failed = ok is False
+    except (exu.ExudynError, RuntimeError):  # "SolveDynamic terminated"
+        failed = True
+    if failed:
+        ti = settings.timeIntegration
+        h = (ti.endTime - ti.startTime) / ti.numberOfSteps
+        t = model.mbs.systemData.GetTime(exu.ConfigurationType.Current)
+        raise SimulationError(
+            f"{_describe(model)}: Exudyn time integration failed at t = {t:.6g} s (fixed"
+            f" step {h:.3g} s, {solver}; Newton did not reach the relative tolerance"
+            f" {ti.newton.relativeTolerance:g} or the absolute one"
+            f" {ti.newton.absoluteTolerance:.2g} N); rerun with verbose=True / --verbose")
 
 
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,
@@ -117,6 +175,13 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         raise SimulationError(f"simulate: {end_time=}, expected > step = {step} [s]")
     if model.handles.sensors is None:
         raise SimulationError("simulate: the model was built with sensors=False")
+    if model.connector == "builtin":
+        raise SimulationError(
+            "simulate: the 'builtin' mesh connector is the benchmark speed reference only:"
+            " it omits the C_m·dε/dt force and applies ε once per step through a preStep"
+            " function, so its F_δ is not the mesh law's; use connector 'symbolic' or"
+            " 'python'")
+    abs_tol = newton_absolute_tolerance(model)
     n_settle = int(round(record_from / step))
     t_rec = n_settle * step
     n_rec = int(round((end_time - t_rec) / step))
@@ -131,7 +196,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         if n_settle > 0:
             s1 = solver_settings(step=step, start=0.0, end=t_rec, write_period=10.0 * t_rec,
                                  solver=solver, spectral_radius=spectral_radius,
-                                 verbose=verbose)
+                                 absolute_tolerance=abs_tol, verbose=verbose)
             t0 = time.perf_counter()
             _solve(model, s1, solver)
             wall += time.perf_counter() - t0
@@ -140,20 +205,27 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
             sd.SetODE2Coordinates(sd.GetODE2Coordinates(configuration=cur), configuration=ini)
             sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=cur),
                                     configuration=ini)
+        # sensors are written when t passes the last write time + writePeriod; a period a
+        # little below write_every·h keeps time round-off (and its accumulation over the
+        # writes) from skipping a sample: the first write is at t_rec, then every
+        # write_every-th step
+        n_writes = n_rec // write_every + 1
+        slack = min(0.25, max(1e-7, 0.25 / n_writes))
         s2 = solver_settings(step=step, start=t_rec, end=t_rec + n_rec * step,
-                             write_period=write_every * step, solver=solver,
-                             spectral_radius=spectral_radius, verbose=verbose)
+                             write_period=(write_every - slack) * step, solver=solver,
+                             spectral_radius=spectral_radius, absolute_tolerance=abs_tol,
+                             verbose=verbose)
         t0 = time.perf_counter()
         _solve(model, s2, solver)
         wall += time.perf_counter() - t0
     finally:
         exu.config.printToConsole = previous
     return _collect(model, step=step, steps=n_settle + n_rec, record_from=t_rec, wall=wall,
-                    solver=solver)
+                    solver=solver, write_period=write_every * step)
 
 
 def _collect(model: ExudynModel, *, step: float, steps: int, record_from: float,
-             wall: float, solver: str) -> TimeResponse:
+             wall: float, solver: str, write_period: float) -> TimeResponse:
     mbs, h = model.mbs, model.handles
     sh = h.sensors
 
@@ -164,6 +236,11 @@ def _collect(model: ExudynModel, *, step: float, steps: int, record_from: float,
     t = pc[:, 0]
     n = min(len(t), *(len(data(s)) for s in (sh.gear_coordinates, sh.engine, sh.load)))
     t = t[:n]
+    dt = np.diff(t)
+    if dt.size and np.max(np.abs(dt - write_period)) > 1e-6 * write_period:
+        raise SimulationError(
+            f"{_describe(model)}: recorded samples are {dt.min():.6g}-{dt.max():.6g} s apart,"
+            f" expected {write_period:.6g} s (the integrator changed the step)")
 
     def stack(c_e, c_p, c_l, c_g):
         return np.vstack([data(c_e)[:n, 1], data(c_p)[:n, 1:7].T,

@@ -10,9 +10,21 @@
   highest frequency (coherent sampling).
 * **Settling.** From rest, every elastic mode r carries a free transient of modal
   amplitude ≤ |η̂_r| max(1, ω/ω_r) (it cancels the steady state's displacement and
-  velocity at t = 0), decaying as exp(−ξ_r ω_r t).  The settling time is the first t at
-  which the summed transient contribution to each compared output is below
-  ``transient_tol`` times that output's steady amplitude.
+  velocity at t = 0).  The settling time is the first t at which the summed transient
+  contribution to each compared output is below ``transient_tol`` times that output's
+  steady amplitude.  The transient decays as the *integrator* damps it, not as the
+  continuous system does: the trapezoidal rule maps each modal pole s_r to
+  z_r = (1 + s_r h/2)/(1 − s_r h/2), i.e. a decay rate σ̃_r(h) = −ln|z_r|/h
+  (:func:`discrete_decay_rate`), which tends to ξ_r ω_r for ω_r h → 0 but to only
+  ≈ 4ξ_r/(ω_r h²) for ω_r h ≫ 1 (an unresolved mode is hardly damped: at
+  5 Hz with h = 3.45 ms the 3121 Hz mode loses 0.26 % per step).  Unresolved modes are
+  still exact in the steady state (the warp acts on the excitation frequency only), so
+  the step is not forced down to 1/ω_max; instead the planner tries the accuracy step
+  and successive halvings down to ω_max h ≤ 1/2 and keeps the one with the fewest
+  total steps (settling with σ̃_r(h) plus the window).
+* **Run length.** A plan whose steps exceed ``max_steps`` (default
+  :data:`DEFAULT_MAX_STEPS`) is refused before any integration, with the estimated
+  steps and wall time and what to change.
 """
 
 from __future__ import annotations
@@ -29,14 +41,24 @@ from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem
 
-__all__ = ["HarmonicPlan", "plan_harmonic", "output_log_slope", "settling_time",
-           "decay_settling_time", "DEFAULT_STEP_TOL", "DEFAULT_TRANSIENT_TOL"]
+__all__ = ["HarmonicPlan", "BroadbandPlan", "plan_harmonic", "plan_broadband",
+           "output_log_slope", "settling_time", "decay_settling_time", "discrete_decay_rate",
+           "check_run_length", "DEFAULT_STEP_TOL", "DEFAULT_TRANSIENT_TOL",
+           "DEFAULT_MAX_STEPS", "STEPS_PER_SECOND"]
 
 DEFAULT_STEP_TOL = 2e-3  # allowed Δ·slope: ≈0.2 % amplitude / 0.1° phase (acceptance 1 %/2°)
 DEFAULT_TRANSIENT_TOL = 1e-3  # residual transient / steady amplitude at the window start
 _MIN_STEPS_PER_PERIOD = 20  # never fewer, whatever the slope (resolves the waveform)
 _MIN_WINDOW_PERIODS = 20
 _MIN_WINDOW_S = 0.02
+_MIN_OMEGA_STEP = 0.5  # step search stops once ω_max·h ≤ this (decay ≈ continuous there)
+DEFAULT_MAX_STEPS = 5_000_000  # per run: ≈ 1 min of solver time at STEPS_PER_SECOND
+#: order of the measured solver speed (GA, modified Newton, sensors on; docs/exudyn.md) for
+#: the run-time estimate in messages [steps/s]
+STEPS_PER_SECOND = 1e5
+_PEAK_STEP_TOL = 0.02  # broadband: allowed warp/ξ_r at each resonance in the band
+# (measured 0.3 % at the peaks, acceptance 3 %)
+_OVERSAMPLE = 2.5  # broadband: recorded samples per period of the highest line, at least
 
 
 def _outputs(system: LinearSystem, freq: NDArray[np.float64],
@@ -77,11 +99,36 @@ def _modal_transient_bound(system: LinearSystem, modal: ModalResult,
     return out * a[None, :], zr * wr, a
 
 
-def settling_time(system: LinearSystem, freq_hz: float, *, transient_tol: float =
-                  DEFAULT_TRANSIENT_TOL, modal: ModalResult | None = None) -> float:
-    """Time [s] after which the free transient from rest is below ``transient_tol``."""
+def discrete_decay_rate(modal: ModalResult, step: float | None) -> NDArray[np.float64]:
+    """Decay rate σ̃_r = −ln|z_r|/h [1/s] of each elastic mode under GA with ρ∞ = 1.
+
+    GA with ρ∞ = 1 is the trapezoidal rule: a modal pole s_r = ω_r(−ξ_r ± √(ξ_r² − 1))
+    becomes z_r = (1 + s_r h/2)/(1 − s_r h/2); the slower of the two roots is kept.
+    ``step=None`` gives the continuous rate ξ_r ω_r.  Shape (n_modes − n_rigid,).
+    """
+    r0 = modal.n_rigid
+    w, z = modal.omega[r0:], modal.damping_ratio[r0:]
+    if step is None:
+        return z * w
+    root = np.sqrt(z.astype(complex) ** 2 - 1.0)
+    s = w[:, None] * (-z[:, None] + np.array([1.0, -1.0])[None, :] * root[:, None])
+    a, b = s.real * step / 2, s.imag * step / 2
+    # ln|z| = ½[ln|1 + sh/2|² − ln|1 − sh/2|²], with log1p for ω h ≪ 1
+    ln_z = 0.5 * (np.log1p(2 * a + a * a + b * b) - np.log1p(-2 * a + a * a + b * b))
+    return -ln_z.max(axis=1) / step
+
+
+def settling_time(system: LinearSystem, freq_hz: float, *, step: float | None = None,
+                  transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                  modal: ModalResult | None = None) -> float:
+    """Time [s] after which the free transient from rest is below ``transient_tol``.
+
+    With ``step`` [s] the modes decay at the trapezoidal rule's rate
+    (:func:`discrete_decay_rate`); without it at the continuous ξ_r ω_r.
+    """
     modal = modal or modal_analysis(system)
-    bound, sigma, _ = _modal_transient_bound(system, modal, freq_hz)
+    bound, _, _ = _modal_transient_bound(system, modal, freq_hz)
+    sigma = discrete_decay_rate(modal, step)
     steady = np.abs(_outputs(system, np.array([freq_hz]), modal)[:, 0])
     if np.any(sigma <= 0):
         raise SimulationError("settling time: an elastic mode has no damping; the transient"
@@ -101,14 +148,43 @@ def settling_time(system: LinearSystem, freq_hz: float, *, transient_tol: float 
     return hi
 
 
-def decay_settling_time(modal: ModalResult, *, transient_tol: float =
-                        DEFAULT_TRANSIENT_TOL) -> float:
-    """ln(1/tol)/min_r(ξ_r ω_r) [s]: every elastic mode decays by ``transient_tol``."""
-    r0 = modal.n_rigid
-    sigma = modal.damping_ratio[r0:] * modal.omega[r0:]
+def decay_settling_time(modal: ModalResult, *, step: float | None = None,
+                        transient_tol: float = DEFAULT_TRANSIENT_TOL) -> float:
+    """ln(1/tol)/min_r σ̃_r [s]: every elastic mode decays by ``transient_tol``.
+
+    σ̃_r is the trapezoidal rule's decay rate at ``step`` [s], or ξ_r ω_r without it.
+    """
+    sigma = discrete_decay_rate(modal, step)
     if np.any(sigma <= 0):
         raise SimulationError("settling time: an elastic mode has no damping")
     return float(math.log(1.0 / transient_tol) / sigma.min())
+
+
+def _rough_time(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.0f} h"
+    return f"{seconds / 86400:.0f} days"
+
+
+def _check_max_steps(max_steps: int) -> None:
+    if not (isinstance(max_steps, (int, np.integer)) and not isinstance(max_steps, bool)
+            and max_steps >= 1):
+        raise DesignError(f"{max_steps=}: expected a whole number >= 1 [steps]")
+
+
+def check_run_length(steps: float, *, what: str, max_steps: int = DEFAULT_MAX_STEPS,
+                     hint: str = "") -> None:
+    """Raise a one-line SimulationError when a planned run exceeds ``max_steps``."""
+    _check_max_steps(max_steps)
+    if steps > max_steps:
+        raise SimulationError(
+            f"{what}: the run needs {steps:.3g} steps (≈ {_rough_time(steps / STEPS_PER_SECOND)}"
+            f" at ~{STEPS_PER_SECOND:.0e} steps/s), more than max_steps = {max_steps:.3g}"
+            + (f"; {hint}" if hint else ""))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -141,54 +217,184 @@ class HarmonicPlan:
 def plan_harmonic(system: LinearSystem, freq_hz: float, *, step: float | None = None,
                   duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                   transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                  max_steps: int = DEFAULT_MAX_STEPS,
                   modal: ModalResult | None = None) -> HarmonicPlan:
     """Plan a harmonic TE run at ``freq_hz`` for an accurate FFT against the linear FRF.
 
-    ``step``/``duration`` override the automatic choices; a step that cannot resolve
-    the frequency or a duration too short for the transient to decay is an error.
+    ``step``/``duration`` [s] override the automatic choices; a step that cannot resolve
+    the frequency, a duration too short for the transient to decay, or a run of more than
+    ``max_steps`` steps is an error (raised here, before anything is integrated).
     """
     if not (math.isfinite(freq_hz) and freq_hz > 0):
         raise DesignError(f"harmonic run: {freq_hz=}, expected > 0 [Hz]")
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        raise DesignError(f"harmonic run: {duration=}, expected a finite number > 0 [s]")
+    _check_max_steps(max_steps)
     modal = modal or modal_analysis(system)
     notes: list[str] = []
     slope = output_log_slope(system, freq_hz, modal=modal)
     w = 2 * math.pi * freq_hz
     h_auto = math.sqrt(12.0 * step_tol / max(slope, 1.0)) / w
     h_auto = min(h_auto, 1.0 / (_MIN_STEPS_PER_PERIOD * freq_hz))
+    period = 1.0 / freq_hz
+    n_win = max(_MIN_WINDOW_PERIODS, math.ceil(_MIN_WINDOW_S / period))
+
+    def settle_for(npp: int) -> tuple[float, float]:
+        t_set = settling_time(system, freq_hz, step=period / npp,
+                              transient_tol=transient_tol, modal=modal)
+        return t_set, math.ceil(t_set / period - 1e-9) * period
+
     if step is None:
-        npp = math.ceil(1.0 / (freq_hz * h_auto))
+        # accuracy step, then halvings while the top mode is unresolved: keep the fewest
+        # total steps (the unresolved modes decay slowly, see the module docstring)
+        w_max = float(modal.omega.max())
+        npp = math.ceil(period / h_auto)
+        best = None
+        while True:
+            t_set, settle = settle_for(npp)
+            total = (round(settle / period) + n_win) * npp
+            if best is None or total < best[0]:
+                best = (total, npp, t_set, settle)
+            if w_max * period / npp <= _MIN_OMEGA_STEP or total > 4 * best[0]:
+                break
+            npp *= 2
+        _, npp, t_set, settle = best
+        if npp > math.ceil(period / h_auto):
+            notes.append(f"step {period / npp:.3g} s below the accuracy step {h_auto:.3g} s:"
+                         " fewer steps in total, as the highest modes then settle faster")
     else:
         if not (math.isfinite(step) and step > 0):
-            raise DesignError(f"harmonic run: {step=}, expected > 0 [s]")
-        npp_user = 1.0 / (freq_hz * step)
+            raise DesignError(f"harmonic run: {step=}, expected a finite number > 0 [s]")
+        npp_user = period / step
         if npp_user < _MIN_STEPS_PER_PERIOD:
             raise SimulationError(
                 f"step {step:.3g} s cannot resolve {freq_hz:g} Hz: {npp_user:.1f} steps per"
                 f" period, need >= {_MIN_STEPS_PER_PERIOD} (use step <="
                 f" {1.0 / (_MIN_STEPS_PER_PERIOD * freq_hz):.3g} s, or omit it; the automatic"
                 f" step here is {h_auto:.3g} s)")
+        check_run_length(npp_user, what=f"{freq_hz:g} Hz with step {step:.3g} s",
+                         max_steps=max_steps, hint="use a larger --step or omit it")
         npp = math.ceil(npp_user - 1e-9)
         if abs(npp - npp_user) > 1e-9:
-            notes.append(f"step rounded from {step:.6g} s to {1 / (freq_hz * npp):.6g} s for"
+            notes.append(f"step rounded from {step:.6g} s to {period / npp:.6g} s for"
                          " a whole number of steps per period")
         if step > 1.5 * h_auto:
             err = 100 * (w * step) ** 2 / 12 * slope
             notes.append(f"step {step:.3g} s is above the accuracy step {h_auto:.3g} s;"
                          f" expected FRF deviation ≈ {err:.2g} %")
-    h = 1.0 / (freq_hz * npp)
-    period = 1.0 / freq_hz
-    n_win = max(_MIN_WINDOW_PERIODS, math.ceil(_MIN_WINDOW_S / period))
-    t_set = settling_time(system, freq_hz, transient_tol=transient_tol, modal=modal)
-    settle = math.ceil(t_set / period - 1e-9) * period
+        t_set, settle = settle_for(npp)
+    h = period / npp
     if duration is not None:
         need = settle + n_win * period
         if duration < need - 1e-12:
             raise SimulationError(
                 f"duration {duration:g} s is too short for {freq_hz:g} Hz: the transient needs"
                 f" {t_set:.3g} s to decay to {transient_tol:g} of the steady amplitude (modal"
-                f" damping) plus a {n_win}-period window; use >= {need:.3g} s or omit it")
+                f" damping at step {h:.3g} s) plus a {n_win}-period window; use >= {need:.3g}"
+                " s or omit it")
         n_win = int(math.floor((duration - settle) / period + 1e-9))
+    steps = (round(settle / period) + n_win) * npp
+    f_max = float(modal.frequencies_hz.max())
+    if duration is not None:
+        change = "use a shorter --duration or omit it"
+    elif step is not None:
+        change = "use a larger --step or omit it"
+    elif freq_hz > f_max:
+        change = (f"{freq_hz:g} Hz is {freq_hz / f_max:.3g} x the highest natural frequency"
+                  f" ({f_max:.1f} Hz) and needs >= {_MIN_STEPS_PER_PERIOD} steps per period;"
+                  " choose a lower frequency")
+    else:
+        change = (f"(settling {settle:.3g} s plus a {n_win}-period window at the accuracy"
+                  f" step {h:.3g} s) raise --max-steps")
+    check_run_length(steps, what=f"{freq_hz:g} Hz", max_steps=max_steps,
+                     hint=change if change.startswith("(") else f"{change}, or raise"
+                     " --max-steps")
     return HarmonicPlan(freq_hz=freq_hz, step=h, steps_per_period=npp, settle_s=settle,
                         window_periods=n_win, window_s=n_win * period,
                         duration_s=settle + n_win * period, log_slope=slope,
                         step_tol=step_tol, transient_tol=transient_tol, notes=tuple(notes))
+
+
+@dataclass(frozen=True, kw_only=True)
+class BroadbandPlan:
+    """Step, settling and recording of one periodic multi-sine run (before any signal)."""
+
+    band_hz: tuple[float, float]  # requested band [Hz]
+    resolution_hz: float  # line spacing [Hz] = 1/period
+    n_lines: int
+    top_line_hz: float  # highest line [Hz]
+    step: float  # [s], period/steps_per_period
+    steps_per_period: int
+    write_every: int  # record every write_every-th step
+    settle_s: float  # [s], whole periods
+    periods: int  # recorded periods
+    transient_tol: float
+
+    @property
+    def period_s(self) -> float:
+        return 1.0 / self.resolution_hz
+
+    @property
+    def steps(self) -> int:
+        return int(round(self.settle_s * self.resolution_hz)) * self.steps_per_period \
+            + self.periods * self.steps_per_period
+
+
+def plan_broadband(modal: ModalResult, band_hz: tuple[float, float], *,
+                   resolution_hz: float = 1.0, periods: int = 2, step: float | None = None,
+                   transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                   max_steps: int = DEFAULT_MAX_STEPS) -> BroadbandPlan:
+    """Plan a multi-sine run on the lines k·resolution in ``band_hz`` [Hz].
+
+    Step: the warp (ωh)²/12 ≤ tol·ξ_r at each elastic mode inside the band, and ≥ 20
+    steps per period of the top line.  Settling: every elastic mode decays by
+    ``transient_tol`` at the trapezoidal rule's rate for that step, rounded up to whole
+    periods.  A run above ``max_steps`` is refused here, before the signal is built.
+    """
+    lo, hi = (float(x) for x in band_hz)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz, expected 0 < FMIN < FMAX")
+    if not (isinstance(resolution_hz, (int, float)) and math.isfinite(resolution_hz)
+            and resolution_hz > 0):
+        raise DesignError(f"broadband run: {resolution_hz=}, expected a finite number > 0"
+                          " [Hz]")
+    if not (isinstance(periods, int) and periods >= 1):
+        raise DesignError(f"broadband run: {periods=}, expected a whole number >= 1")
+    _check_max_steps(max_steps)
+    k_lo, k_hi = math.ceil(lo / resolution_hz), math.floor(hi / resolution_hz)
+    n_lines = k_hi - k_lo + 1
+    if n_lines < 2:
+        raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz holds < 2 lines at"
+                          f" {resolution_hz:g} Hz")
+    f_top = k_hi * resolution_hz
+    h_max = 1.0 / (_MIN_STEPS_PER_PERIOD * f_top)
+    r0 = modal.n_rigid
+    w_r, z_r = modal.omega[r0:], modal.damping_ratio[r0:]
+    inside = w_r <= 2 * math.pi * hi * 1.05
+    h_auto = float(np.min(np.sqrt(12 * _PEAK_STEP_TOL * z_r[inside]) / w_r[inside])) \
+        if inside.any() else h_max
+    h_auto = min(h_auto, h_max)
+    if step is not None and not (math.isfinite(step) and step > 0):
+        raise DesignError(f"broadband run: {step=}, expected a finite number > 0 [s]")
+    h_try = h_auto if step is None else step
+    if h_try > h_max:
+        raise SimulationError(f"step {h_try:.3g} s cannot resolve the {f_top:g} Hz line (need"
+                              f" <= {h_max:.3g} s)")
+    period = 1.0 / resolution_hz
+    what = f"broadband {lo:g}-{hi:g} Hz at {resolution_hz:g} Hz resolution"
+    hint = ("use a coarser --resolution-hz (the period is 1/resolution), a narrower band"
+            + (", a larger --step" if step is not None else "") + ", or raise --max-steps")
+    check_run_length(periods * period / h_try, what=what, max_steps=max_steps, hint=hint)
+    n_per = math.ceil(period / h_try - 1e-9)
+    h = period / n_per
+    every = max(1, int(math.floor(1.0 / (2 * _OVERSAMPLE * f_top * h))))
+    while n_per % every:
+        every -= 1
+    t_dec = decay_settling_time(modal, step=h, transient_tol=transient_tol)
+    settle = math.ceil(t_dec / period - 1e-9) * period
+    plan = BroadbandPlan(band_hz=(lo, hi), resolution_hz=float(resolution_hz),
+                         n_lines=n_lines, top_line_hz=f_top, step=h, steps_per_period=n_per,
+                         write_every=every, settle_s=settle, periods=periods,
+                         transient_tol=transient_tol)
+    check_run_length(plan.steps, what=what, max_steps=max_steps, hint=hint)
+    return plan

@@ -26,7 +26,7 @@ def time_domain_section(out_dir: Path) -> str:
     from ..mbs.harmonic import run_harmonic_study
     from ..mesh.force_law import HarmonicTE
     from ..plotting.time_domain import plot_eigen_comparison
-    from ..post.outputs import write_harmonic_outputs
+    from .time_domain_outputs import write_harmonic_outputs
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

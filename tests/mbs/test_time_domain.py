@@ -7,6 +7,7 @@ Acceptance of issue 3: |F_δ| within 1 %, phase within 2°.
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.exudyn
@@ -57,11 +58,137 @@ def test_python_connector_same_result(capsys):
     (["--te-harmonic", "206.3", "--duration", "0.05"], "too short"),
     (["--te-harmonic", "abc"], "comma-separated"),
     (["--te-broadband", "400:100"], "FMIN < FMAX"),
+    (["--te-harmonic", "800", "--duration", "nan"], "expected a finite number > 0"),
+    (["--te-harmonic", "800", "--duration", "inf"], "expected a finite number > 0"),
+    (["--te-harmonic", "800", "--max-steps", "0"], "whole number >= 1"),
+    (["--te-harmonic", "1e6"], "more than max_steps = 5e+06"),
+    (["--te-harmonic", "800", "--step", "1e-9"], "more than max_steps"),
+    (["--te-broadband", "50:4000", "--resolution-hz", "0.001"], "more than max_steps"),
+    (["--te-broadband", "50:4000", "--resolution-hz", "nan"], "expected a finite number > 0"),
+    (["--te-harmonic", "800", "--max-steps", "1e3"], "more than max_steps = 1e+03"),
 ])
-def test_bad_input_clear_message(argv, message, capsys):
+def test_bad_input_clear_message(argv, message, capsys, monkeypatch):
+    _forbid_integration(monkeypatch)  # review 2, 3: refused before anything is computed
     assert main(["simulate", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1  # one line, no traceback
+
+
+def _forbid_integration(monkeypatch):
+    import hypoid_exu.mbs.broadband as bb
+    import hypoid_exu.mbs.harmonic as hm
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the run was started (model built / signal generated)")
+
+    for mod, name in ((hm, "build_model"), (hm, "simulate"), (bb, "build_model"),
+                      (bb, "simulate"), (bb, "multisine_te")):
+        monkeypatch.setattr(mod, name, refuse)
+
+
+def test_bad_out_fails_before_any_run(tmp_path, capsys, monkeypatch):
+    """Review 3: the output folder is prepared before the (minutes-long) runs."""
+    _forbid_integration(monkeypatch)
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    assert main(["simulate", "--te-harmonic", "800", "--out", str(blocker)]) == 2
+    assert "not a folder" in capsys.readouterr().err
+
+
+def test_outputs_all_or_nothing(tmp_path, monkeypatch):
+    """A failure while writing (here: the second figure) leaves no partial file set."""
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.linear import build_linear_system
+    from hypoid_exu.mbs.harmonic import run_harmonic_study
+    from hypoid_exu.plotting import time_domain
+    from hypoid_exu.report.time_domain_outputs import write_harmonic_outputs
+
+    design = load_preset("cheng-lim-2001")
+    study = run_harmonic_study(design, [50.0, 100.0], amplitude=1e-6)
+    calls = []
+
+    def plot_then_fail(**kwargs):
+        calls.append(kwargs["path"])
+        if len(calls) == 2:
+            raise OSError("disk full")
+        kwargs["path"].write_bytes(b"png")
+
+    monkeypatch.setattr(time_domain, "plot_harmonic_run", plot_then_fail)
+    (tmp_path / "keep.txt").write_text("old")
+    with pytest.raises(OSError, match="disk full"):
+        write_harmonic_outputs(study, build_linear_system(design), tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]
+
+
+@pytest.mark.parametrize("freq", REF["low_frequencies_hz"]["values"])
+def test_low_frequency_matches_frf(freq):
+    """Review 1: below ~130 Hz every run failed (step silently shrunk by Exudyn; modes
+    unresolved by the step never settled).  |F_δ| within 1 % / 2° of the linear FRF
+    (acceptance of issue 3; measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.mbs.harmonic import run_harmonic
+
+    run = run_harmonic(load_preset("cheng-lim-2001"), freq, amplitude=1e-6)
+    c = run.comparison.mesh_force
+    assert abs(c.relative_error) < 0.01 and abs(c.phase_error_deg) < 2.0
+    # the reported step and step count are the integrated ones: fixed step, no cuts
+    assert run.response.step == run.plan.step and run.response.steps == run.plan.steps
+    dt = np.diff(run.response.time)
+    np.testing.assert_allclose(dt, run.plan.step, rtol=1e-6)
+
+
+@pytest.mark.slow
+def test_quasi_static_frequency():
+    """0.01 Hz: the TE is taken up by the rigid driveline rotation, |F_δ| = 5.9e-8 N per
+    µm; still within 1 % (measured 1.3e-5), the residual is round-off (measured 0.9 %)."""
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.mbs.harmonic import run_harmonic
+
+    c = run_harmonic(load_preset("cheng-lim-2001"), 0.01, amplitude=1e-6).comparison
+    assert abs(c.mesh_force.relative_error) < 0.01 and abs(c.mesh_force.phase_error_deg) < 2
+
+
+def test_fixed_step_solver_settings():
+    from hypoid_exu.mbs.simulate import solver_settings
+
+    ti = solver_settings(step=1e-4, start=0.0, end=1.0, write_period=1e-4).timeIntegration
+    assert ti.adaptiveStep is False and ti.numberOfSteps == 10000
+    assert ti.newton.useModifiedNewton and ti.newton.relativeTolerance == 1e-8
+
+
+def test_newton_failure_is_reported_with_time(monkeypatch):
+    """With Exudyn's default 1e-10 N absolute tolerance Newton stalls at 50 Hz (review:
+    relative error 1.46e-8 at the round-off floor); the fixed-step solver must then stop
+    with a SimulationError naming the excitation and the time, not shrink the step."""
+    import importlib
+
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.errors import SimulationError
+    from hypoid_exu.mbs import build_model
+    from hypoid_exu.mesh.force_law import HarmonicTE
+
+    sim = importlib.import_module("hypoid_exu.mbs.simulate")  # the module, not the function
+    model = build_model(load_preset("cheng-lim-2001"),
+                        excitation=HarmonicTE(frequencies=(50.0,), amplitudes=(1e-6,)))
+    assert sim.newton_absolute_tolerance(model) > 1e-8  # above the floor (≈1e-9 N)
+    monkeypatch.setattr(sim, "newton_absolute_tolerance", lambda model: 1e-10)
+    with pytest.raises(SimulationError, match=r"TE at 50 Hz: Exudyn time integration failed"
+                       r" at t = \d"):
+        sim.simulate(model, step=1.0 / (50 * 59), end_time=3.0, record_from=2.9)
+
+
+def test_builtin_connector_refused():
+    """Review 4: the speed-reference connector has no C_m ε̇ term and a preStep ε; its
+    F_δ would be misreported, so simulate refuses it."""
+    from hypoid_exu.design import load_preset
+    from hypoid_exu.errors import SimulationError
+    from hypoid_exu.mbs import build_model, simulate
+    from hypoid_exu.mesh.force_law import HarmonicTE
+
+    model = build_model(load_preset("cheng-lim-2001"), connector="builtin",
+                        excitation=HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,)))
+    with pytest.raises(SimulationError, match="speed reference"):
+        simulate(model, step=1e-5, end_time=1e-3)
 
 
 def test_modal_damping_design_refused(tmp_path, capsys):
@@ -91,6 +218,8 @@ def test_harmonic_critical_and_between_frequencies():
     rel, ph = study.max_errors()
     # regression on this implementation's accuracy (measured 2.0e-3 / 0.14°)
     assert rel < 5e-3 and ph < 0.5
+    between = REF["between_peak_frequencies_hz"]["values"]
+    assert len(between) == 5 and min(between) > REF["critical_frequencies_hz"]["values"][0]
 
 
 @pytest.mark.slow

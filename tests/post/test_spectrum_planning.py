@@ -4,16 +4,29 @@ References are closed forms: synthetic sinusoids, a synthesized periodic respons
 a known transfer function, and the trapezoidal-rule frequency warp.
 """
 
+import ast
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hypoid_exu.errors import DesignError, SimulationError
-from hypoid_exu.linear import build_linear_system, modal_analysis
+from hypoid_exu.linear import build_linear_system, frequency_response, modal_analysis
 from hypoid_exu.post import amplitude_spectrum, harmonic_phasor, plan_harmonic, steady_residual
 from hypoid_exu.post.frf_estimate import estimate_frf, peak_comparison
-from hypoid_exu.post.planning import decay_settling_time, output_log_slope, settling_time
+from hypoid_exu.post.planning import (
+    DEFAULT_MAX_STEPS,
+    check_run_length,
+    decay_settling_time,
+    discrete_decay_rate,
+    output_log_slope,
+    plan_broadband,
+    settling_time,
+)
+
+REF = json.loads((Path(__file__).parents[1] / "data" / "exudyn_reference.json").read_text())
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +62,12 @@ def test_hann_spectrum_amplitude():
 def test_plan_validation(system):
     with pytest.raises(DesignError):
         plan_harmonic(system, -5.0)
+    for bad in (math.nan, math.inf, -1.0, 0.0):  # review: nan -> ValueError, inf -> Overflow
+        with pytest.raises(DesignError, match="duration"):
+            plan_harmonic(system, 800.0, duration=bad)
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(DesignError, match="max_steps"):
+            plan_harmonic(system, 800.0, max_steps=bad)
     with pytest.raises(SimulationError, match="cannot resolve"):
         plan_harmonic(system, 1419.7, step=1e-4)
     with pytest.raises(SimulationError, match="too short"):
@@ -96,3 +115,106 @@ def test_h1_recovers_known_transfer():
     assert est.n_segments == 3 and np.all(est.coherence > 1 - 1e-9)
     pk = peak_comparison(est, h, np.array([150.0]))
     assert abs(pk[0]["relative_error"]) < 1e-9
+
+
+def test_discrete_decay_rate_closed_form_and_limits(system):
+    """Trapezoidal rule (GA, rho_inf = 1): |z| = |(1 + sh/2)/(1 - sh/2)| per mode."""
+    modal = modal_analysis(system)
+    cont = discrete_decay_rate(modal, None)
+    np.testing.assert_allclose(cont, modal.damping_ratio[1:] * modal.omega[1:], rtol=0)
+    # ω h -> 0: the continuous rate (relative deviation O((ωh)²))
+    np.testing.assert_allclose(discrete_decay_rate(modal, 1e-9), cont, rtol=1e-9)
+    # the review's number: 5 Hz, h = 1/(5·58) s, top mode (3121 Hz) |z| = 0.9974 per step
+    h = 1.0 / (5.0 * 58)
+    w, z = modal.omega[-1], modal.damping_ratio[-1]
+    s_pole = w * (-z + 1j * math.sqrt(1 - z * z))
+    z_abs = abs((1 + s_pole * h / 2) / (1 - s_pole * h / 2))
+    assert z_abs == pytest.approx(0.99741, abs=1e-5)
+    assert math.exp(-discrete_decay_rate(modal, h)[-1] * h) == pytest.approx(z_abs, rel=1e-12)
+    # the integrator never damps faster than the continuous system (ρ∞ = 1)
+    for h in np.geomspace(1e-7, 1.0, 15):
+        assert np.all(discrete_decay_rate(modal, h) <= cont * (1 + 1e-9))
+
+
+def test_low_frequency_plan_uses_discrete_decay(system):
+    """Review 1b: at 5 Hz the accuracy step leaves the 3121 Hz mode unresolved; the plan
+    must wait for the integrator's (slow) decay, not the continuous one."""
+    modal = modal_analysis(system)
+    for f in (0.01, 5.0, 20.0):
+        p = plan_harmonic(system, f, modal=modal)
+        bound_t = settling_time(system, f, step=p.step, modal=modal)
+        assert p.settle_s >= bound_t - 1e-12  # waits for the discrete decay at its step
+        assert p.steps <= DEFAULT_MAX_STEPS
+    h_acc = 1.0 / (5.0 * 58)  # the accuracy step at 5 Hz (review: 3.45 ms)
+    # continuous settling (3.8 s) would be far too short at that step (9.2 s in the review)
+    assert settling_time(system, 5.0, step=h_acc, modal=modal) > 2 * settling_time(
+        system, 5.0, modal=modal)
+    # the review's figure: the 3121 Hz mode alone needs 9.2 s to decay by 1e-3 at that step
+    assert math.log(1e3) / discrete_decay_rate(modal, h_acc)[-1] == pytest.approx(9.2, rel=0.01)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"freq_hz": 1e6}, "320 x the highest natural frequency"),
+    ({"freq_hz": 800.0, "step": 1e-9}, "larger --step"),
+    ({"freq_hz": 800.0, "duration": 1e3}, "shorter --duration"),
+    ({"freq_hz": 800.0, "max_steps": 1000}, "raise --max-steps"),
+])
+def test_plan_refuses_long_harmonic_runs(system, kwargs, message):
+    """Review 2: a run above max_steps is refused at planning time (no integration)."""
+    with pytest.raises(SimulationError, match="more than max_steps") as info:
+        plan_harmonic(system, **kwargs)
+    assert message in str(info.value) and "\n" not in str(info.value)
+
+
+def test_plan_refuses_long_broadband_runs(system):
+    modal = modal_analysis(system)
+    with pytest.raises(SimulationError, match="coarser --resolution-hz") as info:
+        plan_broadband(modal, (50.0, 4000.0), resolution_hz=0.001)
+    assert "3.8e+08 steps" in str(info.value).replace("3.82e+08", "3.8e+08")
+    for bad in (math.nan, math.inf, 0.0, -1.0):
+        with pytest.raises(DesignError, match="resolution_hz"):
+            plan_broadband(modal, (50.0, 4000.0), resolution_hz=bad)
+    p = plan_broadband(modal, (50.0, 4000.0))
+    # the shipped default run (docs/exudyn.md: 763972 steps of 5.2e-6 s)
+    assert p.steps < DEFAULT_MAX_STEPS and p.step == pytest.approx(5.2e-6, rel=0.05)
+    assert p.steps_per_period % p.write_every == 0 and p.n_lines == 3951
+
+
+def test_check_run_length_message():
+    check_run_length(10, what="x", max_steps=10)
+    with pytest.raises(SimulationError, match=r"x: the run needs 1.2e\+07 steps \(≈ 2 min"):
+        check_run_length(1.2e7, what="x", max_steps=5_000_000, hint="do y")
+
+
+def test_between_peak_frequencies_lie_between_peaks(system):
+    """Review 6: every 'between the peaks' frequency lies strictly between two adjacent
+    local maxima of the linear |F_δ/ε| (none below the first peak)."""
+    f = np.linspace(100.0, 4000.0, 20_000)  # 0.2 Hz, peaks ≥ 20 Hz apart
+    a = np.abs(frequency_response(system, f).mesh_force_per_te)
+    peaks = f[1:-1][(a[1:-1] > a[:-2]) & (a[1:-1] > a[2:])]
+    between = REF["between_peak_frequencies_hz"]["values"]
+    assert len(between) == 5
+    for fb in between:
+        i = np.searchsorted(peaks, fb)
+        assert 0 < i < len(peaks), fb  # above the first peak, below the last
+        assert peaks[i - 1] * 1.02 < fb < peaks[i] / 1.02, fb  # clear of both peaks
+    assert all(fl < peaks[0] for fl in REF["low_frequencies_hz"]["values"])
+
+
+def test_post_does_not_import_downstream_stages():
+    """Review 5 / style: post -> studies -> plotting, report, cli; post imports none."""
+    post = Path(__file__).parents[2] / "hypoid_exu" / "post"
+    downstream = {"studies", "plotting", "report", "cli", "mbs"}
+    for path in post.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                mod = node.module or ""
+                parts = mod.split(".")
+                stage = (parts[1] if node.level == 0 and parts[0] == "hypoid_exu"
+                         and len(parts) > 1 else parts[0] if node.level == 2 else None)
+                assert stage not in downstream, f"{path.name} imports {mod}"
+            elif isinstance(node, ast.Import):
+                for alias in node.names:
+                    parts = alias.name.split(".")
+                    assert not (parts[0] == "hypoid_exu" and len(parts) > 1
+                                and parts[1] in downstream), f"{path.name}: {alias.name}"

@@ -1,11 +1,20 @@
 """Files of a time-domain run: CSV time histories and summaries, PNG figures, JSON.
 
-Every file is written completely or not at all (temporary file, then rename).
+The set of files is written all-or-nothing: everything goes into a hidden staging
+folder inside ``out`` first and is moved into ``out`` (one rename per file) only once
+every file has been written; on any error the staging folder is removed and ``out``
+keeps its previous content.  (The numbers come from :mod:`hypoid_exu.post`; this module
+only writes them.)
 """
 
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -13,21 +22,34 @@ import numpy as np
 
 from ..linear.frf import frequency_response
 from ..linear.system import LinearSystem
-from .spectrum import amplitude_spectrum
+from ..post.spectrum import amplitude_spectrum
+from .tables import write_csv, write_text_atomic
 
-__all__ = ["write_harmonic_outputs", "write_broadband_outputs", "write_json"]
+__all__ = ["write_harmonic_outputs", "write_broadband_outputs", "write_json",
+           "staged_outputs"]
 
 
 def _write_csv(path: Path, columns: dict[str, Any]) -> None:
-    from ..report.tables import write_csv
-
     write_csv(path, columns)
 
 
 def write_json(path: Path, obj: Any) -> None:
-    from ..cli.common import atomic_write_text
+    """One JSON file, written completely or not at all."""
+    write_text_atomic(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
 
-    atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+
+@contextmanager
+def staged_outputs(out: Path) -> Iterator[Path]:
+    """Yield a staging folder inside ``out``; move its files into ``out`` on success."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(dir=out, prefix=".staging-"))
+    try:
+        yield stage
+        for f in sorted(stage.iterdir()):
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _tag(freq_hz: float) -> str:
@@ -37,7 +59,21 @@ def _tag(freq_hz: float) -> str:
 def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
                            plots: bool = True) -> list[str]:
     """Per frequency: ``simulate_<f>Hz.csv`` (window time history) and ``.png``; plus
-    ``simulate_summary.csv`` and ``simulate.json``.  Returns the file names."""
+    ``simulate_summary.csv`` and ``simulate.json`` (all or none).  Returns the names."""
+    with staged_outputs(out) as stage:
+        return _write_harmonic(study, system, stage, plots=plots)
+
+
+def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
+                            plots: bool = True) -> list[str]:
+    """``simulate_broadband.csv`` (H1 vs modal FRF per line), ``.png`` and ``.json``
+    (all or none).  Returns the names."""
+    with staged_outputs(out) as stage:
+        return _write_broadband(run, design_name, stage, plots=plots)
+
+
+def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
+                    plots: bool) -> list[str]:
     files: list[str] = []
     fmax = max(r.comparison.freq_hz for r in study.runs)
     fgrid = np.linspace(10.0, max(4000.0, 1.3 * fmax), 3000)
@@ -83,9 +119,7 @@ def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
     return files
 
 
-def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
-                            plots: bool = True) -> list[str]:
-    """``simulate_broadband.csv`` (H1 vs modal FRF per line), ``.png`` and ``.json``."""
+def _write_broadband(run: Any, design_name: str, out: Path, *, plots: bool) -> list[str]:
     est = run.estimate
     _write_csv(out / "simulate_broadband.csv", {
         "freq_hz": est.freq_hz,
