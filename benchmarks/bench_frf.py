@@ -61,13 +61,15 @@ def main() -> None:
     freq = np.linspace(10.0, 5000.0, N_FREQ)
     t_ours, tm = best_of(lambda: transfer_matrices(system, freq), repeat=7)
     t_loop, ref = best_of(lambda: loop_reference(system, freq), repeat=3)
-    # same numbers: compare G(1), R(12), G_b(2) at every frequency
-    g1 = np.stack([r[0] for r in ref], axis=-1)
-    r12 = np.stack([r[2] for r in ref], axis=-1)
-    gb2 = np.stack([r[9] for r in ref], axis=-1)
-    err = max(np.abs(tm.g[0] - g1).max() / np.abs(g1).max(),
-              np.abs(tm.r[0][1] - r12).max() / np.abs(r12).max(),
-              np.abs(tm.gb[1] - gb2).max() / np.abs(gb2).max())
+    # same numbers: all 12 matrices at every frequency; the loop's order per body l is
+    # G(l), R(l1), R(l2), G_b(l), R_b(l1), R_b(l2)
+    ours = []
+    for l_ in range(2):
+        ours += [tm.g[l_], tm.r[l_][0], tm.r[l_][1], tm.gb[l_], tm.rb[l_][0], tm.rb[l_][1]]
+    err = 0.0
+    for k, mat in enumerate(ours):
+        loop = np.stack([r[k] for r in ref], axis=-1)
+        err = max(err, float(np.abs(mat - loop).max() / np.abs(loop).max()))
     print(f"frequencies: {N_FREQ}")
     print(f"vectorised (modal sum + batched products): {t_ours:.3f} s")
     print(f"per-frequency numpy.linalg.solve loop:    {t_loop:.3f} s")

@@ -27,12 +27,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+MAX_POINTS = 50_000  #: frequencies per run; ~30 kB of working memory each
+
+
 def frequency_grid(fmin: float, fmax: float, points: int) -> np.ndarray:
     """Linear grid [Hz]; validated."""
     if not (np.isfinite(fmin) and np.isfinite(fmax) and 0 < fmin < fmax):
         raise DesignError(f"--fmin {fmin} --fmax {fmax}: expected 0 < fmin < fmax [Hz]")
-    if points < 2:
-        raise DesignError(f"--points {points}: expected at least 2")
+    if not 2 <= points <= MAX_POINTS:
+        raise DesignError(f"--points {points}: expected 2 to {MAX_POINTS} (memory grows as"
+                          " 14x14 complex matrices per frequency)")
     return np.linspace(fmin, fmax, points)
 
 
@@ -40,9 +44,9 @@ def write_frf_outputs(design, freq, out, *, simple_mesh=False, plots=True) -> di
     """Compute every figure set, write CSV (and PNG); return a summary of F_δ peaks."""
     from scipy.signal import find_peaks
 
-    system = build_linear_system(design, simple_mesh=simple_mesh, scaled=True)
+    system = build_linear_system(design, simple_mesh=simple_mesh)
     sets = paper_frf_curves(design, freq, system=system)
-    markers = [TABLE4[r][1] for r in TABLE4] if has_paper_reference(design.name) else []
+    markers = [TABLE4[r][1] for r in TABLE4] if has_paper_reference(design) else []
     files = []
     for key, fc in sets.items():
         write_csv(out / f"{key}.csv", curves_to_columns(fc.freq_hz, fc.curves))
@@ -53,14 +57,19 @@ def write_frf_outputs(design, freq, out, *, simple_mesh=False, plots=True) -> di
             plot_frf_curves(fc.freq_hz, fc.curves, title=f"{design.name}: {fc.title}",
                             ylabel=fc.ylabel, path=out / f"{key}.png", markers=markers)
             files.append(f"{key}.png")
-    fd = np.abs(sets["mesh_force_per_um_te"].curves["F_delta"])
+    curves = sets["mesh_force_per_um_te"].curves
+    fd = np.abs(curves["F_delta"])
+    fb = np.abs(curves["pinion axial bearing force F_b,y1"])
     peaks, _ = find_peaks(fd)
+    peaks_b, _ = find_peaks(fb)
     modal = modal_analysis(system)
     return {
         "design": design.name,
         "files": files,
         "mesh_force_peaks_hz": [float(freq[i]) for i in peaks],
         "mesh_force_peaks_N_per_um": [float(fd[i]) for i in peaks],
+        "pinion_axial_bearing_force_peaks_hz": [float(freq[i]) for i in peaks_b],
+        "pinion_axial_bearing_force_peaks_N_per_um": [float(fb[i]) for i in peaks_b],
         "natural_frequencies_hz": [float(f) for f in modal.frequencies_hz],
     }
 

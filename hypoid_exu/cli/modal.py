@@ -46,5 +46,5 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
     else:
-        print(format_table(result, has_paper_reference(design.name) and not args.simple_mesh))
+        print(format_table(result, has_paper_reference(design) and not args.simple_mesh))
     return 0

@@ -41,7 +41,7 @@ def parse_modes(text: str, modal) -> list[int]:
     if not modes or bad:
         raise DesignError(f"--modes {text!r}: expected elastic mode numbers "
                           f"{modal.n_rigid + 1}..{n}")
-    return modes
+    return sorted(set(modes))
 
 
 def write_modes_outputs(design, out, modes_text: str = "critical") -> list[int]:
@@ -50,7 +50,7 @@ def write_modes_outputs(design, out, modes_text: str = "critical") -> list[int]:
     system = build_linear_system(design)
     modal = modal_analysis(system)
     modes = parse_modes(modes_text, modal)
-    paper = {r: v[1] for r, v in TABLE4.items()} if has_paper_reference(design.name) else None
+    paper = {r: v[1] for r, v in TABLE4.items()} if has_paper_reference(design) else None
     plot_strain_energy(modal, modes, out / "fig5_strain_energy.png", paper_freq=paper)
     plot_mode_shapes(system, modal, modes, out / "fig4_mode_shapes.png")
     cols = {"mode": np.arange(1, len(modal.omega) + 1), "freq_hz": modal.frequencies_hz,

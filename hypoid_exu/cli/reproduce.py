@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..report.reproduce import reproduce
+from .common import prepare_out_dir
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,6 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    prepare_out_dir(args.out)  # a bad folder fails before the stages run
     report = reproduce(args.out)
     print(f"wrote {report} and its figures")
     return 0

@@ -78,8 +78,9 @@ def run_study(design, which: str, freq, angles=(41.0, 46.0, 51.0)) -> SweepResul
 def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     freq = frequency_grid(args.fmin, args.fmax, args.points)
-    result = run_study(design, args.which, freq, parse_angles(args.angles))
-    out = prepare_out_dir(args.out)
+    angles = parse_angles(args.angles)
+    out = prepare_out_dir(args.out)  # before computing: a bad folder fails at once
+    result = run_study(design, args.which, freq, angles)
     files = write_sweep_outputs(result, out)
     if args.json:
         print_json({**result.to_dict(), "files": files})

@@ -24,6 +24,7 @@ from .modal import ModalResult, modal_analysis
 from .system import LinearSystem
 
 __all__ = [
+    "kinematic_te_motion",
     "FRFResult",
     "TransferMatrices",
     "dynamic_compliance",
@@ -187,26 +188,49 @@ class FRFResult:
         }
 
 
+def kinematic_te_motion(system: LinearSystem) -> NDArray[np.float64]:
+    """q_k per unit TE: the strain-free motion that takes up ε (vᵀq_k = −1, K_b q_k = 0).
+
+    The pinion chain (w_E and w_y1 together) turns against the gear chain; if the mesh
+    normal has no torque arm about the pinion axis the gear chain turns instead.  Any
+    other choice differs by the rigid-body mode, which K and C do not see.
+    """
+    e = np.zeros(system.n_dof)
+    arm1 = abs(system.mesh.h1[4]) / max(system.mesh.radii1[1], 1e-30)
+    idx = (0, 5) if arm1 > 1e-6 else (7, 12)
+    e[list(idx)] = 1.0
+    if system.is_scaled:
+        e = system.scaling * e  # q_s = S q
+    return -e / (system.v @ e)
+
+
 def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "modal",
                        modal: ModalResult | None = None) -> FRFResult:
     """F_δ/ε, δ_d/ε, the response and the bearing forces per unit TE (eq. 31).
 
-    F_δ/ε = D_m [1 − D_m vᵀH v], D_m = K_m + iωC_m; δ_d/ε = −D_m vᵀH v.
+    The TE is a kinematic offset: with q_k the strain-free motion that takes it up
+    (:func:`kinematic_te_motion`), the excitation is F_int = (K + iωC) q_k and the
+    damping acts on the elastic deformation q − q_k only.  For stiffness-proportional
+    damping this is the spec's −D_m ε v, so F_δ/ε = D_m [1 − D_m vᵀH v] and
+    δ_d/ε = −D_m vᵀH v (eq. 31), D_m = K_m + iωC_m.  With modal damping (C_m = 0) it
+    keeps F_δ → 0 as ω² for ω → 0, instead of the O(ω) floor that −K_m ε v alone
+    leaves when C is not proportional to the mesh stiffness.
     """
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f
     h = dynamic_compliance(system, f, method=method, modal=modal)
     v = system.v
     d_m = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
-    hv = np.einsum("ijf,j->if", h, v)
-    vhv = v @ hv
-    q = -d_m[None, :] * hv  # Q/ε, F_int = −D_m ε v
+    qk = kinematic_te_motion(system)
+    f_int = (system.stiffness @ qk)[:, None] + 1j * omega[None, :] * (system.damping @ qk)[:, None]
+    q = np.einsum("ijf,jf->if", h, f_int)  # Q/ε (elastic part)
+    dte = v @ q
     d_b = _element_damping(system, omega, system.support_stiffness_matrix)
     fb = -np.einsum("ijf,jf->if", d_b, q)
     return FRFResult(
         freq_hz=f,
-        mesh_force_per_te=d_m * (1.0 - d_m * vhv),
-        dte_per_te=-d_m * vhv,
+        mesh_force_per_te=d_m * (1.0 + dte),
+        dte_per_te=dte,
         response_per_te=q,
         bearing_force_per_te=fb,
         compliance=h,

@@ -16,6 +16,9 @@ from .system import ENERGY_GROUPS, LinearSystem
 __all__ = ["ModalResult", "modal_analysis"]
 
 _RIGID_REL = 1e-6  # ω_r below this fraction of ω_max counts as a rigid-body mode
+#: the supports hold every translation and tilt, so only the two torsional chains can be
+#: free: 1 rigid mode, or 2 when the normal has no torque arm about one axis
+_MAX_RIGID = 2
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -72,6 +75,14 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
     rigid = omega < _RIGID_REL * omega.max()
     n_rigid = int(rigid.sum())
     elastic = ~rigid
+    if n_rigid > _MAX_RIGID or not elastic.any():
+        raise ConvergenceError(
+            f"modal analysis of {system.design_name!r}: {n_rigid} modes below"
+            f" {_RIGID_REL:g} x the highest natural frequency ({omega.max() / (2 * np.pi):.3g}"
+            " Hz); the stiffness values span more than double precision can separate from"
+            f" the rigid-body mode (at most {_MAX_RIGID} exist) — check the stiffness and"
+            " inertia values (units)"
+        )
 
     c = system.damping
     zeta = np.zeros_like(omega)

@@ -80,6 +80,11 @@ class LinearSystem:
         """Index ranges of the two 7-DOF blocks (pinion with w_E, gear with w_o)."""
         return _BODY
 
+    @property
+    def can_scale(self) -> bool:
+        """False when a rotational radius is ~0 (mesh point on an axis plane of a body)."""
+        return bool(np.all(self.scaling >= _MIN_RADIUS))
+
     def scaled(self) -> LinearSystem:
         """The same system in the paper's R-scaled coordinates q_s = S q (eq. 19).
 

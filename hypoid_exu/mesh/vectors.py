@@ -137,13 +137,20 @@ def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64
     n = np.asarray(normal, float)
     t1 = np.cross([0.0, 1.0, 0.0], p)
     t2 = np.cross([1.0, 0.0, 0.0], p - np.array([0.0, 0.0, offset]))
+    if min(np.linalg.norm(t1), np.linalg.norm(t2)) < 1e-12:
+        raise DesignError(f"mirrored_coast_normal: the mesh point {list(p * 1e3)} mm lies on"
+                          " an axis")
     r = np.cross(t1, t2)
-    norm = np.linalg.norm(r)
-    if norm < 1e-12:
-        raise DesignError("mirrored_coast_normal: the mesh point lies on an axis")
-    r /= norm
+    if np.linalg.norm(r) < 1e-9 * np.linalg.norm(t1) * np.linalg.norm(t2):
+        # intersecting axes (spiral bevel, E = 0): the circumferential directions coincide
+        # and the pitch plane holds them and the cone generatrix from the common apex O_f
+        r = np.cross(t1, p)
+    r /= np.linalg.norm(r)
     nc = n - 2.0 * np.dot(n, r) * r
     return -nc / np.linalg.norm(nc)
+
+
+_MIN_ARM = 1e-6  # [m] a mesh point closer than this to a body's axis has no lever arm
 
 
 def _radii(r: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -183,6 +190,12 @@ def mesh_vectors(
     h1 = np.concatenate((n1, np.cross(r1, n1)))  # eq. 12b, 13 (physical)
     h2 = np.concatenate((n2, np.cross(r2, n2)))
     radii1, radii2 = _radii(r1), _radii(r2)
+    for body, dist in (("pinion", radii1[1]), ("gear", radii2[1])):
+        if dist < _MIN_ARM:
+            raise DesignError(
+                f"[mesh] point_mm = {[round(float(x) * 1e3, 6) for x in p]}: lies on the {body}"
+                f" axis (distance {dist * 1e3:.3g} mm); expected a mesh point off both axes"
+            )
     return MeshVectors(
         mesh_point=mesh_point,
         offset=e,

@@ -28,11 +28,17 @@ def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray],
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     styles = ("-", "--", "-.", ":")
+    any_positive = False
     for i, (label, y) in enumerate(curves.items()):
-        ax.plot(freq_hz, np.abs(y), styles[i % len(styles)], lw=1.2, label=label)
+        mag = np.abs(y)
+        if logy and not np.any(mag > 0):
+            ax.plot([], [], styles[i % len(styles)], label=f"{label} (identically 0)")
+            continue
+        any_positive = True
+        ax.plot(freq_hz, mag, styles[i % len(styles)], lw=1.2, label=label)
     for f in markers:
         ax.axvline(f, color="0.8", lw=0.8, zorder=0)
-    if logy:
+    if logy and any_positive:
         ax.set_yscale("log")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)

@@ -22,6 +22,12 @@ TABLE2: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]]
 }
 
 
-def has_paper_reference(design_name: str) -> bool:
-    """The paper's baseline designs (the shipped ``cheng-lim-2001*`` presets)."""
-    return design_name.startswith("cheng-lim-2001")
+def has_paper_reference(design) -> bool:
+    """True for the paper's baseline designs: a shipped ``cheng-lim-2001*`` preset,
+    unchanged (an edited copy that kept the name is not compared with the paper)."""
+    from ..design.presets import load_preset, preset_names
+
+    name = design.name
+    if not name.startswith("cheng-lim-2001") or name not in preset_names():
+        return False
+    return load_preset(name) == design

@@ -66,10 +66,19 @@ def _label(name: str, body: int, out: str, inp: str, source: int) -> str:
 
 def paper_frf_curves(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
                      system: LinearSystem | None = None) -> dict[str, FigureCurves]:
-    """All figure sets of :data:`FIGURE_SETS` plus ``mesh_force_per_um_te`` [N/µm]."""
-    system = system if system is not None else build_linear_system(design, scaled=True)
-    if not system.is_scaled:
+    """All figure sets of :data:`FIGURE_SETS` plus ``mesh_force_per_um_te`` [N/µm].
+
+    The G and R sets are in the paper's R-scaled coordinates when the design allows it;
+    when a rotational radius is ~0 (e.g. a spiral-bevel mesh point in an axis plane) they
+    are given in physical coordinates and the titles say so.
+    """
+    system = system if system is not None else build_linear_system(design)
+    system = system.physical()
+    coords = "R-scaled"
+    if system.can_scale:
         system = system.scaled()
+    else:
+        coords = "physical coordinates (a rotational radius is 0, no R-scaling)"
     modal = modal_analysis(system)
     frf = frequency_response(system, freq_hz, modal=modal)
     tm = transfer_matrices(system, freq_hz, h=frf.compliance)
@@ -80,8 +89,8 @@ def paper_frf_curves(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
         for comp in comps:
             y = tm.component(*comp)
             curves[_label(*comp)] = y / km if comp[0] in ("g", "gb") else y
-        out[key] = FigureCurves(key=key, title=title, ylabel=ylabel, freq_hz=tm.freq_hz,
-                                curves=curves)
+        out[key] = FigureCurves(key=key, title=f"{title} [{coords}]", ylabel=ylabel,
+                                freq_hz=tm.freq_hz, curves=curves)
     phys = frequency_response(system.physical(), freq_hz, modal=modal_analysis(system.physical()))
     out["mesh_force_per_um_te"] = FigureCurves(
         key="mesh_force_per_um_te",

@@ -41,8 +41,8 @@ class SweepCase:
     critical_modal_index: NDArray[np.float64]
     mesh_force_per_um: NDArray[np.complex128]  # F_δ per µm TE [N] (Figs 9, 13)
     pinion_axial_bearing_force_per_um: NDArray[np.complex128]  # [N] per µm TE (Fig. 10)
-    g1_x_wy: NDArray[np.complex128]  # G(1)_{x-wy}/K_m, R-scaled (Fig. 11)
-    g1_y_wy: NDArray[np.complex128]  # G(1)_{y-wy}/K_m, R-scaled (Fig. 12, C25)
+    g1_x_wy: NDArray[np.complex128]  # G(1)_{x-wy}/K_m, R-scaled if possible (Fig. 11)
+    g1_y_wy: NDArray[np.complex128]  # G(1)_{y-wy}/K_m, R-scaled if possible (Fig. 12, C25)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -72,7 +72,9 @@ class SweepResult:
 
 def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
           freq_hz: NDArray[np.float64]) -> SweepCase:
-    scaled = build_linear_system(design, mesh_point=mesh_point, scaled=True)
+    scaled = build_linear_system(design, mesh_point=mesh_point)
+    if scaled.can_scale:
+        scaled = scaled.scaled()  # G/K_m as in the paper; F_δ and F_b do not depend on it
     modal = modal_analysis(scaled)
     order = np.sort(np.argsort(modal.modal_index)[::-1][:_N_CRITICAL])
     frf = frequency_response(scaled, freq_hz, modal=modal)
@@ -114,17 +116,22 @@ def spiral_angle_study(design: GearSetDesign, freq_hz, *,
 def drive_coast_study(design: GearSetDesign, freq_hz) -> SweepResult:
     """Fig. 13: the drive mesh of the design and its coast counterpart."""
     freq = np.asarray(freq_hz, dtype=float)
-    drive_design = replace(design, mesh=replace(design.mesh, side="drive"))
-    drive = resolve_mesh_point(drive_design)
     if design.mesh.source == "pitch_cone":
-        coast_design = replace(design, mesh=replace(design.mesh, side="coast"))
-        coast = resolve_mesh_point(coast_design)
+        drive = resolve_mesh_point(replace(design, mesh=replace(design.mesh, side="drive")))
+        coast = resolve_mesh_point(replace(design, mesh=replace(design.mesh, side="coast")))
         note = "coast: the pitch cone's coast-flank normal"
     else:
-        coast = MeshPoint(position=drive.position,
-                          normal=mirrored_coast_normal(drive.position, drive.normal,
+        given = resolve_mesh_point(design)
+        other = MeshPoint(position=given.position,
+                          normal=mirrored_coast_normal(given.position, given.normal,
                                                        design.offset_m))
-        note = ("coast: APPROXIMATION - drive normal mirrored about the pitch plane at the"
-                " same point (A9); the convex-pinion settings are not in Table 1")
+        if design.mesh.side == "drive":
+            drive, coast = given, other
+            note = ("coast: APPROXIMATION - drive normal mirrored about the pitch plane at"
+                    " the same point (A9); the convex-pinion settings are not in Table 1")
+        else:
+            drive, coast = other, given
+            note = ("drive: APPROXIMATION - the design's coast normal mirrored about the"
+                    " pitch plane at the same point (A9)")
     cases = (_case(design, "drive", drive, freq), _case(design, "coast", coast, freq))
     return SweepResult(name="drive_coast", freq_hz=freq, cases=cases, note=note)

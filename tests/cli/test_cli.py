@@ -93,3 +93,20 @@ def test_bad_output_folder_fails_before_computing(tmp_path, capsys):
     assert "exists and is not a folder" in capsys.readouterr().err
     assert main(["modes", "--out", str(afile / "sub")]) == 2
     assert "cannot create the folder" in capsys.readouterr().err
+
+
+def test_edited_preset_copy_is_not_compared_with_the_paper(tmp_path, capsys):
+    assert main(["design", "show", "cheng-lim-2001"]) == 0
+    text = capsys.readouterr().out.replace("mass_kg = 11.48", "mass_kg = 15.0", 1)
+    path = tmp_path / "edited.toml"
+    path.write_text(text)
+    assert main(["modal", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "paper" not in out  # same name, other content: no Table 4 column
+    assert main(["modal", "--preset", "cheng-lim-2001"]) == 0
+    assert "paper" in capsys.readouterr().out
+
+
+def test_frf_points_limit(tmp_path, capsys):
+    assert main(["frf", "--out", str(tmp_path), "--points", "10000000"]) == 2
+    assert "--points 10000000" in capsys.readouterr().err

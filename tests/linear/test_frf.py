@@ -41,7 +41,7 @@ def test_modal_damping_modal_sum_equals_direct(baseline):
 
 
 def test_reciprocity(system):
-    h = dynamic_compliance(system, FREQ)
+    h = dynamic_compliance(system, FREQ, method="direct")  # modal H is symmetric by form
     assert np.allclose(h, np.transpose(h, (1, 0, 2)), rtol=0, atol=1e-12 * np.abs(h).max())
 
 
@@ -58,6 +58,27 @@ def test_mesh_force_low_and_high_frequency_limits(baseline, linear_ref):
     hi = frequency_response(s, [1e6]).mesh_force_per_te[0]
     dm = km * (1 + 1j * 2 * np.pi * 1e6 * s.beta)
     assert abs(hi / dm - 1) < 1e-2  # F_delta -> D_m as w -> infinity
+
+
+def test_modal_damping_low_frequency_limit(baseline):
+    """With modal damping the TE is still taken up without strain at low frequency:
+    F_δ falls as ω² (not the O(ω) floor of a damping that acts on the kinematic motion)."""
+    d = replace(baseline, damping=replace(baseline.damping, model="modal", ratio=0.02))
+    s = build_linear_system(d)
+    f = np.array([0.1, 1.0])
+    low = np.abs(frequency_response(s, f).mesh_force_per_te) / s.mesh_stiffness
+    assert low[1] / low[0] == pytest.approx(100.0, rel=1e-3)  # ω² law
+    ref = np.abs(frequency_response(build_linear_system(baseline), f).mesh_force_per_te)
+    # the static (undamped) limit does not depend on the damping model
+    assert np.allclose(low * s.mesh_stiffness, ref, rtol=1e-4)
+
+
+def test_kinematic_te_motion(system):
+    from hypoid_exu.linear.frf import kinematic_te_motion
+
+    qk = kinematic_te_motion(system)
+    assert system.v @ qk == pytest.approx(-1.0, rel=1e-12)
+    assert np.allclose(system.support_stiffness_matrix @ qk, 0.0, atol=1e-9)
 
 
 def test_rank_one_identities(system):

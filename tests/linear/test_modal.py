@@ -155,3 +155,11 @@ def test_modal_damping_model(baseline):
     m = modal_analysis(build_linear_system(d))
     assert np.allclose(m.damping_ratio[1:], 0.03, rtol=1e-8)
     assert m.damping_ratio[0] == 0.0
+
+
+def test_unresolvable_stiffness_spread_is_reported(baseline):
+    from hypoid_exu.errors import ConvergenceError
+
+    d = replace(baseline, mesh=replace(baseline.mesh, stiffness=1e30))
+    with pytest.raises(ConvergenceError, match="more than double precision"):
+        modal_analysis(build_linear_system(d))

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from hypoid_exu.errors import DesignError
@@ -69,11 +69,12 @@ def _material_point_displacement(q_body, centroid, frame, point):
 
 
 designs = st.fixed_dictionaries({
-    "px": st.floats(-0.08, -0.01), "py": st.floats(0.05, 0.25), "pz": st.floats(-0.02, 0.02),
+    "px": st.floats(-0.08, 0.08), "py": st.floats(-0.25, 0.25), "pz": st.floats(-0.05, 0.05),
     "theta": st.floats(0.0, 2 * np.pi), "elev": st.floats(-1.2, 1.2),
     "km": st.floats(1e7, 5e9), "mp": st.floats(1.0, 50.0), "ip": st.floats(1e-3, 0.05),
+    "mg": st.floats(5.0, 100.0), "ig": st.floats(0.05, 1.0), "kg": st.floats(1e7, 1e9),
     "off1": st.floats(-0.01, 0.01), "off2": st.floats(-0.01, 0.01),
-    "e": st.floats(0.0, 0.05), "tr": st.floats(0.2, 1.5),
+    "e": st.floats(-0.05, 0.05), "tr": st.floats(0.2, 1.5),
 })
 
 
@@ -84,7 +85,9 @@ def _design_from(baseline, p):
                    stiffness=p["km"])
     pin = replace(baseline.pinion, mass=p["mp"], polar_inertia=p["ip"],
                   transverse_inertia=p["ip"] * p["tr"], centroid_axial_offset=p["off1"])
-    gear = replace(baseline.gear, centroid_axial_offset=p["off2"])
+    gear = replace(baseline.gear, centroid_axial_offset=p["off2"], mass=p["mg"],
+                   polar_inertia=p["ig"], transverse_inertia=p["ig"] * p["tr"],
+                   lateral_stiffness=p["kg"])
     return replace(baseline, mesh=mesh, pinion=pin, gear=gear, gearset=None, offset=p["e"])
 
 
@@ -94,6 +97,8 @@ def test_arbitrary_design_mesh_kinematics_and_matrices(baseline, p):
     """For any admissible design: δ = vᵀq equals n·(u2 − u1) at P from rigid-body
     kinematics (independent of eq. 13), K and M symmetric PSD, one rigid mode."""
     d = _design_from(baseline, p)
+    # a mesh point on an axis is refused (tested below); keep clear of it here
+    assume(np.hypot(p["px"], p["pz"]) > 1e-3 and np.hypot(p["py"], p["pz"] - p["e"]) > 1e-3)
     s = build_linear_system(d)
     mv = s.mesh
     rng = np.random.default_rng(0)
@@ -114,6 +119,15 @@ def test_arbitrary_design_mesh_kinematics_and_matrices(baseline, p):
         assert m.n_rigid == 1
     else:
         assert m.n_rigid >= 1
+    # FRF level: modal sum = direct solve, and F_δ → 0 at low frequency (free driveline)
+    from hypoid_exu.linear import dynamic_compliance, frequency_response
+
+    f = np.array([0.5, 300.0, 2000.0])
+    hm, hd = dynamic_compliance(s, f), dynamic_compliance(s, f, method="direct")
+    assert np.max(np.abs(hm - hd)) <= 1e-8 * np.max(np.abs(hd))
+    if m.n_rigid == 1:
+        fd = np.abs(frequency_response(s, f).mesh_force_per_te)
+        assert fd[0] < 1e-2 * fd[1:].max()
     assert np.allclose(m.strain_energy[m.n_rigid:].sum(axis=1), 1.0, atol=1e-9)
     assert m.modal_index.max() == pytest.approx(1.0)
 
@@ -151,3 +165,9 @@ def test_point_on_axis_plane_physical_ok_scaled_rejected(baseline):
     assert modal_analysis(s).n_rigid == 1
     with pytest.raises(DesignError, match=r"R-scaling: rotational radius of wx1"):
         build_linear_system(d, mesh_point=mp, scaled=True)
+
+
+def test_point_on_an_axis_rejected(baseline):
+    mp = MeshPoint(position=np.array([0.0, 0.14, 0.0]), normal=baseline.mesh.normal)
+    with pytest.raises(DesignError, match="lies on the pinion axis"):
+        build_linear_system(baseline, mesh_point=mp)

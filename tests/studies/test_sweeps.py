@@ -58,3 +58,62 @@ def test_study_cli(tmp_path, capsys):
     assert '"drive_coast"' in capsys.readouterr().out
     assert (tmp_path / "fig13_drive_coast_mesh_force.csv").is_file()
     assert main(["study", "spiral-angle", "--out", str(tmp_path), "--angles", "x"]) == 2
+
+
+def test_coast_side_design_keeps_its_labels(baseline):
+    from dataclasses import replace
+
+    from hypoid_exu.mesh import mirrored_coast_normal
+
+    nc = mirrored_coast_normal(baseline.mesh.point, baseline.mesh.normal, baseline.offset_m)
+    coast_design = replace(baseline, mesh=replace(baseline.mesh, normal=nc, side="coast"))
+    r = drive_coast_study(coast_design, FREQ)
+    drive, coast = r.cases
+    assert "drive: APPROXIMATION" in r.note
+    # mirroring is an involution up to sign: the drive case is the baseline drive mesh
+    assert np.allclose(drive.critical_freq_hz[-3:], [800.15, 1419.34, 3121.12], atol=0.2)
+    assert np.allclose(coast.mesh_point.normal, nc)
+
+
+def _spiral_bevel_toml(tmp_path):
+    from hypoid_exu.design import preset_text
+
+    text = preset_text("cheng-lim-2001")
+    for old, new in (('name = "cheng-lim-2001"', 'name = "spiral-bevel"'),
+                     ("point_mm = [-40.32, 140.51, 2.702]", "point_mm = [-40.0, 140.0, 0.0]"),
+                     ("offset_mm = 31.75", "offset_mm = 0.0"),
+                     ("centroid_axial_offset_mm = 1.1", "centroid_axial_offset_mm = 0.0")):
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path / "sb.toml"
+    path.write_text(text)
+    return path
+
+
+def test_spiral_bevel_point_in_axis_plane_works_everywhere(tmp_path, capsys):
+    """Zero offset and a mesh point in an axis plane: no R-scaling possible, so the G/R
+    figures fall back to physical coordinates; F_δ, modes and drive/coast still work."""
+    path = _spiral_bevel_toml(tmp_path)
+    assert main(["modal", str(path), "--json"]) == 0
+    assert main(["frf", str(path), "--out", str(tmp_path / "f"), "--points", "100",
+                 "--no-plots"]) == 0
+    header = (tmp_path / "f" / "fig6_G1_per_torsional_te.csv").read_text().splitlines()[0]
+    assert "abs(G(1)_y-wy)" in header
+    assert main(["study", "drive-coast", str(path), "--out", str(tmp_path / "s"),
+                 "--points", "100"]) == 0
+    out = capsys.readouterr().out
+    assert "coast: critical modes" in out
+
+
+def test_mirrored_normal_zero_offset_is_a_reflection():
+    from hypoid_exu.mesh import mirrored_coast_normal
+
+    p, n = np.array([-0.04, 0.14, 0.0]), np.array([-0.17, -0.74, -0.6508])
+    n = n / np.linalg.norm(n)
+    nc = mirrored_coast_normal(p, n, 0.0)
+    t = np.cross([0.0, 1.0, 0.0], p)
+    t /= np.linalg.norm(t)
+    assert np.linalg.norm(nc) == pytest.approx(1.0)
+    assert nc @ t == pytest.approx(-(n @ t))  # circumferential part reversed (outward sign)
+    g = p / np.linalg.norm(p)
+    assert nc @ g == pytest.approx(-(n @ g))  # and the part along the generatrix
