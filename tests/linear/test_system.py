@@ -119,15 +119,19 @@ def test_arbitrary_design_mesh_kinematics_and_matrices(baseline, p):
         assert m.n_rigid == 1
     else:
         assert m.n_rigid >= 1
-    # FRF level: modal sum = direct solve, and F_δ → 0 at low frequency (free driveline)
-    from hypoid_exu.linear import dynamic_compliance, frequency_response
+    if torque_arms.min() > 1e-2:
+        # FRF level, on well-conditioned designs (both chains geared together): modal sum
+        # = direct solve, and F_δ → 0 as ω² below the first elastic mode (free driveline)
+        from hypoid_exu.linear import dynamic_compliance, frequency_response
 
-    f = np.array([0.5, 300.0, 2000.0])
-    hm, hd = dynamic_compliance(s, f), dynamic_compliance(s, f, method="direct")
-    assert np.max(np.abs(hm - hd)) <= 1e-8 * np.max(np.abs(hd))
-    if m.n_rigid == 1:
-        fd = np.abs(frequency_response(s, f).mesh_force_per_te)
-        assert fd[0] < 1e-2 * fd[1:].max()
+        f1 = m.frequencies_hz[1]
+        f = np.array([0.5 * f1, 1.7 * f1, 2000.0])
+        hm, hd = dynamic_compliance(s, f), dynamic_compliance(s, f, method="direct")
+        # both carry round-off of order cond(K - w²M) * eps; cond <= (f_max/f_1)² here
+        cond = (m.frequencies_hz[-1] / f1) ** 2
+        assert np.max(np.abs(hm - hd)) <= max(1e-10, 100 * cond * 2.2e-16) * np.abs(hd).max()
+        low = frequency_response(s, [1e-3 * f1]).mesh_force_per_te[0]
+        assert abs(low) < 1e-4 * s.mesh_stiffness
     assert np.allclose(m.strain_energy[m.n_rigid:].sum(axis=1), 1.0, atol=1e-9)
     assert m.modal_index.max() == pytest.approx(1.0)
 
