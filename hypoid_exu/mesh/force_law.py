@@ -22,6 +22,7 @@ and a residual that depends on δ, δ̇, ε, ε̇ and t.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -84,7 +85,7 @@ class LinearMeshForceLaw:
                                              scale * self.damping)
 
 
-class TEExcitation:
+class TEExcitation(ABC):
     """Transmission error ε(t) [m] and its rate ε̇(t) [m/s].
 
     ``value(t, xp)``/``rate(t, xp)`` accept a float or array ``t`` [s] with ``xp=numpy``,
@@ -93,20 +94,22 @@ class TEExcitation:
 
     symbolic: bool = True
 
-    def value(self, t: Any, xp: Any = np) -> Any:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def value(self, t: Any, xp: Any = np) -> Any:
+        """ε(t) [m]."""
 
-    def rate(self, t: Any, xp: Any = np) -> Any:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def rate(self, t: Any, xp: Any = np) -> Any:
+        """ε̇(t) [m/s]."""
 
     def linear_combination(self, t: Any, xp: Any, c_value: float, c_rate: float) -> Any:
         """c_value·ε(t) + c_rate·ε̇(t)."""
         return c_value * self.value(t, xp) + c_rate * self.rate(t, xp)
 
     @property
-    def max_frequency_hz(self) -> float:  # pragma: no cover - abstract
+    @abstractmethod
+    def max_frequency_hz(self) -> float:
         """Highest frequency the excitation contains [Hz] (drives the step choice)."""
-        raise NotImplementedError
 
     @property
     def frequencies_hz(self) -> tuple[float, ...]:
