@@ -5,14 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from ..design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset
 
-__all__ = ["add_design_arguments", "design_from_args", "print_json", "atomic_write_text",
-           "prepare_out_dir"]
+__all__ = ["add_design_arguments", "design_from_args", "print_json", "prepare_out_dir"]
 
 
 def add_design_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,19 +35,6 @@ def design_from_args(args: argparse.Namespace) -> GearSetDesign:
 def print_json(obj: Any) -> None:
     """One JSON object on stdout."""
     print(json.dumps(obj, indent=1, allow_nan=False))
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write a text file completely or not at all."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def prepare_out_dir(path: str | Path) -> Path:

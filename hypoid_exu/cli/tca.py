@@ -9,10 +9,10 @@ import math
 import numpy as np
 
 from ..errors import DesignError
+from ..report.tables import write_text_atomic
 from ..units import ARCSEC, DEG, MM
 from .common import (
     add_design_arguments,
-    atomic_write_text,
     design_from_args,
     prepare_out_dir,
     print_json,
@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
         out = prepare_out_dir(args.out)
         save_tca_figures(res, out, tooth_surfaces(design, side=side).blank)
-        atomic_write_text(out / "tca_path.csv", path_csv(res))
+        write_text_atomic(out / "tca_path.csv", path_csv(res))
     if args.json:
         d = res.to_dict()
         d["design"] = design.name

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["pyplot", "save_figure"]
+__all__ = ["pyplot", "save_figure", "finish_and_save"]
 
 
 def pyplot() -> Any:
@@ -30,3 +30,12 @@ def save_figure(fig: Any, path: Path) -> None:
     finally:
         tmp.unlink(missing_ok=True)
         plt.close(fig)
+
+
+def finish_and_save(fig: Any, ax: Any, *, title: str, path: Path, fontsize: int = 10) -> None:
+    """Title, log-friendly grid, legend and tight layout, then :func:`save_figure`."""
+    ax.set_title(title, fontsize=fontsize)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .figure import pyplot, save_figure
+from .figure import finish_and_save, pyplot, save_figure
 
 __all__ = ["plot_frf_curves", "plot_strain_energy", "plot_mode_shapes"]
 
@@ -42,11 +42,8 @@ def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray],
         ax.set_yscale("log")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)
-    ax.set_title("\n".join(textwrap.fill(line, 95) for line in title.split("\n")), fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
+    wrapped = "\n".join(textwrap.fill(line, 95) for line in title.split("\n"))
+    finish_and_save(fig, ax, title=wrapped, path=path, fontsize=9)
 
 
 def plot_strain_energy(modal, modes: Sequence[int], path: Path,

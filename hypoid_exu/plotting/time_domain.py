@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .figure import pyplot, save_figure
+from .figure import finish_and_save, pyplot, save_figure
 
 __all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison"]
 
@@ -69,11 +69,7 @@ def plot_frf_estimate(*, freq_hz: NDArray[np.float64], estimate: NDArray[np.comp
         ax.axvline(f, color="0.8", lw=0.8, zorder=0)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|F_δ| per µm TE [N/µm]")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
+    finish_and_save(fig, ax, title=title, path=path)
 
 
 def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[np.float64],
@@ -87,8 +83,4 @@ def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[
     ax.axhline(1e-6, color="C3", ls="--", lw=1, label="acceptance 1e-6")
     ax.set_xlabel("mode")
     ax.set_ylabel("|f_Exudyn / f_linear − 1|")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    save_figure(fig, path)
+    finish_and_save(fig, ax, title=title, path=path)
