@@ -13,7 +13,14 @@ from .design import (
     load_preset,
     preset_names,
 )
-from .errors import ContactError, ConvergenceError, DesignError, HypoidExuError, SimulationError
+from .errors import (
+    ContactError,
+    ConvergenceError,
+    DesignError,
+    HypoidExuError,
+    OutputError,
+    SimulationError,
+)
 from .linear import (
     FRFResult,
     LinearSystem,
@@ -65,6 +72,7 @@ __all__ = [
     "MeshPoint",
     "MeshVectors",
     "ModalResult",
+    "OutputError",
     "SimulationError",
     "build_linear_system",
     "dynamic_compliance",

@@ -12,6 +12,7 @@ __all__ = [
     "ConvergenceError",
     "ContactError",
     "SimulationError",
+    "OutputError",
 ]
 
 
@@ -33,3 +34,8 @@ class ContactError(HypoidExuError, RuntimeError):
 
 class SimulationError(HypoidExuError, RuntimeError):
     """A time integration failed or its settings cannot give a valid result."""
+
+
+class OutputError(HypoidExuError, OSError):
+    """An output file or folder cannot be created or written (exists as a file, no
+    permission, ...)."""

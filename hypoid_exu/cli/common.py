@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset
+from ..errors import DesignError, OutputError
 
 __all__ = ["add_design_arguments", "design_from_args", "print_json", "prepare_out_dir"]
 
@@ -24,8 +25,6 @@ def add_design_arguments(parser: argparse.ArgumentParser) -> None:
 def design_from_args(args: argparse.Namespace) -> GearSetDesign:
     """Load the design named on the command line (file, preset, or the default preset)."""
     if args.design and args.preset:
-        from ..errors import DesignError
-
         raise DesignError(f"design = {args.design!r} and --preset {args.preset!r}: give one")
     if args.design:
         return load_design(args.design)
@@ -39,17 +38,15 @@ def print_json(obj: Any) -> None:
 
 def prepare_out_dir(path: str | Path) -> Path:
     """Create the output folder (parents included) and return it; a path that cannot
-    be a folder gives one clear error line, before any computing."""
-    from ..errors import DesignError
-
+    be a folder raises OutputError (one clear error line), before any computing."""
     out = Path(path)
     if out.exists() and not out.is_dir():
-        raise DesignError(f"--out {str(out)!r}: exists and is not a folder")
+        raise OutputError(f"--out {str(out)!r}: exists and is not a folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise DesignError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})")\
+        raise OutputError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})")\
             from None
     if not os.access(out, os.W_OK):
-        raise DesignError(f"--out {str(out)!r}: the folder is not writable")
+        raise OutputError(f"--out {str(out)!r}: the folder is not writable")
     return out

@@ -1,24 +1,45 @@
 """Design dataclasses: the validated, SI-unit form of a design file.
 
-Every field carries metadata naming its TOML key (with the unit in the key name), the
-factor from that unit to SI and the admissible range.  One generic validator
-(:func:`check_field`) serves both the TOML reader and direct construction from Python, so
-a bad value is reported the same way whichever door it came through.
+Every field that is a design-file key carries a :class:`FileKey` in its metadata: the
+TOML key (with the unit in its name), the validator of its admissible values
+(:mod:`.validators`) and the factor from the file's unit to SI.  ``__post_init__`` runs
+each field's validator once, on the value converted back to the file's units, so a bad
+value is reported with its design-file key whether it came from a file (the reader
+converts to SI and constructs) or from Python (direct construction,
+``dataclasses.replace``).
 
-Units inside: m, kg, rad, N/m, N·m/rad, s.  See ``docs/design-file.md``.
+Units inside: m, kg, rad, N/m, N m/rad, s.  The keys are listed in docs/design-file.md.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field, fields
-from typing import Any
+from dataclasses import MISSING, Field, dataclass, field, fields
+from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import DesignError
 from ..units import DEG, MM
+from .validators import (
+    Number,
+    Validator,
+    Vector3,
+    WholeNumber,
+    angle,
+    choice,
+    finite,
+    fraction,
+    is_number,
+    nonempty_text,
+    nonnegative,
+    positive,
+    spiral_angle_deg,
+    text,
+    unit_vec3,
+    vec3,
+    whole_number,
+)
 
 __all__ = [
     "MeshSpec",
@@ -30,263 +51,355 @@ __all__ = [
     "GearMachineSettings",
     "PinionMachineSettings",
     "GearSetDesign",
-    "check_field",
+    "FileKey",
+    "file_keys",
+    "MeshSource",
+    "MeshSide",
+    "DampingModel",
+    "PinionHand",
     "MESH_SOURCES",
     "MESH_SIDES",
     "DAMPING_MODELS",
+    "PINION_HANDS",
+    "OPTIONAL_TABLES",
 ]
 
-MESH_SOURCES = ("explicit", "tca", "pitch_cone")
-MESH_SIDES = ("drive", "coast")
-DAMPING_MODELS = ("stiffness_proportional", "modal")
-HANDS = ("left", "right")
+MeshSource = Literal["explicit", "tca", "pitch_cone"]
+MeshSide = Literal["drive", "coast"]
+DampingModel = Literal["stiffness_proportional", "modal"]
+PinionHand = Literal["left", "right"]
 
-_UNIT_TOL = 1e-3  # |n| may differ from 1 by this much (design-file.md)
+MESH_SOURCES: tuple[str, ...] = get_args(MeshSource)
+MESH_SIDES: tuple[str, ...] = get_args(MeshSide)
+DAMPING_MODELS: tuple[str, ...] = get_args(DampingModel)
+PINION_HANDS: tuple[str, ...] = get_args(PinionHand)
+
+#: the tables a dynamics-only design may leave out (TCA and pitch-cone inputs)
+OPTIONAL_TABLES = ("gearset", "gear_machine", "pinion_machine")
 
 
-def _f(toml: str, kind: str, factor: float = 1.0, *, default: Any = None, unit: str = "-",
-       optional: bool = False):
-    """Field with its TOML key, kind of check, unit factor and optional default.
+def _as_typed(x: float) -> float:
+    """``x_file * factor / factor`` may differ from ``x_file`` in the last bit; 15
+    significant digits give back the number as it was typed in the file."""
+    return float(f"{x:.15g}")
 
-    ``optional=True``: the field may be absent (default None).
+
+@dataclass(frozen=True)
+class FileKey:
+    """How one dataclass field is written in the design file.
+
+    Parameters
+    ----------
+    name : str
+        The TOML key; a dimensional key carries its unit in its name (``face_width_mm``).
+    check : Validator
+        Admissible values, in the file's units.
+    factor : float
+        SI value = file value * ``factor`` (``MM``, ``DEG``, or 1).
+    file_unit : str
+        Unit of the value in the file, for messages (``"mm"``, ``"-"``).
     """
-    meta = {"toml": toml, "kind": kind, "factor": factor, "unit": unit}
-    if optional:
-        return field(default=None, metadata={**meta, "has_default": True})
-    if default is None:
-        return field(metadata=meta)
-    if isinstance(default, (list, np.ndarray)):
-        return field(default_factory=lambda: np.array(default, float), metadata=meta)
-    return field(default=default, metadata={**meta, "has_default": True})
 
+    name: str
+    check: Validator
+    factor: float = 1.0
+    file_unit: str = "-"
 
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
-        value, bool
-    )
+    def to_si(self, value: Any) -> Any:
+        """The value of the file in SI (floats for numbers, a list for a vector).
 
-
-def check_field(where: str, key: str, kind: str, value: Any) -> Any:
-    """Validate one value; return it normalised (float, int, array) or raise DesignError.
-
-    ``where`` and ``key`` name the place in the message, e.g. ``[pinion] mass_kg``.
-    """
-    label = f"[{where}] {key}" if where else key
-
-    def fail(expected: str) -> DesignError:
-        return DesignError(f"{label} = {value!r}: expected {expected}")
-
-    if kind in ("str",):
-        if not isinstance(value, str) or not value:
-            raise fail("a non-empty string")
+        A value of the wrong kind is returned unchanged: the dataclass's validator
+        reports it with the key.
+        """
+        if isinstance(self.check, Number) and is_number(value):
+            return float(value) * self.factor
+        if (isinstance(self.check, Vector3) and isinstance(value, (list, tuple))
+                and all(is_number(v) for v in value)):
+            return [float(v) * self.factor for v in value]
         return value
-    if kind.startswith("choice:"):
-        options = kind.split(":", 1)[1].split("|")
-        if value not in options:
-            raise fail("one of " + ", ".join(f'"{o}"' for o in options))
+
+    def in_file_units(self, value: Any) -> Any:
+        """An SI field value in the file's units as typed (what validators and messages
+        see): the inverse of :meth:`to_si`; values of the wrong kind are unchanged."""
+        if isinstance(self.check, Number) and is_number(value):
+            return self._scalar_in_file_units(value)
+        if isinstance(self.check, Vector3):
+            items = value.tolist() if isinstance(value, np.ndarray) and value.ndim == 1 else value
+            if isinstance(items, (list, tuple)) and all(is_number(v) for v in items):
+                return [self._scalar_in_file_units(v) for v in items]
         return value
-    if kind == "int_positive":
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise fail("a whole number >= 1")
-        return int(value)
-    if kind in ("vec3", "unit_vec3"):
+
+    def _scalar_in_file_units(self, value: int | float | np.integer | np.floating) -> Any:
+        if self.factor == 1.0:
+            return value
+        return _as_typed(float(value) / self.factor)
+
+    def to_file(self, value: Any) -> Any:
+        """An SI field value as written to the file (exact division, no rounding)."""
         if isinstance(value, np.ndarray):
-            seq = list(value.ravel()) if value.shape == (3,) else None
-        elif isinstance(value, (list, tuple)):
-            seq = list(value)
-        else:
-            seq = None
-        if seq is None or len(seq) != 3 or not all(_is_number(v) for v in seq):
-            raise fail("a list of 3 numbers")
-        arr = np.array(seq, dtype=float)
-        if not np.all(np.isfinite(arr)):
-            raise fail("3 finite numbers")
-        if kind == "unit_vec3":
-            norm = float(np.linalg.norm(arr))
-            if abs(norm - 1.0) > _UNIT_TOL:
-                raise DesignError(
-                    f"{label} = {seq!r}: expected a unit vector (|n| within {_UNIT_TOL} of 1),"
-                    f" got |n| = {norm:.6f}"
-                )
-        return arr
-    # scalar kinds
-    if not _is_number(value):
-        raise fail("a number")
-    x = float(value)
-    if not math.isfinite(x):
-        raise fail("a finite number")
-    if kind == "positive" and not x > 0.0:
-        raise fail("a finite number > 0")
-    if kind == "nonnegative" and not x >= 0.0:
-        raise fail("a finite number >= 0")
-    if kind == "fraction" and not (0.0 <= x < 1.0):
-        raise fail("a number in [0, 1)")
-    if kind == "angle" and not abs(x) < 2.0 * math.pi:
-        raise fail("an angle in radians, |value| < 2*pi")
-    if kind == "spiral_deg" and not 0.0 <= x < 90.0:
-        raise fail("a spiral angle in degrees in [0, 90)")
-    return x
+            return [float(v) / self.factor for v in value]
+        if isinstance(self.check, WholeNumber) and is_number(value):
+            return int(value)
+        if isinstance(self.check, Number) and is_number(value):
+            return float(value) / self.factor
+        return value
 
 
-class _Validated:
-    """Mixin: validate every field from its metadata after construction."""
+def _key(toml: str, check: Validator, factor: float = 1.0, *, file_unit: str = "-",
+         default: Any = MISSING) -> Any:
+    """A dataclass field that is the design-file key ``toml`` (optional if ``default``)."""
+    return field(default=default, metadata={"key": FileKey(toml, check, factor, file_unit)})
 
-    _section = ""
+
+def file_keys(cls: Any) -> dict[str, tuple[Field[Any], FileKey]]:
+    """TOML key -> (dataclass field, FileKey) of a spec class, in field order."""
+    return {f.metadata["key"].name: (f, f.metadata["key"]) for f in fields(cls)
+            if "key" in f.metadata}
+
+
+class _Spec:
+    """Shared behaviour of the section dataclasses: validation and the file form."""
+
+    __dataclass_fields__: ClassVar[dict[str, Field[Any]]]
+    #: the design-file table, used in messages
+    _section: ClassVar[str] = ""
+
+    @property
+    def _where(self) -> str:
+        return self._section
 
     def __post_init__(self) -> None:
-        section = getattr(self, "role", self._section)
-        for f in fields(self):  # type: ignore[arg-type]
-            meta = f.metadata
-            if "kind" not in meta:
-                continue
+        self._check_fields()
+
+    def _check_fields(self) -> None:
+        """Run each key's validator once; ``None`` (an absent optional key) is skipped."""
+        for f, key in file_keys(self).values():
             value = getattr(self, f.name)
-            kind = meta["kind"]
-            factor = meta["factor"]
-            if kind == "vec3" and isinstance(value, (np.ndarray, list, tuple)):
-                try:
-                    shown = [float(v) / factor for v in np.asarray(value, float).ravel()]
-                except (TypeError, ValueError):
-                    shown = value
-                check_field(section, meta["toml"], kind, shown)
-                checked = np.array(value, dtype=float)
-            elif kind in ("positive", "nonnegative", "finite", "fraction", "angle",
-                          "spiral_deg"):
-                shown = value / factor if _is_number(value) else value
-                check_field(section, meta["toml"], kind, shown)
-                checked = float(value)
-            else:
-                checked = check_field(section, meta["toml"], kind, value)
-            if isinstance(checked, np.ndarray):
-                checked.setflags(write=False)
-            object.__setattr__(self, f.name, checked)
+            if value is None and f.default is None:
+                continue
+            key.check(f"[{self._where}] {key.name}", key.in_file_units(value))
 
     def to_dict(self) -> dict[str, Any]:
         """Design-file form: TOML keys and units of the file."""
-        out: dict[str, Any] = {}
-        for f in fields(self):  # type: ignore[arg-type]
-            meta = f.metadata
-            if "toml" not in meta:
-                continue
-            value = getattr(self, f.name)
-            if isinstance(value, np.ndarray):
-                out[meta["toml"]] = [float(v) / meta["factor"] for v in value]
-            elif isinstance(value, float):
-                out[meta["toml"]] = value / meta["factor"]
-            else:
-                out[meta["toml"]] = value
-        return out
+        return {key.name: key.to_file(getattr(self, f.name))
+                for f, key in file_keys(self).values()}
+
+
+def _frozen_vector(value: Any) -> NDArray[np.float64]:
+    """A read-only float copy: a frozen design cannot share a caller's mutable array."""
+    arr = np.array(value, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+def _unit(value: Any) -> NDArray[np.float64]:
+    """``value`` scaled to length 1, read-only; a vector already of unit length to
+    rounding is kept bit for bit, so that a design written and read back compares equal."""
+    n = np.array(value, dtype=float)
+    norm = float(np.linalg.norm(n))
+    unit = n if abs(norm - 1.0) <= 4e-16 else n / norm
+    unit.setflags(write=False)
+    return unit
 
 
 @dataclass(frozen=True, kw_only=True)
-class MeshSpec(_Validated):
-    """Effective mesh: where it comes from, and (explicit source) point and normal in S_f."""
+class MeshSpec(_Spec):
+    """Effective mesh, table ``[mesh]``.
+
+    Attributes
+    ----------
+    source : {"explicit", "tca", "pitch_cone"}
+        Where the mesh point and normal come from (``source``); with ``"tca"`` and
+        ``"pitch_cone"`` a later stage computes them.
+    stiffness : float
+        Mesh stiffness K_m [N/m] (``stiffness_N_per_m``).
+    point : ndarray, shape (3,), or None
+        Effective mesh point P in S_f [m] (``point_mm``); read-only; required for
+        ``source = "explicit"``.
+    normal : ndarray, shape (3,), or None
+        Unit line of action n in S_f [-] (``normal``); read-only, scaled to length 1
+        (a value within 1e-3 of unit length is admitted); required for
+        ``source = "explicit"``.
+    side : {"drive", "coast"}
+        Flank pair in contact (``side``).
+    """
 
     _section = "mesh"
-    source: str = _f("source", "choice:" + "|".join(MESH_SOURCES), default="explicit")
-    stiffness: float = _f("stiffness_N_per_m", "positive", unit="N/m")  # K_m [N/m]
-    #: [m] in S_f; required for source = "explicit", ignored otherwise
-    point: NDArray[np.float64] | None = _f("point_mm", "vec3", MM, unit="m", optional=True)
-    #: [-] unit line of action; required for source = "explicit"
-    normal: NDArray[np.float64] | None = _f("normal", "unit_vec3", optional=True)
-    side: str = _f("side", "choice:" + "|".join(MESH_SIDES), default="drive")
+    source: MeshSource = _key("source", choice(MESH_SOURCES), default="explicit")
+    stiffness: float = _key("stiffness_N_per_m", positive, file_unit="N/m")
+    point: NDArray[np.float64] | None = _key("point_mm", vec3, MM, file_unit="mm",
+                                             default=None)
+    normal: NDArray[np.float64] | None = _key("normal", unit_vec3, default=None)
+    side: MeshSide = _key("side", choice(MESH_SIDES), default="drive")
 
     def __post_init__(self) -> None:
-        if self.source != "explicit" and (self.point is None or self.normal is None):
-            # point/normal are produced by the TCA or pitch-cone stage; skip their checks
-            for name in ("source", "stiffness", "side"):
-                f = next(x for x in fields(self) if x.name == name)
-                check_field(self._section, f.metadata["toml"], f.metadata["kind"],
-                            getattr(self, name))
-            return
-        if self.point is None or self.normal is None:
-            missing = "point_mm" if self.point is None else "normal"
-            raise DesignError(f"[mesh] {missing}: missing, required when source = \"explicit\"")
-        super().__post_init__()
-        n = np.asarray(self.normal, float)
-        norm = float(np.linalg.norm(n))
-        # normalise; a vector that is already unit to rounding is kept bit for bit, so
-        # that a design written and read back compares equal
-        unit = n.copy() if abs(norm - 1.0) <= 4e-16 else n / norm
-        unit.setflags(write=False)
-        object.__setattr__(self, "normal", unit)
+        if self.source == "explicit":
+            for name, key in (("point", "point_mm"), ("normal", "normal")):
+                if getattr(self, name) is None:
+                    raise DesignError(
+                        f'[mesh] {key}: missing, required when source = "explicit"')
+        self._check_fields()
+        # Declared fields set once, after validation: `dataclasses.replace` and direct
+        # construction hand in any array-like; the frozen, hashable spec must own a
+        # read-only float copy, and n is stored at unit length.
+        if self.point is not None:
+            object.__setattr__(self, "point", _frozen_vector(self.point))
+        if self.normal is not None:
+            object.__setattr__(self, "normal", _unit(self.normal))
 
-    def _key(self) -> tuple:
-        vec = lambda a: None if a is None else tuple(float(x) for x in a)  # noqa: E731
+    def _compared(self) -> tuple[Any, ...]:
+        def vec(a: NDArray[np.float64] | None) -> tuple[float, ...] | None:
+            return None if a is None else tuple(float(x) for x in a)
+
         return (self.source, vec(self.point), vec(self.normal), self.stiffness, self.side)
 
     def __eq__(self, other: object) -> bool:  # arrays compare by value
-        return isinstance(other, MeshSpec) and self._key() == other._key()
+        return isinstance(other, MeshSpec) and self._compared() == other._compared()
 
     def __hash__(self) -> int:
-        return hash(self._key())
+        return hash(self._compared())
 
 
 @dataclass(frozen=True, kw_only=True)
-class BodySpec(_Validated):
-    """A gear body (pinion or gear) with its bearing supports and shaft."""
+class BodySpec(_Spec):
+    """A gear body with its bearing supports and shaft, table ``[pinion]`` or ``[gear]``.
 
-    _section = "body"
-    #: which body, used in messages: "pinion" or "gear" (not a design-file key)
+    Attributes
+    ----------
+    role : str
+        Which body, ``"pinion"`` or ``"gear"``, used in messages (not a design-file key,
+        not compared).
+    mass : float
+        Body mass [kg] (``mass_kg``).
+    polar_inertia : float
+        Moment of inertia about the body's own axis [kg m^2] (``polar_inertia_kg_m2``).
+    transverse_inertia : float
+        Moment of inertia about each radial axis [kg m^2] (``transverse_inertia_kg_m2``).
+    centroid_axial_offset : float
+        Centroid from the foot of P on the body axis, + away from the crossing point [m]
+        (``centroid_axial_offset_mm``, default 0).
+    axial_stiffness : float
+        Bearing support along the axis [N/m] (``axial_stiffness_N_per_m``).
+    lateral_stiffness : float
+        Bearing support in both radial directions [N/m] (``lateral_stiffness_N_per_m``).
+    bending_stiffness : float
+        Shaft-bearing tilt stiffness about both radial axes [N m/rad]
+        (``bending_stiffness_Nm_per_rad``).
+    shaft_torsional_stiffness : float
+        Engine-pinion or gear-load shaft [N m/rad]
+        (``shaft_torsional_stiffness_Nm_per_rad``).
+    """
+
     role: str = field(default="body", compare=False)
-    mass: float = _f("mass_kg", "positive", unit="kg")
-    polar_inertia: float = _f("polar_inertia_kg_m2", "positive", unit="kg m^2")
-    transverse_inertia: float = _f("transverse_inertia_kg_m2", "positive", unit="kg m^2")
-    centroid_axial_offset: float = _f(
-        "centroid_axial_offset_mm", "finite", MM, default=0.0, unit="m"
-    )
-    axial_stiffness: float = _f("axial_stiffness_N_per_m", "positive", unit="N/m")
-    lateral_stiffness: float = _f("lateral_stiffness_N_per_m", "positive", unit="N/m")
-    bending_stiffness: float = _f("bending_stiffness_Nm_per_rad", "positive", unit="N m/rad")
-    shaft_torsional_stiffness: float = _f(
-        "shaft_torsional_stiffness_Nm_per_rad", "positive", unit="N m/rad"
-    )
+    mass: float = _key("mass_kg", positive, file_unit="kg")
+    polar_inertia: float = _key("polar_inertia_kg_m2", positive, file_unit="kg m^2")
+    transverse_inertia: float = _key("transverse_inertia_kg_m2", positive,
+                                     file_unit="kg m^2")
+    centroid_axial_offset: float = _key("centroid_axial_offset_mm", finite, MM,
+                                        file_unit="mm", default=0.0)
+    axial_stiffness: float = _key("axial_stiffness_N_per_m", positive, file_unit="N/m")
+    lateral_stiffness: float = _key("lateral_stiffness_N_per_m", positive, file_unit="N/m")
+    bending_stiffness: float = _key("bending_stiffness_Nm_per_rad", positive,
+                                    file_unit="N m/rad")
+    shaft_torsional_stiffness: float = _key("shaft_torsional_stiffness_Nm_per_rad", positive,
+                                            file_unit="N m/rad")
+
+    @property
+    def _where(self) -> str:
+        return self.role
 
 
 @dataclass(frozen=True, kw_only=True)
-class EngineSpec(_Validated):
-    """Driving inertia (engine side of the pinion shaft)."""
+class EngineSpec(_Spec):
+    """Driving inertia (engine side of the pinion shaft), table ``[engine]``.
+
+    Attributes
+    ----------
+    inertia : float
+        Engine inertia [kg m^2] (``inertia_kg_m2``).
+    """
 
     _section = "engine"
-    inertia: float = _f("inertia_kg_m2", "positive", unit="kg m^2")
+    inertia: float = _key("inertia_kg_m2", positive, file_unit="kg m^2")
 
 
 @dataclass(frozen=True, kw_only=True)
-class LoadSpec(_Validated):
-    """Driven inertia (load side of the gear shaft) and the mean transmitted torque."""
+class LoadSpec(_Spec):
+    """Driven inertia (load side of the gear shaft) and mean torque, table ``[load]``.
+
+    Attributes
+    ----------
+    inertia : float
+        Load inertia [kg m^2] (``inertia_kg_m2``).
+    mean_torque : float
+        Mean load torque [N m] (``mean_torque_Nm``, default 0), >= 0.
+    """
 
     _section = "load"
-    inertia: float = _f("inertia_kg_m2", "positive", unit="kg m^2")
-    mean_torque: float = _f("mean_torque_Nm", "nonnegative", default=0.0, unit="N m")
+    inertia: float = _key("inertia_kg_m2", positive, file_unit="kg m^2")
+    mean_torque: float = _key("mean_torque_Nm", nonnegative, file_unit="N m", default=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
-class DampingSpec(_Validated):
-    """Damping model: ``stiffness_proportional`` (c = beta*k) or ``modal`` (constant ratio)."""
+class DampingSpec(_Spec):
+    """Damping model, table ``[damping]``.
+
+    Attributes
+    ----------
+    model : {"stiffness_proportional", "modal"}
+        ``c = beta * k`` on every spring, or one modal damping ratio (``model``).
+    beta : float
+        Stiffness-proportional factor beta [s] (``beta_s``, default 0), >= 0.
+    ratio : float
+        Modal damping ratio xi of every elastic mode [-] (``ratio``, default 0), in [0, 1).
+    """
 
     _section = "damping"
-    model: str = _f("model", "choice:" + "|".join(DAMPING_MODELS), default="stiffness_proportional")
-    beta: float = _f("beta_s", "nonnegative", default=0.0, unit="s")
-    ratio: float = _f("ratio", "fraction", default=0.0)
+    model: DampingModel = _key("model", choice(DAMPING_MODELS),
+                               default="stiffness_proportional")
+    beta: float = _key("beta_s", nonnegative, file_unit="s", default=0.0)
+    ratio: float = _key("ratio", fraction, default=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
-class GearSetBlank(_Validated):
-    """Table 1 blank data (lengths [m], angles [rad])."""
+class GearSetBlank(_Spec):
+    """Blank data of Table 1, table ``[gearset]``.
+
+    Attributes
+    ----------
+    pinion_teeth, gear_teeth : int
+        Tooth numbers N1, N2 [-] (``pinion_teeth``, ``gear_teeth``), >= 1.
+    face_width : float
+        Gear face width [m] (``face_width_mm``).
+    offset : float
+        Hypoid offset E [m] (``offset_mm``); the gear axis is at (0, 0, +E) in S_f.
+    mean_cone_distance : float
+        Gear mean cone distance [m] (``mean_cone_distance_mm``).
+    gear_face_angle, gear_root_angle : float
+        Gear face and root cone angles [rad] (``gear_face_angle_rad``,
+        ``gear_root_angle_rad``).
+    gear_addendum, gear_dedendum : float
+        Gear addendum and dedendum [m] (``gear_addendum_mm``, ``gear_dedendum_mm``).
+    pinion_hand : {"left", "right"}
+        Hand of spiral of the pinion (``pinion_hand``, default ``"left"``).
+    pinion_mean_spiral_angle : float
+        Pinion mean spiral angle beta1 [rad] (``pinion_mean_spiral_angle_deg``, in deg in
+        the file, default 46 deg), in [0, 90) deg.
+    """
 
     _section = "gearset"
-    pinion_teeth: int = _f("pinion_teeth", "int_positive")
-    gear_teeth: int = _f("gear_teeth", "int_positive")
-    face_width: float = _f("face_width_mm", "positive", MM, unit="m")
-    offset: float = _f("offset_mm", "finite", MM, unit="m")
-    mean_cone_distance: float = _f("mean_cone_distance_mm", "positive", MM, unit="m")
-    gear_face_angle: float = _f("gear_face_angle_rad", "angle", unit="rad")
-    gear_root_angle: float = _f("gear_root_angle_rad", "angle", unit="rad")
-    gear_addendum: float = _f("gear_addendum_mm", "positive", MM, unit="m")
-    gear_dedendum: float = _f("gear_dedendum_mm", "positive", MM, unit="m")
-    pinion_hand: str = _f("pinion_hand", "choice:left|right", default="left")
-    pinion_mean_spiral_angle: float = _f(
-        "pinion_mean_spiral_angle_deg", "spiral_deg", DEG, default=46.0 * DEG, unit="rad"
-    )
+    pinion_teeth: int = _key("pinion_teeth", whole_number)
+    gear_teeth: int = _key("gear_teeth", whole_number)
+    face_width: float = _key("face_width_mm", positive, MM, file_unit="mm")
+    offset: float = _key("offset_mm", finite, MM, file_unit="mm")
+    mean_cone_distance: float = _key("mean_cone_distance_mm", positive, MM, file_unit="mm")
+    gear_face_angle: float = _key("gear_face_angle_rad", angle, file_unit="rad")
+    gear_root_angle: float = _key("gear_root_angle_rad", angle, file_unit="rad")
+    gear_addendum: float = _key("gear_addendum_mm", positive, MM, file_unit="mm")
+    gear_dedendum: float = _key("gear_dedendum_mm", positive, MM, file_unit="mm")
+    pinion_hand: PinionHand = _key("pinion_hand", choice(PINION_HANDS), default="left")
+    pinion_mean_spiral_angle: float = _key("pinion_mean_spiral_angle_deg", spiral_angle_deg,
+                                           DEG, file_unit="deg", default=46.0 * DEG)
 
     @property
     def ratio(self) -> float:
@@ -295,41 +408,118 @@ class GearSetBlank(_Validated):
 
 
 @dataclass(frozen=True, kw_only=True)
-class GearMachineSettings(_Validated):
-    """Table 1, Formate gear machine and cutter settings (lengths [m], angles [rad])."""
+class GearMachineSettings(_Spec):
+    """Formate gear machine and cutter settings of Table 1, table ``[gear_machine]``.
+
+    Attributes
+    ----------
+    machine_root_angle : float
+        Machine root angle [rad] (``machine_root_angle_rad``).
+    machine_center_to_back : float
+        Machine center to back [m] (``machine_center_to_back_mm``).
+    horizontal_setting, vertical_setting : float
+        Cutter center horizontal and vertical settings [m] (``horizontal_setting_mm``,
+        ``vertical_setting_mm``).
+    blade_angle : float
+        Cutter blade angle [rad] (``blade_angle_rad``).
+    nominal_radius : float
+        Cutter nominal radius [m] (``nominal_radius_mm``).
+    point_width : float
+        Cutter point width [m] (``point_width_mm``).
+    """
 
     _section = "gear_machine"
-    machine_root_angle: float = _f("machine_root_angle_rad", "angle", unit="rad")
-    machine_center_to_back: float = _f("machine_center_to_back_mm", "finite", MM, unit="m")
-    horizontal_setting: float = _f("horizontal_setting_mm", "finite", MM, unit="m")
-    vertical_setting: float = _f("vertical_setting_mm", "finite", MM, unit="m")
-    blade_angle: float = _f("blade_angle_rad", "angle", unit="rad")
-    nominal_radius: float = _f("nominal_radius_mm", "positive", MM, unit="m")
-    point_width: float = _f("point_width_mm", "positive", MM, unit="m")
+    machine_root_angle: float = _key("machine_root_angle_rad", angle, file_unit="rad")
+    machine_center_to_back: float = _key("machine_center_to_back_mm", finite, MM,
+                                         file_unit="mm")
+    horizontal_setting: float = _key("horizontal_setting_mm", finite, MM, file_unit="mm")
+    vertical_setting: float = _key("vertical_setting_mm", finite, MM, file_unit="mm")
+    blade_angle: float = _key("blade_angle_rad", angle, file_unit="rad")
+    nominal_radius: float = _key("nominal_radius_mm", positive, MM, file_unit="mm")
+    point_width: float = _key("point_width_mm", positive, MM, file_unit="mm")
 
 
 @dataclass(frozen=True, kw_only=True)
-class PinionMachineSettings(_Validated):
-    """Table 1, generated pinion machine and cutter settings (lengths [m], angles [rad])."""
+class PinionMachineSettings(_Spec):
+    """Generated pinion machine and cutter settings of Table 1, table ``[pinion_machine]``.
+
+    Attributes
+    ----------
+    blade_angle : float
+        Cutter blade angle [rad] (``blade_angle_rad``).
+    machine_root_angle : float
+        Machine root angle [rad] (``machine_root_angle_rad``).
+    machine_center_to_back : float
+        Machine center to back [m] (``machine_center_to_back_mm``).
+    point_radius : float
+        Cutter point radius [m] (``point_radius_mm``).
+    basic_swivel_angle : float
+        Basic swivel angle [rad] (``basic_swivel_angle_rad``).
+    radial_setting : float
+        Radial setting [m] (``radial_setting_mm``).
+    basic_cradle_angle : float
+        Basic cradle angle [rad] (``basic_cradle_angle_rad``).
+    blank_offset : float
+        Blank offset [m] (``blank_offset_mm``).
+    sliding_base : float
+        Sliding base [m] (``sliding_base_mm``).
+    ratio_of_roll : float
+        Ratio of roll [-] (``ratio_of_roll``).
+    cutter_tilt : float
+        Cutter tilt [rad] (``cutter_tilt_rad``, default 0; not in Table 1).
+    """
 
     _section = "pinion_machine"
-    blade_angle: float = _f("blade_angle_rad", "angle", unit="rad")
-    machine_root_angle: float = _f("machine_root_angle_rad", "angle", unit="rad")
-    machine_center_to_back: float = _f("machine_center_to_back_mm", "finite", MM, unit="m")
-    point_radius: float = _f("point_radius_mm", "positive", MM, unit="m")
-    basic_swivel_angle: float = _f("basic_swivel_angle_rad", "angle", unit="rad")
-    radial_setting: float = _f("radial_setting_mm", "positive", MM, unit="m")
-    basic_cradle_angle: float = _f("basic_cradle_angle_rad", "angle", unit="rad")
-    blank_offset: float = _f("blank_offset_mm", "finite", MM, unit="m")
-    sliding_base: float = _f("sliding_base_mm", "finite", MM, unit="m")
-    ratio_of_roll: float = _f("ratio_of_roll", "positive")
-    cutter_tilt: float = _f("cutter_tilt_rad", "angle", default=0.0, unit="rad")
+    blade_angle: float = _key("blade_angle_rad", angle, file_unit="rad")
+    machine_root_angle: float = _key("machine_root_angle_rad", angle, file_unit="rad")
+    machine_center_to_back: float = _key("machine_center_to_back_mm", finite, MM,
+                                         file_unit="mm")
+    point_radius: float = _key("point_radius_mm", positive, MM, file_unit="mm")
+    basic_swivel_angle: float = _key("basic_swivel_angle_rad", angle, file_unit="rad")
+    radial_setting: float = _key("radial_setting_mm", positive, MM, file_unit="mm")
+    basic_cradle_angle: float = _key("basic_cradle_angle_rad", angle, file_unit="rad")
+    blank_offset: float = _key("blank_offset_mm", finite, MM, file_unit="mm")
+    sliding_base: float = _key("sliding_base_mm", finite, MM, file_unit="mm")
+    ratio_of_roll: float = _key("ratio_of_roll", positive)
+    cutter_tilt: float = _key("cutter_tilt_rad", angle, file_unit="rad", default=0.0)
+
+
+def _listing(items: list[str]) -> str:
+    """``"a"``, ``"a and b"``, ``"a, b and c"``."""
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 @dataclass(frozen=True, kw_only=True)
 class GearSetDesign:
     """A complete design: mesh, bodies, drive-line inertias, damping and (optionally) the
-    blank data and machine settings that the TCA and pitch-cone stages need."""
+    blank data and machine settings that the TCA and pitch-cone stages need.
+
+    Attributes
+    ----------
+    name : str
+        Design name, non-empty (shown in reports and JSON ``design``).
+    source : str
+        Where the data come from (may be empty).
+    mesh : MeshSpec
+        Effective mesh ``[mesh]``.
+    pinion, gear : BodySpec
+        The gear bodies ``[pinion]``, ``[gear]``.
+    engine : EngineSpec
+        Driving inertia ``[engine]``.
+    load : LoadSpec
+        Driven inertia and mean torque ``[load]``.
+    damping : DampingSpec
+        Damping model ``[damping]``.
+    gearset : GearSetBlank or None
+        Blank data ``[gearset]``; None for a dynamics-only design.
+    gear_machine : GearMachineSettings or None
+        Gear machine settings ``[gear_machine]``.
+    pinion_machine : PinionMachineSettings or None
+        Pinion machine settings ``[pinion_machine]``.
+    offset : float
+        Hypoid offset E [m] (``[gearset] offset_mm``); the gear axis is at (0, 0, +E) in
+        S_f.  Equal to ``gearset.offset`` when a full ``[gearset]`` is given.
+    """
 
     name: str
     source: str = ""
@@ -338,19 +528,27 @@ class GearSetDesign:
     gear: BodySpec
     engine: EngineSpec
     load: LoadSpec
-    damping: DampingSpec = field(default_factory=lambda: DampingSpec())
+    damping: DampingSpec = field(default_factory=DampingSpec)
     gearset: GearSetBlank | None = None
     gear_machine: GearMachineSettings | None = None
     pinion_machine: PinionMachineSettings | None = None
-    #: offset E [m] used by the dynamics when no [gearset] table is present
-    offset: float | None = None
+    offset: float
 
     def __post_init__(self) -> None:
-        check_field("", "name", "str", self.name)
-        if self.gearset is None and self.offset is None:
-            raise DesignError("[gearset] offset_mm: missing, the dynamic model needs the offset E")
-        if self.offset is None:
-            object.__setattr__(self, "offset", self.gearset.offset)  # type: ignore[union-attr]
+        nonempty_text("name", self.name)
+        text("source", self.source)
+        self._check_offset()
+        self._check_tables_for_mesh_source()
+
+    def _check_offset(self) -> None:
+        if self.gearset is None:
+            key = file_keys(GearSetBlank)["offset_mm"][1]
+            key.check("[gearset] offset_mm", key.in_file_units(self.offset))
+        elif self.offset != self.gearset.offset:
+            raise DesignError(f"offset = {self.offset!r} [m]: expected the [gearset] offset_mm"
+                              f" in m ({self.gearset.offset!r}), the offset is given once")
+
+    def _check_tables_for_mesh_source(self) -> None:
         if self.mesh.source == "tca" and (self.gear_machine is None or self.pinion_machine is None
                                           or self.gearset is None):
             raise DesignError(
@@ -363,7 +561,31 @@ class GearSetDesign:
                 " radius from [gear_machine]"
             )
 
-    @property
-    def offset_m(self) -> float:
-        """Hypoid offset E [m] (pinion below the gear axis for E > 0)."""
-        return float(self.offset)  # type: ignore[arg-type]
+    def require_tables(self, *names: str, purpose: str = "TCA") -> None:
+        """Raise DesignError unless the design has each of the optional tables ``names``.
+
+        Parameters
+        ----------
+        *names : str
+            Tables out of ``"gearset"``, ``"gear_machine"``, ``"pinion_machine"``.
+        purpose : str
+            What needs them, e.g. ``"TCA"``; it starts the message:
+            ``TCA: the design has no [pinion_machine] table (the TCA needs [gearset],
+            [gear_machine] and [pinion_machine])``.
+
+        Raises
+        ------
+        DesignError
+            One of the tables is absent (None).
+        ValueError
+            ``names`` is empty or names no optional table.
+        """
+        unknown = [n for n in names if n not in OPTIONAL_TABLES]
+        if not names or unknown:
+            raise ValueError(f"require_tables: {names=}, expected names out of {OPTIONAL_TABLES}")
+        missing = [n for n in names if getattr(self, n) is None]
+        if missing:
+            raise DesignError(
+                f"{purpose}: the design has no " + ", ".join(f"[{m}]" for m in missing)
+                + f" table (the {purpose} needs {_listing([f'[{n}]' for n in names])})"
+            )

@@ -176,7 +176,7 @@ def mesh_vectors(
             )
         mesh_point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
     p, n = mesh_point.position, mesh_point.normal
-    e = design.offset_m
+    e = design.offset
     # pinion: foot of P on the y_f axis, shifted away from the crossing point O_f
     sign_p = 1.0 if p[1] >= 0.0 else -1.0
     c1 = np.array([0.0, p[1] + sign_p * design.pinion.centroid_axial_offset, 0.0])

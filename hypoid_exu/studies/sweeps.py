@@ -124,7 +124,7 @@ def drive_coast_study(design: GearSetDesign, freq_hz) -> SweepResult:
         given = resolve_mesh_point(design)
         other = MeshPoint(position=given.position,
                           normal=mirrored_coast_normal(given.position, given.normal,
-                                                       design.offset_m))
+                                                       design.offset))
         if design.mesh.side == "drive":
             drive, coast = given, other
             note = ("coast: APPROXIMATION - drive normal mirrored about the pitch plane at"

@@ -95,7 +95,7 @@ def test_presets_load_and_differ_as_documented():
     assert base.pinion.centroid_axial_offset == pytest.approx(1.1e-3, rel=1e-12)
     assert t3.pinion.centroid_axial_offset == 0.0
     assert design_to_dict(base)["gear"] == design_to_dict(t3)["gear"]
-    assert base.offset_m == pytest.approx(31.75e-3, rel=1e-12)
+    assert base.offset == pytest.approx(31.75e-3, rel=1e-12)
 
 
 def test_si_units_inside(baseline):
@@ -129,7 +129,7 @@ def test_dynamics_needs_only_offset_of_gearset():
     data["gearset"] = {"offset_mm": 31.75}
     del data["gear_machine"], data["pinion_machine"]
     d = design_from_dict(data)
-    assert d.gearset is None and d.offset_m == pytest.approx(0.03175)
+    assert d.gearset is None and d.offset == pytest.approx(0.03175)
 
 
 def test_tca_source_needs_machine_settings():

@@ -121,7 +121,7 @@ def test_simple_mesh_drive_equals_coast(baseline, linear_ref):
 def test_mirrored_coast_golden(baseline, linear_ref):
     ref = linear_ref["coast_mirrored_fitted_optimum"]
     p, n = baseline.mesh.point, baseline.mesh.normal
-    nc = mirrored_coast_normal(p, n, baseline.offset_m)
+    nc = mirrored_coast_normal(p, n, baseline.offset)
     # printed to 4 decimals; the spec prints the mirrored vector, we return it signed
     # outward from the pinion convex flank (docs/conventions.md): the same line of action
     assert np.allclose(-nc, ref["normal"], atol=1e-4)

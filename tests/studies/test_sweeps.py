@@ -65,7 +65,7 @@ def test_coast_side_design_keeps_its_labels(baseline):
 
     from hypoid_exu.mesh import mirrored_coast_normal
 
-    nc = mirrored_coast_normal(baseline.mesh.point, baseline.mesh.normal, baseline.offset_m)
+    nc = mirrored_coast_normal(baseline.mesh.point, baseline.mesh.normal, baseline.offset)
     coast_design = replace(baseline, mesh=replace(baseline.mesh, normal=nc, side="coast"))
     r = drive_coast_study(coast_design, FREQ)
     drive, coast = r.cases

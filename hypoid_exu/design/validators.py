@@ -1,0 +1,210 @@
+"""Admissible values of the design-file keys: one small validator per kind of value.
+
+A validator is called as ``check(label, value)``: it returns nothing for an admissible
+value and otherwise raises one :class:`~hypoid_exu.errors.DesignError` line that names the
+place, the value and what was expected, e.g.
+``[pinion] mass_kg = -1.0: expected a finite number > 0``.  Validators see values in the
+units of the design file (mm, deg, ... as the key names say); :mod:`.spec` converts from
+SI before it calls them.  ``expected`` is the same phrase without a value, for messages
+about a missing key.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TypeGuard
+
+import numpy as np
+
+from ..errors import DesignError
+
+__all__ = [
+    "UNIT_TOL",
+    "Validator",
+    "Number",
+    "WholeNumber",
+    "Vector3",
+    "Choice",
+    "Text",
+    "positive",
+    "nonnegative",
+    "finite",
+    "fraction",
+    "angle",
+    "spiral_angle_deg",
+    "whole_number",
+    "vec3",
+    "unit_vec3",
+    "choice",
+    "text",
+    "nonempty_text",
+]
+
+#: a unit vector's length may differ from 1 by this much [-] (docs/design-file.md)
+UNIT_TOL = 1e-3
+
+
+def is_number(value: object) -> TypeGuard[int | float | np.integer | np.floating]:
+    """True for an int or float (numpy scalars included), False for bool and the rest."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, bool
+    )
+
+
+class Validator(ABC):
+    """Base of the validators: ``check(label, value)`` raises DesignError or returns None.
+
+    Subclasses give :attr:`expected` and :meth:`unmet`.
+    """
+
+    @property
+    @abstractmethod
+    def expected(self) -> str:
+        """What an admissible value is, in words (``"a finite number > 0"``)."""
+
+    @abstractmethod
+    def unmet(self, value: object) -> str | None:
+        """The expectation ``value`` does not meet, or None if it is admissible."""
+
+    def __call__(self, label: str, value: object) -> None:
+        """Raise DesignError ``"{label} = {value!r}: expected ..."`` for a bad value."""
+        problem = self.unmet(value)
+        if problem is not None:
+            raise DesignError(f"{label} = {value!r}: expected {problem}")
+
+
+@dataclass(frozen=True)
+class Number(Validator):
+    """A finite real number (not a bool) for which ``admits(x)`` holds.
+
+    Parameters
+    ----------
+    range_text : str
+        The admissible range in words, e.g. ``"a finite number > 0"``.
+    admits : callable
+        ``admits(x) -> bool`` for the finite value ``x`` as a float.
+    """
+
+    range_text: str
+    admits: Callable[[float], bool]
+
+    @property
+    def expected(self) -> str:
+        return self.range_text
+
+    def unmet(self, value: object) -> str | None:
+        if not is_number(value):
+            return "a number"
+        x = float(value)
+        if not math.isfinite(x):
+            return "a finite number"
+        return None if self.admits(x) else self.range_text
+
+
+@dataclass(frozen=True)
+class WholeNumber(Validator):
+    """An integer (not a bool, not a float with an integral value) >= ``minimum``."""
+
+    minimum: int = 1
+
+    @property
+    def expected(self) -> str:
+        return f"a whole number >= {self.minimum}"
+
+    def unmet(self, value: object) -> str | None:
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+            if value >= self.minimum:
+                return None
+        return self.expected
+
+
+@dataclass(frozen=True)
+class Vector3(Validator):
+    """A list (or tuple, or shape-(3,) array) of 3 finite numbers; with ``unit=True`` its
+    length must be 1 within :data:`UNIT_TOL`."""
+
+    unit: bool = False
+
+    @property
+    def expected(self) -> str:
+        return "a unit vector of 3 numbers" if self.unit else "a list of 3 numbers"
+
+    def unmet(self, value: object) -> str | None:
+        if isinstance(value, np.ndarray):
+            items: Sequence[object] | None = list(value) if value.shape == (3,) else None
+        elif isinstance(value, (list, tuple)):
+            items = value
+        else:
+            items = None
+        if items is None or len(items) != 3 or not all(is_number(v) for v in items):
+            return "a list of 3 numbers"
+        arr = np.array(items, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            return "3 finite numbers"
+        if self.unit:
+            norm = float(np.linalg.norm(arr))
+            if abs(norm - 1.0) > UNIT_TOL:
+                return f"a unit vector (|n| within {UNIT_TOL} of 1), got |n| = {norm:.6f}"
+        return None
+
+
+@dataclass(frozen=True)
+class Choice(Validator):
+    """One of a fixed set of strings."""
+
+    options: tuple[str, ...]
+
+    @property
+    def expected(self) -> str:
+        return "one of " + ", ".join(f'"{o}"' for o in self.options)
+
+    def unmet(self, value: object) -> str | None:
+        return None if value in self.options else self.expected
+
+
+@dataclass(frozen=True)
+class Text(Validator):
+    """A string; with ``nonempty=True`` not the empty string."""
+
+    nonempty: bool = False
+
+    @property
+    def expected(self) -> str:
+        return "a non-empty string" if self.nonempty else "a string"
+
+    def unmet(self, value: object) -> str | None:
+        if not isinstance(value, str) or (self.nonempty and not value):
+            return self.expected
+        return None
+
+
+#: a finite number > 0 (masses, inertias, stiffnesses, lengths that must be positive)
+positive = Number("a finite number > 0", lambda x: x > 0.0)
+#: a finite number >= 0 (damping factor, mean torque)
+nonnegative = Number("a finite number >= 0", lambda x: x >= 0.0)
+#: any finite number (signed offsets and settings)
+finite = Number("a finite number", lambda x: True)
+#: a number in [0, 1) (modal damping ratio)
+fraction = Number("a number in [0, 1)", lambda x: 0.0 <= x < 1.0)
+#: an angle in radians with |value| < 2 pi
+angle = Number("an angle in radians, |value| < 2*pi", lambda x: abs(x) < 2.0 * math.pi)
+#: a spiral angle in degrees in [0, 90)
+spiral_angle_deg = Number("a spiral angle in degrees in [0, 90)", lambda x: 0.0 <= x < 90.0)
+#: an integer >= 1 (tooth numbers)
+whole_number = WholeNumber(1)
+#: 3 finite numbers (a point)
+vec3 = Vector3(unit=False)
+#: 3 finite numbers of length 1 within UNIT_TOL (a direction)
+unit_vec3 = Vector3(unit=True)
+#: any string
+text = Text(nonempty=False)
+#: a non-empty string
+nonempty_text = Text(nonempty=True)
+
+
+def choice(options: Sequence[str]) -> Choice:
+    """Validator admitting exactly the strings ``options``."""
+    return Choice(tuple(options))
