@@ -23,7 +23,8 @@ def test_modal_json_table4(capsys, linear_ref):
     idx = np.array(paper["modes"]) - 1
     assert d["design"] == "cheng-lim-2001"
     assert f[0] < 1e-3 and np.all(np.diff(f) >= 0)
-    assert np.all(np.abs(f[idx] / paper["freq_hz"] - 1) < 5e-3)  # issue: within 0.5 %
+    # within 0.5 % of the paper's Table 4 (ours differ by < 0.15 %, docs/linear.md)
+    assert np.all(np.abs(f[idx] / paper["freq_hz"] - 1) < 5e-3)
     assert np.all(np.abs(np.array(d["modal_index"])[idx] - paper["modal_index"]) <= 5e-3)
     assert np.allclose(np.array(d["strain_energy"])[1:].sum(axis=1), 1.0, atol=1e-10)
     assert len(d["descriptions"]) == 14 and len(d["damping_ratio"]) == 14
@@ -47,7 +48,11 @@ def test_modal_from_file_and_simple_mesh(tmp_path, capsys):
     path.write_text(capsys.readouterr().out)
     assert main(["modal", str(path), "--simple-mesh", "--json"]) == 0
     f = _json(capsys)["frequencies_hz"]
-    assert f[1] == pytest.approx(219.2, abs=0.1)  # dynamics.md 12.6 (simple model, 0.0094)
+    # simple mesh model n = (0, 0, -1): first elastic mode near 219 Hz (docs/linear.md);
+    # 219.2 Hz is the independent prototype's value, given to 0.1 Hz, hence the tolerance
+    # (tests/data/linear_reference.json, simple_mesh_fitted_optimum: I_py = 0.00941
+    # instead of 0.0094, which moves this mode by < 0.001 Hz)
+    assert f[1] == pytest.approx(219.2, abs=0.1)
 
 
 def test_frf_writes_csv_and_png(tmp_path, capsys):
@@ -93,6 +98,27 @@ def test_bad_output_folder_fails_before_computing(tmp_path, capsys):
     assert "exists and is not a folder" in capsys.readouterr().err
     assert main(["modes", "--out", str(afile / "sub")]) == 2
     assert "cannot create the folder" in capsys.readouterr().err
+
+
+def test_output_folder_problems_are_output_errors(tmp_path, capsys):
+    """A folder problem is an OutputError (an OSError and a HypoidExuError, not a
+    DesignError): one line on stderr and exit code 2."""
+    from hypoid_exu.cli.common import prepare_out_dir
+    from hypoid_exu.errors import DesignError, HypoidExuError, OutputError
+
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    for bad, words in ((afile, "exists and is not a folder"),
+                       (afile / "sub", "cannot create the folder")):
+        with pytest.raises(OutputError, match=words) as info:
+            prepare_out_dir(bad)
+        assert isinstance(info.value, OSError) and isinstance(info.value, HypoidExuError)
+        assert not isinstance(info.value, DesignError)
+    new = tmp_path / "a" / "b"
+    assert prepare_out_dir(new) == new and new.is_dir()
+    assert main(["reproduce", "--out", str(afile)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("hypoid-exu reproduce: error: --out")
 
 
 def test_edited_preset_copy_is_not_compared_with_the_paper(tmp_path, capsys):

@@ -1,8 +1,8 @@
-"""Design files: presets, round trip, and one clear error line for each kind of bad input."""
+"""Design-file reader and writer: one clear error line for each kind of bad input, and the
+TOML round trip."""
 
 from __future__ import annotations
 
-import math
 import re
 
 import numpy as np
@@ -10,7 +10,6 @@ import pytest
 
 from hypoid_exu.cli.main import main
 from hypoid_exu.design import (
-    GearSetDesign,
     design_from_dict,
     design_to_dict,
     dumps_toml,
@@ -18,8 +17,9 @@ from hypoid_exu.design import (
     load_preset,
     preset_names,
     preset_text,
+    save_design,
 )
-from hypoid_exu.design.spec import BodySpec, MeshSpec
+from hypoid_exu.design.spec import file_keys
 from hypoid_exu.errors import DesignError
 
 
@@ -53,6 +53,44 @@ BAD_CASES = {
                       r"engines = .*unknown key or table"),
     "short_vector": (("point_mm = [-40.32, 140.51, 2.702]", "point_mm = [-40.32, 140.51]"),
                      r"\[mesh\] point_mm = .*3 numbers"),
+    # one case per validator, each message: key as in the file, the value, the expectation
+    "nan_in_vector": (("point_mm = [-40.32, 140.51, 2.702]", "point_mm = [nan, 140.51, 2.702]"),
+                      r"\[mesh\] point_mm = \[nan, 140\.51, 2\.702\]: expected 3 finite numbers$"),
+    "angle": (("gear_face_angle_rad = 1.2834", "gear_face_angle_rad = 7.0"),
+              r"\[gearset\] gear_face_angle_rad = 7\.0: expected an angle in radians, "
+              r"\|value\| < 2\*pi$"),
+    # 114.62 deg -> rad -> deg is not exact in floating point: the message shows the value
+    # as typed, and -62.8 mm -> m -> mm likewise
+    "spiral_angle": (("spiral_angle_deg = 46.0", "spiral_angle_deg = 114.62"),
+                     r"\[gearset\] pinion_mean_spiral_angle_deg = 114\.62: expected a spiral angle"
+                     r" in degrees in \[0, 90\)$"),
+    "length_as_typed": (("face_width_mm = 48.0", "face_width_mm = -62.8"),
+                        r"\[gearset\] face_width_mm = -62\.8: expected a finite number > 0$"),
+    "whole_number": (("pinion_teeth = 10", "pinion_teeth = 10.5"),
+                     r"\[gearset\] pinion_teeth = 10\.5: expected a whole number >= 1$"),
+    "nonnegative": (("mean_torque_Nm = 1355.8", "mean_torque_Nm = -1.5"),
+                    r"\[load\] mean_torque_Nm = -1\.5: expected a finite number >= 0$"),
+    "fraction": (('model = "stiffness_proportional"', 'model = "modal"\nratio = 1.0'),
+                 r"\[damping\] ratio = 1\.0: expected a number in \[0, 1\)$"),
+    "finite_offset": (("offset_mm = 31.75", "offset_mm = nan"),
+                      r"\[gearset\] offset_mm = nan: expected a finite number$"),
+    "hand": (('pinion_hand = "left"', 'pinion_hand = "middle"'),
+             r"""\[gearset\] pinion_hand = 'middle': expected one of "left", "right"$"""),
+    "side": (('side = "drive"', 'side = "both"'),
+             r"""\[mesh\] side = 'both': expected one of "drive", "coast"$"""),
+    "mesh_source": (('source = "explicit"', 'source = "measured"'),
+                    r"""\[mesh\] source = 'measured': expected one of "explicit", "tca", """
+                    r""""pitch_cone"$"""),
+    "empty_name": (('name = "cheng-lim-2001"', 'name = ""'),
+                   r"name = '': expected a non-empty string$"),
+    "source_not_text": (('source = "Cheng & Lim, J. Sound Vib. (2001), Tables 1-3; assumptions'
+                         ' in docs"', "source = 5"), r"^(.*: )?source = 5: expected a string$"),
+    "missing_in_words": (("face_width_mm = 48.0\n", ""),
+                         r"\[gearset\] face_width_mm: missing \(expected a finite number > 0 "
+                         r"\[mm\]\)$"),
+    "missing_whole_number": (("gear_teeth = 43\n", ""),
+                             r"\[gearset\] gear_teeth: missing \(expected a whole number >= 1 "
+                             r"\[-\]\)$"),
 }
 
 
@@ -79,31 +117,6 @@ def test_unreadable_and_invalid_toml(tmp_path, capsys):
     assert main(["modal", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "not valid TOML" in err and len(err.strip().splitlines()) == 1
-
-
-def test_unknown_preset_exit_2(capsys):
-    assert main(["modal", "--preset", "nope"]) == 2
-    assert "preset = 'nope'" in capsys.readouterr().err
-
-
-def test_presets_load_and_differ_as_documented():
-    assert {"cheng-lim-2001", "cheng-lim-2001-table3"} <= set(preset_names())
-    base, t3 = load_preset("cheng-lim-2001"), load_preset("cheng-lim-2001-table3")
-    # dynamics.md 8.1: the only differences are I_py, its transverse half and the offset
-    assert base.pinion.polar_inertia == 0.0094 and t3.pinion.polar_inertia == 0.0083
-    assert t3.pinion.transverse_inertia == pytest.approx(0.0083 / 2, rel=1e-12)
-    assert base.pinion.centroid_axial_offset == pytest.approx(1.1e-3, rel=1e-12)
-    assert t3.pinion.centroid_axial_offset == 0.0
-    assert design_to_dict(base)["gear"] == design_to_dict(t3)["gear"]
-    assert base.offset == pytest.approx(31.75e-3, rel=1e-12)
-
-
-def test_si_units_inside(baseline):
-    # the file is in mm / deg; the dataclasses in m / rad
-    assert np.allclose(baseline.mesh.point, [-0.04032, 0.14051, 0.002702], rtol=0, atol=1e-15)
-    assert baseline.gearset.face_width == pytest.approx(0.048, rel=1e-12)
-    assert baseline.gearset.pinion_mean_spiral_angle == pytest.approx(math.radians(46.0))
-    assert np.linalg.norm(baseline.mesh.normal) == pytest.approx(1.0, abs=1e-15)
 
 
 @pytest.mark.parametrize("name", ["cheng-lim-2001", "cheng-lim-2001-table3"])
@@ -142,30 +155,6 @@ def test_tca_source_needs_machine_settings():
         design_from_dict(data)
 
 
-def test_direct_construction_validates_in_si():
-    with pytest.raises(DesignError, match=r"\[pinion\] mass_kg = -1"):
-        BodySpec(role="pinion", mass=-1.0, polar_inertia=1, transverse_inertia=1,
-                 axial_stiffness=1, lateral_stiffness=1, bending_stiffness=1,
-                 shaft_torsional_stiffness=1)
-    with pytest.raises(DesignError, match="unit vector"):
-        MeshSpec(point=np.zeros(3), normal=np.array([1.0, 1.0, 0.0]), stiffness=1.0)
-    assert isinstance(load_preset("cheng-lim-2001"), GearSetDesign)
-
-
-def test_design_show_prints_loadable_toml(tmp_path, capsys):
-    assert main(["design", "show", "cheng-lim-2001-table3"]) == 0
-    text = capsys.readouterr().out
-    path = tmp_path / "copy.toml"
-    path.write_text(text)
-    assert load_design(path).pinion.polar_inertia == 0.0083
-
-
-def test_designs_lists_presets(capsys):
-    assert main(["designs"]) == 0
-    out = capsys.readouterr().out
-    assert "cheng-lim-2001 (default)" in out and "cheng-lim-2001-table3" in out
-
-
 @pytest.mark.parametrize("source", ["tca", "pitch_cone"])
 def test_computed_mesh_sources_need_no_point(source):
     import tomllib
@@ -178,3 +167,93 @@ def test_computed_mesh_sources_need_no_point(source):
     explicit = dict(data, mesh=dict(data["mesh"], source="explicit"))
     with pytest.raises(DesignError, match=r'\[mesh\] point_mm: missing, required when source'):
         design_from_dict(explicit)
+
+
+#: internal names that must never reach a message (kinds of the old check mini-language)
+_INTERNAL_WORDS = re.compile(r"int_positive|unit_vec3|vec3|spiral_deg|choice:|nonnegative|"
+                             r"fraction|Validator|Number\(|None \[")
+
+
+@pytest.mark.parametrize("name", ["cheng-lim-2001", "cheng-lim-2001-tca"])
+def test_messages_use_plain_words(name):
+    """Every key, made bad three ways (wrong type, out of range, missing), gives a message
+    that names the key as in the file and uses no internal wording."""
+    import copy
+    import tomllib
+
+    base = tomllib.loads(preset_text(name))
+    for sec, table in base.items():
+        if not isinstance(table, dict):
+            continue
+        for key in table:
+            for bad in ("x", -1.0e9, None):
+                data = copy.deepcopy(base)
+                if bad is None:
+                    del data[sec][key]
+                else:
+                    data[sec][key] = bad
+                try:
+                    design_from_dict(data)
+                except DesignError as exc:
+                    msg = str(exc)
+                else:
+                    continue  # e.g. a negative offset or machine setting is admissible
+                # without [mesh] source the mesh is explicit: the point is then missing
+                named = "point_mm" if (sec, key, bad) == ("mesh", "source", None) else key
+                assert msg.startswith(f"[{sec}] {named}"), msg
+                assert not _INTERNAL_WORDS.search(msg), msg
+                assert len(msg.splitlines()) == 1, msg
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_every_preset_round_trips_bit_for_bit(name, tmp_path):
+    import tomllib
+
+    d = load_preset(name)
+    text = dumps_toml(design_to_dict(d))
+    again = design_from_dict(tomllib.loads(text))
+    assert again == d and dumps_toml(design_to_dict(again)) == text
+    path = tmp_path / "d.toml"
+    save_design(d, path)
+    assert path.read_text(encoding="utf-8") == text and load_design(path) == d
+    assert not (tmp_path / "d.toml.tmp").exists()
+
+
+def test_dynamics_only_design_round_trips():
+    import tomllib
+
+    data = tomllib.loads(BASE)
+    data["gearset"] = {"offset_mm": 31.75}
+    del data["gear_machine"], data["pinion_machine"]
+    d = design_from_dict(data)
+    out = design_to_dict(d)
+    assert out["gearset"] == {"offset_mm": 31.75}
+    assert design_from_dict(tomllib.loads(dumps_toml(out))) == d
+
+
+def test_missing_offset_and_damping_tables():
+    import tomllib
+
+    data = tomllib.loads(BASE)
+    del data["gearset"], data["gear_machine"], data["pinion_machine"]
+    with pytest.raises(DesignError, match=r"^\[gearset\] offset_mm: missing, the dynamic model"):
+        design_from_dict(data)
+    data = tomllib.loads(BASE)
+    del data["damping"]
+    with pytest.raises(DesignError, match=r"^\[damping\]: missing table"):
+        design_from_dict(data)
+    data = tomllib.loads(BASE)
+    del data["damping"]["beta_s"]
+    with pytest.raises(DesignError, match=r'^\[damping\] beta_s: missing, required for model'):
+        design_from_dict(data)
+
+
+def test_reader_converts_file_units_to_si_with_the_key_factors():
+    """The factor of every key: mm -> m and deg -> rad; every other key as given."""
+    from hypoid_exu.design.spec import GearSetBlank
+    from hypoid_exu.units import DEG, MM
+
+    factors = {key: fk.factor for key, (_, fk) in file_keys(GearSetBlank).items()}
+    assert all(f == MM for k, f in factors.items() if k.endswith("_mm"))
+    assert factors["pinion_mean_spiral_angle_deg"] == DEG
+    assert all(f == 1.0 for k, f in factors.items() if not k.endswith(("_mm", "_deg")))
