@@ -32,7 +32,7 @@ from .spec import (
 __all__ = ["load_design", "design_from_dict", "design_to_dict", "dumps_toml", "save_design"]
 
 _TOP_KEYS = {"name", "source"}
-_SECTIONS: dict[str, Any] = {
+_SECTIONS: dict[str, type[Any]] = {
     "mesh": MeshSpec,
     "pinion": BodySpec,
     "gear": BodySpec,
