@@ -41,6 +41,7 @@ __all__ = [
     "choice",
     "text",
     "nonempty_text",
+    "is_number",
 ]
 
 #: a unit vector's length may differ from 1 by this much [-] (docs/design-file.md)
@@ -206,5 +207,16 @@ nonempty_text = Text(nonempty=True)
 
 
 def choice(options: Sequence[str]) -> Choice:
-    """Validator admitting exactly the strings ``options``."""
+    """Validator admitting exactly the strings ``options``.
+
+    Parameters
+    ----------
+    options : sequence of str
+        The admissible strings, in the order the message lists them.
+
+    Returns
+    -------
+    Choice
+        ``check(label, value)`` raising DesignError ``expected one of "a", "b"``.
+    """
     return Choice(tuple(options))
