@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from ..errors import DesignError
+from ..report.paper import TABLE2
 from ..report.tables import write_text_atomic
 from ..units import ARCSEC, DEG, MM
 from .common import (
@@ -20,10 +21,8 @@ from .common import (
 
 __all__ = ["register", "run", "path_csv"]
 
-_TABLE2 = {
-    "paper pitch cone": ((-40.31, 142.31, 2.532), (-0.1896, -0.7468, -0.6474)),
-    "paper TCA": ((-40.32, 140.51, 2.702), (-0.1797, -0.7448, -0.6426)),
-}
+#: row labels of the printed Table 2 (report.paper.TABLE2)
+_TABLE2_LABELS = {"pitch_cone": "paper pitch cone", "tca": "paper TCA"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -70,6 +69,11 @@ def _row(label: str, p_mm, n) -> str:
             f"   ({n[0]:8.4f}, {n[1]:8.4f}, {n[2]:8.4f})")
 
 
+def _print_table2() -> None:
+    for key, (p, n) in TABLE2.items():
+        print(_row(_TABLE2_LABELS[key], p, n))
+
+
 def run(args: argparse.Namespace) -> int:
     from ..geometry import pitch_cone_from_design
 
@@ -90,8 +94,7 @@ def run(args: argparse.Namespace) -> int:
               f" {pc.pressure_angle / DEG:.2f} deg")
         print("  method              point [mm]                          normal")
         print(_row("ours pitch cone", pc.point / MM, pc_normal))
-        for label, (p, n) in _TABLE2.items():
-            print(_row(label, p, n))
+        _print_table2()
         print(f"  gear spiral {pc.gear_spiral_angle / DEG:.3f} deg, pitch angles"
               f" {pc.pinion_pitch_angle / DEG:.3f} / {pc.gear_pitch_angle / DEG:.3f} deg")
         return 0
@@ -126,9 +129,8 @@ def run(args: argparse.Namespace) -> int:
     print("  method              point [mm]                          normal")
     print(_row("ours TCA", res.mean.point / MM, res.mean.normal))
     print(_row("ours pitch cone", pc.point / MM, pc_normal))
-    for label, (p, n) in _TABLE2.items():
-        print(_row(label, p, n))
-    p_tca, n_tca = _TABLE2["paper TCA"]
+    _print_table2()
+    p_tca, n_tca = TABLE2["tca"]
     dist = float(np.linalg.norm(res.mean.point / MM - np.array(p_tca)))
     print(f"  TCA vs paper TCA row: |dr| = {dist:.3f} mm, normal angle"
           f" {_angle(res.mean.normal, n_tca):.3f} deg")
@@ -138,10 +140,10 @@ def run(args: argparse.Namespace) -> int:
           f" {res.te_peak_to_peak / ARCSEC:.2f} arcsec;"
           f" transfer at {a / DEG:+.2f} / {b / DEG:+.2f} deg")
     if res.off_tooth:
-        r0, why = res.off_tooth[0]
+        first = res.off_tooth[0]
         print(f"  note: {len(res.off_tooth)} working-cycle point(s) off the tooth, first at"
-              f" {r0 / DEG:+.2f} deg: {why}; kept in the TE and path, left out of the mean"
-              " mesh vectors")
+              f" {first.roll / DEG:+.2f} deg: {first.message}; kept in the TE and path, left"
+              " out of the mean mesh vectors")
     if out is not None:
         print(f"  wrote {out / 'tca_te.png'}, {out / 'tca_contact_path.png'},"
               f" {out / 'tca_path.csv'}")

@@ -1,19 +1,28 @@
-"""Stage 1: geometry — pitch cones, the Formate gear and the generated pinion surfaces."""
+"""Stage 1: geometry — frames, pitch cones, the Formate gear and the generated pinion
+surfaces, and the effective mesh point type."""
 
+from .mesh_point import MeshPoint
 from .pitch_cone import (
     PITCH_CONE_PRESSURE_ANGLE,
     PitchCone,
     pitch_cone,
+    pitch_cone_from_blank,
     pitch_cone_from_design,
     pitch_cone_mesh_point,
     pitch_cone_normal,
 )
+from .surfaces import ToothSurfaces, conjugate_tooth_surfaces, tooth_surfaces
 
 __all__ = [
     "PITCH_CONE_PRESSURE_ANGLE",
+    "MeshPoint",
     "PitchCone",
+    "ToothSurfaces",
+    "conjugate_tooth_surfaces",
     "pitch_cone",
+    "pitch_cone_from_blank",
     "pitch_cone_from_design",
     "pitch_cone_mesh_point",
     "pitch_cone_normal",
+    "tooth_surfaces",
 ]

@@ -1,4 +1,4 @@
-"""Gear blank boundaries: is a contact point on the tooth? (spec tca.md §12)
+"""Gear blank boundaries: is a contact point on the tooth? (docs/tca.md, step 8)
 
 Checks are made in the gear axial section.  With the gear pitch apex at x_O2 on the gear
 axis (from the pitch cone), w = x_O2 − x_f runs along the gear axis into the body and
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -35,17 +36,59 @@ from ..design.spec import GearSetBlank
 from ..errors import DesignError
 from ..units import MM
 
-__all__ = ["BlankCheck", "GearBlank", "gear_blank"]
+__all__ = ["BlankCheck", "GearBlank", "OffTooth", "OffToothReason", "gear_blank"]
+
+
+class OffToothReason(StrEnum):
+    """Which boundary of the tooth a contact point has crossed."""
+
+    TOE = "beyond the toe"
+    HEEL = "beyond the heel"
+    GEAR_TIP = "beyond the gear tip"
+    PINION_TIP_LINE = "below the pinion tip line"
+    #: u1 < 0: below the pinion root, beyond the tip of the pinion cutter blade
+    PINION_ROOT = "below the pinion root"
+    #: u2 < 0: below the gear root, beyond the tip of the gear cutter blade
+    GEAR_ROOT = "below the gear root"
+
+
+@dataclass(frozen=True, kw_only=True)
+class OffTooth:
+    """Why a point is off the tooth: the boundary crossed and the numbers behind it.
+
+    ``reason`` is an :class:`OffToothReason`; ``detail`` says by how much, in words
+    with units (mm), e.g. "height 3.380 > face cone 2.900 mm".
+    """
+
+    reason: OffToothReason
+    detail: str
+
+    @property
+    def message(self) -> str:
+        """Reason and detail as one phrase, e.g. "beyond the gear tip (height …)"."""
+        return f"{self.reason.value} ({self.detail})"
 
 
 @dataclass(frozen=True, kw_only=True)
 class BlankCheck:
-    """Where a point lies relative to the tooth: cone distance A [m], height h [m]."""
+    """Where a point lies relative to the tooth: cone distance A [m], height h [m].
+
+    ``off_tooth`` is None when the point is inside the tooth.
+    """
 
     cone_distance: float
     height: float
-    inside: bool
-    reason: str  # "" when inside
+    off_tooth: OffTooth | None
+
+    @property
+    def inside(self) -> bool:
+        """True if the point lies on the tooth."""
+        return self.off_tooth is None
+
+    @property
+    def reason(self) -> str:
+        """The off-tooth message ("" when inside)."""
+        return "" if self.off_tooth is None else self.off_tooth.message
 
     def to_dict(self) -> dict[str, Any]:
         return {"cone_distance_mm": self.cone_distance / MM, "height_mm": self.height / MM,
@@ -87,18 +130,21 @@ class GearBlank:
         lo, hi = self.limits(a)
         a_lo = self.mean_cone_distance - 0.5 * self.face_width
         a_hi = self.mean_cone_distance + 0.5 * self.face_width
-        reason = ""
+        off: OffTooth | None = None
         if a < a_lo - tol:
-            reason = f"beyond the toe (cone distance {a / MM:.3f} < {a_lo / MM:.3f} mm)"
+            off = OffTooth(reason=OffToothReason.TOE,
+                           detail=f"cone distance {a / MM:.3f} < {a_lo / MM:.3f} mm")
         elif a > a_hi + tol:
-            reason = f"beyond the heel (cone distance {a / MM:.3f} > {a_hi / MM:.3f} mm)"
+            off = OffTooth(reason=OffToothReason.HEEL,
+                           detail=f"cone distance {a / MM:.3f} > {a_hi / MM:.3f} mm")
         elif h > hi + tol:
-            reason = (f"beyond the gear tip (height {h / MM:.3f} > face cone"
-                      f" {hi / MM:.3f} mm)")
+            off = OffTooth(reason=OffToothReason.GEAR_TIP,
+                           detail=f"height {h / MM:.3f} > face cone {hi / MM:.3f} mm")
         elif h < lo - tol:
-            reason = (f"below the pinion tip line (height {h / MM:.3f} <"
-                      f" {lo / MM:.3f} mm, gear root + clearance)")
-        return BlankCheck(cone_distance=a, height=h, inside=not reason, reason=reason)
+            off = OffTooth(reason=OffToothReason.PINION_TIP_LINE,
+                           detail=f"height {h / MM:.3f} < {lo / MM:.3f} mm, gear root"
+                                  " + clearance")
+        return BlankCheck(cone_distance=a, height=h, off_tooth=off)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -113,7 +159,22 @@ class GearBlank:
 
 
 def gear_blank(gearset: GearSetBlank, *, apex_x: float, pitch_angle: float) -> GearBlank:
-    """Blank limits from ``[gearset]`` and the pitch cone (apex x_f [m], Γ2 [rad])."""
+    """Blank limits from ``[gearset]`` and the pitch cone.
+
+    Parameters
+    ----------
+    gearset : GearSetBlank
+        Face width, outer addendum/dedendum, face and root angles, offset.
+    apex_x : float
+        x_f of the gear pitch apex [m] (from the pitch cone).
+    pitch_angle : float
+        Gear pitch angle Γ2 [rad] (from the pitch cone).
+
+    Returns
+    -------
+    GearBlank
+        The tooth limits in the gear axial section (lengths [m], angles [rad]).
+    """
     half = 0.5 * gearset.face_width
     h_am = gearset.gear_addendum - half * math.tan(gearset.gear_face_angle - pitch_angle)
     h_fm = gearset.gear_dedendum - half * math.tan(pitch_angle - gearset.gear_root_angle)

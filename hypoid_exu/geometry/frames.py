@@ -1,9 +1,10 @@
-"""Frames and elementary rotations of the TCA (spec tca.md §3, §8).
+"""Frames and elementary rotations of the TCA (docs/tca.md, "Frames").
 
 * S_f (Table 2 frame): pinion axis +y_f through O_f, gear axis parallel to x_f through
-  (0, 0, +E), pinion offset below the gear axis (assumption T1).
-* Appendix A frames ("frame A"): r_T = P_AT r_A with P_AT = [[0,0,1],[1,0,0],[0,1,0]].
-* Drive senses: pinion about −y_f by φ1′, gear about −x_f by φ2′ (§3.3).
+  (0, 0, +E), pinion offset below the gear axis (assumption T1 of docs/tca.md).
+* Appendix A is written in a machine-aligned frame ("frame A"): r_f = P_AT r_A with
+  P_AT = [[0,0,1],[1,0,0],[0,1,0]].
+* Drive senses: pinion about −y_f by φ1′, gear about −x_f by φ2′.
 
 All matrices are 3×3 rotations (numpy arrays); translations are carried separately.
 """
@@ -25,36 +26,91 @@ __all__ = [
     "gear_to_fixed",
 ]
 
-#: frame A -> frame T (S_f): x_A -> y_T, y_A -> z_T, z_A -> x_T  (§3.2)
+#: frame A -> S_f: x_A -> y_f, y_A -> z_f, z_A -> x_f (Appendix A's axes to Table 2's)
 P_AT: NDArray[np.float64] = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
-#: S_2 -> S_f at φ2′ = 0: x_2 -> +y_f, y_2 -> −z_f, z_2 -> −x_f  (§8.2)
+#: S_2 -> S_f at φ2′ = 0: x_2 -> +y_f, y_2 -> −z_f, z_2 -> −x_f (the gear axis z_2 is −x_f)
 R_GEAR_0: NDArray[np.float64] = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
 def rot_x(a: float) -> NDArray[np.float64]:
-    """Right-handed rotation by ``a`` [rad] about x."""
+    """Right-handed rotation about x.
+
+    Parameters
+    ----------
+    a : float
+        Angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix [-].
+    """
     c, s = math.cos(a), math.sin(a)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(a: float) -> NDArray[np.float64]:
-    """Right-handed rotation by ``a`` [rad] about y."""
+    """Right-handed rotation about y.
+
+    Parameters
+    ----------
+    a : float
+        Angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix [-].
+    """
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(a: float) -> NDArray[np.float64]:
-    """Right-handed rotation by ``a`` [rad] about z."""
+    """Right-handed rotation about z.
+
+    Parameters
+    ----------
+    a : float
+        Angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix [-].
+    """
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def pinion_to_fixed(phi1: float) -> NDArray[np.float64]:
-    """Rotation part of M_f1(φ1′) = Trans(0, H1, 0)·Rot_y(−φ1′)·P_AT (§8.1)."""
+    """Rotation part of M_f1(φ1′) = Trans(0, H1, 0)·Rot_y(−φ1′)·P_AT: S_1 -> S_f.
+
+    Parameters
+    ----------
+    phi1 : float
+        Pinion roll φ1′ [rad], drive sense (about −y_f).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Columns = the S_1 axes in S_f [-].
+    """
     return rot_y(-phi1) @ P_AT
 
 
 def gear_to_fixed(phi2: float) -> NDArray[np.float64]:
-    """Rotation part of M_f2(φ2′) = Trans(0, 0, E)·Rot_x(−φ2′)·R_0 (§8.2)."""
+    """Rotation part of M_f2(φ2′) = Trans(0, 0, E)·Rot_x(−φ2′)·R_0: S_2 -> S_f.
+
+    Parameters
+    ----------
+    phi2 : float
+        Gear roll φ2′ [rad], drive sense (about −x_f).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Columns = the S_2 axes in S_f [-].
+    """
     return rot_x(-phi2) @ R_GEAR_0

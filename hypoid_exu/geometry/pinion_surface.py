@@ -1,16 +1,16 @@
-"""The generated left-hand pinion (cradle-type generator, tilted head; spec tca.md §5–§7).
+"""The generated left-hand pinion (cradle-type generator, tilted head).
 
-Chain (Appendix A, corrected):
+Chain (Appendix A, as corrected in docs/tca.md):
 
     r_1(u1, θ1, φc) = M_w1p(R_a φc) · M_pn · M_nm1 · M_m1c(φc) · M_cb · M_bt1 · r_t1(u1, θ1)
 
 and the pinion tooth surface is the envelope {r_1 : f(u1, θ1, φc) = 0} with the
-equation of meshing of the generation f = n_1 · ∂r_1/∂φc (§6).  u1 [m] runs along the
+equation of meshing of the generation f = n_1 · ∂r_1/∂φc.  u1 [m] runs along the
 outside blade from its tip (pinion root); θ1 [rad] is the cutter angle; φc [rad] the
 cradle angle from the basic position.  n_1 points into pinion material.
 
-In S_f (pinion axis +y_f, §8.1) the pinion frame S_1 is turned by φ1′ about −y_f and
-its origin sits at (0, H1, 0): reading (ii) of assumption T5, H1 = the pinion pitch apex.
+In S_f (pinion axis +y_f) the pinion frame S_1 is turned by φ1′ about −y_f and its
+origin sits at (0, H1, 0), H1 = the pinion pitch apex (assumption T5 of docs/tca.md).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from ..design.spec import PinionMachineSettings
 from ..errors import DesignError
 from ..units import MM
+from .arrays import read_only
 from .frames import P_AT, rot_x, rot_y, rot_z
 from .gear_surface import FormateGear
 
@@ -38,7 +39,9 @@ class GeneratedPinion:
     ``cutter_rotation``/``cutter_translation``: S_t1 -> cradle frame at φc = 0
     (M_cb·M_bt1) [-], [m]; ``machine_rotation``/``machine_translation``: cradle -> S_1
     at φ1 = 0 (M_pn·M_nm1) [-], [m]; ``ratio_of_roll`` R_a [-] (φ1 = R_a φc);
-    ``point_radius`` r_P [m]; ``blade_angle`` α_P [rad]; ``apex_y`` H1 [m].
+    ``point_radius`` r_P [m]; ``blade_angle`` α_P [rad]; ``apex_y`` H1 [m].  The
+    rotations are float arrays of shape (3, 3), the translations of shape (3,)
+    (:func:`generated_pinion` makes them read-only).
     """
 
     cutter_rotation: NDArray[np.float64]
@@ -51,14 +54,20 @@ class GeneratedPinion:
     apex_y: float
 
     def __post_init__(self) -> None:
-        for name in ("cutter_rotation", "cutter_translation", "machine_rotation",
-                     "machine_translation"):
-            arr = np.array(getattr(self, name), dtype=float)
-            arr.setflags(write=False)
-            object.__setattr__(self, name, arr)
+        for name, shape in (("cutter_rotation", (3, 3)), ("cutter_translation", (3,)),
+                            ("machine_rotation", (3, 3)), ("machine_translation", (3,))):
+            value = getattr(self, name)
+            if not (isinstance(value, np.ndarray) and value.shape == shape
+                    and value.dtype == np.float64):
+                raise DesignError(f"GeneratedPinion: {name}={value!r}, expected a float"
+                                  f" array of shape {shape}")
 
     def cutter_point(self, u1: float, theta1: float) -> tuple[NDArray, NDArray]:
-        """Point [m] and unit normal (into the pinion) on the outside blade cone (A5, A6)."""
+        """Point [m] and unit normal (into the pinion) on the outside blade cone.
+
+        A5, and A6 as corrected in docs/tca.md: n = (cos α_P cos θ1, cos α_P sin θ1,
+        sin α_P), the normalised ∂r/∂u × ∂r/∂θ.
+        """
         sa, ca = math.sin(self.blade_angle), math.cos(self.blade_angle)
         c, s = math.cos(theta1), math.sin(theta1)
         rho = self.point_radius + u1 * sa
@@ -80,7 +89,7 @@ class GeneratedPinion:
         return rx @ q, rx @ m
 
     def meshing(self, u1: float, theta1: float, phic: float) -> float:
-        """Generation meshing function f = n_1·∂r_1/∂φc [m] (§6); zero on the pinion."""
+        """Generation meshing function f = n_1·∂r_1/∂φc [m]; zero on the pinion surface."""
         pm, nm, q, m = self._machine(u1, theta1, phic)
         # ∂r/∂φc = R_a e_x × q + B(−e_z × p_m); dotted with m = B n_m:
         return float(self.ratio_of_roll * (q[1] * m[2] - q[2] * m[1])
@@ -88,7 +97,7 @@ class GeneratedPinion:
 
     def point_fixed(self, u1: float, theta1: float, phic: float, phi1: float
                     ) -> tuple[NDArray, NDArray]:
-        """Point [m] and unit normal in S_f, pinion turned by φ1′ [rad] about −y_f (§8.1)."""
+        """Point [m] and unit normal in S_f, pinion turned by φ1′ [rad] about −y_f."""
         _, _, q, m = self._machine(u1, theta1, phic)
         rot = rot_y(self.ratio_of_roll * phic - phi1) @ P_AT
         return rot @ q + np.array([0.0, self.apex_y, 0.0]), rot @ m
@@ -104,28 +113,43 @@ class GeneratedPinion:
 
 def generated_pinion(settings: PinionMachineSettings, apex_y: float, *,
                      cutter_tilt: float | None = None) -> GeneratedPinion:
-    """Build the pinion concave flank from ``[pinion_machine]`` (§5, reading ii of T5).
+    """Build the pinion concave flank from ``[pinion_machine]``.
 
-    ``apex_y`` H1 [m]: y_f of the S_1 origin (the pinion pitch apex); ``cutter_tilt`` [rad]
-    overrides ``settings.cutter_tilt`` (not in Table 1, calibrated: T4).
+    Parameters
+    ----------
+    settings : PinionMachineSettings
+        The ``[pinion_machine]`` table (lengths [m], angles [rad]).
+    apex_y : float
+        H1 [m]: y_f of the S_1 origin, the pinion pitch apex (assumption T5 of
+        docs/tca.md).
+    cutter_tilt : float, optional
+        Overrides ``settings.cutter_tilt`` [rad] (not in Table 1, calibrated:
+        assumption T4 of docs/tca.md).
+
+    Returns
+    -------
+    GeneratedPinion
+        The flank's generator chain (read-only arrays).
     """
     tilt = settings.cutter_tilt if cutter_tilt is None else cutter_tilt
     ci, si = math.cos(tilt), math.sin(tilt)
-    m_bt1 = np.array([[ci, 0.0, si], [0.0, 1.0, 0.0], [-si, 0.0, ci]])  # A7
+    m_bt1 = np.array([[ci, 0.0, si], [0.0, 1.0, 0.0], [-si, 0.0, ci]])  # A7: head tilt
     j, q_ang, s_r = settings.basic_swivel_angle, settings.basic_cradle_angle, \
         settings.radial_setting
-    m_cb = rot_z(0.5 * math.pi + j - q_ang)  # A8, left hand (upper sign), TC4
+    m_cb = rot_z(0.5 * math.pi + j - q_ang)  # A8, left hand (upper sign): swivel and cradle
     cutter_translation = np.array([s_r * math.cos(q_ang), -s_r * math.sin(q_ang), 0.0])
     g = settings.machine_root_angle
     cg, sg = math.cos(g), math.sin(g)
-    m_pn = np.array([[cg, 0.0, sg], [0.0, 1.0, 0.0], [-sg, 0.0, cg]])  # A11, T6
+    m_pn = np.array([[cg, 0.0, sg], [0.0, 1.0, 0.0], [-sg, 0.0, cg]])  # A11: root angle, T6
+    # A10 and A11 as corrected in docs/tca.md: blank offset and sliding base in M_nm1, the
+    # machine centre to back X_P along the pinion axis only (T5)
     machine_translation = m_pn @ np.array([0.0, settings.blank_offset, -settings.sliding_base]) \
-        + np.array([settings.machine_center_to_back, 0.0, 0.0])  # A10, TC3, reading (ii)
+        + np.array([settings.machine_center_to_back, 0.0, 0.0])
     return GeneratedPinion(
-        cutter_rotation=m_cb @ m_bt1,
-        cutter_translation=cutter_translation,
-        machine_rotation=m_pn,
-        machine_translation=machine_translation,
+        cutter_rotation=read_only(m_cb @ m_bt1),
+        cutter_translation=read_only(cutter_translation),
+        machine_rotation=read_only(m_pn),
+        machine_translation=read_only(machine_translation),
         ratio_of_roll=settings.ratio_of_roll,
         point_radius=settings.point_radius,
         blade_angle=settings.blade_angle,
@@ -134,20 +158,32 @@ def generated_pinion(settings: PinionMachineSettings, apex_y: float, *,
 
 
 def complementary_pinion_settings(gear: FormateGear, ratio: float) -> PinionMachineSettings:
-    """Ideal complementary ("Formate-mate") pinion settings of a gear flank (§7).
+    """Ideal complementary ("Formate-mate") pinion settings of a gear flank.
 
     The cradle axis is the gear axis (γ_m1 = 0, E_m = E, X_P = 0, with H1 = 0), the
     generating surface is the gear cutter cone itself (α = α_G, r = r_G, axis reversed)
     and R_a = N2/N1 = ``ratio``.  A pinion cut so is conjugate to the gear: line contact
     and zero transmission error.  Only the convex (inside-blade) gear flank maps onto the
     outside-blade pinion cutter of the chain.
+
+    Parameters
+    ----------
+    gear : FormateGear
+        A convex gear flank.
+    ratio : float
+        N2/N1 [-], the ratio of roll R_a of the generator.
+
+    Returns
+    -------
+    PinionMachineSettings
+        The settings (lengths [m], angles [rad]) that generate the conjugate pinion.
     """
     if gear.flank != "convex":
         raise DesignError(
             "complementary_pinion_settings: only the convex gear flank (inside blade) has a"
             " complementary concave pinion flank in this chain"
         )
-    # S_2 -> cradle frame at φc = 0: diag(1, −1, −1), shifted by X_B along z (§7)
+    # S_2 -> cradle frame at φc = 0: diag(1, −1, −1), shifted by X_B along z
     w = np.diag([1.0, -1.0, -1.0])
     centre = w @ gear.translation
     axis = -(w @ gear.rotation[:, 2])  # pinion cutter axis = reversed gear cutter axis

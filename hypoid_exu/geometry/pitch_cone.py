@@ -1,4 +1,4 @@
-"""Pitch-cone synthesis of the effective mesh point (spec tca.md §17, Table 2 row 1).
+"""Pitch-cone synthesis of the effective mesh point (Table 2 row 1; docs/tca.md step 9).
 
 The unknown is the pitch point P in S_f (pinion axis = y_f, gear axis parallel to x_f
 through (0, 0, +E), pinion offset below the gear axis).  Three conditions fix it:
@@ -9,49 +9,58 @@ through (0, 0, +E), pinion offset below the gear axis).  Three conditions fix it
 3. the limit radius of lengthwise curvature (ISO 23509 Method 1) equals the cutter
    radius r_c0.
 
-The normal at P follows from the pressure angle (assumption T11, 21.1°).  Every
-quantity is an explicit function of P, so the solve is a 3×3 MINPACK ``hybr`` system;
-other spiral angles are reached by continuation from 46° in 1° steps (§17.3).
+The normal at P follows from the pressure angle (21.1°, assumption T11 of docs/tca.md,
+fitted to n_x, n_y of Table 2 row 1).  Every quantity is an explicit function of P, so
+the solve is a 3×3 MINPACK ``hybr`` system; other spiral angles are reached by
+continuation from 46° in 1° steps.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import root
 
-from ..design.spec import GearSetDesign
+from ..design.spec import GearSetBlank, GearSetDesign
 from ..errors import ConvergenceError, DesignError
 from ..units import DEG, MM
+from .arrays import read_only
+from .mesh_point import MeshPoint
+from .tables import _require_tables
 
 __all__ = [
     "PITCH_CONE_PRESSURE_ANGLE",
     "PitchCone",
     "pitch_cone",
+    "pitch_cone_from_blank",
     "pitch_cone_from_design",
     "pitch_cone_mesh_point",
     "pitch_cone_normal",
 ]
 
 #: drive-side (and, assumed symmetric, coast-side) normal pressure angle of the
-#: pitch-cone normal [rad]; assumption T11 (reproduces n_x, n_y of Table 2 row 1)
+#: pitch-cone normal [rad]; assumption T11 of docs/tca.md (reproduces n_x, n_y of
+#: Table 2 row 1)
 PITCH_CONE_PRESSURE_ANGLE = 21.1 * DEG
 
-_START_SPIRAL = 46.0 * DEG  # cold start known to converge (§17.3)
-_STEP = 1.0 * DEG  # continuation step in the pinion spiral angle (§17.3)
+#: spiral angle of the cold start: the baseline's 46°, where the start point below converges
+_START_SPIRAL = 46.0 * DEG
+_STEP = 1.0 * DEG  # continuation step in the pinion spiral angle
 _XTOL = 1e-13  # relative step tolerance of hybr; the point comes out to ~1e-11 mm
 _FTOL = 1e-9  # accepted max |residual| (radians / relative) after the solve
+_CACHE_SIZE = 64
 
 
 @dataclass(frozen=True, kw_only=True)
 class PitchCone:
     """Pitch cones of a hypoid pair tangent at the mean point P (all in S_f).
 
-    Lengths [m], angles [rad], vectors [-] unit unless stated.
+    Lengths [m], angles [rad], vectors [-] unit unless stated.  The arrays are
+    read-only (results are cached and shared).
     """
 
     point: NDArray[np.float64]  # P [m], shape (3,)
@@ -72,7 +81,7 @@ class PitchCone:
     gear_pitch_radius: float  # r2 [m]
     pinion_cone_distance: float  # A1 [m]
     gear_cone_distance: float  # A2 [m]
-    pinion_apex_y: float  # y_f of the pinion pitch apex [m] (H1 of reading ii, T5)
+    pinion_apex_y: float  # y_f of the pinion pitch apex [m] (H1 of the TCA, T5)
     gear_apex_x: float  # x_f of the gear pitch apex on the gear axis [m]
     n_iter: int  # function evaluations of the last hybr solve
     residual: float  # max |F| at the solution [-]
@@ -80,7 +89,7 @@ class PitchCone:
     message: str
 
     def normal(self, side: str = "drive") -> NDArray[np.float64]:
-        """The Table-2-sign normal of ``side`` ("drive" or "coast") [-]."""
+        """The Table-2-sign normal of ``side`` ("drive" or "coast") [-], a writable copy."""
         if side == "drive":
             return self.normal_drive.copy()
         if side == "coast":
@@ -114,12 +123,33 @@ class PitchCone:
         }
 
 
+class _Cones(NamedTuple):
+    """The two pitch cones through a point P (lengths in the unit of P, angles [rad])."""
+
+    pitch_plane_normal: NDArray[np.float64]  # m
+    pinion_generatrix: NDArray[np.float64]  # g1, apex -> P
+    gear_generatrix: NDArray[np.float64]  # g2, apex -> P
+    pinion_pitch_angle: float  # δ1
+    gear_pitch_angle: float  # δ2
+    pinion_pitch_radius: float  # r1
+    gear_pitch_radius: float  # r2
+    pinion_cone_distance: float  # A1
+    gear_cone_distance: float  # A2
+    offset_angle: float  # ε′
+    pinion_spiral_angle: float  # β1
+    gear_spiral_angle: float  # β2
+    limit_pressure_angle: float  # α_lim
+    limit_curvature_radius: float  # ρ_lim
+    pinion_apex: NDArray[np.float64]
+    gear_apex: NDArray[np.float64]
+
+
 def _unit(v: NDArray[np.float64]) -> NDArray[np.float64]:
     return v / np.linalg.norm(v)
 
 
-def _cones(p: NDArray[np.float64], offset: float, ratio: float) -> dict[str, Any]:
-    """Every pitch-cone quantity as an explicit function of the point P (§17.2).
+def _cones(p: NDArray[np.float64], offset: float, ratio: float) -> _Cones:
+    """Every pitch-cone quantity as an explicit function of the point P.
 
     Works in any length unit (the caller uses mm for conditioning).
     """
@@ -128,14 +158,15 @@ def _cones(p: NDArray[np.float64], offset: float, ratio: float) -> dict[str, Any
     a2 = np.array([1.0, 0.0, 0.0])
     rho1 = np.array([x, 0.0, z])
     rho2 = np.array([0.0, y, z - offset])
-    r1, r2 = float(np.linalg.norm(rho1)), float(np.linalg.norm(rho2))
-    e1, e2 = rho1 / r1, rho2 / r2
+    pinion_pitch_radius = float(np.linalg.norm(rho1))
+    gear_pitch_radius = float(np.linalg.norm(rho2))
+    e1, e2 = rho1 / pinion_pitch_radius, rho2 / gear_pitch_radius
     m = _unit(np.cross(np.cross(a1, e1), np.cross(a2, e2)))
     if m @ e1 < 0.0:
         m = -m
     sd1, sd2 = abs(float(m @ a1)), abs(float(m @ a2))
     d1, d2 = math.asin(sd1), math.asin(sd2)
-    cone1, cone2 = r1 / sd1, r2 / sd2
+    cone1, cone2 = pinion_pitch_radius / sd1, gear_pitch_radius / sd2
     g1 = _unit(a1 - (a1 @ m) * m)
     g2 = _unit(a2 - (a2 @ m) * m)
     # orient apex -> P: the apex P - A g must lie on the axis
@@ -149,7 +180,8 @@ def _cones(p: NDArray[np.float64], offset: float, ratio: float) -> dict[str, Any
         g2 = -g2
         apex2 = p - cone2 * g2
     eps = math.acos(max(-1.0, min(1.0, float(g1 @ g2))))
-    beta1 = math.atan((ratio * r1 / r2 - math.cos(eps)) / math.sin(eps))
+    beta1 = math.atan((ratio * pinion_pitch_radius / gear_pitch_radius - math.cos(eps))
+                      / math.sin(eps))
     beta2 = beta1 - eps
     t1, t2 = math.tan(d1), math.tan(d2)
     tan_alim = -(t1 * t2 / math.cos(eps)) * (
@@ -162,11 +194,14 @@ def _cones(p: NDArray[np.float64], offset: float, ratio: float) -> dict[str, Any
         + 1.0 / (cone1 * math.cos(beta1))
         - 1.0 / (cone2 * math.cos(beta2))
     )
-    return {
-        "m": m, "g1": g1, "g2": g2, "d1": d1, "d2": d2, "r1": r1, "r2": r2,
-        "A1": cone1, "A2": cone2, "eps": eps, "beta1": beta1, "beta2": beta2,
-        "alim": alim, "rho_lim": rho_lim, "apex1": apex1, "apex2": apex2,
-    }
+    return _Cones(
+        pitch_plane_normal=m, pinion_generatrix=g1, gear_generatrix=g2,
+        pinion_pitch_angle=d1, gear_pitch_angle=d2,
+        pinion_pitch_radius=pinion_pitch_radius, gear_pitch_radius=gear_pitch_radius,
+        pinion_cone_distance=cone1, gear_cone_distance=cone2, offset_angle=eps,
+        pinion_spiral_angle=beta1, gear_spiral_angle=beta2, limit_pressure_angle=alim,
+        limit_curvature_radius=rho_lim, pinion_apex=apex1, gear_apex=apex2,
+    )
 
 
 def pitch_cone_normal(
@@ -176,15 +211,34 @@ def pitch_cone_normal(
     pressure_angle: float,
     side: str = "drive",
 ) -> NDArray[np.float64]:
-    """Table-2-sign flank normal at the pitch point for a left-hand pinion (§17.4).
+    """Table-2-sign flank normal at the pitch point for a left-hand pinion.
 
-    ``m`` is the pitch-plane normal (outward from the pinion), ``g1`` the pinion
-    generatrix (apex -> P), ``spiral_angle`` β1 [rad], ``pressure_angle`` α [rad].
-    Drive = outward normal of the pinion concave flank; coast = outward normal of the
-    convex flank: the same tilt toward the pinion tip (+m), the in-plane part reversed.
+    The normal is tilted by the pressure angle out of the pitch plane toward the pinion
+    tip (+m); its in-plane part is perpendicular to the tooth trace, which makes the
+    spiral angle with the pinion generatrix.  Drive = outward normal of the pinion
+    concave flank; coast = outward normal of the convex flank: the same tilt, the
+    in-plane part reversed.
+
+    Parameters
+    ----------
+    m : ndarray, shape (3,)
+        Pitch-plane normal, outward from the pinion [-].
+    g1 : ndarray, shape (3,)
+        Pinion pitch-cone generatrix, apex -> P [-].
+    spiral_angle : float
+        Pinion spiral angle β1 [rad].
+    pressure_angle : float
+        Normal pressure angle α [rad].
+    side : {"drive", "coast"}
+        Flank pair.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Unit normal in S_f [-], outward from the pinion flank.
     """
-    h1 = np.cross(m, g1)
-    in_plane = -math.sin(spiral_angle) * g1 + math.cos(spiral_angle) * h1
+    across = np.cross(m, g1)  # in the pitch plane, perpendicular to the generatrix
+    in_plane = -math.sin(spiral_angle) * g1 + math.cos(spiral_angle) * across
     if side == "coast":
         in_plane = -in_plane
     elif side != "drive":
@@ -192,45 +246,8 @@ def pitch_cone_normal(
     return _unit(math.cos(pressure_angle) * in_plane + math.sin(pressure_angle) * m)
 
 
-def _solve_one(target: float, x0: NDArray[np.float64], offset: float, ratio: float,
-               cone_distance: float, cutter_radius: float):
-    def fun(p: NDArray[np.float64]) -> NDArray[np.float64]:
-        c = _cones(p, offset, ratio)
-        return np.array([
-            c["beta1"] - target,
-            c["A2"] / cone_distance - 1.0,
-            c["rho_lim"] / cutter_radius - 1.0,
-        ])
-
-    with np.errstate(all="raise"):
-        try:
-            sol = root(fun, x0, method="hybr", options={"xtol": _XTOL})
-            res = float(np.max(np.abs(fun(sol.x))))
-        except (FloatingPointError, ValueError, ZeroDivisionError) as exc:
-            raise ConvergenceError(
-                f"pitch cone: pinion spiral angle {target / DEG:.3f} deg: the iteration left"
-                f" the admissible region ({exc})"
-            ) from exc
-    return sol, res
-
-
-def pitch_cone(
-    *,
-    pinion_teeth: int,
-    gear_teeth: int,
-    offset: float,
-    mean_cone_distance: float,
-    cutter_radius: float,
-    pinion_spiral_angle: float,
-    pressure_angle: float = PITCH_CONE_PRESSURE_ANGLE,
-    pinion_hand: str = "left",
-) -> PitchCone:
-    """Solve the pitch-cone conditions (§17.2) for the mean point P.
-
-    offset E [m] (pinion below the gear axis for E > 0), mean_cone_distance A_m2 [m],
-    cutter_radius r_c0 [m] (nominal gear cutter radius), pinion_spiral_angle β1 [rad],
-    pressure_angle α [rad].  Raises ConvergenceError if the 3×3 solve fails.
-    """
+def _check_inputs(pinion_hand: str, pinion_spiral_angle: float, pressure_angle: float
+                  ) -> None:
     if pinion_hand != "left":
         raise DesignError(
             f"[gearset] pinion_hand = {pinion_hand!r}: the pitch-cone normal is implemented"
@@ -245,27 +262,68 @@ def pitch_cone(
         raise DesignError(
             f"pitch cone: pressure_angle = {pressure_angle / DEG:.3f} deg: expected (0, 45) deg"
         )
-    ratio = gear_teeth / pinion_teeth
-    e_mm, a_mm, rc_mm = offset / MM, mean_cone_distance / MM, cutter_radius / MM
-    if not 0.0 < abs(e_mm) < a_mm:
-        raise DesignError(
-            f"pitch cone: offset = {e_mm:.4g} mm: expected 0 < |E| < A_m2 = {a_mm:.4g} mm"
-        )
-    # cold start at 46 deg (§17.3).  The recipe's z⁰ = E − r2⁰ sin ε⁰ is exactly 0, where
-    # the Jacobian is singular by symmetry (hybr stalls); z⁰ = E/10 (the pitch point lies
-    # a little above the pinion axis, toward the gear axis) converges for 30°..60°.
+
+
+def _cold_start(ratio: float, offset_mm: float, cone_distance_mm: float
+                ) -> NDArray[np.float64]:
+    """Start point P [mm] for the baseline spiral angle, from the ratio alone.
+
+    Pitch angle arctan(N2/N1) and offset angle asin(E/r2) of a bevel-like guess; its
+    natural z = E − r2 sin ε is exactly 0, where the Jacobian is singular by symmetry
+    (hybr stalls), so z = E/10 (the pitch point lies a little above the pinion axis,
+    toward the gear axis), which converges for 30°..60°.
+    """
     gam0 = math.atan(ratio)
-    r20 = a_mm * math.sin(gam0)
-    eps0 = math.asin(e_mm / r20)
-    x = np.array([-a_mm * math.cos(gam0), r20 * math.cos(eps0), 0.1 * e_mm])
+    r20 = cone_distance_mm * math.sin(gam0)
+    eps0 = math.asin(offset_mm / r20)
+    return np.array([-cone_distance_mm * math.cos(gam0), r20 * math.cos(eps0), 0.1 * offset_mm])
+
+
+def _spiral_targets(pinion_spiral_angle: float) -> NDArray[np.float64]:
+    """Continuation path of β1 [rad] from the cold start to the wanted value."""
     n_steps = max(1, math.ceil(abs(pinion_spiral_angle - _START_SPIRAL) / _STEP))
     targets = np.linspace(_START_SPIRAL, pinion_spiral_angle, n_steps + 1)
     if abs(pinion_spiral_angle - _START_SPIRAL) < 1e-15:
         targets = targets[:1]
-    sol = None
+    return targets
+
+
+def _solve_one(target: float, x0: NDArray[np.float64], offset: float, ratio: float,
+               cone_distance: float, cutter_radius: float) -> tuple[Any, float]:
+    """One 3×3 hybr solve for P [mm] at the spiral angle ``target``: (solution, max |F|)."""
+    # imported here: the mesh stage imports this package for MeshPoint, and
+    # ``import hypoid_exu`` stays free of scipy.optimize
+    from scipy.optimize import root  # type: ignore[import-untyped]
+
+    def fun(p: NDArray[np.float64]) -> NDArray[np.float64]:
+        c = _cones(p, offset, ratio)
+        return np.array([
+            c.pinion_spiral_angle - target,
+            c.gear_cone_distance / cone_distance - 1.0,
+            c.limit_curvature_radius / cutter_radius - 1.0,
+        ])
+
+    with np.errstate(all="raise"):
+        try:
+            sol = root(fun, x0, method="hybr", options={"xtol": _XTOL})
+            res = float(np.max(np.abs(fun(sol.x))))
+        except (FloatingPointError, ValueError, ZeroDivisionError) as exc:
+            raise ConvergenceError(
+                f"pitch cone: pinion spiral angle {target / DEG:.3f} deg: the iteration left"
+                f" the admissible region ({exc})"
+            ) from exc
+    return sol, res
+
+
+def _continue(targets: NDArray[np.float64], x: NDArray[np.float64], offset_mm: float,
+              ratio: float, cone_distance_mm: float, cutter_radius_mm: float
+              ) -> tuple[NDArray[np.float64], Any, float]:
+    """Solve along the spiral-angle path: (P [mm], last solution, its max |F|)."""
+    sol: Any = None
     res = math.inf
     for target in targets:
-        sol, res = _solve_one(float(target), x, e_mm, ratio, a_mm, rc_mm)
+        sol, res = _solve_one(float(target), x, offset_mm, ratio, cone_distance_mm,
+                              cutter_radius_mm)
         if res > _FTOL or sol.x[0] >= 0.0:
             why = (f"{sol.message.strip()}; max |F| = {res:.3g}" if res > _FTOL
                    else f"mirror root on the +x_f side, x = {sol.x[0]:.4g} mm")
@@ -274,35 +332,136 @@ def pitch_cone(
                 f" converge ({why})"
             )
         x = sol.x
-    assert sol is not None
-    c = _cones(x, e_mm, ratio)
-    m, g1 = c["m"], c["g1"]
-    beta1 = c["beta1"]
+    return x, sol, res
+
+
+def _pitch_cone_result(x: NDArray[np.float64], offset_mm: float, ratio: float,
+                       pressure_angle: float, sol: Any, res: float) -> PitchCone:
+    c = _cones(x, offset_mm, ratio)
+    m, g1, beta1 = c.pitch_plane_normal, c.pinion_generatrix, c.pinion_spiral_angle
     return PitchCone(
-        point=x * MM,
-        normal_drive=pitch_cone_normal(m, g1, beta1, pressure_angle, "drive"),
-        normal_coast=pitch_cone_normal(m, g1, beta1, pressure_angle, "coast"),
-        pitch_plane_normal=m,
-        pinion_generatrix=g1,
-        gear_generatrix=c["g2"],
+        point=read_only(x * MM),
+        normal_drive=read_only(pitch_cone_normal(m, g1, beta1, pressure_angle, "drive")),
+        normal_coast=read_only(pitch_cone_normal(m, g1, beta1, pressure_angle, "coast")),
+        pitch_plane_normal=read_only(m),
+        pinion_generatrix=read_only(g1),
+        gear_generatrix=read_only(c.gear_generatrix),
         pinion_spiral_angle=beta1,
-        gear_spiral_angle=c["beta2"],
-        pinion_pitch_angle=c["d1"],
-        gear_pitch_angle=c["d2"],
-        offset_angle=c["eps"],
-        limit_pressure_angle=c["alim"],
-        limit_curvature_radius=c["rho_lim"] * MM,
+        gear_spiral_angle=c.gear_spiral_angle,
+        pinion_pitch_angle=c.pinion_pitch_angle,
+        gear_pitch_angle=c.gear_pitch_angle,
+        offset_angle=c.offset_angle,
+        limit_pressure_angle=c.limit_pressure_angle,
+        limit_curvature_radius=c.limit_curvature_radius * MM,
         pressure_angle=pressure_angle,
-        pinion_pitch_radius=c["r1"] * MM,
-        gear_pitch_radius=c["r2"] * MM,
-        pinion_cone_distance=c["A1"] * MM,
-        gear_cone_distance=c["A2"] * MM,
-        pinion_apex_y=float(c["apex1"][1]) * MM,
-        gear_apex_x=float(c["apex2"][0]) * MM,
+        pinion_pitch_radius=c.pinion_pitch_radius * MM,
+        gear_pitch_radius=c.gear_pitch_radius * MM,
+        pinion_cone_distance=c.pinion_cone_distance * MM,
+        gear_cone_distance=c.gear_cone_distance * MM,
+        pinion_apex_y=float(c.pinion_apex[1]) * MM,
+        gear_apex_x=float(c.gear_apex[0]) * MM,
         n_iter=int(sol.nfev),
         residual=res,
         success=True,
         message=str(sol.message).strip(),
+    )
+
+
+def pitch_cone(
+    *,
+    pinion_teeth: int,
+    gear_teeth: int,
+    offset: float,
+    mean_cone_distance: float,
+    cutter_radius: float,
+    pinion_spiral_angle: float,
+    pressure_angle: float = PITCH_CONE_PRESSURE_ANGLE,
+    pinion_hand: str = "left",
+) -> PitchCone:
+    """Solve the pitch-cone conditions (module docstring) for the mean point P.
+
+    Parameters
+    ----------
+    pinion_teeth, gear_teeth : int
+        Tooth numbers N1, N2 [-].
+    offset : float
+        Hypoid offset E [m]; the pinion lies below the gear axis for E > 0.
+    mean_cone_distance : float
+        Gear mean cone distance A_m2 [m].
+    cutter_radius : float
+        Nominal gear cutter radius r_c0 [m].
+    pinion_spiral_angle : float
+        Pinion mean spiral angle β1 [rad], in (0, 80°).
+    pressure_angle : float
+        Normal pressure angle α of the normals [rad], in (0, 45°).
+    pinion_hand : str
+        Only "left" is implemented.
+
+    Returns
+    -------
+    PitchCone
+        Mean point [m], drive and coast normals [-] and the cone data (read-only
+        arrays).
+
+    Raises
+    ------
+    DesignError
+        For inputs out of range.
+    ConvergenceError
+        If the 3×3 solve fails on the way from the cold start.
+    """
+    _check_inputs(pinion_hand, pinion_spiral_angle, pressure_angle)
+    ratio = gear_teeth / pinion_teeth
+    e_mm, a_mm, rc_mm = offset / MM, mean_cone_distance / MM, cutter_radius / MM
+    if not 0.0 < abs(e_mm) < a_mm:
+        raise DesignError(
+            f"pitch cone: offset = {e_mm:.4g} mm: expected 0 < |E| < A_m2 = {a_mm:.4g} mm"
+        )
+    x, sol, res = _continue(_spiral_targets(pinion_spiral_angle), _cold_start(ratio, e_mm, a_mm),
+                            e_mm, ratio, a_mm, rc_mm)
+    return _pitch_cone_result(x, e_mm, ratio, pressure_angle, sol, res)
+
+
+@functools.lru_cache(maxsize=_CACHE_SIZE)
+def _cached_pitch_cone(n1: int, n2: int, offset: float, cone: float, rc: float, beta: float,
+                       alpha: float, hand: str) -> PitchCone:
+    return pitch_cone(
+        pinion_teeth=n1, gear_teeth=n2, offset=offset, mean_cone_distance=cone,
+        cutter_radius=rc, pinion_spiral_angle=beta, pressure_angle=alpha, pinion_hand=hand,
+    )
+
+
+def pitch_cone_from_blank(
+    gearset: GearSetBlank,
+    cutter_radius: float,
+    *,
+    pinion_spiral_angle: float | None = None,
+    pressure_angle: float = PITCH_CONE_PRESSURE_ANGLE,
+) -> PitchCone:
+    """Pitch cone from the ``[gearset]`` blank data and the gear cutter radius (cached).
+
+    Parameters
+    ----------
+    gearset : GearSetBlank
+        Tooth numbers, offset, mean cone distance, spiral angle and hand.
+    cutter_radius : float
+        Nominal gear cutter radius r_c0 [m] (``[gear_machine] nominal_radius_mm``).
+    pinion_spiral_angle : float, optional
+        Overrides ``[gearset] pinion_mean_spiral_angle_deg`` [rad].
+    pressure_angle : float
+        Normal pressure angle α [rad].
+
+    Returns
+    -------
+    PitchCone
+        Shared by every call with the same inputs; its arrays are read-only.
+    """
+    beta = gearset.pinion_mean_spiral_angle if pinion_spiral_angle is None \
+        else pinion_spiral_angle
+    return _cached_pitch_cone(
+        gearset.pinion_teeth, gearset.gear_teeth, float(gearset.offset),
+        float(gearset.mean_cone_distance), float(cutter_radius), float(beta),
+        float(pressure_angle), gearset.pinion_hand,
     )
 
 
@@ -312,47 +471,50 @@ def pitch_cone_from_design(
     pinion_spiral_angle: float | None = None,
     pressure_angle: float = PITCH_CONE_PRESSURE_ANGLE,
 ) -> PitchCone:
-    """Pitch cone of a design from ``[gearset]`` and the gear cutter nominal radius.
+    """Pitch cone of a design from ``[gearset]`` and the gear cutter nominal radius (cached).
 
-    ``pinion_spiral_angle`` [rad] overrides ``[gearset] pinion_mean_spiral_angle_deg``
-    (the paper's study uses 41°, 46°, 51°).
+    Parameters
+    ----------
+    design : GearSetDesign
+        Needs the ``[gearset]`` and ``[gear_machine]`` tables.
+    pinion_spiral_angle : float, optional
+        Overrides ``[gearset] pinion_mean_spiral_angle_deg`` [rad] (the paper's study
+        uses 41°, 46°, 51°).
+    pressure_angle : float
+        Normal pressure angle α [rad].
+
+    Returns
+    -------
+    PitchCone
+        Shared by every call with the same inputs; its arrays are read-only.
+
+    Raises
+    ------
+    DesignError
+        If a table is missing or a value is out of range.
     """
-    if design.gearset is None:
-        raise DesignError("pitch cone: the design has no [gearset] table (blank data)")
-    if design.gear_machine is None:
-        raise DesignError(
-            "pitch cone: the design has no [gear_machine] table (needs nominal_radius_mm,"
-            " the gear cutter radius)"
-        )
-    gs = design.gearset
-    beta = gs.pinion_mean_spiral_angle if pinion_spiral_angle is None else pinion_spiral_angle
-    return _cached_pitch_cone(
-        gs.pinion_teeth, gs.gear_teeth, float(gs.offset), float(gs.mean_cone_distance),
-        float(design.gear_machine.nominal_radius), float(beta), float(pressure_angle),
-        gs.pinion_hand,
-    )
+    _require_tables(design, ("gearset", "gear_machine"), user="pitch cone",
+                    needs="[gearset] (blank data) and [gear_machine] (nominal_radius_mm, the"
+                          " gear cutter radius)")
+    gearset, gear_machine = design.gearset, design.gear_machine
+    assert gearset is not None and gear_machine is not None  # checked above
+    return pitch_cone_from_blank(gearset, gear_machine.nominal_radius,
+                                 pinion_spiral_angle=pinion_spiral_angle,
+                                 pressure_angle=pressure_angle)
 
 
-_CACHE: dict[tuple, PitchCone] = {}
+def pitch_cone_mesh_point(design: GearSetDesign) -> MeshPoint:
+    """The pitch-cone mesh point and normal of a design, for the dynamic model.
 
+    Parameters
+    ----------
+    design : GearSetDesign
+        Needs ``[gearset]`` and ``[gear_machine]``; ``[mesh] side`` picks the normal.
 
-def _cached_pitch_cone(n1: int, n2: int, offset: float, cone: float, rc: float, beta: float,
-                       alpha: float, hand: str) -> PitchCone:
-    key = (n1, n2, offset, cone, rc, beta, alpha, hand)
-    if key not in _CACHE:
-        if len(_CACHE) > 64:
-            _CACHE.clear()
-        _CACHE[key] = pitch_cone(
-            pinion_teeth=n1, gear_teeth=n2, offset=offset, mean_cone_distance=cone,
-            cutter_radius=rc, pinion_spiral_angle=beta, pressure_angle=alpha,
-            pinion_hand=hand,
-        )
-    return _CACHE[key]
-
-
-def pitch_cone_mesh_point(design: GearSetDesign):
-    """The pitch-cone mesh point and normal (side of ``[mesh] side``) as a MeshPoint."""
-    from ..mesh.vectors import MeshPoint
-
+    Returns
+    -------
+    MeshPoint
+        Pitch point P [m] and the unit normal of that side [-], in S_f.
+    """
     pc = pitch_cone_from_design(design)
-    return MeshPoint(position=pc.point.copy(), normal=pc.normal(design.mesh.side))
+    return MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))

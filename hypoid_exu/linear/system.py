@@ -180,8 +180,8 @@ def build_linear_system(
     elif simple_mesh:
         from ..mesh.vectors import simple_mesh_normal
 
-        mesh_point = MeshPoint(position=mesh_point.position,
-                               normal=simple_mesh_normal(design.mesh.side))
+        mesh_point = MeshPoint.from_values(mesh_point.position,
+                                           simple_mesh_normal(design.mesh.side))
     mv = mesh_vectors(design, mesh_point, gear_frame_option=gear_frame_option)
     p, g = design.pinion, design.gear
     mass = np.diag([

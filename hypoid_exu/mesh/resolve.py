@@ -18,7 +18,7 @@ def resolve_mesh_point(design: GearSetDesign, *, simple: bool = False) -> MeshPo
     """
     source = design.mesh.source
     if source == "explicit":
-        point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
+        point = MeshPoint.from_values(design.mesh.point, design.mesh.normal)
     elif source == "tca":
         from ..tca import tca_mesh_point  # lazy: the TCA stage is heavier
 
@@ -28,5 +28,5 @@ def resolve_mesh_point(design: GearSetDesign, *, simple: bool = False) -> MeshPo
 
         point = pitch_cone_mesh_point(design)
     if simple:
-        point = MeshPoint(position=point.position, normal=simple_mesh_normal(design.mesh.side))
+        point = MeshPoint.from_values(point.position, simple_mesh_normal(design.mesh.side))
     return point

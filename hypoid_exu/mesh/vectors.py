@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
+from ..geometry.mesh_point import MeshPoint
 
 __all__ = [
     "MeshPoint",
@@ -40,29 +41,6 @@ GEAR_FRAMES: dict[str, NDArray[np.float64]] = {
     "a": np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
     "b": np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]),
 }
-
-
-
-@dataclass(frozen=True, kw_only=True)
-class MeshPoint:
-    """Effective mesh point and line of action in the fixed frame S_f."""
-
-    position: NDArray[np.float64]  # [m], shape (3,)
-    normal: NDArray[np.float64]  # [-], unit, shape (3,); sign as in docs/conventions.md
-
-    def __post_init__(self) -> None:
-        p = np.asarray(self.position, dtype=float)
-        n = np.asarray(self.normal, dtype=float)
-        if p.shape != (3,) or not np.all(np.isfinite(p)):
-            raise DesignError(
-                f"MeshPoint: position={self.position!r}, expected 3 finite numbers [m]")
-        if n.shape != (3,) or not np.all(np.isfinite(n)):
-            raise DesignError(f"MeshPoint: normal={self.normal!r}, expected 3 finite numbers")
-        norm = float(np.linalg.norm(n))
-        if not np.isclose(norm, 1.0, atol=1e-3):
-            raise DesignError(f"MeshPoint: |normal|={norm:.4f}, expected a unit vector")
-        object.__setattr__(self, "position", p)
-        object.__setattr__(self, "normal", n / norm)
 
 
 def gear_frame(option: str = "a") -> NDArray[np.float64]:
@@ -174,7 +152,7 @@ def mesh_vectors(
                 f'[mesh] source = "{design.mesh.source}": resolve the mesh point first'
                 " (hypoid_exu.mesh.resolve_mesh_point)"
             )
-        mesh_point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
+        mesh_point = MeshPoint.from_values(design.mesh.point, design.mesh.normal)
     p, n = mesh_point.position, mesh_point.normal
     e = design.offset_m
     # pinion: foot of P on the y_f axis, shifted away from the crossing point O_f

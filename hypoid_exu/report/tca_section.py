@@ -8,14 +8,14 @@ from pathlib import Path
 import numpy as np
 
 from ..units import ARCSEC, DEG, MM
+from .paper import TABLE2
 
 __all__ = ["tca_section"]
 
-_PAPER = {
-    "pitch cone": ((-40.31, 142.31, 2.532), (-0.1896, -0.7468, -0.6474)),
-    "proposed (TCA)": ((-40.32, 140.51, 2.702), (-0.1797, -0.7448, -0.6426)),
-}
-#: spec tca.md §19.6: peak-to-peak TE of the reference prototype, same tilt
+#: row labels of Table 2 (TABLE2 keys)
+_METHODS = {"pitch_cone": "pitch cone", "tca": "proposed (TCA)"}
+#: peak-to-peak TE of an independent implementation of the same TCA (not part of this
+#: package), same cutter tilt; its suggested agreement band is ±0.5 arcsec
 _TE_REF_ARCSEC = 12.02
 
 
@@ -44,16 +44,17 @@ def tca_section(out_dir: Path) -> str:
     pc = pitch_cone_from_design(load_preset("cheng-lim-2001-pitch-cone"))
     figs = save_tca_figures(res, out, tooth_surfaces(design).blank)
     conj = conjugate_self_test(design)
-    ours = {"pitch cone": (pc.point / MM, pc.normal_drive),
-            "proposed (TCA)": (res.mean.point / MM, res.mean.normal)}
+    ours = {"pitch_cone": (pc.point / MM, pc.normal_drive),
+            "tca": (res.mean.point / MM, res.mean.normal)}
     lines = [
         "## Tooth contact analysis (Table 2, Fig. 2)", "",
         "Presets `cheng-lim-2001-pitch-cone` and `cheng-lim-2001-tca`; frame S_f of"
         " docs/tca.md.", "",
         "**Calibrated, not predicted.** The agreement with the paper's TCA mean point and"
         " pitch-cone normal rests on two calibrated values: the pinion cutter tilt 0.3210"
-        " rad (T4, not in Table 1, fitted so the TE-apex contact is nearest the paper's"
-        " TCA point) and the pitch-cone pressure angle 21.1° (T11, fitted to the printed"
+        " rad (assumption T4 of docs/tca.md, not in Table 1, fitted so the TE-apex contact"
+        " is nearest the paper's TCA point) and the pitch-cone pressure angle 21.1° (T11,"
+        " fitted to the printed"
         " n_x, n_y; the ISO rule's 20.87° would move the normal by 0.23°). Only the"
         " angle between our TCA normal and the paper's and the residual distance of the"
         " one-parameter point fit (below) are independent checks. The TCA is very"
@@ -65,17 +66,21 @@ def tca_section(out_dir: Path) -> str:
         "| method | source | x [mm] | y [mm] | z [mm] | n_x | n_y | n_z | Δr [mm] | ∠n [deg] |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name, (p_paper, n_paper) in _PAPER.items():
-        p, n = ours[name]
+    for key, (p_paper, n_paper) in TABLE2.items():
+        name = _METHODS[key]
+        p, n = ours[key]
         dr = float(np.linalg.norm(np.asarray(p) - p_paper))
         lines.append(f"| {name} | paper | {_fmt(p_paper, n_paper)} | | |")
         lines.append(f"| {name} | ours | {_fmt(p, n)} | {dr:.3f} | {_angle(n, n_paper):.3f} |")
+    n_printed = TABLE2["pitch_cone"][1]
     lines += [
         "",
         "The printed pitch-cone n_z is misprinted (|n| = 1.0064); our normal is a unit"
         " vector from α = 21.1° (T11), so only n_x, n_y are compared"
-        f" (Δn_x = {pc.normal_drive[0] + 0.1896:+.5f}, Δn_y = {pc.normal_drive[1] + 0.7468:+.5f}).",
-        "The TCA mean position is the TE apex (T10): pinion roll"
+        f" (Δn_x = {pc.normal_drive[0] - n_printed[0]:+.5f},"
+        f" Δn_y = {pc.normal_drive[1] - n_printed[1]:+.5f}).",
+        "The TCA mean position is the TE apex, where the instantaneous ratio is N2/N1"
+        " (T10): pinion roll"
         f" {res.mean_pinion_roll / DEG:.4f}°, gear roll {res.mean_gear_roll / DEG:.4f}°.",
         "",
         "### Fig. 2 — kinematic transmission error over three mesh cycles", "",
@@ -83,9 +88,10 @@ def tca_section(out_dir: Path) -> str:
         f"![contact path]({figs['path'].name})", "",
         f"* TE peak-to-peak (apex − TE at the transfer points):"
         f" **{res.te_peak_to_peak / ARCSEC:.2f} arcsec**"
-        f" ({res.te_peak_to_peak / DEG:.5f}°); spec prototype {_TE_REF_ARCSEC} arcsec for"
-        f" the same tilt ({(res.te_peak_to_peak / ARCSEC / _TE_REF_ARCSEC - 1) * 100:+.1f} %,"
-        " inside the spec's ±0.5 arcsec band). The paper's"
+        f" ({res.te_peak_to_peak / DEG:.5f}°); an independent prototype of the same TCA"
+        f" gives {_TE_REF_ARCSEC} arcsec for the same tilt"
+        f" ({(res.te_peak_to_peak / ARCSEC / _TE_REF_ARCSEC - 1) * 100:+.1f} %, inside its"
+        " ±0.5 arcsec band). The paper's"
         " Fig. 2 data are not in the text, so no paper number is compared.",
         f"* Transfer points {res.transfer_rolls[0] / DEG:+.2f}° /"
         f" {res.transfer_rolls[1] / DEG:+.2f}°;"
@@ -96,10 +102,10 @@ def tca_section(out_dir: Path) -> str:
         f" {conj.max_abs_te / ARCSEC:.2e} arcsec.",
     ]
     if res.off_tooth:
-        r0 = min(r for r, _ in res.off_tooth)
+        rolls = [o.roll for o in res.off_tooth]
         lines.append(
             f"* {len(res.off_tooth)} working-cycle points lie beyond the gear face cone (from"
-            f" {r0 / DEG:+.2f}° to {max(r for r, _ in res.off_tooth) / DEG:+.2f}°): with this"
+            f" {min(rolls) / DEG:+.2f}° to {max(rolls) / DEG:+.2f}°): with this"
             " tilt calibration the contact reaches the gear tip before the transfer; the TE"
             " is computed from the extended surfaces, as in the paper (no edge contact); the"
             " mean mesh vectors leave these points out.")

@@ -106,7 +106,7 @@ def spiral_angle_study(design: GearSetDesign, freq_hz, *,
         if not 0.0 < beta < 90.0:
             raise DesignError(f"spiral angle = {beta!r}: expected degrees in (0, 90)")
         pc = pitch_cone_from_design(design, pinion_spiral_angle=beta * DEG)
-        mp = MeshPoint(position=pc.point.copy(), normal=pc.normal(design.mesh.side))
+        mp = MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))
         cases.append(_case(design, f"beta1 = {beta:g} deg", mp, freq))
     return SweepResult(name="spiral_angle", freq_hz=freq, cases=tuple(cases),
                        note="pitch-cone mesh point and normal at every angle (T12); mean"
@@ -122,9 +122,9 @@ def drive_coast_study(design: GearSetDesign, freq_hz) -> SweepResult:
         note = "coast: the pitch cone's coast-flank normal"
     else:
         given = resolve_mesh_point(design)
-        other = MeshPoint(position=given.position,
-                          normal=mirrored_coast_normal(given.position, given.normal,
-                                                       design.offset_m))
+        other = MeshPoint.from_values(given.position,
+                                      mirrored_coast_normal(given.position, given.normal,
+                                                            design.offset_m))
         if design.mesh.side == "drive":
             drive, coast = given, other
             note = ("coast: APPROXIMATION - drive normal mirrored about the pitch plane at"

@@ -1,13 +1,15 @@
-"""Tooth contact analysis over the mesh cycle: mean position, path, TE (spec §11–§14).
+"""Tooth contact analysis over the mesh cycle: mean position, path, TE (docs/tca.md, steps 4–8).
 
-``run_tca`` (the orchestrator):
+``run_tca_surfaces`` (the orchestrator):
 
-1. cold start near the pitch point (no user start values, §10);
-2. the mean position φ1*, φ2* = the TE apex, where dφ2′/dφ1′ = N1/N2 (T10), found by a
-   secant iteration on the instantaneous ratio from the contact tangent;
+1. cold start near the pitch point (no user start values);
+2. the mean position φ1*, φ2* = the TE apex, where dφ2′/dφ1′ = N1/N2 (the paper does
+   not define its "theoretical mean position"; this reading, assumption T10 of
+   docs/tca.md, reproduces the Table 2 TCA row best), found by a secant iteration on
+   the instantaneous ratio from the contact tangent;
 3. a march over the pinion roll angle from φ1* in both directions (step = pitch/72 =
    0.5° by default) with predictor–corrector continuation, at least half a pitch plus
-   a margin each way and on while the contact stays on the tooth;
+   a margin each way and on while the contact stays on the tooth (:func:`march_contact`);
 4. the single-pair TE, its transfer points, the unloaded TE envelope over three mesh
    cycles (Fig. 2), the working-cycle path of contact and the mesh vectors h(φ) along it.
 
@@ -19,58 +21,117 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ContactError, ConvergenceError
+from ..geometry.arrays import read_only
+from ..geometry.blank import OffTooth
 from ..geometry.surfaces import ToothSurfaces
 from ..units import ARCSEC, DEG, MM
-from .solve import ContactPoint, ContactSolver, hermite_predict
+from .solve import ContactPoint, ContactSolver, CorrectorResult, SolvedContact, hermite_predict
 from .system import ContactSystem
 from .transmission_error import SinglePairTE, te_envelope, transfer_point
 
-__all__ = ["TCAResult", "run_tca_surfaces", "STEPS_PER_PITCH"]
+__all__ = ["STEPS_PER_PITCH", "March", "OffToothPoint", "TCAResult", "march_contact",
+           "run_tca_surfaces"]
 
 #: default march step: one pinion pitch / 72 (0.5° for N1 = 10)
 STEPS_PER_PITCH = 72
 _APEX_TOL = 1e-11  # [rad] secant stop on φ1*
 _MAX_APEX_ITER = 30
+_ROLL_TOL = 1e-12  # [rad] two roll angles closer than this are the same node
+
+
+@dataclass(frozen=True, kw_only=True)
+class OffToothPoint(OffTooth):
+    """A working-cycle contact off the tooth: ``roll`` [rad] from φ1*, reason, detail."""
+
+    roll: float
 
 
 @dataclass(frozen=True, kw_only=True)
 class TCAResult:
-    """Result of a TCA (SI; rolls relative to the mean position unless named otherwise)."""
+    """Result of a TCA (SI; rolls relative to the mean position unless named otherwise).
+
+    The arrays are read-only: results are cached and shared (:func:`run_tca`).
+
+    Attributes
+    ----------
+    side : str
+        "drive" or "coast".
+    pinion_teeth, gear_teeth : int
+        N1, N2 [-].
+    mean : ContactPoint
+        Contact at the mean position (the TE apex).
+    mean_pinion_roll, mean_gear_roll : float
+        φ1*, φ2* [rad].
+    ratio : float
+        (φ1′(b) − φ1′(a)) / (φ2′(b) − φ2′(a)) over one mesh cycle [-].
+    ratio_at_mean : float
+        Instantaneous dφ1′/dφ2′ at φ1* [-].
+    transfer_rolls : tuple of float
+        Transfer points a, b [rad] from φ1*.
+    path : tuple of ContactPoint
+        The working cycle a..b of one pair.
+    path_roll, path_te : ndarray
+        Roll [rad] from φ1* and single-pair TE e_0 [rad] along the path.
+    path_on_tooth : ndarray of bool
+        Whether each path contact lies on the tooth.
+    marched : tuple of ContactPoint
+        Every solved contact of the pair, in roll order.
+    marched_roll, marched_te : ndarray
+        Their roll [rad] from φ1* and TE [rad].
+    te_roll, te : ndarray
+        Three mesh cycles of roll [rad] from φ1* and the unloaded TE envelope [rad].
+    te_pairs : ndarray, shape (7, n)
+        Per-pair TE curves [rad], −inf where a pair has no contact.
+    te_peak_to_peak : float
+        Apex TE − TE at the transfer points [rad].
+    transfer_te : float
+        Single-pair TE e_0 at the transfer points (= the envelope minimum) [rad].
+    off_tooth : tuple of OffToothPoint
+        Working-cycle contacts off the tooth: roll [rad] from φ1*, reason, detail.
+    n_solves, n_evaluations : int
+        Contact solves, and residual evaluations of the march and apex solves.
+    max_residual : float
+        Max |F| over the path [mm, rad].
+    max_normal_relative_velocity : float
+        Max |n·v12| over the path [m/rad].
+    pitch_cone_point, pitch_cone_normal : ndarray
+        The pitch-cone mesh point [m] and normal [-] of the side.
+    """
 
     side: str
     pinion_teeth: int
     gear_teeth: int
-    mean: ContactPoint  # contact at the mean position (TE apex)
-    mean_pinion_roll: float  # φ1* [rad]
-    mean_gear_roll: float  # φ2* [rad]
-    ratio: float  # (φ1′(b) − φ1′(a)) / (φ2′(b) − φ2′(a)) over one mesh cycle [-]
-    ratio_at_mean: float  # instantaneous dφ1′/dφ2′ at φ1* [-]
-    transfer_rolls: tuple[float, float]  # transfer points a, b [rad] from φ1*
-    path: tuple[ContactPoint, ...]  # working cycle a..b of one pair
-    path_roll: NDArray[np.float64]  # [rad] from φ1*
-    path_te: NDArray[np.float64]  # single-pair TE e_0 [rad]
+    mean: ContactPoint
+    mean_pinion_roll: float
+    mean_gear_roll: float
+    ratio: float
+    ratio_at_mean: float
+    transfer_rolls: tuple[float, float]
+    path: tuple[ContactPoint, ...]
+    path_roll: NDArray[np.float64]
+    path_te: NDArray[np.float64]
     path_on_tooth: NDArray[np.bool_]
-    marched: tuple[ContactPoint, ...]  # every solved point of the pair, in roll order
-    marched_roll: NDArray[np.float64]  # [rad] from φ1*
-    marched_te: NDArray[np.float64]  # [rad]
-    te_roll: NDArray[np.float64]  # three mesh cycles, [rad] from φ1*
-    te: NDArray[np.float64]  # unloaded TE envelope [rad]
-    te_pairs: NDArray[np.float64]  # per-pair curves, −inf where a pair has no contact
-    te_peak_to_peak: float  # apex TE − TE at the transfer points [rad]
-    transfer_te: float  # single-pair TE e_0 at the transfer points (= the envelope minimum) [rad]
-    off_tooth: tuple[tuple[float, str], ...]  # (roll [rad] from φ1*, reason) in the cycle
+    marched: tuple[ContactPoint, ...]
+    marched_roll: NDArray[np.float64]
+    marched_te: NDArray[np.float64]
+    te_roll: NDArray[np.float64]
+    te: NDArray[np.float64]
+    te_pairs: NDArray[np.float64]
+    te_peak_to_peak: float
+    transfer_te: float
+    off_tooth: tuple[OffToothPoint, ...]
     n_solves: int
-    n_evaluations: int  # residual evaluations of all corrector solves
-    max_residual: float  # max |F| over the path [mm, rad]
-    max_normal_relative_velocity: float  # max |n·v12| over the path [m/rad]
-    pitch_cone_point: NDArray[np.float64]  # [m]
-    pitch_cone_normal: NDArray[np.float64]  # [-]
+    n_evaluations: int
+    max_residual: float
+    max_normal_relative_velocity: float
+    pitch_cone_point: NDArray[np.float64]
+    pitch_cone_normal: NDArray[np.float64]
 
     @property
     def pitch(self) -> float:
@@ -87,8 +148,8 @@ class TCAResult:
         """
         if not self.off_tooth:
             return ()
-        rolls = [r for r, _ in self.off_tooth]
-        reasons = sorted({why.split(" (", 1)[0] for _, why in self.off_tooth})
+        rolls = [o.roll for o in self.off_tooth]
+        reasons = sorted({o.reason.value for o in self.off_tooth})
         return (
             f"{len(self.off_tooth)} of {len(self.path)} working-cycle path points (pinion roll"
             f" {min(rolls) / DEG:+.2f} to {max(rolls) / DEG:+.2f} deg from the mean position)"
@@ -98,7 +159,7 @@ class TCAResult:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (design-file.md keys; mm, deg, arcsec)."""
+        """JSON-ready form (the keys of docs/design-file.md; mm, deg, arcsec)."""
         return {
             "side": self.side,
             "mean_point_mm": [float(v) / MM for v in self.mean.point],
@@ -124,8 +185,8 @@ class TCAResult:
                 None if p.blank is None else p.blank.cone_distance / MM for p in self.path],
             "path_gear_height_mm": [
                 None if p.blank is None else p.blank.height / MM for p in self.path],
-            "off_tooth": [{"pinion_roll_deg": r / DEG, "reason": why}
-                          for r, why in self.off_tooth],
+            "off_tooth": [{"pinion_roll_deg": o.roll / DEG, "reason": o.message}
+                          for o in self.off_tooth],
             "warnings": list(self.warnings),
             "mean_contact": self.mean.to_dict(),
             "n_solves": self.n_solves,
@@ -135,21 +196,87 @@ class TCAResult:
         }
 
 
-def _on_tooth(solver: ContactSolver, cp: ContactPoint) -> tuple[bool, str]:
-    try:
-        solver.check_on_tooth(cp)
-    except ContactError as exc:
-        return False, str(exc).split(": contact ", 1)[-1]
-    return True, ""
+@dataclass(frozen=True, kw_only=True)
+class March:
+    """The contacts of a march in marching order, and its residual evaluations."""
+
+    steps: tuple[SolvedContact, ...]
+    n_evaluations: int
+
+
+def march_contact(solver: ContactSolver, start: SolvedContact, step: float, *,
+                  min_steps: int, max_steps: int,
+                  predictor: Literal["hermite", "previous"] = "hermite") -> March:
+    """March the contact from a solved start in equal roll steps.
+
+    Keeps going to ``min_steps`` even off the tooth, then while the contact stays on the
+    tooth, up to ``max_steps``.
+
+    Parameters
+    ----------
+    solver : ContactSolver
+        The solver of the corrector steps (analytic, or hybr with a finite-difference
+        Jacobian).
+    start : SolvedContact
+        The solved contact to start from (e.g. the mean position).
+    step : float
+        Signed pinion roll step [rad].
+    min_steps, max_steps : int
+        Steps taken at least / at most.
+    predictor : {"hermite", "previous"}
+        Start value of each corrector: the cubic Hermite prediction from the last two
+        solutions and their tangents, or the previous solution (the paper's
+        continuation).
+
+    Returns
+    -------
+    March
+        The solved contacts (roll [rad] absolute, ContactPoint in SI, scaled solution)
+        and the residual evaluations of their corrector solves.
+    """
+    if predictor not in ("hermite", "previous"):
+        raise ValueError(f"march_contact: predictor={predictor!r}, expected 'hermite' or"
+                         " 'previous'")
+    steps: list[SolvedContact] = []
+    before: SolvedContact | None = None
+    last = start
+    n_evaluations = 0
+    for j in range(1, max_steps + 1):
+        roll = start.roll + j * step
+        if predictor == "previous":
+            x0 = last.x
+        elif before is None:
+            x0 = last.x + last.tangent * step
+        else:
+            x0 = hermite_predict(before.roll, before.x, before.tangent, last.roll, last.x,
+                                 last.tangent, roll)
+        solved = solver.solve_contact(roll, x0, check_blank=False)
+        n_evaluations += solved.n_evaluations
+        steps.append(solved)
+        before, last = last, solved
+        if j >= min_steps and solved.contact.off_tooth is not None:
+            break
+    return March(steps=tuple(steps), n_evaluations=n_evaluations)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Apex:
+    """The TE apex found by the secant search (scaled solution, counts)."""
+
+    roll: float
+    x: NDArray[np.float64]
+    n_solves: int
+    n_evaluations: int
 
 
 def _find_apex(solver: ContactSolver, phi0: float, x0: NDArray[np.float64], ratio: float,
-               pitch: float):
+               pitch: float) -> _Apex:
     """Secant on g(φ) = dφ2′/dφ1′ − N1/N2, continuation by the contact tangent."""
     cs = solver.system
     target = 1.0 / ratio
 
-    def at(phi: float, x_start: NDArray[np.float64]):
+    def at(phi: float, x_start: NDArray[np.float64]
+           ) -> tuple[NDArray[np.float64], NDArray[np.float64], float, int]:
         c = solver.correct(phi, x_start)
         dx, rate = cs.tangent(c.x, phi)
         return c.x, dx, rate - target, c.nfev
@@ -175,110 +302,138 @@ def _find_apex(solver: ContactSolver, phi0: float, x0: NDArray[np.float64], rati
         phi_a, x_a, dx_a, g_a = phi_b, x_b, dx_b, g_b
         phi_b, x_b, dx_b, g_b = phi_n, x_n, dx_n, g_n
         if abs(phi_b - phi_a) < _APEX_TOL:
-            return phi_b, x_b, n_sol, n_ev
+            return _Apex(roll=phi_b, x=x_b, n_solves=n_sol, n_evaluations=n_ev)
     raise ConvergenceError(
         f"TCA mean position: the TE apex search did not converge (last pinion roll"
         f" {phi_b / DEG:.4f} deg, ratio error {g_b:.3g})"
     )
 
 
-def _march(solver: ContactSolver, phi_s: float, x_s: NDArray[np.float64], h: float,
-           min_steps: int, max_steps: int):
-    """March from the mean position in steps h (signed); keep going to ``min_steps``
-    even off the tooth, then while on the tooth, up to ``max_steps``."""
-    cs = solver.system
-    dx_s, _ = cs.tangent(x_s, phi_s)
-    hist = [(phi_s, x_s, dx_s)]
-    out: list[tuple[float, NDArray[np.float64], ContactPoint]] = []
-    n_ev = 0
-    for j in range(1, max_steps + 1):
-        phi = phi_s + j * h
-        if len(hist) < 2:
-            xp = x_s + dx_s * h
-        else:
-            (pa, xa, dxa), (pb, xb, dxb) = hist[-2:]
-            xp = hermite_predict(pa, xa, dxa, pb, xb, dxb, phi)
-        c = solver.correct(phi, xp)
-        n_ev += c.nfev
-        cp = solver.contact(phi, c.x, (c.message, c.nfev, c.residual), check_blank=False)
-        dx = solver.last_tangent
-        hist.append((phi, c.x, dx))
-        out.append((phi, c.x, cp))
-        on, _ = _on_tooth(solver, cp)
-        if j >= min_steps and not on:
-            break
-    return out, n_ev
-
-
-def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PER_PITCH,
-                     strict_blank: bool = False) -> TCAResult:
-    """Run the TCA of a pair of flanks (see the module docstring)."""
-    if steps_per_pitch < 8:
-        raise ValueError(f"run_tca: steps_per_pitch={steps_per_pitch} must be >= 8")
-    cs = ContactSystem(surfaces)
-    solver = ContactSolver(cs)
-    n1, n2 = surfaces.pinion_teeth, surfaces.gear_teeth
-    ratio_nom = n2 / n1
-    pitch = 2.0 * math.pi / n1
-    phi0, x0 = solver.cold_start()
-    phi_s, x_s, n_sol, n_ev = _find_apex(solver, phi0, x0, ratio_nom, pitch)
-    mean = solver.contact(phi_s, x_s, ("TE apex", 0, float(np.max(np.abs(
-        cs.residual(x_s, phi_s))))), check_blank=False)
-    on, why = _on_tooth(solver, mean)
-    if not on:
+def _mean_contact(solver: ContactSolver, apex: _Apex) -> SolvedContact:
+    """The contact at the TE apex; ContactError if it is off the tooth."""
+    residual = float(np.max(np.abs(solver.system.residual(apex.x, apex.roll))))
+    mean = solver.finish(apex.roll, CorrectorResult(
+        x=apex.x, nfev=0, residual=residual, message="TE apex", start_tangent=None),
+        check_blank=False)
+    off = mean.contact.off_tooth
+    if off is not None:
         raise ContactError(
-            f"TCA at the mean position (pinion roll {phi_s / DEG:.4f} deg): contact {why};"
-            " the machine settings give no contact on the tooth"
+            f"TCA at the mean position (pinion roll {apex.roll / DEG:.4f} deg): contact"
+            f" {off.message}; the machine settings give no contact on the tooth"
         )
-    h = pitch / steps_per_pitch
-    min_steps = steps_per_pitch // 2 + 3
-    max_steps = int(1.25 * steps_per_pitch)
-    fwd, nf = _march(solver, phi_s, x_s, h, min_steps, max_steps)
-    bwd, nb = _march(solver, phi_s, x_s, -h, min_steps, max_steps)
-    n_ev += nf + nb
-    n_sol += len(fwd) + len(bwd)
-    pts = [(p, x, c) for p, x, c in reversed(bwd)] + [(phi_s, x_s, mean)] + fwd
-    phi2_s = float(x_s[5])
-    rolls = np.array([p - phi_s for p, _, _ in pts])
-    tes = np.array([(x[5] - phi2_s) - (p - phi_s) / ratio_nom for p, x, _ in pts])
-    slopes = np.array([1.0 / c.ratio - 1.0 / ratio_nom for _, _, c in pts])
-    e0 = SinglePairTE(roll=rolls, te=tes, slope=slopes)
-    a = transfer_point(e0, pitch, -1)
-    b = transfer_point(e0, pitch, +1)
-    # contacts at the transfer points, predicted from the nearest solved node
+    return mean
+
+
+def _single_pair_te(pair: list[SolvedContact], mean: SolvedContact, ratio: float
+                    ) -> SinglePairTE:
+    """e_0 on the marched range: roll and TE from φ1*, exact slopes from the tangents."""
+    phi_s, phi2_s = mean.roll, float(mean.x[5])
+    return SinglePairTE(
+        roll=np.array([p.roll - phi_s for p in pair]),
+        te=np.array([(p.x[5] - phi2_s) - (p.roll - phi_s) / ratio for p in pair]),
+        slope=np.array([1.0 / p.contact.ratio - 1.0 / ratio for p in pair]),
+    )
+
+
+def _transfer_contacts(solver: ContactSolver, pair: list[SolvedContact], e0: SinglePairTE,
+                       mean: SolvedContact, transfer: tuple[float, float]
+                       ) -> tuple[SolvedContact, SolvedContact]:
+    """Contacts at the transfer points, predicted from the nearest solved node."""
     ends = []
-    for t in (a, b):
-        k = int(np.argmin(np.abs(rolls - t)))
-        phi = phi_s + t
-        xk = pts[k][1]
-        dxk, _ = cs.tangent(xk, pts[k][0])
-        cp, xt = solver.solve(phi, xk + dxk * (phi - pts[k][0]), check_blank=False)
-        n_sol += 1
-        ends.append((phi, xt, cp))
-    inner = [(p, x, c) for p, x, c in pts if a + 1e-12 < p - phi_s < b - 1e-12]
-    path_pts = [ends[0]] + inner + [ends[1]]
-    path = tuple(c for _, _, c in path_pts)
-    path_roll = np.array([p - phi_s for p, _, _ in path_pts])
-    path_te = np.array([(x[5] - phi2_s) - (p - phi_s) / ratio_nom for p, x, _ in path_pts])
-    flags = [_on_tooth(solver, c) for c in path]
-    off = tuple((float(r), why) for r, (ok, why) in zip(path_roll, flags, strict=True) if not ok)
-    if strict_blank and off:
-        r, why = off[0]
-        raise ContactError(
-            f"TCA at pinion roll {(phi_s + r) / DEG:.4f} deg ({r / DEG:+.3f} deg from the mean"
-            f" position, inside the working cycle): contact {why}"
-        )
-    # ratio over one full mesh cycle, from the solved contacts at a and b = a + pitch
-    d_gear = float(ends[1][1][5] - ends[0][1][5])
-    ratio_cycle = (b - a) / d_gear
-    # TE grid: uniform steps over three mesh cycles plus every transfer point in range
-    # (the envelope minima, which a uniform grid steps over)
+    for t in transfer:
+        near = pair[int(np.argmin(np.abs(e0.roll - t)))]
+        phi = mean.roll + t
+        ends.append(solver.solve_contact(phi, near.x + near.tangent * (phi - near.roll),
+                                         check_blank=False))
+    return ends[0], ends[1]
+
+
+def _te_grid(pitch: float, steps_per_pitch: int, transfer: tuple[float, float]
+             ) -> NDArray[np.float64]:
+    """Uniform steps over three mesh cycles plus every transfer point in range (the
+    envelope minima, which a uniform grid steps over) [rad] from φ1*."""
+    a, b = transfer
     grid = np.linspace(-1.5 * pitch, 1.5 * pitch, 3 * steps_per_pitch + 1)
     kinks = [t + k * pitch for t in (a, b) for k in range(-3, 4)]
     kinks = [t for t in kinks if grid[0] < t < grid[-1]
              and np.min(np.abs(grid - t)) > 1e-9]
     te_roll = np.unique(np.concatenate([grid, kinks]))
-    te_roll = te_roll[np.concatenate([[True], np.diff(te_roll) > 1e-9])]
+    return te_roll[np.concatenate([[True], np.diff(te_roll) > 1e-9])]
+
+
+def _off_tooth_points(path: list[SolvedContact], path_roll: NDArray[np.float64]
+                      ) -> tuple[OffToothPoint, ...]:
+    return tuple(OffToothPoint(roll=float(r), reason=off.reason, detail=off.detail)
+                 for r, p in zip(path_roll, path, strict=True)
+                 if (off := p.contact.off_tooth) is not None)
+
+
+def _raise_if_off_tooth(off: tuple[OffToothPoint, ...], mean_roll: float) -> None:
+    if off:
+        first = off[0]
+        raise ContactError(
+            f"TCA at pinion roll {(mean_roll + first.roll) / DEG:.4f} deg"
+            f" ({first.roll / DEG:+.3f} deg from the mean position, inside the working"
+            f" cycle): contact {first.message}"
+        )
+
+
+def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PER_PITCH,
+                     strict_blank: bool = False) -> TCAResult:
+    """Run the TCA of a pair of flanks (see the module docstring).
+
+    Parameters
+    ----------
+    surfaces : ToothSurfaces
+        The contacting flanks, their blank and pitch cone.
+    steps_per_pitch : int
+        March steps per pinion pitch (>= 8); the default gives 0.5° for N1 = 10.
+    strict_blank : bool
+        Raise ContactError if a working-cycle contact lies off the tooth.
+
+    Returns
+    -------
+    TCAResult
+        Mean contact, path, TE (read-only arrays; SI, TE [rad]).
+
+    Raises
+    ------
+    ConvergenceError
+        If a contact solve, the cold start or the apex search fails.
+    ContactError
+        If the mean contact is off the tooth, no transfer exists, or (``strict_blank``)
+        the working cycle leaves the tooth.
+    """
+    if steps_per_pitch < 8:
+        raise ValueError(f"run_tca: steps_per_pitch={steps_per_pitch} must be >= 8")
+    solver = ContactSolver(ContactSystem(surfaces))
+    pinion_teeth, gear_teeth = surfaces.pinion_teeth, surfaces.gear_teeth
+    ratio_nom = gear_teeth / pinion_teeth
+    pitch = 2.0 * math.pi / pinion_teeth
+    phi0, x0 = solver.cold_start()
+    apex = _find_apex(solver, phi0, x0, ratio_nom, pitch)
+    mean = _mean_contact(solver, apex)
+    h = pitch / steps_per_pitch
+    # at least half a pitch plus a margin each way, at most 1.25 pitches
+    min_steps, max_steps = steps_per_pitch // 2 + 3, int(1.25 * steps_per_pitch)
+    fwd = march_contact(solver, mean, h, min_steps=min_steps, max_steps=max_steps)
+    bwd = march_contact(solver, mean, -h, min_steps=min_steps, max_steps=max_steps)
+    pair = [*reversed(bwd.steps), mean, *fwd.steps]
+    phi_s, phi2_s = mean.roll, float(mean.x[5])
+    e0 = _single_pair_te(pair, mean, ratio_nom)
+    a = transfer_point(e0, pitch, -1)
+    b = transfer_point(e0, pitch, +1)
+    ends = _transfer_contacts(solver, pair, e0, mean, (a, b))
+    inner = [p for p in pair if a + _ROLL_TOL < p.roll - phi_s < b - _ROLL_TOL]
+    path = [ends[0], *inner, ends[1]]
+    path_roll = np.array([p.roll - phi_s for p in path])
+    path_te = np.array([(p.x[5] - phi2_s) - (p.roll - phi_s) / ratio_nom for p in path])
+    off = _off_tooth_points(path, path_roll)
+    if strict_blank:
+        _raise_if_off_tooth(off, phi_s)
+    # ratio over one full mesh cycle, from the solved contacts at a and b = a + pitch
+    ratio_cycle = (b - a) / float(ends[1].x[5] - ends[0].x[5])
+    te_roll = _te_grid(pitch, steps_per_pitch, (a, b))
     te, curves = te_envelope(e0, pitch, te_roll)
     if not np.all(np.isfinite(te)):
         raise ContactError("TCA: non-finite transmission error")
@@ -287,37 +442,37 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
     spline = e0.spline
     transfer_te = float(min(spline(a), spline(b)))
     pp = float(max(float(te.max()), float(spline(0.0))) - min(transfer_te, float(te.min())))
-    res = max(c.residual for c in path)
-    nv = max(abs(c.normal_relative_velocity) for c in path)
+    path_contacts = tuple(p.contact for p in path)
     pc = surfaces.pitch_cone
     return TCAResult(
         side=surfaces.side,
-        pinion_teeth=n1,
-        gear_teeth=n2,
-        mean=mean,
+        pinion_teeth=pinion_teeth,
+        gear_teeth=gear_teeth,
+        mean=mean.contact,
         mean_pinion_roll=phi_s,
         mean_gear_roll=phi2_s,
         ratio=ratio_cycle,
-        ratio_at_mean=mean.ratio,
+        ratio_at_mean=mean.contact.ratio,
         transfer_rolls=(a, b),
-        path=path,
-        path_roll=path_roll,
-        path_te=path_te,
-        path_on_tooth=np.array([ok for ok, _ in flags]),
-        marched=tuple(c for _, _, c in pts),
-        marched_roll=rolls,
-        marched_te=tes,
-        te_roll=te_roll,
-        te=te,
-        te_pairs=curves,
+        path=path_contacts,
+        path_roll=read_only(path_roll),
+        path_te=read_only(path_te),
+        path_on_tooth=read_only(np.array([c.off_tooth is None for c in path_contacts])),
+        marched=tuple(p.contact for p in pair),
+        marched_roll=read_only(e0.roll.copy()),
+        marched_te=read_only(e0.te.copy()),
+        te_roll=read_only(te_roll),
+        te=read_only(te),
+        te_pairs=read_only(curves),
         te_peak_to_peak=pp,
         transfer_te=transfer_te,
         off_tooth=off,
-        n_solves=n_sol,
-        n_evaluations=n_ev,
-        max_residual=float(res),
-        max_normal_relative_velocity=float(nv),
-        pitch_cone_point=pc.point.copy(),
-        pitch_cone_normal=pc.normal(surfaces.side if surfaces.side in ("drive", "coast")
-                                    else "drive"),
+        n_solves=apex.n_solves + len(fwd.steps) + len(bwd.steps) + len(ends),
+        n_evaluations=apex.n_evaluations + fwd.n_evaluations + bwd.n_evaluations,
+        max_residual=float(max(c.residual for c in path_contacts)),
+        max_normal_relative_velocity=float(max(abs(c.normal_relative_velocity)
+                                               for c in path_contacts)),
+        pitch_cone_point=read_only(pc.point.copy()),
+        pitch_cone_normal=read_only(pc.normal(surfaces.side if surfaces.side
+                                              in ("drive", "coast") else "drive")),
     )

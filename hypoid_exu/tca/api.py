@@ -1,7 +1,8 @@
 """Design-level entry points of the TCA: cached run, mesh point, mesh vectors.
 
 ``run_tca(design)`` is cached per (blank data, machine settings, side, options): the
-dynamics commands (modal, frf, simulate) may ask for the mesh point many times.
+dynamics commands (modal, frf, simulate) may ask for the mesh point many times.  The
+cached TCAResult is shared by every caller; its arrays are read-only.
 """
 
 from __future__ import annotations
@@ -15,65 +16,89 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearMachineSettings, GearSetBlank, GearSetDesign, PinionMachineSettings
 from ..errors import DesignError
-from ..geometry.surfaces import tooth_surfaces
+from ..geometry.mesh_point import MeshPoint
+from ..geometry.surfaces import TCA_TABLES, tooth_surfaces_from_tables
+from ..geometry.tables import _require_tables
 from ..units import DEG
 from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
 
 __all__ = ["run_tca", "tca_mesh_point", "TCAMeshVectors", "tca_mesh_vectors"]
 
+_CACHE_SIZE = 32
 
-@functools.lru_cache(maxsize=32)
+
+@functools.lru_cache(maxsize=_CACHE_SIZE)
 def _run_cached(gearset: GearSetBlank, gear_machine: GearMachineSettings,
                 pinion_machine: PinionMachineSettings, side: str, cutter_tilt: float | None,
                 steps_per_pitch: int, strict_blank: bool) -> TCAResult:
-    # a minimal carrier for tooth_surfaces (it reads only these three tables)
-    carrier = _Carrier(gearset=gearset, gear_machine=gear_machine, pinion_machine=pinion_machine)
-    surfaces = tooth_surfaces(carrier, side=side, cutter_tilt=cutter_tilt)  # type: ignore[arg-type]
+    surfaces = tooth_surfaces_from_tables(gearset, gear_machine, pinion_machine, side=side,
+                                          cutter_tilt=cutter_tilt)
     return run_tca_surfaces(surfaces, steps_per_pitch=steps_per_pitch, strict_blank=strict_blank)
-
-
-@dataclass(frozen=True, kw_only=True)
-class _Carrier:
-    gearset: GearSetBlank
-    gear_machine: GearMachineSettings
-    pinion_machine: PinionMachineSettings
 
 
 def run_tca(design: GearSetDesign, *, side: str | None = None, cutter_tilt: float | None = None,
             steps_per_pitch: int = STEPS_PER_PITCH, strict_blank: bool = False) -> TCAResult:
     """Tooth contact analysis of a design from its machine settings (cached).
 
-    ``side`` defaults to ``[mesh] side``; ``cutter_tilt`` [rad] overrides
-    ``[pinion_machine] cutter_tilt_rad``; ``strict_blank`` turns contact off the tooth
-    inside the working cycle into a ContactError.
+    Parameters
+    ----------
+    design : GearSetDesign
+        Needs ``[gearset]``, ``[gear_machine]`` and ``[pinion_machine]``.
+    side : {"drive"}, optional
+        Flank pair, default ``[mesh] side``; "coast" raises DesignError (Table 1 has no
+        settings for the pinion convex flank).
+    cutter_tilt : float, optional
+        Overrides ``[pinion_machine] cutter_tilt_rad`` [rad].
+    steps_per_pitch : int
+        March steps per pinion pitch (>= 8).
+    strict_blank : bool
+        Turn contact off the tooth inside the working cycle into a ContactError.
+
+    Returns
+    -------
+    TCAResult
+        Mean contact, path and TE (SI; TE [rad]); shared by every call with the same
+        tables and options, its arrays read-only.
+
+    Raises
+    ------
+    DesignError
+        If a table is missing or the side is not supported.
+    ConvergenceError, ContactError
+        If the contact cannot be solved or lies off the tooth (see run_tca_surfaces).
     """
-    missing = [n for n in ("gearset", "gear_machine", "pinion_machine")
-               if getattr(design, n) is None]
-    if missing:
-        raise DesignError(
-            "TCA: the design has no " + ", ".join(f"[{m}]" for m in missing)
-            + " table (the TCA needs [gearset], [gear_machine] and [pinion_machine])"
-        )
+    _require_tables(design, TCA_TABLES, user="TCA")
+    gearset, gear_machine, pinion_machine = (design.gearset, design.gear_machine,
+                                             design.pinion_machine)
+    assert gearset is not None and gear_machine is not None and pinion_machine is not None
     side = design.mesh.side if side is None else side
     tilt = None if cutter_tilt is None else float(cutter_tilt)
-    return _run_cached(design.gearset, design.gear_machine, design.pinion_machine, side, tilt,
-                       int(steps_per_pitch), bool(strict_blank))
+    return _run_cached(gearset, gear_machine, pinion_machine, side, tilt, int(steps_per_pitch),
+                       bool(strict_blank))
 
 
-def tca_mesh_point(design: GearSetDesign):
+def tca_mesh_point(design: GearSetDesign) -> MeshPoint:
     """The TCA mean contact point and Table-2-sign normal in S_f, as a MeshPoint.
 
-    This is the single contact at the mean position (the TE apex, T10), not an average
-    over the path, so off-tooth points of the working cycle do not enter it; the apex
-    contact itself is checked to be on the tooth (ContactError otherwise).  Coast raises
-    DesignError (the convex-pinion settings are not in Table 1).
-    """
-    from ..mesh.vectors import MeshPoint
+    This is the single contact at the mean position (the TE apex), not an average over
+    the path, so off-tooth points of the working cycle do not enter it; the apex contact
+    itself is checked to be on the tooth (ContactError otherwise).
 
+    Parameters
+    ----------
+    design : GearSetDesign
+        As for :func:`run_tca`; ``[mesh] side`` picks the flanks (coast raises
+        DesignError: the convex-pinion settings are not in Table 1).
+
+    Returns
+    -------
+    MeshPoint
+        Mean contact point [m] and unit normal [-] in S_f (a fresh copy).
+    """
     res = run_tca(design)
     if not (np.all(np.isfinite(res.mean.point)) and np.all(np.isfinite(res.mean.normal))):
         raise DesignError("TCA: non-finite mean contact point")  # pragma: no cover
-    return MeshPoint(position=res.mean.point.copy(), normal=res.mean.normal.copy())
+    return MeshPoint.from_values(res.mean.point, res.mean.normal)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,15 +107,28 @@ class TCAMeshVectors:
 
     ``h1``/``h2`` hold every path point, on the tooth or not (``on_tooth`` flags them);
     ``h1_mean``/``h2_mean`` average only the on-tooth part of the cycle.
+
+    Attributes
+    ----------
+    roll : ndarray, shape (n,)
+        Pinion roll from φ1* [rad].
+    h1, h2 : ndarray, shape (n, 6)
+        Mesh vectors (n, R × n) of pinion and gear [-, m].
+    on_tooth : ndarray of bool, shape (n,)
+        The path point lies on both flanks (blank check).
+    h1_mean, h2_mean : ndarray, shape (6,)
+        Mean over the on-tooth cycle, uniform in roll [-, m].
+    h1_at_mean, h2_at_mean : ndarray, shape (6,)
+        At the mean contact point [-, m].
     """
 
-    roll: NDArray[np.float64]  # pinion roll from φ1* [rad], (n,)
-    h1: NDArray[np.float64]  # (n, 6) [-, m]
-    h2: NDArray[np.float64]  # (n, 6)
-    on_tooth: NDArray[np.bool_]  # (n,) the path point lies on both flanks (blank check)
-    h1_mean: NDArray[np.float64]  # (6,) mean over the on-tooth cycle (uniform in roll)
+    roll: NDArray[np.float64]
+    h1: NDArray[np.float64]
+    h2: NDArray[np.float64]
+    on_tooth: NDArray[np.bool_]
+    h1_mean: NDArray[np.float64]
     h2_mean: NDArray[np.float64]
-    h1_at_mean: NDArray[np.float64]  # (6,) at the mean contact point
+    h1_at_mean: NDArray[np.float64]
     h2_at_mean: NDArray[np.float64]
 
     def to_dict(self) -> dict[str, Any]:
@@ -113,19 +151,32 @@ def tca_mesh_vectors(design: GearSetDesign, result: TCAResult | None = None) -> 
     no such interval exists the mean is the value at the mean contact (always on the
     tooth).  The dynamics' mean mesh point (:func:`tca_mesh_point`) is the apex contact
     and does not use this average.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (its bodies place the centroids).
+    result : TCAResult, optional
+        A TCA of the design; default :func:`run_tca` of it.
+
+    Returns
+    -------
+    TCAMeshVectors
+        h1, h2 along the path and their means [-, m].
     """
-    from ..mesh.vectors import MeshPoint, mesh_vectors
+    # mesh_vectors belongs to the next stage (mesh), imported at call time
+    from ..mesh.vectors import mesh_vectors
 
     res = run_tca(design) if result is None else result
     h1, h2 = [], []
     for cp in res.path:
-        mv = mesh_vectors(design, MeshPoint(position=cp.point, normal=cp.normal))
+        mv = mesh_vectors(design, MeshPoint.from_values(cp.point, cp.normal))
         h1.append(mv.h1)
         h2.append(mv.h2)
     a1, a2 = np.array(h1), np.array(h2)
     roll = res.path_roll
     on = np.asarray(res.path_on_tooth, bool)
-    mv0 = mesh_vectors(design, MeshPoint(position=res.mean.point, normal=res.mean.normal))
+    mv0 = mesh_vectors(design, MeshPoint.from_values(res.mean.point, res.mean.normal))
     # trapezoid weights of the intervals whose both ends are on the tooth
     keep = on[:-1] & on[1:]
     dr = np.diff(roll) * keep

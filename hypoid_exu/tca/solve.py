@@ -1,10 +1,10 @@
-"""One contact solve of the TCA system, and the automatic cold start (spec tca.md §9–§10).
+"""One contact solve of the TCA system, and the automatic cold start (docs/tca.md, steps 3–4).
 
 The solver is MINPACK's modified Powell hybrid method (``scipy.optimize.root``,
 ``method='hybr'``) with the analytic Jacobian of :mod:`.system`.  Along a path the start
 value comes from a predictor (cubic Hermite through the last two solutions and their
 tangents dx/dφ1′), so a corrector needs only a few function evaluations.  The cold start
-needs no user start values: it is built from the pitch-cone point (§10).
+needs no user start values: it is built from the pitch-cone point.
 
 Every solve reports ``success``, ``message``, ``n_iter`` (function evaluations) and the
 ``residual`` (max |F|, scaled units: mm and rad); a failure raises ConvergenceError, a
@@ -14,22 +14,25 @@ contact off the tooth ContactError, each naming the roll angle and the reason.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import least_squares, root
+from scipy.optimize import least_squares, root  # type: ignore[import-untyped]
 
 from ..errors import ContactError, ConvergenceError
-from ..geometry.blank import BlankCheck
+from ..geometry.arrays import read_only
+from ..geometry.blank import BlankCheck, OffTooth, OffToothReason
+from ..geometry.frames import P_AT, gear_to_fixed, pinion_to_fixed
 from ..units import DEG, MM
 from .system import ContactSystem
 
-__all__ = ["ContactPoint", "ContactSolver", "CorrectorResult", "XTOL", "FTOL", "RESIDUAL_TOL",
-           "hermite_predict"]
+__all__ = ["ContactPoint", "ContactSolver", "CorrectorResult", "SolvedContact", "XTOL", "FTOL",
+           "RESIDUAL_TOL", "hermite_predict"]
 
-#: relative step tolerance of hybr (spec §9)
+#: relative step tolerance of hybr
 XTOL = 1e-12
 #: residual stop of the analytic solver, max |F| in mm and rad: 1e-12 mm = 1 fm
 FTOL = 1e-12
@@ -39,6 +42,8 @@ _COLD_GEAR_OFFSETS = tuple(d * DEG for d in (0.0, -2.0, 2.0, -4.0, 4.0, -6.0, 6.
 _CHORD_STEPS = 6
 #: a solve is accepted if max |F| (mm, rad) is below this: 1e-9 mm = 1 pm in position
 RESIDUAL_TOL = 1e-9
+#: numerical failures of an iteration that left the admissible region
+_NUMERIC_ERRORS = (FloatingPointError, ValueError, ZeroDivisionError, np.linalg.LinAlgError)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -46,6 +51,7 @@ class ContactPoint:
     """The contact at one pinion roll angle (SI; S_f unless the name says otherwise).
 
     ``normal`` is the Table-2-sign line of action (outward from the pinion flank, −n_f1).
+    The arrays are read-only (TCA results are cached and shared).
     """
 
     pinion_roll: float  # φ1′ [rad]
@@ -65,6 +71,18 @@ class ContactPoint:
     message: str
     n_iter: int
     residual: float  # max |F| [mm, rad] at the solution
+
+    @property
+    def off_tooth(self) -> OffTooth | None:
+        """Why the contact lies off the flanks (blade tips, blank), or None if on them."""
+        u1, u2 = self.parameters[0], self.parameters[3]
+        if u1 < 0.0:
+            return OffTooth(reason=OffToothReason.PINION_ROOT,
+                            detail=f"beyond the pinion cutter tip, u1 = {u1 / MM:.3f} mm < 0")
+        if u2 < 0.0:
+            return OffTooth(reason=OffToothReason.GEAR_ROOT,
+                            detail=f"beyond the gear cutter tip, u2 = {u2 / MM:.3f} mm < 0")
+        return None if self.blank is None else self.blank.off_tooth
 
     def to_dict(self) -> dict[str, Any]:
         u1, th1, phic, u2, th2 = (float(v) for v in self.parameters)
@@ -88,12 +106,24 @@ class ContactPoint:
         }
 
 
-class _Converged(Exception):
-    """Internal: the residual fell below ftol inside hybr."""
+@dataclass(frozen=True, kw_only=True)
+class SolvedContact:
+    """A finished contact with what a continuation needs (scaled units: mm, rad).
 
-    def __init__(self, x: NDArray[np.float64]) -> None:
-        super().__init__("converged")
-        self.x = x
+    ``contact`` is the ContactPoint (SI); ``x`` the scaled solution (u1 [mm], θ1, φc,
+    u2 [mm], θ2, φ2′); ``tangent`` dx/dφ1′ at x; ``n_evaluations`` the residual
+    evaluations of its corrector solve.
+    """
+
+    contact: ContactPoint
+    x: NDArray[np.float64]
+    tangent: NDArray[np.float64]
+    n_evaluations: int
+
+    @property
+    def roll(self) -> float:
+        """Pinion roll φ1′ [rad]."""
+        return self.contact.pinion_roll
 
 
 @dataclass(frozen=True)
@@ -107,9 +137,75 @@ class CorrectorResult:
     start_tangent: NDArray[np.float64] | None  # dx/dφ1′ at the start point (analytic)
 
 
+class _HybrCallbacks:
+    """F and ∂F/∂x at one roll angle for hybr, with the corrector's bookkeeping.
+
+    * :meth:`start` evaluates F and ∂F/∂x together at the start x0 (the chord-Newton
+      steps use them; hybrj, if it runs, asks for both there first);
+    * a repeated call at the same x is served from memory (scipy evaluates the start once
+      to check it before MINPACK evaluates it again);
+    * the first iterate with max |F| <= ``ftol`` is recorded: MINPACK tests only the
+      step size, which for this ill-conditioned system (cond ≈ 1e6) keeps iterating at
+      the round-off floor, so that iterate, not hybr's last one, is the solution.
+    """
+
+    def __init__(self, system: ContactSystem, phi1: float, ftol: float) -> None:
+        self.system = system
+        self.phi1 = phi1
+        self.ftol = ftol
+        self.n_evaluations = 0
+        self.start_x: NDArray[np.float64] | None = None
+        self.start_jacobian: NDArray[np.float64] | None = None
+        self.start_dphi: NDArray[np.float64] | None = None
+        self.converged_x: NDArray[np.float64] | None = None
+        self.converged_f: NDArray[np.float64] | None = None
+        self._last_x: NDArray[np.float64] | None = None
+        self._last_f: NDArray[np.float64] | None = None
+
+    def start(self, x0: NDArray[np.float64]
+              ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Evaluate F and ∂F/∂x at the start x0 and remember them: (F, ∂F/∂x)."""
+        f, jm, dphi, *_ = self.system.evaluate(x0, self.phi1)
+        self.n_evaluations += 1
+        self.start_x, self.start_jacobian, self.start_dphi = x0.copy(), jm, dphi
+        self._last_x, self._last_f = x0.copy(), f
+        return f, jm
+
+    def residual(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """F(x) for hybr."""
+        if self._last_x is not None and np.array_equal(x, self._last_x):
+            assert self._last_f is not None
+            return self._last_f
+        self.n_evaluations += 1
+        f = self.system.residual(x, self.phi1)
+        self._last_x, self._last_f = x.copy(), f
+        if self.converged_x is None and float(np.max(np.abs(f))) <= self.ftol:
+            self.converged_x, self.converged_f = x.copy(), f
+        return f
+
+    def jacobian(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """∂F/∂x for hybr; the start's from memory."""
+        if self.start_jacobian is not None and np.array_equal(x, self.start_x):
+            return self.start_jacobian
+        return self.system.evaluate(x, self.phi1)[1]
+
+    def start_tangent(self) -> NDArray[np.float64] | None:
+        """dx/dφ1′ at the start point, from the Jacobian evaluated there (None if singular)."""
+        if self.start_jacobian is None or self.start_dphi is None:
+            return None
+        try:
+            return -np.linalg.solve(self.start_jacobian, self.start_dphi)
+        except np.linalg.LinAlgError:
+            return None
+
+
 def _scaled(params_si: NDArray[np.float64], phi2: float) -> NDArray[np.float64]:
     u1, th1, phic, u2, th2 = params_si
     return np.array([u1 / MM, th1, phic, u2 / MM, th2, phi2])
+
+
+def _max_abs(f: NDArray[np.float64]) -> float:
+    return float(np.max(np.abs(f)))
 
 
 class ContactSolver:
@@ -125,75 +221,28 @@ class ContactSolver:
         self.analytic = analytic
         self.xtol = xtol
         self.ftol = ftol
-        self.last_tangent: NDArray[np.float64] | None = None
 
     # -- raw corrector -----------------------------------------------------------------
     def correct(self, phi1: float, x0: NDArray[np.float64]) -> CorrectorResult:
-        """hybr from the scaled start x0 at φ1′ [rad].
-
-        Analytic mode: the first residual call evaluates F and ∂F/∂x together (hybrj
-        always asks for the Jacobian at the start right after F), repeated calls at one
-        point are served from memory, and the iteration stops as soon as max |F| <=
-        ``ftol`` (MINPACK itself only tests the step size, which for this
-        ill-conditioned system, cond ≈ 1e6, keeps iterating at the round-off floor).
-        Finite-difference mode is plain ``root(method='hybr')`` (the paper's method).
+        """Solve the contact system at φ1′ [rad] from the scaled start x0 (mm, rad).
 
         Analytic mode first tries a few chord-Newton steps with the Jacobian at the start
         (for a predicted start on a path this is all hybrj would do: its first dogleg
-        step is the full Newton step), and falls back to hybr from ``x0`` as soon as a
-        step fails to halve max |F|.  The fallback's evaluations are counted too.
+        step is the full Newton step) and stops as soon as max |F| <= ``ftol``.  If a
+        step fails to halve max |F| it falls back to hybr with the analytic Jacobian from
+        ``x0`` (see :class:`_HybrCallbacks`); the fallback's evaluations are counted too.
+        Finite-difference mode is plain ``root(method='hybr')`` (the paper's method).
+
+        Raises ConvergenceError if the iteration fails or ends above RESIDUAL_TOL.
         """
-        cs = self.system
-        memo: dict[str, Any] = {"x": None, "f": None, "j": None, "first": None, "nfev": 0,
-                                "first_x": None}
-
-        def fun(x: NDArray[np.float64], phi: float) -> NDArray[np.float64]:
-            if memo["x"] is not None and np.array_equal(x, memo["x"]):
-                return memo["f"]
-            memo["nfev"] += 1
-            if memo["first"] is None:
-                f, jm, dphi, *_ = cs.evaluate(x, phi)
-                memo["j"] = jm
-                memo["first"] = (jm, dphi)
-                memo["first_x"] = x.copy()
-            else:
-                f = cs.residual(x, phi)
-            memo["x"], memo["f"] = x.copy(), f
-            if float(np.max(np.abs(f))) <= self.ftol:
-                raise _Converged(x.copy())
-            return f
-
-        def jac(x: NDArray[np.float64], phi: float) -> NDArray[np.float64]:
-            jm = memo["j"]
-            if jm is not None and np.array_equal(x, memo["first_x"]):
-                return jm
-            return cs.evaluate(x, phi)[1]
-
-        message = ""
+        callbacks = _HybrCallbacks(self.system, phi1, self.ftol)
         with np.errstate(all="raise"):
             try:
-                quick = self._chord_newton(phi1, x0, memo) if self.analytic else None
-                if quick is not None:
-                    x, res = quick
-                    message = f"chord Newton: max |F| <= ftol = {self.ftol:g}"
-                    nfev = memo["nfev"]
-                elif self.analytic:
-                    try:
-                        sol = root(fun, x0, args=(phi1,), jac=jac, method="hybr",
-                                   options={"xtol": self.xtol})
-                        x, message = sol.x, str(sol.message).strip()
-                        res = float(np.max(np.abs(cs.residual(x, phi1))))
-                    except _Converged as stop:
-                        x, message = stop.x, f"max |F| <= ftol = {self.ftol:g}"
-                        res = float(np.max(np.abs(memo["f"])))
-                    nfev = memo["nfev"]
+                if self.analytic:
+                    x, res, message, nfev = self._correct_analytic(phi1, x0, callbacks)
                 else:
-                    sol = root(cs.residual, x0, args=(phi1,), method="hybr",
-                               options={"xtol": self.xtol})
-                    x, message, nfev = sol.x, str(sol.message).strip(), int(sol.nfev)
-                    res = float(np.max(np.abs(cs.residual(x, phi1))))
-            except (FloatingPointError, ValueError, ZeroDivisionError,
-                    np.linalg.LinAlgError) as exc:
+                    x, res, message, nfev = self._correct_finite_difference(phi1, x0)
+            except _NUMERIC_ERRORS as exc:
                 raise ConvergenceError(
                     f"TCA at pinion roll {phi1 / DEG:.4f} deg: the contact iteration left the"
                     f" admissible region ({exc})"
@@ -203,34 +252,52 @@ class ContactSolver:
                 f"TCA at pinion roll {phi1 / DEG:.4f} deg: hybr did not converge"
                 f" ({message}; max |F| = {res:.3g} after {nfev} evaluations)"
             )
-        tangent = None
-        if memo["first"] is not None:
-            jm, dphi = memo["first"]
-            try:
-                tangent = -np.linalg.solve(jm, dphi)
-            except np.linalg.LinAlgError:
-                tangent = None
         return CorrectorResult(x=x, nfev=nfev, residual=res, message=message,
-                               start_tangent=tangent)
+                               start_tangent=callbacks.start_tangent())
 
-    def _chord_newton(self, phi1: float, x0: NDArray[np.float64], memo: dict[str, Any]
+    def _correct_analytic(self, phi1: float, x0: NDArray[np.float64],
+                          callbacks: _HybrCallbacks
+                          ) -> tuple[NDArray[np.float64], float, str, int]:
+        """Chord Newton, else hybr with the analytic Jacobian: (x, max |F|, message, nfev)."""
+        quick = self._chord_newton(phi1, x0, callbacks)
+        if quick is not None:
+            x, res = quick
+            return x, res, f"chord Newton: max |F| <= ftol = {self.ftol:g}", \
+                callbacks.n_evaluations
+        sol = root(callbacks.residual, x0, jac=callbacks.jacobian, method="hybr",
+                   options={"xtol": self.xtol})
+        if callbacks.converged_x is not None and callbacks.converged_f is not None:
+            x, res = callbacks.converged_x, _max_abs(callbacks.converged_f)
+            message = f"max |F| <= ftol = {self.ftol:g}"
+        else:
+            x, message = sol.x, str(sol.message).strip()
+            res = _max_abs(self.system.residual(x, phi1))
+        return x, res, message, callbacks.n_evaluations
+
+    def _correct_finite_difference(self, phi1: float, x0: NDArray[np.float64]
+                                   ) -> tuple[NDArray[np.float64], float, str, int]:
+        """Plain hybr with MINPACK's forward-difference Jacobian: (x, max |F|, message, nfev)."""
+        sol = root(self.system.residual, x0, args=(phi1,), method="hybr",
+                   options={"xtol": self.xtol})
+        x = sol.x
+        return x, _max_abs(self.system.residual(x, phi1)), str(sol.message).strip(), \
+            int(sol.nfev)
+
+    def _chord_newton(self, phi1: float, x0: NDArray[np.float64], callbacks: _HybrCallbacks
                       ) -> tuple[NDArray[np.float64], float] | None:
         """Chord-Newton corrector: (x, max |F|) if it reaches ``ftol``, else None."""
-        cs = self.system
-        f, jm, dphi, *_ = cs.evaluate(x0, phi1)
-        memo["nfev"] += 1
-        # hybr's fallback start is served from memory: F and ∂F/∂x at x0
-        memo.update(first=(jm, dphi), j=jm, first_x=x0.copy(), x=x0.copy(), f=f)
-        fmax = float(np.max(np.abs(f)))
+        # F and ∂F/∂x at x0, also kept for hybr's fallback start
+        f, jm = callbacks.start(x0)
+        fmax = _max_abs(f)
         x = x0
         try:
             for _ in range(_CHORD_STEPS):
                 if fmax <= self.ftol:
                     return x, fmax
                 x = x - np.linalg.solve(jm, f)
-                f = cs.residual(x, phi1)
-                memo["nfev"] += 1
-                new = float(np.max(np.abs(f)))
+                f = self.system.residual(x, phi1)
+                callbacks.n_evaluations += 1
+                new = _max_abs(f)
                 if not new < 0.5 * fmax:
                     return None
                 fmax = new
@@ -239,11 +306,27 @@ class ContactSolver:
         return (x, fmax) if fmax <= self.ftol else None
 
     # -- finished contact point ---------------------------------------------------------
-    def contact(self, phi1: float, x: NDArray[np.float64], sol_info: tuple, *,
-                check_blank: bool = True) -> ContactPoint:
-        """Post-process a solution x (scaled) into a ContactPoint; check the blank."""
+    def finish(self, phi1: float, solution: CorrectorResult, *,
+               check_blank: bool = True) -> SolvedContact:
+        """Post-process a corrector solution at φ1′ [rad] into a contact; check the blank.
+
+        Parameters
+        ----------
+        phi1 : float
+            Pinion roll φ1′ [rad] of the solution.
+        solution : CorrectorResult
+            The solution (scaled units) and its solver report.
+        check_blank : bool
+            Raise ContactError if the contact lies off the tooth.
+
+        Returns
+        -------
+        SolvedContact
+            The ContactPoint (SI) with the scaled solution and its tangent dx/dφ1′.
+        """
         cs = self.system
-        fvec, jm, dphi, r1, n1, n2 = cs.evaluate(x, phi1)
+        x = solution.x
+        _, jm, dphi, point1, normal1, normal2 = cs.evaluate(x, phi1)
         try:
             dx = -np.linalg.solve(jm, dphi)
         except np.linalg.LinAlgError as exc:
@@ -251,20 +334,17 @@ class ContactSolver:
                 f"TCA at pinion roll {phi1 / DEG:.4f} deg: singular contact Jacobian"
                 " (line contact or a degenerate tangency)"
             ) from exc
-        self.last_tangent = dx  # dx/dφ1′ at this solution (used by the march predictor)
         rate2 = float(dx[5])  # dφ2′/dφ1′
-        e = cs.e
+        offset_mm = cs.offset_mm
         # relative velocity per unit pinion rate, drive senses: ω1 = −y_f, ω2 = −x_f·rate2
-        v1 = -np.array([r1[2], 0.0, -r1[0]])  # −e_y × r
-        v2 = -rate2 * np.array([0.0, -(r1[2] - e), r1[1]])  # −e_x × (r − E e_z)
-        nv = float(n1 @ (v1 - v2)) * MM
-        point = r1 * MM
-        normal = -n1 / np.linalg.norm(n1)
+        v1 = -np.array([point1[2], 0.0, -point1[0]])  # −e_y × r
+        v2 = -rate2 * np.array([0.0, -(point1[2] - offset_mm), point1[1]])  # −e_x × (r − E e_z)
+        nv = float(normal1 @ (v1 - v2)) * MM
+        point = point1 * MM
+        normal = -normal1 / np.linalg.norm(normal1)
         surf = cs.surfaces
         u1, th1, phic, u2, th2, phi2 = (float(v) for v in x)
         # member frames: S_1 (pinion, turned by φ1′) and S_2 (gear, turned by φ2′)
-        from ..geometry.frames import gear_to_fixed, pinion_to_fixed
-
         rot1, rot2 = pinion_to_fixed(phi1), gear_to_fixed(phi2)
         p1 = rot1.T @ (point - np.array([0.0, surf.pinion.apex_y, 0.0]))
         p2 = rot2.T @ (point - np.array([0.0, 0.0, surf.offset]))
@@ -272,73 +352,71 @@ class ContactSolver:
         cp = ContactPoint(
             pinion_roll=phi1,
             gear_roll=phi2,
-            parameters=np.array([u1 * MM, th1, phic, u2 * MM, th2]),
-            point=point,
-            normal=normal,
-            point_pinion=p1,
-            normal_pinion=rot1.T @ normal,
-            point_gear=p2,
-            normal_gear=rot2.T @ normal,
+            parameters=read_only(np.array([u1 * MM, th1, phic, u2 * MM, th2])),
+            point=read_only(point),
+            normal=read_only(normal),
+            point_pinion=read_only(p1),
+            normal_pinion=read_only(rot1.T @ normal),
+            point_gear=read_only(p2),
+            normal_gear=read_only(rot2.T @ normal),
             ratio=1.0 / rate2 if rate2 != 0.0 else math.inf,
             normal_relative_velocity=nv,
-            normals_dot=float(n1 @ n2),
+            normals_dot=float(normal1 @ normal2),
             blank=blank,
             success=True,
-            message=sol_info[0],
-            n_iter=int(sol_info[1]),
-            residual=float(sol_info[2]),
+            message=solution.message,
+            n_iter=int(solution.nfev),
+            residual=float(solution.residual),
         )
         if not np.all(np.isfinite(point)) or not np.all(np.isfinite(normal)):
             raise ConvergenceError(f"TCA at pinion roll {phi1 / DEG:.4f} deg: non-finite contact")
         if check_blank:
             self.check_on_tooth(cp)
-        return cp
+        return SolvedContact(contact=cp, x=x, tangent=dx, n_evaluations=solution.nfev)
 
     def check_on_tooth(self, cp: ContactPoint) -> None:
         """Raise ContactError if the contact lies off the flanks (blank, blade tips)."""
-        phi = cp.pinion_roll / DEG
-        u1, u2 = cp.parameters[0], cp.parameters[3]
-        if u1 < 0.0:
+        off = cp.off_tooth
+        if off is not None:
             raise ContactError(
-                f"TCA at pinion roll {phi:.4f} deg: contact below the pinion root (beyond the"
-                f" pinion cutter tip, u1 = {u1 / MM:.3f} mm < 0)"
-            )
-        if u2 < 0.0:
-            raise ContactError(
-                f"TCA at pinion roll {phi:.4f} deg: contact below the gear root (beyond the"
-                f" gear cutter tip, u2 = {u2 / MM:.3f} mm < 0)"
-            )
-        if cp.blank is not None and not cp.blank.inside:
-            raise ContactError(f"TCA at pinion roll {phi:.4f} deg: contact {cp.blank.reason}")
+                f"TCA at pinion roll {cp.pinion_roll / DEG:.4f} deg: contact {off.message}")
 
     # -- solves ------------------------------------------------------------------------
+    def solve_contact(self, phi1: float, x0: NDArray[np.float64], *, check_blank: bool = True
+                      ) -> SolvedContact:
+        """Contact at φ1′ [rad] from the scaled start x0 (mm, rad): correct, then finish."""
+        return self.finish(phi1, self.correct(phi1, x0), check_blank=check_blank)
+
     def solve(self, phi1: float, x0: NDArray[np.float64], *, check_blank: bool = True
               ) -> tuple[ContactPoint, NDArray[np.float64]]:
         """Contact at φ1′ [rad] from the scaled start x0; returns (ContactPoint, x)."""
-        c = self.correct(phi1, x0)
-        cp = self.contact(phi1, c.x, (c.message, c.nfev, c.residual), check_blank=check_blank)
-        return cp, c.x
+        solved = self.solve_contact(phi1, x0, check_blank=check_blank)
+        return solved.contact, solved.x
 
     def cold_start(self) -> tuple[float, NDArray[np.float64]]:
-        """A first contact near the pitch point, without user start values (§10).
+        """A first contact near the pitch point, without user start values.
 
-        Returns (φ1′ [rad], x scaled).  Steps: gear point at the pitch point (3×3);
-        pinion cutter point at the basic cradle position; the full system with φ2′ fixed
-        and φ1′ free, by Levenberg–Marquardt, polished by hybr.
+        Returns (φ1′ [rad], x scaled).  Steps: the gear flank point at the pitch point
+        (3×3); the pinion cutter point of the same point at the basic cradle position;
+        the full system with φ2′ fixed and φ1′ free, by Levenberg–Marquardt, polished by
+        hybr (hybr alone can jump to a far-away root from such a start, the Jacobian
+        being nearly singular along the long axis of the contact ellipse).
         """
-        cs = self.system
-        surf = cs.surfaces
-        pm = surf.pitch_cone.point / MM
-        e = cs.e
-        # 1. gear: turn P into the gear's mean axial plane, then into the cutter frame
-        phi2 = -math.atan2(pm[2] - e, pm[1])
-        gear = surf.gear
-        from ..geometry.frames import gear_to_fixed
+        pm = self.system.surfaces.pitch_cone.point / MM
+        u2, th2, phi2 = self._gear_point_at(pm)
+        u1, th1, phi1 = self._pinion_point_at(pm)
+        return self._tangency_near(np.array([u1, th1, 0.0, u2, th2]), phi1, phi2)
 
-        p2 = gear_to_fixed(phi2).T @ (pm - np.array([0.0, 0.0, e]))
+    def _gear_point_at(self, pm: NDArray[np.float64]) -> tuple[float, float, float]:
+        """(u2 [mm], θ2, φ2′) of the gear flank point at the pitch point pm [mm]."""
+        cs = self.system
+        gear = cs.surfaces.gear
+        # turn P into the gear's mean axial plane, then into the cutter frame
+        phi2 = -math.atan2(pm[2] - cs.offset_mm, pm[1])
+        p2 = gear_to_fixed(phi2).T @ (pm - np.array([0.0, 0.0, cs.offset_mm]))
         pt = gear.rotation.T @ (p2 - gear.translation / MM)
         th2 = math.atan2(pt[1], pt[0])
-        u2 = -pt[2] / cs.ca_g
+        u2 = -pt[2] / cs.gear_blade_cos
 
         def gear_eq(y: NDArray[np.float64]) -> NDArray[np.float64]:
             return cs.gear(y[0], y[1], y[2], False)[0] - pm
@@ -349,61 +427,92 @@ class ContactSolver:
                 f"TCA cold start: no gear flank point at the pitch point ({g.message})"
             )
         u2, th2, phi2 = g.x
-        # 2. pinion at the basic position (φc = 0): map P back through the chain, φ1′ = 0
-        pin = surf.pinion
-        from ..geometry.frames import P_AT
+        return u2, th2, phi2
 
-        q = P_AT.T @ (pm - np.array([0.0, cs.h1, 0.0]))
+    def _pinion_point_at(self, pm: NDArray[np.float64]) -> tuple[float, float, float]:
+        """(u1 [mm], θ1, φ1′) of the pinion point at pm [mm] at the basic cradle position."""
+        cs = self.system
+        pin = cs.surfaces.pinion
+        # map P back through the chain with φc = 0, φ1′ = 0
+        q = P_AT.T @ (pm - np.array([0.0, cs.pinion_apex_y_mm, 0.0]))
         cm = pin.machine_rotation.T @ (q - pin.machine_translation / MM)
         tt = pin.cutter_rotation.T @ (cm - pin.cutter_translation / MM)
         th1 = math.atan2(tt[1], tt[0])
-        u1 = -tt[2] / cs.ca_p
+        u1 = -tt[2] / cs.pinion_blade_cos
 
         def pinion_eq(y: NDArray[np.float64]) -> NDArray[np.float64]:
             return cs.pinion(y[0], y[1], 0.0, y[2], False)[0] - pm
 
         pp = root(pinion_eq, [u1, th1, 0.0], method="hybr")
         u1, th1, phi1 = pp.x if pp.success else (u1, th1, 0.0)
+        return u1, th1, phi1
 
-        # 3. full system, φ2′ fixed, φ1′ free: LM, then hybr.  If no tangency is found at
-        #    the pitch-point gear angle, retry a few gear angles around it (the contact
-        #    of mismatched settings can sit several degrees of roll away).
-        phi2_base = phi2
-        best = (math.inf, None, phi2)
+    def _tangency_near(self, start: NDArray[np.float64], phi1: float, phi2: float
+                       ) -> tuple[float, NDArray[np.float64]]:
+        """Full system with φ2′ fixed and φ1′ free, at φ2′ and a few gear angles around it.
+
+        ``start`` = (u1, θ1, φc, u2, θ2) scaled; the contact of mismatched settings can sit
+        several degrees of roll away from the pitch point, hence the retries.
+        """
+        ratio = self.system.surfaces.ratio
+        best: tuple[float, NDArray[np.float64] | None, float] = (math.inf, None, phi2)
         for dphi2 in _COLD_GEAR_OFFSETS:
             phi2_try = phi2 + dphi2
-
-            def swapped(y: NDArray[np.float64], phi2_try: float = phi2_try) -> NDArray:
-                x = np.array([y[0], y[1], y[2], y[3], y[4], phi2_try])
-                return cs.residual(x, y[5])
-
-            y0 = np.array([u1, th1, 0.0, u2, th2, phi1 + dphi2 * surf.ratio])
+            swapped = self._fixed_gear_residual(phi2_try)
+            y0 = np.array([*start, phi1 + dphi2 * ratio])
             with np.errstate(all="raise"):
                 try:
                     lm = least_squares(swapped, y0, method="lm", xtol=1e-14, ftol=1e-14)
                     hy = root(swapped, lm.x, method="hybr", options={"xtol": XTOL})
-                    res = float(np.max(np.abs(swapped(hy.x))))
+                    res = _max_abs(swapped(hy.x))
                 except (FloatingPointError, ValueError, ZeroDivisionError):
                     continue
             if res < best[0]:
                 best = (res, hy.x, phi2_try)
             if res <= RESIDUAL_TOL:
                 break
-        res, y, phi2 = best
+        res, y, phi2_found = best
         if y is None or res > RESIDUAL_TOL:
             raise ConvergenceError(
                 "TCA cold start: no tangency of the flanks for gear roll angles within"
                 f" ±{max(_COLD_GEAR_OFFSETS) / DEG:.0f} deg of the pitch point"
-                f" (gear roll {phi2_base / DEG:.3f} deg; best max |F| = {res:.3g}): the machine"
-                " settings"
-                " give no contact near the design point"
+                f" (gear roll {phi2 / DEG:.3f} deg; best max |F| = {res:.3g}): the machine"
+                " settings give no contact near the design point"
             )
-        return float(y[5]), np.array([y[0], y[1], y[2], y[3], y[4], phi2])
+        return float(y[5]), np.array([y[0], y[1], y[2], y[3], y[4], phi2_found])
+
+    def _fixed_gear_residual(self, phi2: float
+                             ) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
+        """F with φ2′ fixed and φ1′ as the sixth unknown: y = (u1, θ1, φc, u2, θ2, φ1′)."""
+        cs = self.system
+
+        def swapped(y: NDArray[np.float64]) -> NDArray[np.float64]:
+            x = np.array([y[0], y[1], y[2], y[3], y[4], phi2])
+            return cs.residual(x, y[5])
+
+        return swapped
 
 
 def hermite_predict(phi_a: float, x_a: NDArray, dx_a: NDArray, phi_b: float, x_b: NDArray,
                     dx_b: NDArray, phi: float) -> NDArray[np.float64]:
-    """Cubic Hermite extrapolation of x(φ) from two solutions with their tangents."""
+    """Cubic Hermite extrapolation of x(φ) from two solutions with their tangents.
+
+    Parameters
+    ----------
+    phi_a, phi_b : float
+        Roll angles of the two solutions [rad].
+    x_a, x_b : ndarray
+        The solutions (any units).
+    dx_a, dx_b : ndarray
+        Their tangents dx/dφ [unit of x per rad].
+    phi : float
+        Where to predict [rad].
+
+    Returns
+    -------
+    ndarray
+        The predicted x(φ) [unit of x].
+    """
     h = phi_b - phi_a
     t = (phi - phi_a) / h
     h00 = 2 * t**3 - 3 * t**2 + 1

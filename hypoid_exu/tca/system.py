@@ -1,11 +1,11 @@
-"""The TCA contact system and its analytic Jacobian (spec tca.md §9).
+"""The TCA contact system and its analytic Jacobian (docs/tca.md, step 3).
 
 For a pinion roll angle φ1′, the unknowns x = (u1, θ1, φc, u2, θ2, φ2′) solve
 
     (1–3)  r_f1(u1, θ1, φc; φ1′) − r_f2(u2, θ2, φ2′) = 0       tangency point
     (4–5)  n_f1·e_a = 0,  n_f1·e_b = 0                        common normal
            e_a = unit(n_f2 × x_f),  e_b = n_f2 × e_a
-    (6)    f(u1, θ1, φc) / 100 = 0                             pinion generation (§6)
+    (6)    f(u1, θ1, φc) / 100 = 0                             pinion generation
 
 Internal scaling, for conditioning only: lengths in mm inside this module (u1, u2 in
 mm; residuals 1–3 in mm and 6 in mm/100), angles in rad.  The public API of the
@@ -13,7 +13,13 @@ package stays in SI (the solver converts at its boundary).
 
 :meth:`ContactSystem.evaluate` returns F, its Jacobian ∂F/∂x and ∂F/∂φ1′ in one pass;
 :meth:`ContactSystem.residual` is the F-only path used with a finite-difference Jacobian
-(the paper's method, and the benchmark's reference).
+(the paper's method, and the benchmark's reference).  Equations (4–5) make n_f1 ∥ n_f2
+by projecting n_f1 on the gear tangent plane (better conditioned than two components of
+n_f1 − n_f2); a solution is checked for n_f1·n_f2 = +1 afterwards.
+
+The frame matrices of :mod:`hypoid_exu.geometry.frames` (P_AT, R_GEAR_0) and the
+rotations of the surface chains are written out here for speed; a test compares these
+chains with the geometry stage's.
 """
 
 from __future__ import annotations
@@ -23,7 +29,6 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geometry.frames import P_AT, R_GEAR_0
 from ..geometry.surfaces import ToothSurfaces
 from ..units import MM
 
@@ -32,45 +37,58 @@ __all__ = ["ContactSystem", "N_UNKNOWNS", "UNKNOWN_NAMES", "MESHING_SCALE"]
 N_UNKNOWNS = 6
 #: order of the unknowns (u in mm inside the solver)
 UNKNOWN_NAMES = ("u1", "theta1", "phic", "u2", "theta2", "phi2")
-#: eq. 6 is carried as f/100 [mm] (spec §9)
+#: eq. 6 is carried as f/100 [mm], to give it the size of the other residuals
 MESHING_SCALE = 0.01
 
 
 class ContactSystem:
-    """Constants of the two flanks, in the solver's scaled units (mm, rad)."""
+    """Constants of the two flanks, in the solver's scaled units (mm, rad).
 
-    __slots__ = ("a_rot", "a_tr", "b_rot", "b_tr", "ratio_of_roll", "r_p", "sa_p", "ca_p",
-                 "h1", "l2", "t2", "r_g", "sa_g", "ca_g", "k_g", "e", "surfaces")
+    Parameters
+    ----------
+    surfaces : ToothSurfaces
+        The pinion and gear flanks (SI); lengths are stored in mm (``…_mm``).
+    """
+
+    __slots__ = (
+        "cutter_rotation", "cutter_translation_mm", "machine_rotation",
+        "machine_translation_mm", "ratio_of_roll", "pinion_point_radius_mm",
+        "pinion_blade_sin", "pinion_blade_cos", "pinion_apex_y_mm", "gear_rotation",
+        "gear_translation_mm", "gear_point_radius_mm", "gear_blade_sin", "gear_blade_cos",
+        "gear_blade_sign", "offset_mm", "surfaces",
+    )
 
     def __init__(self, surfaces: ToothSurfaces) -> None:
         p, g = surfaces.pinion, surfaces.gear
         self.surfaces = surfaces
-        self.a_rot = np.array(p.cutter_rotation)
-        self.a_tr = np.array(p.cutter_translation) / MM
-        self.b_rot = np.array(p.machine_rotation)
-        self.b_tr = np.array(p.machine_translation) / MM
+        self.cutter_rotation = np.array(p.cutter_rotation)
+        self.cutter_translation_mm = np.array(p.cutter_translation) / MM
+        self.machine_rotation = np.array(p.machine_rotation)
+        self.machine_translation_mm = np.array(p.machine_translation) / MM
         self.ratio_of_roll = float(p.ratio_of_roll)
-        self.r_p = p.point_radius / MM
-        self.sa_p, self.ca_p = math.sin(p.blade_angle), math.cos(p.blade_angle)
-        self.h1 = p.apex_y / MM
-        self.l2 = np.array(g.rotation)
-        self.t2 = np.array(g.translation) / MM
-        self.r_g = g.point_radius / MM
-        self.sa_g, self.ca_g = math.sin(g.blade_angle), math.cos(g.blade_angle)
-        self.k_g = 1.0 if g.flank == "convex" else -1.0
-        self.e = surfaces.offset / MM
+        self.pinion_point_radius_mm = p.point_radius / MM
+        self.pinion_blade_sin = math.sin(p.blade_angle)
+        self.pinion_blade_cos = math.cos(p.blade_angle)
+        self.pinion_apex_y_mm = p.apex_y / MM
+        self.gear_rotation = np.array(g.rotation)
+        self.gear_translation_mm = np.array(g.translation) / MM
+        self.gear_point_radius_mm = g.point_radius / MM
+        self.gear_blade_sin = math.sin(g.blade_angle)
+        self.gear_blade_cos = math.cos(g.blade_angle)
+        self.gear_blade_sign = 1.0 if g.flank == "convex" else -1.0  # inside / outside blade
+        self.offset_mm = surfaces.offset / MM
 
     # -- members ---------------------------------------------------------------------
     def pinion(self, u1: float, th1: float, phic: float, phi1: float, jac: bool):
         """Pinion point/normal in S_f [mm]; with ``jac`` also their derivatives and f."""
         c, s = math.cos(th1), math.sin(th1)
-        sa, ca = self.sa_p, self.ca_p
-        rho = self.r_p + u1 * sa
+        sa, ca = self.pinion_blade_sin, self.pinion_blade_cos
+        rho = self.pinion_point_radius_mm + u1 * sa
         v = np.array([[rho * c, sa * c, -rho * s, ca * c, -ca * s],
                       [rho * s, sa * s, rho * c, ca * s, ca * c],
                       [-u1 * ca, -ca, 0.0, sa, 0.0]])
-        cm = self.a_rot @ v
-        cm[:, 0] += self.a_tr
+        cm = self.cutter_rotation @ v
+        cm[:, 0] += self.cutter_translation_mm
         cz, sz = math.cos(phic), math.sin(phic)
         rz = np.array([[cz, sz, 0.0], [-sz, cz, 0.0], [0.0, 0.0, 1.0]])  # Rot_z(−φc)
         pm = rz @ cm  # p_m, dp_u, dp_θ, n_m, dn_θ
@@ -81,8 +99,8 @@ class ContactSystem:
         ext[:, 3] = (pmy, -pmx, 0.0)  # ∂p_m/∂φc = −e_z × p_m
         ext[:, 4:6] = pm[:, 3:5]
         ext[:, 6] = (nmy, -nmx, 0.0)  # ∂n_m/∂φc
-        q = self.b_rot @ ext  # q, dq_u, dq_θ, dq_φ, m, dm_θ, dm_φ  (S_1 at φ1 = 0)
-        q[:, 0] += self.b_tr
+        q = self.machine_rotation @ ext  # q, dq_u, dq_θ, dq_φ, m, dm_θ, dm_φ  (S_1 at φ1 = 0)
+        q[:, 0] += self.machine_translation_mm
         ra = self.ratio_of_roll
         psi = ra * phic - phi1
         cp, sp = math.cos(psi), math.sin(psi)
@@ -90,7 +108,7 @@ class ContactSystem:
         g = np.array([[0.0, sp, cp], [1.0, 0.0, 0.0], [0.0, cp, -sp]])
         sf = g @ q
         r = sf[:, 0].copy()
-        r[1] += self.h1
+        r[1] += self.pinion_apex_y_mm
         n = sf[:, 4]
         if not jac:
             return r, n, None
@@ -119,18 +137,18 @@ class ContactSystem:
         return r, n, (dr, dn, f, (df_u, df_t, df_p))
 
     def meshing_only(self, u1: float, th1: float, phic: float) -> float:
-        """f(u1, θ1, φc) [mm] (the generation meshing function, §6)."""
+        """f(u1, θ1, φc) [mm] (the generation meshing function n_1·∂r_1/∂φc)."""
         c, s = math.cos(th1), math.sin(th1)
-        sa, ca = self.sa_p, self.ca_p
-        rho = self.r_p + u1 * sa
+        sa, ca = self.pinion_blade_sin, self.pinion_blade_cos
+        rho = self.pinion_point_radius_mm + u1 * sa
         v = np.array([[rho * c, ca * c], [rho * s, ca * s], [-u1 * ca, sa]])
-        cm = self.a_rot @ v
-        cm[:, 0] += self.a_tr
+        cm = self.cutter_rotation @ v
+        cm[:, 0] += self.cutter_translation_mm
         cz, sz = math.cos(phic), math.sin(phic)
         rz = np.array([[cz, sz, 0.0], [-sz, cz, 0.0], [0.0, 0.0, 1.0]])
         pm = rz @ cm
-        q = self.b_rot @ pm
-        q[:, 0] += self.b_tr
+        q = self.machine_rotation @ pm
+        q[:, 0] += self.machine_translation_mm
         qv, mv = q[:, 0], q[:, 1]
         return float(self.ratio_of_roll * (qv[1] * mv[2] - qv[2] * mv[1])
                      - (pm[0, 0] * pm[1, 1] - pm[1, 0] * pm[0, 1]))
@@ -138,19 +156,19 @@ class ContactSystem:
     def gear(self, u2: float, th2: float, phi2: float, jac: bool):
         """Gear point/normal in S_f [mm]; with ``jac`` also their derivatives."""
         c, s = math.cos(th2), math.sin(th2)
-        sa, ca, k = self.sa_g, self.ca_g, self.k_g
-        rho = self.r_g - k * u2 * sa
+        sa, ca, k = self.gear_blade_sin, self.gear_blade_cos, self.gear_blade_sign
+        rho = self.gear_point_radius_mm - k * u2 * sa
         v = np.array([[rho * c, -k * sa * c, -rho * s, k * ca * c, -k * ca * s],
                       [rho * s, -k * sa * s, rho * c, k * ca * s, k * ca * c],
                       [-u2 * ca, -ca, 0.0, -sa, 0.0]])
         cf, sf_ = math.cos(phi2), math.sin(phi2)
         # Rot_x(−φ2′)·R_0 written out
         rf = np.array([[0.0, 0.0, -1.0], [cf, -sf_, 0.0], [-sf_, -cf, 0.0]])
-        k2 = rf @ self.l2
+        k2 = rf @ self.gear_rotation
         t = k2 @ v
-        t[:, 0] += rf @ self.t2
+        t[:, 0] += rf @ self.gear_translation_mm
         r = t[:, 0].copy()
-        r[2] += self.e
+        r[2] += self.offset_mm
         n = t[:, 3]
         if not jac:
             return r, n, None
@@ -168,25 +186,30 @@ class ContactSystem:
     # -- system ----------------------------------------------------------------------
     def residual(self, x: NDArray[np.float64], phi1: float) -> NDArray[np.float64]:
         """F(x; φ1′) (6,), scaled units; the F-only path."""
-        r1, n1, _ = self.pinion(x[0], x[1], x[2], phi1, False)
-        r2, n2, _ = self.gear(x[3], x[4], x[5], False)
+        point1, normal1, _ = self.pinion(x[0], x[1], x[2], phi1, False)
+        point2, normal2, _ = self.gear(x[3], x[4], x[5], False)
         f = self.meshing_only(x[0], x[1], x[2])
-        n2y, n2z = n2[1], n2[2]
+        n1 = normal1
+        n2x, n2y, n2z = normal2
         sn = math.sqrt(n2y * n2y + n2z * n2z)
         out = np.empty(6)
-        out[0:3] = r1 - r2
+        out[0:3] = point1 - point2
         out[3] = (n1[1] * n2z - n1[2] * n2y) / sn
-        out[4] = (-sn * sn * n1[0] + n2[0] * (n1[1] * n2y + n1[2] * n2z)) / sn
+        out[4] = (-sn * sn * n1[0] + n2x * (n1[1] * n2y + n1[2] * n2z)) / sn
         out[5] = MESHING_SCALE * f
         return out
 
     def evaluate(self, x: NDArray[np.float64], phi1: float):
-        """(F, ∂F/∂x (6×6), ∂F/∂φ1′ (6,), r_f1, n_f1, n_f2) at x, scaled units."""
-        r1, n1, d1 = self.pinion(x[0], x[1], x[2], phi1, True)
-        r2, n2, d2 = self.gear(x[3], x[4], x[5], True)
+        """(F, ∂F/∂x (6×6), ∂F/∂φ1′ (6,), r_f1, n_f1, n_f2) at x, scaled units.
+
+        r_f1 is the pinion contact point, n_f1 and n_f2 the flank normals, in S_f [mm, -].
+        """
+        point1, normal1, d1 = self.pinion(x[0], x[1], x[2], phi1, True)
+        point2, normal2, d2 = self.gear(x[3], x[4], x[5], True)
         dr1, dn1, f, df = d1
         dr2, dn2 = d2
-        n2x, n2y, n2z = n2
+        n1 = normal1
+        n2x, n2y, n2z = normal2
         sn2 = n2y * n2y + n2z * n2z
         sn = math.sqrt(sn2)
         ea = np.array([0.0, n2z, -n2y]) / sn
@@ -200,7 +223,7 @@ class ContactSystem:
                            -2.0 * n2z * n1[0] + n2x * n1[2]])
         d5_dn2 = dm_dn2 / sn - big_m * ds / sn2
         fvec = np.empty(6)
-        fvec[0:3] = r1 - r2
+        fvec[0:3] = point1 - point2
         fvec[3] = big_n / sn
         fvec[4] = big_m / sn
         fvec[5] = MESHING_SCALE * f
@@ -217,7 +240,7 @@ class ContactSystem:
         dphi[3] = ea @ dn1[:, 3]
         dphi[4] = eb @ dn1[:, 3]
         dphi[5] = 0.0
-        return fvec, jm, dphi, r1, n1, n2
+        return fvec, jm, dphi, point1, normal1, normal2
 
     # -- helpers ---------------------------------------------------------------------
     def tangent(self, x: NDArray[np.float64], phi1: float
@@ -227,7 +250,3 @@ class ContactSystem:
         dx = -np.linalg.solve(jm, dphi)
         return dx, float(dx[5])
 
-
-# the frame constants used above, written out for speed, must agree with geometry.frames
-assert np.allclose(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]), P_AT)
-assert np.allclose(np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]), R_GEAR_0)

@@ -12,6 +12,7 @@ import pytest
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import ContactError, ConvergenceError, DesignError
+from hypoid_exu.geometry.blank import OffToothReason
 from hypoid_exu.geometry.surfaces import tooth_surfaces
 from hypoid_exu.mesh import mesh_vectors, resolve_mesh_point
 from hypoid_exu.tca import (
@@ -231,8 +232,9 @@ def test_path_against_prototype(result):
 
 def test_off_tooth_report(result):
     """This calibration leaves the gear tip before the -18.4 deg transfer (reported)."""
-    assert result.off_tooth and all("gear tip" in why for _, why in result.off_tooth)
-    assert all(r < -15.5 * DEG for r, _ in result.off_tooth)
+    assert result.off_tooth and all("gear tip" in o.message for o in result.off_tooth)
+    assert all(o.reason is OffToothReason.GEAR_TIP for o in result.off_tooth)
+    assert all(o.roll < -15.5 * DEG for o in result.off_tooth)
     assert result.mean.blank.inside
     assert len(result.off_tooth) == OURS["off_tooth_points"]
     assert int(np.count_nonzero(~result.path_on_tooth)) == len(result.off_tooth)
