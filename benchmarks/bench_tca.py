@@ -1,24 +1,25 @@
-"""Benchmark: TCA contact solves per second, our solver vs the paper's method.
+"""Benchmark: TCA contact points per second, our solver vs the paper's method.
 
-Both solve the same contact system (spec tca.md §9, the same residual code) at the same
-pinion roll angles (the baseline path: one mesh cycle of 72 steps of 0.5° from the mean
-position), in the same process, and both stop on the same test: max |F| <= 1e-12 (mm,
-rad), or hybr's xtol = 1e-12 (spec §9) if that comes first:
+All variants run the package's own march (``hypoid_exu.tca.march_contact``) over the
+same pinion roll angles (the baseline path: one mesh cycle of 72 steps of 0.5° from the
+mean position, half a cycle each way), in the same process, on the same contact system
+(docs/tca.md, step 3: the same residual code), including the post-processing of every
+solution into a ContactPoint.  Only the corrector and its start value differ:
 
 * reference (the paper's method): ``scipy.optimize.root(method='hybr')`` with MINPACK's
-  forward-difference Jacobian, started from the previous solution (spec §10 step 5),
-  with the residual stop added;
-* ours (``ContactSolver.correct``): a cubic Hermite predictor from the last two
-  solutions and their tangents, then chord-Newton steps with the analytic Jacobian at
-  the predicted point (falling back to hybr with the analytic Jacobian if a step does
-  not halve max |F|).
+  forward-difference Jacobian, started from the previous solution, stopped on the same
+  test as ours: max |F| <= 1e-12 (mm, rad), or hybr's xtol = 1e-12 if that comes first;
+* ours (``ContactSolver``, the default of ``march_contact``): a cubic Hermite predictor
+  from the last two solutions and their tangents, then chord-Newton steps with the
+  analytic Jacobian at the predicted point (falling back to hybr with the analytic
+  Jacobian if a step does not halve max |F|).
 
 The headline ``"ratio"`` (JSON, last line) is ours vs that same-tolerance reference.
-``"ratio_vs_reference_xtol_only"`` is against the plain reference that stops only on
-xtol (it iterates on at the round-off floor, so it flatters us).  All solutions agree
-to < 1e-9 (mm, rad).
+``"ratio_vs_reference_xtol_only"`` is against the package's plain finite-difference
+solver (``ContactSolver(analytic=False)``), which stops only on xtol (it iterates on at
+the round-off floor, so it flatters us).  All solutions agree to < 1e-9 (mm, rad).
 
-    /work/venv/bin/python benchmarks/bench_tca.py [--repeat N]
+    python benchmarks/bench_tca.py [--repeat N]
 """
 
 from __future__ import annotations
@@ -27,65 +28,78 @@ import argparse
 import json
 import math
 import time
+from collections.abc import Callable
+from typing import Literal
 
 import numpy as np
-from scipy.optimize import root
+from numpy.typing import NDArray
+from scipy.optimize import root  # type: ignore[import-untyped]
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.geometry.surfaces import tooth_surfaces
-from hypoid_exu.tca import run_tca
-from hypoid_exu.tca.solve import FTOL, XTOL, ContactSolver, hermite_predict
-from hypoid_exu.tca.system import ContactSystem
+from hypoid_exu.tca import (
+    FTOL,
+    XTOL,
+    ContactSolver,
+    ContactSystem,
+    CorrectorResult,
+    SolvedContact,
+    march_contact,
+    run_tca,
+)
+
+#: steps each way from the mean position: half a mesh cycle of 0.5° steps
+_STEPS = 36
 
 
-class _Stop(Exception):
-    def __init__(self, x):
-        super().__init__("stop")
+class _ResidualReached(Exception):
+    """Ends MINPACK's hybr at the first iterate with max |F| <= ftol.
+
+    MINPACK tests only the step size and scipy's hybr takes no callback; raising from
+    the residual function is the one way to add the residual stop to the reference.
+    """
+
+    def __init__(self, x: NDArray[np.float64]) -> None:
+        super().__init__("max |F| <= ftol")
         self.x = x
 
 
-def _reference(cs: ContactSystem, rolls, x0, *, stop: bool):
-    x = x0.copy()
-    out, nfev = [], 0
-    for phi in rolls:
-        count = [0]
+class _PaperMethodWithResidualStop(ContactSolver):
+    """hybr with the forward-difference Jacobian, plus the residual stop of ours."""
 
-        def fun(y, p, count=count):
-            count[0] += 1
-            f = cs.residual(y, p)
-            if stop and float(np.max(np.abs(f))) <= FTOL:
-                raise _Stop(y.copy())
+    def correct(self, phi1: float, x0: NDArray[np.float64]) -> CorrectorResult:
+        count = 0
+
+        def fun(y: NDArray[np.float64]) -> NDArray[np.float64]:
+            nonlocal count
+            count += 1
+            f = self.system.residual(y, phi1)
+            if float(np.max(np.abs(f))) <= self.ftol:
+                raise _ResidualReached(y.copy())
             return f
 
         try:
-            sol = root(fun, x, args=(phi,), method="hybr", options={"xtol": XTOL})
-            x = sol.x
-        except _Stop as s:
-            x = s.x
-        nfev += count[0]
-        out.append(x)
-    return np.array(out), nfev
+            sol = root(fun, x0, method="hybr", options={"xtol": self.xtol})
+            x, message = sol.x, str(sol.message).strip()
+        except _ResidualReached as stop:
+            x, message = stop.x, str(stop)
+        res = float(np.max(np.abs(self.system.residual(x, phi1))))
+        return CorrectorResult(x=x, nfev=count, residual=res, message=message,
+                               start_tangent=None)
 
 
-def _ours(solver: ContactSolver, rolls, phi_s, x_s):
-    cs = solver.system
-    dx_s, _ = cs.tangent(x_s, phi_s)
-    hist = [(phi_s, x_s, dx_s)]
-    out, nfev = [], 0
-    for phi in rolls:
-        if len(hist) < 2:
-            xp = x_s + dx_s * (phi - phi_s)
-        else:
-            (pa, xa, dxa), (pb, xb, dxb) = hist[-2:]
-            xp = hermite_predict(pa, xa, dxa, pb, xb, dxb, phi)
-        c = solver.correct(phi, xp)
-        nfev += c.nfev
-        out.append(c.x)
-        hist.append((phi, c.x, c.start_tangent))
-    return np.array(out), nfev
+def _march_cycle(solver: ContactSolver, start: SolvedContact, step: float,
+                 predictor: Literal["hermite", "previous"]
+                 ) -> tuple[NDArray[np.float64], int]:
+    """Both half cycles from the mean: (solutions (2·_STEPS, 6), residual evaluations)."""
+    marches = [march_contact(solver, start, sign * step, min_steps=_STEPS, max_steps=_STEPS,
+                             predictor=predictor) for sign in (-1.0, 1.0)]
+    x = np.array([s.x for m in marches for s in m.steps])
+    return x, sum(m.n_evaluations for m in marches)
 
 
-def _best_interleaved(fns: dict, repeat: int) -> dict:
+def _best_interleaved(fns: dict[str, Callable[[], tuple[NDArray[np.float64], int]]],
+                      repeat: int) -> dict[str, tuple[float, tuple[NDArray[np.float64], int]]]:
     """Best-of-``repeat`` wall time per function, the functions taking turns in each
     round (so a load change on shared cores hits all of them alike)."""
     best = {k: math.inf for k in fns}
@@ -98,48 +112,40 @@ def _best_interleaved(fns: dict, repeat: int) -> dict:
     return {k: (best[k], value[k]) for k in fns}
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n")[0])
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args(argv)
     design = load_preset("cheng-lim-2001-tca")
     res = run_tca(design)
     cs = ContactSystem(tooth_surfaces(design))
-    solver = ContactSolver(cs)
+    ours = ContactSolver(cs)
     phi_s = res.mean_pinion_roll
-    # the mean solution in solver units
-    x_s = solver.correct(phi_s, solver.cold_start()[1]).x
-    x_s = solver.correct(phi_s, x_s).x
-    pitch = 2.0 * math.pi / design.gearset.pinion_teeth
-    rolls = phi_s + np.linspace(-0.5 * pitch, 0.5 * pitch, 73)
-    # march outward from the mean in both directions (a path is marched, not jumped)
-    neg, pos = rolls[rolls < phi_s][::-1], rolls[rolls > phi_s]
+    # the mean solution in solver units, and the contact there (the march's start)
+    x_s = ours.correct(phi_s, ours.cold_start()[1]).x
+    start = ours.finish(phi_s, ours.correct(phi_s, x_s), check_blank=False)
+    step = res.pitch / (2 * _STEPS)
 
-    def run_ref(stop):
-        a, na = _reference(cs, neg, x_s, stop=stop)
-        b, nb = _reference(cs, pos, x_s, stop=stop)
-        return np.vstack([a, b]), na + nb
-
-    def run_ours():
-        a, na = _ours(solver, neg, phi_s, x_s)
-        b, nb = _ours(solver, pos, phi_s, x_s)
-        return np.vstack([a, b]), na + nb
-
-    n = neg.size + pos.size
-    timed = _best_interleaved({"ref": lambda: run_ref(False), "ref2": lambda: run_ref(True),
-                               "ours": run_ours}, args.repeat)
+    reference = _PaperMethodWithResidualStop(cs, analytic=False, ftol=FTOL)
+    plain = ContactSolver(cs, analytic=False)
+    timed = _best_interleaved({
+        "ref": lambda: _march_cycle(plain, start, step, "previous"),
+        "ref2": lambda: _march_cycle(reference, start, step, "previous"),
+        "ours": lambda: _march_cycle(ours, start, step, "hermite"),
+    }, args.repeat)
     t_ref, (x_ref, nf_ref) = timed["ref"]
     t_ref2, (x_ref2, nf_ref2) = timed["ref2"]
     t_ours, (x_ours, nf_ours) = timed["ours"]
+    n = x_ours.shape[0]
     agree = float(max(np.max(np.abs(x_ref - x_ours)), np.max(np.abs(x_ref2 - x_ours))))
     rate = {k: n / t for k, t in (("ref", t_ref), ("ref2", t_ref2), ("ours", t_ours))}
-    print(f"path: {n} contact solves over one mesh cycle, xtol = {XTOL:g}, best of"
-          f" {args.repeat}")
-    print(f"reference  root(hybr), FD Jacobian, max|F| <= 1e-12 : {rate['ref2']:8.0f} solves/s,"
+    print(f"path: {n} contact points over one mesh cycle, xtol = {XTOL:g}, best of"
+          f" {args.repeat} (each: corrector + ContactPoint)")
+    print(f"reference  root(hybr), FD Jacobian, max|F| <= 1e-12 : {rate['ref2']:8.0f} points/s,"
           f" {nf_ref2 / n:5.2f} residual evaluations/solve")
-    print(f"reference, xtol stop only (secondary)              : {rate['ref']:8.0f} solves/s,"
+    print(f"reference, xtol stop only (secondary)              : {rate['ref']:8.0f} points/s,"
           f" {nf_ref / n:5.2f} evaluations/solve")
-    print(f"ours       Hermite start, chord Newton, analytic J  : {rate['ours']:8.0f} solves/s,"
+    print(f"ours       Hermite start, chord Newton, analytic J  : {rate['ours']:8.0f} points/s,"
           f" {nf_ours / n:5.2f} evaluations/solve (1 with Jacobian)")
     print(f"max |x_ours - x_ref| = {agree:.2e} (mm, rad)")
     ratio = rate["ours"] / rate["ref2"]  # same path, same tolerance

@@ -1,9 +1,24 @@
-"""Stage 2: tooth contact analysis (TCA) from machine settings (spec tca.md)."""
+"""Stage 2: tooth contact analysis (TCA) from machine settings (docs/tca.md)."""
 
-from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
+from .analysis import (
+    STEPS_PER_PITCH,
+    March,
+    OffToothPoint,
+    TCAResult,
+    march_contact,
+    run_tca_surfaces,
+)
 from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
 from .conjugate import ConjugateCheck, conjugate_self_test
-from .solve import FTOL, RESIDUAL_TOL, XTOL, ContactPoint, ContactSolver, CorrectorResult
+from .solve import (
+    FTOL,
+    RESIDUAL_TOL,
+    XTOL,
+    ContactPoint,
+    ContactSolver,
+    CorrectorResult,
+    SolvedContact,
+)
 from .system import ContactSystem
 from .transmission_error import SinglePairTE, te_envelope, transfer_point
 
@@ -17,10 +32,14 @@ __all__ = [
     "ContactSolver",
     "ContactSystem",
     "CorrectorResult",
+    "March",
+    "OffToothPoint",
     "SinglePairTE",
+    "SolvedContact",
     "TCAMeshVectors",
     "TCAResult",
     "conjugate_self_test",
+    "march_contact",
     "run_tca",
     "run_tca_surfaces",
     "tca_mesh_point",
