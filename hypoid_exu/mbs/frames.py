@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..geometry.frames import rot_x, rot_y, rot_z
 from ..mesh.vectors import MeshVectors
 
 __all__ = [
@@ -49,21 +50,6 @@ MODEL_COORDINATE_LABELS: tuple[str, ...] = (
 )
 
 
-def _rx(a: float) -> NDArray[np.float64]:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _ry(a: float) -> NDArray[np.float64]:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def _rz(a: float) -> NDArray[np.float64]:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 def body_rotation_matrix(paper_frame: NDArray[np.float64]) -> NDArray[np.float64]:
     """A_l = Q Λ_l P: Exudyn local axes of a body in Exudyn global components."""
     return GLOBAL_FROM_SF @ paper_frame @ LOCAL_FROM_PAPER
@@ -76,14 +62,14 @@ def rxyz_angles(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
     psi0 = np.arctan2(-a[1, 2], a[2, 2])
     psi2 = np.arctan2(-a[0, 1], a[0, 0])
     out = np.array([psi0, psi1, psi2])
-    if not np.allclose(_rx(psi0) @ _ry(psi1) @ _rz(psi2), a, atol=1e-12):
+    if not np.allclose(rot_x(psi0) @ rot_y(psi1) @ rot_z(psi2), a, atol=1e-12):
         raise ValueError("rxyz_angles: matrix is not a rotation or is gimbal-locked")
     return out
 
 
 def rxyz_rate_matrix(psi: NDArray[np.float64]) -> NDArray[np.float64]:
     """G(ψ) with global ω = G ψ̇ for A = R_x R_y R_z (independent of ψ2)."""
-    rx, ry = _rx(psi[0]), _ry(psi[1])
+    rx, ry = rot_x(psi[0]), rot_y(psi[1])
     return np.column_stack([[1.0, 0.0, 0.0], rx @ [0.0, 1.0, 0.0], rx @ ry @ [0.0, 0.0, 1.0]])
 
 
