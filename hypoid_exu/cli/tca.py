@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +19,11 @@ from .common import (
     prepare_out_dir,
     print_json,
 )
+
+if TYPE_CHECKING:
+    from ..design.spec import GearSetDesign
+    from ..geometry.pitch_cone import PitchCone
+    from ..tca.analysis import TCAResult
 
 __all__ = ["register", "run", "path_csv"]
 
@@ -42,7 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def path_csv(result) -> str:
+def path_csv(result: TCAResult) -> str:
     """The working-cycle path of contact as CSV text (mm, deg, arcsec)."""
     head = ("pinion_roll_deg,x_mm,y_mm,z_mm,n_x,n_y,n_z,te_arcsec,gear_roll_deg,"
             "cone_distance_mm,height_mm,on_tooth")
@@ -81,28 +87,38 @@ def run(args: argparse.Namespace) -> int:
     side = args.side or design.mesh.side
     beta = None if args.spiral_angle_deg is None else args.spiral_angle_deg * DEG
     pc = pitch_cone_from_design(design, pinion_spiral_angle=beta)
-    pc_normal = pc.normal(side)
     if args.method == "pitch-cone":
-        if args.json:
-            print_json({"design": design.name, "method": "pitch_cone", "side": side,
-                        "pitch_cone_point_mm": [float(v) / MM for v in pc.point],
-                        "pitch_cone_normal": [float(v) for v in pc_normal],
-                        "pitch_cone": pc.to_dict()})
-            return 0
-        print(f"{design.name}: pitch-cone mesh ({side}), pinion spiral angle"
-              f" {pc.pinion_spiral_angle / DEG:.3f} deg, pressure angle"
-              f" {pc.pressure_angle / DEG:.2f} deg")
-        print("  method              point [mm]                          normal")
-        print(_row("ours pitch cone", pc.point / MM, pc_normal))
-        _print_table2()
-        print(f"  gear spiral {pc.gear_spiral_angle / DEG:.3f} deg, pitch angles"
-              f" {pc.pinion_pitch_angle / DEG:.3f} / {pc.gear_pitch_angle / DEG:.3f} deg")
-        return 0
+        return _run_pitch_cone(args, design, side, pc)
     if beta is not None:
         raise DesignError(
             "--spiral-angle-deg: the machine settings are for one spiral angle; use"
             " --method pitch-cone to vary it"
         )
+    return _run_tca(args, design, side, pc)
+
+
+def _run_pitch_cone(args: argparse.Namespace, design: GearSetDesign, side: str,
+                    pc: PitchCone) -> int:
+    pc_normal = pc.normal(side)
+    if args.json:
+        print_json({"design": design.name, "method": "pitch_cone", "side": side,
+                    "pitch_cone_point_mm": [float(v) / MM for v in pc.point],
+                    "pitch_cone_normal": [float(v) for v in pc_normal],
+                    "pitch_cone": pc.to_dict()})
+        return 0
+    print(f"{design.name}: pitch-cone mesh ({side}), pinion spiral angle"
+          f" {pc.pinion_spiral_angle / DEG:.3f} deg, pressure angle"
+          f" {pc.pressure_angle / DEG:.2f} deg")
+    print("  method              point [mm]                          normal")
+    print(_row("ours pitch cone", pc.point / MM, pc_normal))
+    _print_table2()
+    print(f"  gear spiral {pc.gear_spiral_angle / DEG:.3f} deg, pitch angles"
+          f" {pc.pinion_pitch_angle / DEG:.3f} / {pc.gear_pitch_angle / DEG:.3f} deg")
+    return 0
+
+
+def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: PitchCone
+             ) -> int:
     from ..tca import run_tca, tca_mesh_vectors
 
     res = run_tca(design, side=side, strict_blank=args.strict_blank)
@@ -124,11 +140,19 @@ def run(args: argparse.Namespace) -> int:
         d["mesh_mean_points"] = int(np.count_nonzero(mv.on_tooth))
         print_json(d)
         return 0
+    _print_tca(design, side, res, pc)
+    if out is not None:
+        print(f"  wrote {out / 'tca_te.png'}, {out / 'tca_contact_path.png'},"
+              f" {out / 'tca_path.csv'}")
+    return 0
+
+
+def _print_tca(design: GearSetDesign, side: str, res: TCAResult, pc: PitchCone) -> None:
     print(f"{design.name}: TCA ({side}), mean position = TE apex at pinion roll"
           f" {res.mean_pinion_roll / DEG:.4f} deg, gear roll {res.mean_gear_roll / DEG:.4f} deg")
     print("  method              point [mm]                          normal")
     print(_row("ours TCA", res.mean.point / MM, res.mean.normal))
-    print(_row("ours pitch cone", pc.point / MM, pc_normal))
+    print(_row("ours pitch cone", pc.point / MM, pc.normal(side)))
     _print_table2()
     p_tca, n_tca = TABLE2["tca"]
     dist = float(np.linalg.norm(res.mean.point / MM - np.array(p_tca)))
@@ -144,7 +168,3 @@ def run(args: argparse.Namespace) -> int:
         print(f"  note: {len(res.off_tooth)} working-cycle point(s) off the tooth, first at"
               f" {first.roll / DEG:+.2f} deg: {first.message}; kept in the TE and path, left"
               " out of the mean mesh vectors")
-    if out is not None:
-        print(f"  wrote {out / 'tca_te.png'}, {out / 'tca_contact_path.png'},"
-              f" {out / 'tca_path.csv'}")
-    return 0

@@ -140,9 +140,10 @@ def generated_pinion(settings: PinionMachineSettings, apex_y: float, *,
     cutter_translation = np.array([s_r * math.cos(q_ang), -s_r * math.sin(q_ang), 0.0])
     g = settings.machine_root_angle
     cg, sg = math.cos(g), math.sin(g)
-    m_pn = np.array([[cg, 0.0, sg], [0.0, 1.0, 0.0], [-sg, 0.0, cg]])  # A11: root angle, T6
+    # A11: the machine root angle turns the pinion axis (T6, docs/tca.md)
+    m_pn = np.array([[cg, 0.0, sg], [0.0, 1.0, 0.0], [-sg, 0.0, cg]])
     # A10 and A11 as corrected in docs/tca.md: blank offset and sliding base in M_nm1, the
-    # machine centre to back X_P along the pinion axis only (T5)
+    # machine centre to back X_P along the pinion axis only (T5, docs/tca.md)
     machine_translation = m_pn @ np.array([0.0, settings.blank_offset, -settings.sliding_base]) \
         + np.array([settings.machine_center_to_back, 0.0, 0.0])
     return GeneratedPinion(

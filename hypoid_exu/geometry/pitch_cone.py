@@ -81,7 +81,7 @@ class PitchCone:
     gear_pitch_radius: float  # r2 [m]
     pinion_cone_distance: float  # A1 [m]
     gear_cone_distance: float  # A2 [m]
-    pinion_apex_y: float  # y_f of the pinion pitch apex [m] (H1 of the TCA, T5)
+    pinion_apex_y: float  # y_f of the pinion pitch apex [m] (H1 of the TCA, T5 of docs/tca.md)
     gear_apex_x: float  # x_f of the gear pitch apex on the gear axis [m]
     n_iter: int  # function evaluations of the last hybr solve
     residual: float  # max |F| at the solution [-]

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..units import ARCSEC, DEG, MM
 from .paper import TABLE2
+
+if TYPE_CHECKING:
+    from ..geometry.pitch_cone import PitchCone
+    from ..tca import ConjugateCheck, TCAResult
 
 __all__ = ["tca_section"]
 
@@ -29,39 +34,27 @@ def _angle(a, b) -> float:
     return math.degrees(math.acos(min(1.0, float(a @ b))))
 
 
-def tca_section(out_dir: Path) -> str:
-    """Run the baseline TCA and pitch cone on the presets; write Fig. 2 and the contact
-    path plot into ``out_dir``; return the Markdown section."""
-    from ..design import load_preset
-    from ..geometry import pitch_cone_from_design
-    from ..geometry.surfaces import tooth_surfaces
-    from ..plotting.tca import save_tca_figures
-    from ..tca import conjugate_self_test, run_tca
+_CALIBRATION_NOTE = (
+    "**Calibrated, not predicted.** The agreement with the paper's TCA mean point and"
+    " pitch-cone normal rests on two calibrated values: the pinion cutter tilt 0.3210"
+    " rad (assumption T4 of docs/tca.md, not in Table 1, fitted so the TE-apex contact"
+    " is nearest the paper's TCA point) and the pitch-cone pressure angle 21.1° (T11,"
+    " fitted to the printed"
+    " n_x, n_y; the ISO rule's 20.87° would move the normal by 0.23°). Only the"
+    " angle between our TCA normal and the paper's and the residual distance of the"
+    " one-parameter point fit (below) are independent checks. The TCA is very"
+    " sensitive (docs/tca.md): tilt 0.318 rad puts the contact beyond the gear tip at"
+    " the mean position, 0.325 rad leaves the TE without an apex, ±0.0015 rad moves"
+    " the mean point 7–13 mm; a radial setting −0.3 / +0.3 mm gives no working cycle /"
+    " no contact on the tooth, ±0.05 mm moves the mean point about 4 mm."
+)
 
-    out = Path(out_dir)
-    design = load_preset("cheng-lim-2001-tca")
-    res = run_tca(design)
-    pc = pitch_cone_from_design(load_preset("cheng-lim-2001-pitch-cone"))
-    figs = save_tca_figures(res, out, tooth_surfaces(design).blank)
-    conj = conjugate_self_test(design)
+
+def _table2_lines(pc: PitchCone, res: TCAResult) -> list[str]:
+    """Table 2, paper rows beside ours, and the notes on the normal and the mean."""
     ours = {"pitch_cone": (pc.point / MM, pc.normal_drive),
             "tca": (res.mean.point / MM, res.mean.normal)}
     lines = [
-        "## Tooth contact analysis (Table 2, Fig. 2)", "",
-        "Presets `cheng-lim-2001-pitch-cone` and `cheng-lim-2001-tca`; frame S_f of"
-        " docs/tca.md.", "",
-        "**Calibrated, not predicted.** The agreement with the paper's TCA mean point and"
-        " pitch-cone normal rests on two calibrated values: the pinion cutter tilt 0.3210"
-        " rad (assumption T4 of docs/tca.md, not in Table 1, fitted so the TE-apex contact"
-        " is nearest the paper's TCA point) and the pitch-cone pressure angle 21.1° (T11,"
-        " fitted to the printed"
-        " n_x, n_y; the ISO rule's 20.87° would move the normal by 0.23°). Only the"
-        " angle between our TCA normal and the paper's and the residual distance of the"
-        " one-parameter point fit (below) are independent checks. The TCA is very"
-        " sensitive (docs/tca.md): tilt 0.318 rad puts the contact beyond the gear tip at"
-        " the mean position, 0.325 rad leaves the TE without an apex, ±0.0015 rad moves"
-        " the mean point 7–13 mm; a radial setting −0.3 / +0.3 mm gives no working cycle /"
-        " no contact on the tooth, ±0.05 mm moves the mean point about 4 mm.", "",
         "### Table 2 — effective mesh point and normal", "",
         "| method | source | x [mm] | y [mm] | z [mm] | n_x | n_y | n_z | Δr [mm] | ∠n [deg] |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -73,7 +66,7 @@ def tca_section(out_dir: Path) -> str:
         lines.append(f"| {name} | paper | {_fmt(p_paper, n_paper)} | | |")
         lines.append(f"| {name} | ours | {_fmt(p, n)} | {dr:.3f} | {_angle(n, n_paper):.3f} |")
     n_printed = TABLE2["pitch_cone"][1]
-    lines += [
+    return lines + [
         "",
         "The printed pitch-cone n_z is misprinted (|n| = 1.0064); our normal is a unit"
         " vector from α = 21.1° (T11), so only n_x, n_y are compared"
@@ -82,7 +75,12 @@ def tca_section(out_dir: Path) -> str:
         "The TCA mean position is the TE apex, where the instantaneous ratio is N2/N1"
         " (T10): pinion roll"
         f" {res.mean_pinion_roll / DEG:.4f}°, gear roll {res.mean_gear_roll / DEG:.4f}°.",
-        "",
+    ]
+
+
+def _fig2_lines(res: TCAResult, figs: dict[str, Path], conj: ConjugateCheck) -> list[str]:
+    """Fig. 2 (TE) and the contact path, with the TE and kinematic checks."""
+    lines = [
         "### Fig. 2 — kinematic transmission error over three mesh cycles", "",
         f"![TE]({figs['te'].name})", "",
         f"![contact path]({figs['path'].name})", "",
@@ -109,4 +107,30 @@ def tca_section(out_dir: Path) -> str:
             " tilt calibration the contact reaches the gear tip before the transfer; the TE"
             " is computed from the extended surfaces, as in the paper (no edge contact); the"
             " mean mesh vectors leave these points out.")
+    return lines
+
+
+def tca_section(out_dir: Path) -> str:
+    """Run the baseline TCA and pitch cone on the presets; write Fig. 2 and the contact
+    path plot into ``out_dir``; return the Markdown section."""
+    from ..design import load_preset
+    from ..geometry import pitch_cone_from_design
+    from ..geometry.surfaces import tooth_surfaces
+    from ..plotting.tca import save_tca_figures
+    from ..tca import conjugate_self_test, run_tca
+
+    design = load_preset("cheng-lim-2001-tca")
+    res = run_tca(design)
+    pc = pitch_cone_from_design(load_preset("cheng-lim-2001-pitch-cone"))
+    figs = save_tca_figures(res, Path(out_dir), tooth_surfaces(design).blank)
+    conj = conjugate_self_test(design)
+    lines = [
+        "## Tooth contact analysis (Table 2, Fig. 2)", "",
+        "Presets `cheng-lim-2001-pitch-cone` and `cheng-lim-2001-tca`; frame S_f of"
+        " docs/tca.md.", "",
+        _CALIBRATION_NOTE, "",
+        *_table2_lines(pc, res),
+        "",
+        *_fig2_lines(res, figs, conj),
+    ]
     return "\n".join(lines) + "\n"

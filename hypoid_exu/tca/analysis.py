@@ -335,17 +335,95 @@ def _single_pair_te(pair: list[SolvedContact], mean: SolvedContact, ratio: float
     )
 
 
-def _transfer_contacts(solver: ContactSolver, pair: list[SolvedContact], e0: SinglePairTE,
-                       mean: SolvedContact, transfer: tuple[float, float]
+@dataclass(frozen=True, kw_only=True)
+class _Pair:
+    """Every solved contact of one tooth pair, in roll order, with its single-pair TE."""
+
+    mean: SolvedContact
+    contacts: list[SolvedContact]
+    te: SinglePairTE
+    n_solves: int
+    n_evaluations: int
+
+
+def _march_pair(solver: ContactSolver, apex: _Apex, mean: SolvedContact, pitch: float,
+                steps_per_pitch: int, ratio: float) -> _Pair:
+    """March both ways from the mean: at least half a pitch plus a margin each way, then
+    on while the contact stays on the tooth, at most 1.25 pitches."""
+    h = pitch / steps_per_pitch
+    min_steps, max_steps = steps_per_pitch // 2 + 3, int(1.25 * steps_per_pitch)
+    fwd = march_contact(solver, mean, h, min_steps=min_steps, max_steps=max_steps)
+    bwd = march_contact(solver, mean, -h, min_steps=min_steps, max_steps=max_steps)
+    contacts = [*reversed(bwd.steps), mean, *fwd.steps]
+    return _Pair(mean=mean, contacts=contacts, te=_single_pair_te(contacts, mean, ratio),
+                 n_solves=apex.n_solves + len(fwd.steps) + len(bwd.steps),
+                 n_evaluations=apex.n_evaluations + fwd.n_evaluations + bwd.n_evaluations)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Cycle:
+    """The working cycle between the transfer points a, b [rad from φ1*]."""
+
+    transfer: tuple[float, float]
+    ends: tuple[SolvedContact, SolvedContact]  # solved afresh at a and b
+    contacts: list[SolvedContact]
+    roll: NDArray[np.float64]  # [rad] from φ1*
+    te: NDArray[np.float64]  # single-pair TE [rad]
+    off_tooth: tuple[OffToothPoint, ...]
+
+
+def _transfer_contacts(solver: ContactSolver, pair: _Pair, transfer: tuple[float, float]
                        ) -> tuple[SolvedContact, SolvedContact]:
     """Contacts at the transfer points, predicted from the nearest solved node."""
     ends = []
     for t in transfer:
-        near = pair[int(np.argmin(np.abs(e0.roll - t)))]
-        phi = mean.roll + t
+        near = pair.contacts[int(np.argmin(np.abs(pair.te.roll - t)))]
+        phi = pair.mean.roll + t
         ends.append(solver.solve_contact(phi, near.x + near.tangent * (phi - near.roll),
                                          check_blank=False))
     return ends[0], ends[1]
+
+
+def _off_tooth_points(path: list[SolvedContact], path_roll: NDArray[np.float64]
+                      ) -> tuple[OffToothPoint, ...]:
+    return tuple(OffToothPoint(roll=float(r), reason=off.reason, detail=off.detail)
+                 for r, p in zip(path_roll, path, strict=True)
+                 if (off := p.contact.off_tooth) is not None)
+
+
+def _working_cycle(solver: ContactSolver, pair: _Pair, pitch: float, ratio: float) -> _Cycle:
+    """Transfer points, the contacts solved there, and the path of contact between them."""
+    a = transfer_point(pair.te, pitch, -1)
+    b = transfer_point(pair.te, pitch, +1)
+    ends = _transfer_contacts(solver, pair, (a, b))
+    phi_s, phi2_s = pair.mean.roll, float(pair.mean.x[5])
+    inner = [p for p in pair.contacts if a + _ROLL_TOL < p.roll - phi_s < b - _ROLL_TOL]
+    path = [ends[0], *inner, ends[1]]
+    roll = np.array([p.roll - phi_s for p in path])
+    te = np.array([(p.x[5] - phi2_s) - (p.roll - phi_s) / ratio for p in path])
+    return _Cycle(transfer=(a, b), ends=ends, contacts=path, roll=roll, te=te,
+                  off_tooth=_off_tooth_points(path, roll))
+
+
+def _raise_if_off_tooth(cycle: _Cycle, mean_roll: float) -> None:
+    if cycle.off_tooth:
+        first = cycle.off_tooth[0]
+        raise ContactError(
+            f"TCA at pinion roll {(mean_roll + first.roll) / DEG:.4f} deg"
+            f" ({first.roll / DEG:+.3f} deg from the mean position, inside the working"
+            f" cycle): contact {first.message}"
+        )
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Envelope:
+    """The unloaded TE over three mesh cycles and its peak-to-peak value [rad]."""
+
+    roll: NDArray[np.float64]  # [rad] from φ1*
+    te: NDArray[np.float64]
+    pairs: NDArray[np.float64]
+    transfer_te: float
+    peak_to_peak: float
 
 
 def _te_grid(pitch: float, steps_per_pitch: int, transfer: tuple[float, float]
@@ -361,21 +439,60 @@ def _te_grid(pitch: float, steps_per_pitch: int, transfer: tuple[float, float]
     return te_roll[np.concatenate([[True], np.diff(te_roll) > 1e-9])]
 
 
-def _off_tooth_points(path: list[SolvedContact], path_roll: NDArray[np.float64]
-                      ) -> tuple[OffToothPoint, ...]:
-    return tuple(OffToothPoint(roll=float(r), reason=off.reason, detail=off.detail)
-                 for r, p in zip(path_roll, path, strict=True)
-                 if (off := p.contact.off_tooth) is not None)
+def _envelope(e0: SinglePairTE, pitch: float, steps_per_pitch: int,
+              transfer: tuple[float, float]) -> _Envelope:
+    roll = _te_grid(pitch, steps_per_pitch, transfer)
+    te, curves = te_envelope(e0, pitch, roll)
+    if not np.all(np.isfinite(te)):
+        raise ContactError("TCA: non-finite transmission error")
+    # p-p = apex − transfer value: e_0 is concave on the cycle, so its maximum is the apex
+    # (e_0(0) = 0, on the grid) and the envelope minimum is at the transfer points
+    spline = e0.spline
+    a, b = transfer
+    transfer_te = float(min(spline(a), spline(b)))
+    pp = float(max(float(te.max()), float(spline(0.0))) - min(transfer_te, float(te.min())))
+    return _Envelope(roll=roll, te=te, pairs=curves, transfer_te=transfer_te, peak_to_peak=pp)
 
 
-def _raise_if_off_tooth(off: tuple[OffToothPoint, ...], mean_roll: float) -> None:
-    if off:
-        first = off[0]
-        raise ContactError(
-            f"TCA at pinion roll {(mean_roll + first.roll) / DEG:.4f} deg"
-            f" ({first.roll / DEG:+.3f} deg from the mean position, inside the working"
-            f" cycle): contact {first.message}"
-        )
+def _result(surfaces: ToothSurfaces, pair: _Pair, cycle: _Cycle, envelope: _Envelope
+            ) -> TCAResult:
+    """Assemble the TCAResult; its arrays read-only (it is cached and shared)."""
+    mean = pair.mean
+    a, b = cycle.transfer
+    path = tuple(p.contact for p in cycle.contacts)
+    pc = surfaces.pitch_cone
+    return TCAResult(
+        side=surfaces.side,
+        pinion_teeth=surfaces.pinion_teeth,
+        gear_teeth=surfaces.gear_teeth,
+        mean=mean.contact,
+        mean_pinion_roll=mean.roll,
+        mean_gear_roll=float(mean.x[5]),
+        # ratio over one full mesh cycle, from the solved contacts at a and b = a + pitch
+        ratio=(b - a) / float(cycle.ends[1].x[5] - cycle.ends[0].x[5]),
+        ratio_at_mean=mean.contact.ratio,
+        transfer_rolls=(a, b),
+        path=path,
+        path_roll=read_only(cycle.roll),
+        path_te=read_only(cycle.te),
+        path_on_tooth=read_only(np.array([c.off_tooth is None for c in path])),
+        marched=tuple(p.contact for p in pair.contacts),
+        marched_roll=read_only(pair.te.roll.copy()),
+        marched_te=read_only(pair.te.te.copy()),
+        te_roll=read_only(envelope.roll),
+        te=read_only(envelope.te),
+        te_pairs=read_only(envelope.pairs),
+        te_peak_to_peak=envelope.peak_to_peak,
+        transfer_te=envelope.transfer_te,
+        off_tooth=cycle.off_tooth,
+        n_solves=pair.n_solves + len(cycle.ends),
+        n_evaluations=pair.n_evaluations,
+        max_residual=float(max(c.residual for c in path)),
+        max_normal_relative_velocity=float(max(abs(c.normal_relative_velocity) for c in path)),
+        pitch_cone_point=read_only(pc.point.copy()),
+        pitch_cone_normal=read_only(pc.normal(surfaces.side if surfaces.side
+                                              in ("drive", "coast") else "drive")),
+    )
 
 
 def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PER_PITCH,
@@ -407,72 +524,13 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
     if steps_per_pitch < 8:
         raise ValueError(f"run_tca: steps_per_pitch={steps_per_pitch} must be >= 8")
     solver = ContactSolver(ContactSystem(surfaces))
-    pinion_teeth, gear_teeth = surfaces.pinion_teeth, surfaces.gear_teeth
-    ratio_nom = gear_teeth / pinion_teeth
-    pitch = 2.0 * math.pi / pinion_teeth
+    ratio = surfaces.ratio
+    pitch = 2.0 * math.pi / surfaces.pinion_teeth
     phi0, x0 = solver.cold_start()
-    apex = _find_apex(solver, phi0, x0, ratio_nom, pitch)
-    mean = _mean_contact(solver, apex)
-    h = pitch / steps_per_pitch
-    # at least half a pitch plus a margin each way, at most 1.25 pitches
-    min_steps, max_steps = steps_per_pitch // 2 + 3, int(1.25 * steps_per_pitch)
-    fwd = march_contact(solver, mean, h, min_steps=min_steps, max_steps=max_steps)
-    bwd = march_contact(solver, mean, -h, min_steps=min_steps, max_steps=max_steps)
-    pair = [*reversed(bwd.steps), mean, *fwd.steps]
-    phi_s, phi2_s = mean.roll, float(mean.x[5])
-    e0 = _single_pair_te(pair, mean, ratio_nom)
-    a = transfer_point(e0, pitch, -1)
-    b = transfer_point(e0, pitch, +1)
-    ends = _transfer_contacts(solver, pair, e0, mean, (a, b))
-    inner = [p for p in pair if a + _ROLL_TOL < p.roll - phi_s < b - _ROLL_TOL]
-    path = [ends[0], *inner, ends[1]]
-    path_roll = np.array([p.roll - phi_s for p in path])
-    path_te = np.array([(p.x[5] - phi2_s) - (p.roll - phi_s) / ratio_nom for p in path])
-    off = _off_tooth_points(path, path_roll)
+    apex = _find_apex(solver, phi0, x0, ratio, pitch)
+    pair = _march_pair(solver, apex, _mean_contact(solver, apex), pitch, steps_per_pitch, ratio)
+    cycle = _working_cycle(solver, pair, pitch, ratio)
     if strict_blank:
-        _raise_if_off_tooth(off, phi_s)
-    # ratio over one full mesh cycle, from the solved contacts at a and b = a + pitch
-    ratio_cycle = (b - a) / float(ends[1].x[5] - ends[0].x[5])
-    te_roll = _te_grid(pitch, steps_per_pitch, (a, b))
-    te, curves = te_envelope(e0, pitch, te_roll)
-    if not np.all(np.isfinite(te)):
-        raise ContactError("TCA: non-finite transmission error")
-    # p-p = apex − transfer value: e_0 is concave on the cycle, so its maximum is the apex
-    # (e_0(0) = 0, on the grid) and the envelope minimum is at the transfer points
-    spline = e0.spline
-    transfer_te = float(min(spline(a), spline(b)))
-    pp = float(max(float(te.max()), float(spline(0.0))) - min(transfer_te, float(te.min())))
-    path_contacts = tuple(p.contact for p in path)
-    pc = surfaces.pitch_cone
-    return TCAResult(
-        side=surfaces.side,
-        pinion_teeth=pinion_teeth,
-        gear_teeth=gear_teeth,
-        mean=mean.contact,
-        mean_pinion_roll=phi_s,
-        mean_gear_roll=phi2_s,
-        ratio=ratio_cycle,
-        ratio_at_mean=mean.contact.ratio,
-        transfer_rolls=(a, b),
-        path=path_contacts,
-        path_roll=read_only(path_roll),
-        path_te=read_only(path_te),
-        path_on_tooth=read_only(np.array([c.off_tooth is None for c in path_contacts])),
-        marched=tuple(p.contact for p in pair),
-        marched_roll=read_only(e0.roll.copy()),
-        marched_te=read_only(e0.te.copy()),
-        te_roll=read_only(te_roll),
-        te=read_only(te),
-        te_pairs=read_only(curves),
-        te_peak_to_peak=pp,
-        transfer_te=transfer_te,
-        off_tooth=off,
-        n_solves=apex.n_solves + len(fwd.steps) + len(bwd.steps) + len(ends),
-        n_evaluations=apex.n_evaluations + fwd.n_evaluations + bwd.n_evaluations,
-        max_residual=float(max(c.residual for c in path_contacts)),
-        max_normal_relative_velocity=float(max(abs(c.normal_relative_velocity)
-                                               for c in path_contacts)),
-        pitch_cone_point=read_only(pc.point.copy()),
-        pitch_cone_normal=read_only(pc.normal(surfaces.side if surfaces.side
-                                              in ("drive", "coast") else "drive")),
-    )
+        _raise_if_off_tooth(cycle, pair.mean.roll)
+    envelope = _envelope(pair.te, pitch, steps_per_pitch, cycle.transfer)
+    return _result(surfaces, pair, cycle, envelope)

@@ -185,7 +185,8 @@ class _HybrCallbacks:
 
     def jacobian(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """∂F/∂x for hybr; the start's from memory."""
-        if self.start_jacobian is not None and np.array_equal(x, self.start_x):
+        if (self.start_x is not None and self.start_jacobian is not None
+                and np.array_equal(x, self.start_x)):
             return self.start_jacobian
         return self.system.evaluate(x, self.phi1)[1]
 
@@ -194,9 +195,10 @@ class _HybrCallbacks:
         if self.start_jacobian is None or self.start_dphi is None:
             return None
         try:
-            return -np.linalg.solve(self.start_jacobian, self.start_dphi)
+            tangent = -np.linalg.solve(self.start_jacobian, self.start_dphi)
         except np.linalg.LinAlgError:
             return None
+        return np.asarray(tangent, dtype=np.float64)
 
 
 def _scaled(params_si: NDArray[np.float64], phi2: float) -> NDArray[np.float64]:

@@ -1,4 +1,4 @@
-"""Kinematic transmission error (eq. 11) and its unloaded envelope (spec tca.md §13).
+"""Kinematic transmission error (eq. 11) and its unloaded envelope (docs/tca.md, step 7).
 
     e(φ1′) = (φ2′ − φ2*) − (N1/N2)(φ1′ − φ1*)          [rad]
 
@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import CubicHermiteSpline
-from scipy.optimize import brentq
+from scipy.interpolate import CubicHermiteSpline  # type: ignore[import-untyped]
+from scipy.optimize import brentq  # type: ignore[import-untyped]
 
 from ..errors import ContactError
 from ..units import DEG
@@ -29,7 +29,10 @@ __all__ = ["SinglePairTE", "te_envelope", "transfer_point"]
 
 @dataclass(frozen=True, kw_only=True)
 class SinglePairTE:
-    """e_0 on its solved range: roll [rad] relative to φ1*, TE [rad], slope [-]."""
+    """e_0 on its solved range: roll [rad] relative to φ1*, TE [rad], slope [-].
+
+    ``roll`` must increase; ``slope`` is de_0/dφ1′ at each node.
+    """
 
     roll: NDArray[np.float64]
     te: NDArray[np.float64]
@@ -43,19 +46,41 @@ class SinglePairTE:
 
     @property
     def spline(self) -> CubicHermiteSpline:
+        """The cubic Hermite spline through the nodes (NaN outside the solved range)."""
         return CubicHermiteSpline(self.roll, self.te, self.slope, extrapolate=False)
 
     def covers(self, roll: float) -> bool:
+        """True if ``roll`` [rad from φ1*] lies in the solved range (to 1e-12 rad)."""
         return bool(self.roll[0] - 1e-12 <= roll <= self.roll[-1] + 1e-12)
 
 
 def te_envelope(e0: SinglePairTE, pitch: float, roll: NDArray[np.float64],
                 pairs: int = 3) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Unloaded TE max_k e_0(roll − k·pitch), k = −pairs..pairs [rad].
+    """Unloaded TE max_k e_0(roll − k·pitch), k = −pairs..pairs.
 
-    Returns (envelope (n,), per-pair curves (2·pairs+1, n) with −inf where a pair has no
-    solved contact).  Raises ContactError if no pair covers some roll angle (a gap: the
-    solved single-pair range is shorter than one pitch).
+    Parameters
+    ----------
+    e0 : SinglePairTE
+        The single-pair TE.
+    pitch : float
+        Pinion angular pitch 2π/N1 [rad].
+    roll : ndarray, shape (n,)
+        Pinion roll from φ1* [rad].
+    pairs : int
+        Neighbouring pairs on each side.
+
+    Returns
+    -------
+    envelope : ndarray, shape (n,)
+        The unloaded TE [rad].
+    curves : ndarray, shape (2·pairs+1, n)
+        Each pair's TE [rad], −inf where the pair has no solved contact.
+
+    Raises
+    ------
+    ContactError
+        If no pair covers some roll angle (a gap: the solved single-pair range is
+        shorter than one pitch).
     """
     spline = e0.spline
     ks = np.arange(-pairs, pairs + 1)
@@ -77,9 +102,28 @@ def te_envelope(e0: SinglePairTE, pitch: float, roll: NDArray[np.float64],
 
 
 def transfer_point(e0: SinglePairTE, pitch: float, side: int) -> float:
-    """Roll angle [rad, from φ1*] where pair 0 hands over to pair ``side`` (+1 or −1).
+    """Roll angle where pair 0 hands over to pair ``side``.
 
     Solves e_0(φ) = e_0(φ − side·pitch) near φ = side·pitch/2.
+
+    Parameters
+    ----------
+    e0 : SinglePairTE
+        The single-pair TE.
+    pitch : float
+        Pinion angular pitch 2π/N1 [rad].
+    side : {+1, −1}
+        The next or the previous pair.
+
+    Returns
+    -------
+    float
+        The transfer point [rad] from φ1*.
+
+    Raises
+    ------
+    ContactError
+        If the solved range is shorter than one pitch or the curves do not cross.
     """
     spline = e0.spline
     lo, hi = e0.roll[0], e0.roll[-1]
