@@ -14,7 +14,9 @@ solution into a ContactPoint.  Only the corrector and its start value differ:
   analytic Jacobian at the predicted point (falling back to hybr with the analytic
   Jacobian if a step does not halve max |F|).
 
-The headline ``"ratio"`` (JSON, last line) is ours vs that same-tolerance reference.
+The headline ``"ratio"`` (JSON, last line) is ours vs that same-tolerance reference, for
+the whole march.  ``"ratio_corrector"`` compares only the time spent in the correctors
+of the same runs (the post-processing, the same on both sides, left out).
 ``"ratio_vs_reference_xtol_only"`` is against the package's plain finite-difference
 solver (``ContactSolver(analytic=False)``), which stops only on xtol (it iterates on at
 the round-off floor, so it flatters us).  All solutions agree to < 1e-9 (mm, rad).
@@ -29,7 +31,7 @@ import json
 import math
 import time
 from collections.abc import Callable
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -88,6 +90,31 @@ class _PaperMethodWithResidualStop(ContactSolver):
                                start_tangent=None)
 
 
+class _CorrectorClock(ContactSolver):
+    """Adds up the wall time spent in ``correct`` (the rest of the march is the same
+    for every variant)."""
+
+    seconds = 0.0
+
+    def correct(self, phi1: float, x0: NDArray[np.float64]) -> CorrectorResult:
+        t = time.perf_counter()
+        result = super().correct(phi1, x0)
+        self.seconds += time.perf_counter() - t
+        return result
+
+
+class _TimedOurs(_CorrectorClock):
+    pass
+
+
+class _TimedPlain(_CorrectorClock):
+    pass
+
+
+class _TimedReference(_CorrectorClock, _PaperMethodWithResidualStop):
+    pass
+
+
 def _march_cycle(solver: ContactSolver, start: SolvedContact, step: float,
                  predictor: Literal["hermite", "previous"]
                  ) -> tuple[NDArray[np.float64], int]:
@@ -98,18 +125,21 @@ def _march_cycle(solver: ContactSolver, start: SolvedContact, step: float,
     return x, sum(m.n_evaluations for m in marches)
 
 
-def _best_interleaved(fns: dict[str, Callable[[], tuple[NDArray[np.float64], int]]],
-                      repeat: int) -> dict[str, tuple[float, tuple[NDArray[np.float64], int]]]:
-    """Best-of-``repeat`` wall time per function, the functions taking turns in each
-    round (so a load change on shared cores hits all of them alike)."""
-    best = {k: math.inf for k in fns}
+def _best_interleaved(runs: dict[str, tuple[_CorrectorClock, Callable[[], Any]]], repeat: int
+                      ) -> dict[str, tuple[float, float, Any]]:
+    """Best-of-``repeat`` wall time and corrector time per run, the runs taking turns in
+    each round (so a load change on shared cores hits all of them alike)."""
+    best = {k: math.inf for k in runs}
+    best_corrector = {k: math.inf for k in runs}
     value = {}
     for _ in range(repeat):
-        for k, fn in fns.items():
+        for k, (solver, fn) in runs.items():
+            solver.seconds = 0.0
             t = time.perf_counter()
             value[k] = fn()
             best[k] = min(best[k], time.perf_counter() - t)
-    return {k: (best[k], value[k]) for k in fns}
+            best_corrector[k] = min(best_corrector[k], solver.seconds)
+    return {k: (best[k], best_corrector[k], value[k]) for k in runs}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -119,23 +149,23 @@ def main(argv: list[str] | None = None) -> int:
     design = load_preset("cheng-lim-2001-tca")
     res = run_tca(design)
     cs = ContactSystem(tooth_surfaces(design))
-    ours = ContactSolver(cs)
+    ours = _TimedOurs(cs)
     phi_s = res.mean_pinion_roll
     # the mean solution in solver units, and the contact there (the march's start)
     x_s = ours.correct(phi_s, ours.cold_start()[1]).x
     start = ours.finish(phi_s, ours.correct(phi_s, x_s), check_blank=False)
     step = res.pitch / (2 * _STEPS)
 
-    reference = _PaperMethodWithResidualStop(cs, analytic=False, ftol=FTOL)
-    plain = ContactSolver(cs, analytic=False)
+    reference = _TimedReference(cs, analytic=False, ftol=FTOL)
+    plain = _TimedPlain(cs, analytic=False)
     timed = _best_interleaved({
-        "ref": lambda: _march_cycle(plain, start, step, "previous"),
-        "ref2": lambda: _march_cycle(reference, start, step, "previous"),
-        "ours": lambda: _march_cycle(ours, start, step, "hermite"),
+        "ref": (plain, lambda: _march_cycle(plain, start, step, "previous")),
+        "ref2": (reference, lambda: _march_cycle(reference, start, step, "previous")),
+        "ours": (ours, lambda: _march_cycle(ours, start, step, "hermite")),
     }, args.repeat)
-    t_ref, (x_ref, nf_ref) = timed["ref"]
-    t_ref2, (x_ref2, nf_ref2) = timed["ref2"]
-    t_ours, (x_ours, nf_ours) = timed["ours"]
+    t_ref, _, (x_ref, nf_ref) = timed["ref"]
+    t_ref2, c_ref2, (x_ref2, nf_ref2) = timed["ref2"]
+    t_ours, c_ours, (x_ours, nf_ours) = timed["ours"]
     n = x_ours.shape[0]
     agree = float(max(np.max(np.abs(x_ref - x_ours)), np.max(np.abs(x_ref2 - x_ours))))
     rate = {k: n / t for k, t in (("ref", t_ref), ("ref2", t_ref2), ("ours", t_ours))}
@@ -147,11 +177,14 @@ def main(argv: list[str] | None = None) -> int:
           f" {nf_ref / n:5.2f} evaluations/solve")
     print(f"ours       Hermite start, chord Newton, analytic J  : {rate['ours']:8.0f} points/s,"
           f" {nf_ours / n:5.2f} evaluations/solve (1 with Jacobian)")
+    print(f"corrector time per solve: reference {c_ref2 / n * 1e6:6.1f} us, ours"
+          f" {c_ours / n * 1e6:6.1f} us (the rest of the march: ContactPoint post-processing)")
     print(f"max |x_ours - x_ref| = {agree:.2e} (mm, rad)")
     ratio = rate["ours"] / rate["ref2"]  # same path, same tolerance
     ratio_xtol = rate["ours"] / rate["ref"]
-    print(json.dumps({"ratio": round(ratio, 3), "ratio_vs_reference_xtol_only":
-                      round(ratio_xtol, 3), "solves": n, "max_solution_difference": agree}))
+    print(json.dumps({"ratio": round(ratio, 3), "ratio_corrector": round(c_ref2 / c_ours, 3),
+                      "ratio_vs_reference_xtol_only": round(ratio_xtol, 3), "solves": n,
+                      "max_solution_difference": agree}))
     return 0
 
 

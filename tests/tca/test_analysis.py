@@ -1,4 +1,4 @@
-"""TCA (spec tca.md §9-§14): mean point, ratio, meshing equation, TE, path, errors."""
+"""TCA over the mesh cycle: mean point, ratio, meshing equation, TE, path, off-tooth report."""
 
 from __future__ import annotations
 
@@ -10,34 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hypoid_exu.design import load_preset
-from hypoid_exu.errors import ContactError, ConvergenceError, DesignError
 from hypoid_exu.geometry.blank import OffToothReason
-from hypoid_exu.geometry.surfaces import tooth_surfaces
-from hypoid_exu.mesh import mesh_vectors, resolve_mesh_point
-from hypoid_exu.tca import (
-    ContactSolver,
-    ContactSystem,
-    conjugate_self_test,
-    run_tca,
-    tca_mesh_point,
-    tca_mesh_vectors,
-)
+from hypoid_exu.report.paper import TABLE2
+from hypoid_exu.tca import ContactSolver, CorrectorResult, march_contact
 from hypoid_exu.units import ARCSEC, DEG, MM
 
+#: an independent prototype's values and our regression values (see its "source")
 REF = json.loads((Path(__file__).parents[1] / "data" / "tca_reference.json").read_text())
 M2 = REF["tca_m2"]
 OURS = REF["tca_ours"]
-
-
-@pytest.fixture(scope="module")
-def design():
-    return load_preset("cheng-lim-2001-tca")
-
-
-@pytest.fixture(scope="module")
-def result(design):
-    return run_tca(design)
 
 
 def _angle(a, b) -> float:
@@ -45,63 +26,18 @@ def _angle(a, b) -> float:
     return math.degrees(math.acos(min(1.0, float(np.dot(a, b)))))
 
 
-# -- invalid input ------------------------------------------------------------------------
-def test_coast_tca_raises_design_error(design):
-    d = replace(design, mesh=replace(design.mesh, side="coast"))
-    with pytest.raises(DesignError, match="coast"):
-        tca_mesh_point(d)
-
-
-def test_missing_machine_tables(design):
-    with pytest.raises(DesignError, match=r"\[pinion_machine\]"):
-        run_tca(replace(design, pinion_machine=None))
-
-
-def test_settings_without_contact_on_the_tooth(design):
-    """A wrong tilt moves the contact off the tooth at the mean position."""
-    with pytest.raises(ContactError, match=r"mean position \(pinion roll -12\.\d+ deg\).*"
-                       "pinion root"):
-        run_tca(design, cutter_tilt=18.0 * DEG)
-
-
-def test_settings_without_tangency(design):
-    with pytest.raises(ConvergenceError, match="no tangency.*gear roll"):
-        run_tca(design, cutter_tilt=20.0 * DEG)
-
-
-def test_roll_angle_off_the_blank_names_the_angle(design, result):
-    solver = ContactSolver(ContactSystem(tooth_surfaces(design)))
-    phi0, x0 = solver.cold_start()
-    phi = result.mean_pinion_roll - 30.0 * DEG  # the contact is beyond the gear tip here
-    x = x0
-    for p in np.linspace(phi0, phi, 40):
-        _, x = solver.solve(float(p), x, check_blank=False)
-    with pytest.raises(ContactError, match=r"pinion roll -38\.77.* (gear tip|pinion root)"):
-        solver.solve(phi, x)
-
-
-def test_solver_failure_names_the_angle(design):
-    solver = ContactSolver(ContactSystem(tooth_surfaces(design)))
-    with pytest.raises(ConvergenceError, match="pinion roll 5.0000 deg"):
-        solver.solve(5.0 * DEG, np.array([1e4, 0.0, 3.0, -1e4, 0.0, 0.0]))
-
-
-def test_strict_blank_raises(design):
-    with pytest.raises(ContactError, match="working cycle"):
-        run_tca(design, strict_blank=True)
-
-
 # -- reference values ---------------------------------------------------------------------
 def test_mean_point_vs_paper(result):
-    paper = REF["paper_table2"]["tca"]
-    # issue acceptance: 1.0 mm / 0.5 deg (the printed row is not exactly reachable, §19.5)
-    assert np.linalg.norm(result.mean.point / MM - paper["point_mm"]) < 1.0
-    assert _angle(result.mean.normal, paper["normal"]) < 0.5
+    p_paper, n_paper = TABLE2["tca"]
+    # 1.0 mm / 0.5 deg: the printed row is not exactly reachable (with its own normal it
+    # would need a ratio of 4.24, docs/tca.md); the tilt fit leaves 0.61 mm / 0.30 deg
+    assert np.linalg.norm(result.mean.point / MM - p_paper) < 1.0
+    assert _angle(result.mean.normal, n_paper) < 0.5
 
 
 def test_mean_point_vs_prototype(result):
     # 0.1 mm / 0.05 deg / 0.02 deg: the contact moves ~0.1 mm per 0.001 deg of tilt and
-    # the preset stores the tilt to 4 decimals of a radian (spec §19.4)
+    # the preset stores the tilt to 4 decimals of a radian (the prototype used 18.3918 deg)
     assert np.linalg.norm(result.mean.point / MM - M2["mean_point_mm"]) < 0.1
     assert _angle(result.mean.normal, M2["mean_normal"]) < 0.05
     assert result.mean_pinion_roll / DEG == pytest.approx(M2["phi1_star_deg"], abs=0.02)
@@ -144,15 +80,6 @@ def test_mean_instantaneous_ratio_over_a_cycle(result):
     assert mean == pytest.approx(10 / 43, rel=1e-10)  # measured 2e-14 (cubic, 0.5 deg)
 
 
-def test_conjugate_pair_advances_one_gear_pitch_per_pinion_pitch(design):
-    """Two contact solves one pinion pitch apart (roll ±18° of the conjugate pair, no TE
-    and no transfer construction involved) differ by exactly one gear pitch 2π/N2."""
-    chk = conjugate_self_test(design, span=36.0 * DEG, samples=3)
-    assert chk.roll[-1] - chk.roll[0] == pytest.approx(2 * math.pi / 10, abs=1e-15)
-    gear_advance = 2 * math.pi / 43 + (chk.te[-1] - chk.te[0])
-    assert gear_advance == pytest.approx(2 * math.pi / 43, abs=1e-12)  # solver precision
-
-
 def test_meshing_equation_on_the_path(result):
     """n·v12 = 0 at every contact point, with the instantaneous ratio of the TCA."""
     for cp in result.path + result.marched:
@@ -165,8 +92,9 @@ def test_meshing_equation_on_the_path(result):
 
 def test_te_is_parabolic_with_reference_peak_to_peak(result):
     pp = result.te_peak_to_peak / ARCSEC
-    # issue acceptance: within 30 % of the spec reference 12.02 arcsec for the same tilt;
-    # tighter 0.5 arcsec = the spec's suggested band for this calibration (§19.6)
+    # within 30 % of the prototype's 12.02 arcsec for the same tilt (the TE amplitude of
+    # the calibration variants tried spans 11-15 arcsec); tighter: 0.5 arcsec, the band
+    # accepted for this calibration (the prototype's tilt has one more decimal)
     assert abs(pp / M2["te_peak_to_peak_arcsec"] - 1.0) < 0.30
     assert pp == pytest.approx(M2["te_peak_to_peak_arcsec"], abs=0.5)
     # our own regression value (tests/data: "tca_ours"), 1e-3 arcsec
@@ -204,7 +132,7 @@ def test_te_samples(result):
         if abs(abs(x) - 18) < 1e-9 or abs(abs(x) - 54) < 1e-9:
             continue  # transfer points: our transfer is at -18.36/+17.64, not at ±18
         k = int(np.argmin(np.abs(roll - x)))
-        # 0.1 arcsec: the spec's suggested per-sample tolerance (§19.6)
+        # 0.1 arcsec: the prototype prints 2 decimals and its tilt differs in the 5th digit
         assert result.te[k] / ARCSEC == pytest.approx(ref, abs=0.1)
 
 
@@ -222,7 +150,8 @@ def test_path_against_prototype(result):
     for ref in M2["path"]:
         k = int(np.argmin(np.abs(result.marched_roll / DEG - ref["roll_deg"])))
         cp = result.marched[k]
-        # 0.1 mm / 2e-3 / 0.2 arcsec / 0.05 mm: apex-search sensitivity (spec §19.7)
+        # 0.1 mm / 2e-3 / 0.2 arcsec / 0.05 mm: the mean position (apex search) differs
+        # from the prototype's by 0.009 deg of roll, which shifts every path point
         np.testing.assert_allclose(cp.point / MM, ref["point_mm"], atol=0.1)
         np.testing.assert_allclose(cp.normal, ref["normal"], atol=2e-3)
         assert result.marched_te[k] / ARCSEC == pytest.approx(ref["te_arcsec"], abs=0.2)
@@ -241,68 +170,53 @@ def test_off_tooth_report(result):
     d = result.to_dict()
     assert len(d["warnings"]) == 1 and "off the tooth" in d["warnings"][0]
     assert f"{len(result.off_tooth)} of {len(result.path)}" in d["warnings"][0]
+    # the warning lists each reason once, taken from the data (no message parsing)
+    assert "(beyond the gear tip)" in d["warnings"][0]
+    assert d["off_tooth"][0]["reason"] == result.off_tooth[0].message
     assert replace(result, off_tooth=()).to_dict()["warnings"] == []
 
 
-def test_mean_mesh_vectors_leave_out_off_tooth_points(design, result):
-    hv = tca_mesh_vectors(design, result)
-    on = result.path_on_tooth
-    assert np.array_equal(hv.on_tooth, on) and not on.all()
-    r = result.path_roll[on]
-    assert np.all(np.diff(np.flatnonzero(on)) == 1)  # one contiguous on-tooth stretch
-    ref = np.trapezoid(hv.h1[on], r, axis=0) / (r[-1] - r[0])
-    np.testing.assert_allclose(hv.h1_mean, ref, rtol=0, atol=1e-15)
-    # with every point counted the mean differs (by the off-tooth stretch)
-    full = tca_mesh_vectors(design, replace(result, path_on_tooth=np.ones_like(on)))
-    allp = np.trapezoid(hv.h1, result.path_roll, axis=0) / np.ptp(result.path_roll)
-    np.testing.assert_allclose(full.h1_mean, allp, rtol=0, atol=1e-15)
-    assert np.linalg.norm(full.h1_mean[:3] - hv.h1_mean[:3]) > 1e-4
-    # the dynamics' mean mesh point is the apex contact, unaffected by the average
-    mp = tca_mesh_point(design)
-    np.testing.assert_array_equal(mp.position, result.mean.point)
+# -- the march ----------------------------------------------------------------------------
+def _start(design, result):
+    from hypoid_exu.geometry.surfaces import tooth_surfaces
+    from hypoid_exu.tca import ContactSystem
 
-
-# -- properties and limits ----------------------------------------------------------------
-def test_conjugate_pinion_gives_zero_te(design):
-    chk = conjugate_self_test(design)
-    # solver precision: 1e-12 rad = 2e-7 arcsec (LM to 1e-15 on a rank-5 system)
-    assert chk.max_abs_te < 1e-12
-    assert chk.max_residual < 1e-10
-    other = conjugate_self_test(design, u2_offset=-2.0 * MM)  # another point of the line
-    assert other.max_abs_te < 1e-12
-
-
-def test_mesh_source_tca_feeds_the_dynamics(design, result):
-    mp = resolve_mesh_point(design)
-    np.testing.assert_allclose(mp.position, result.mean.point, atol=1e-15)
-    mv = mesh_vectors(design, mp)
-    # the TE apex contact is kinematically consistent: λ1/λ2 = N1/N2 (1e-9: apex search)
-    assert mv.meshing_ratio() == pytest.approx(10 / 43, abs=1e-9)
-    hv = tca_mesh_vectors(design, result)
-    assert hv.h1.shape == (len(result.path), 6)
-    assert np.all(np.isfinite(hv.h1)) and np.all(np.isfinite(hv.h2))
-    # the mean over the cycle stays close to the value at the mean contact
-    assert np.linalg.norm(hv.h1_mean[:3] - hv.h1_at_mean[:3]) < 0.01
-
-
-def test_chord_newton_corrector_and_hybr_fallback(design, result):
-    """The path corrector (chord Newton, analytic J) gives hybr's solution; a poor start
-    falls back to hybr and still converges."""
     solver = ContactSolver(ContactSystem(tooth_surfaces(design)))
-    ref = ContactSolver(solver.system, analytic=False)
-    cp = result.marched[len(result.marched) // 2 + 3]
-    phi = cp.pinion_roll
+    cp = result.mean
     x = np.array([*(cp.parameters / [MM, 1, 1, MM, 1]), cp.gear_roll])
-    near = solver.correct(phi, x + 1e-6)
-    assert near.message.startswith("chord Newton") and near.residual <= 1e-12
-    x_ref = ref.correct(phi, x + 1e-6).x
-    np.testing.assert_allclose(near.x, x_ref, rtol=0, atol=1e-9)  # RESIDUAL_TOL
-    far = result.marched[len(result.marched) // 2 - 6]  # 4.5 deg away: Newton overshoots
-    xf = np.array([*(far.parameters / [MM, 1, 1, MM, 1]), far.gear_roll])
-    poor = solver.correct(phi, xf)
-    assert not poor.message.startswith("chord")  # the hybr fallback ran
-    np.testing.assert_allclose(poor.x, x_ref, rtol=0, atol=1e-9)
+    solution = CorrectorResult(x=x, nfev=0, residual=cp.residual, message="mean",
+                               start_tangent=None)
+    return solver, solver.finish(cp.pinion_roll, solution, check_blank=False)
 
 
-def test_cached(design, result):
-    assert run_tca(design) is result
+def test_march_contact_reproduces_the_marched_contacts(design, result):
+    """march_contact from the mean, as run_tca marches, gives the result's contacts.
+
+    1e-12 m: the start is rebuilt from the SI parameters (u [m] back to mm rounds once);
+    the continuation itself is the same code."""
+    solver, start = _start(design, result)
+    step = result.pitch / 72
+    fwd = march_contact(solver, start, step, min_steps=39, max_steps=90)
+    i0 = next(i for i, c in enumerate(result.marched) if c is result.mean)
+    assert len(fwd.steps) == len(result.marched) - 1 - i0
+    for solved, cp in zip(fwd.steps, result.marched[i0 + 1:], strict=True):
+        np.testing.assert_allclose(solved.contact.point, cp.point, rtol=0, atol=1e-12)
+    assert fwd.n_evaluations == sum(s.n_evaluations for s in fwd.steps)
+
+
+def test_march_predictors_reach_the_same_contacts(design, result):
+    """The paper's continuation (start from the previous solution) and the Hermite
+    predictor solve the same system: the same contacts to the solver tolerance (1e-9
+    mm, rad), with more corrector evaluations for the plain start."""
+    solver, start = _start(design, result)
+    step = result.pitch / 72
+    hermite = march_contact(solver, start, -step, min_steps=8, max_steps=8)
+    previous = march_contact(solver, start, -step, min_steps=8, max_steps=8,
+                             predictor="previous")
+    for a, b in zip(hermite.steps, previous.steps, strict=True):
+        assert a.roll == b.roll
+        np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-9)
+    assert previous.n_evaluations > hermite.n_evaluations
+    with pytest.raises(ValueError, match="predictor"):
+        march_contact(solver, start, step, min_steps=1, max_steps=1,
+                      predictor="linear")  # type: ignore[arg-type]

@@ -1,4 +1,4 @@
-"""``hypoid-exu tca``: JSON contract (design-file.md), files, errors."""
+"""``hypoid-exu tca``: JSON contract (keys in docs/tca.md), files, errors."""
 
 from __future__ import annotations
 
