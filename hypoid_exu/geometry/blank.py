@@ -91,6 +91,7 @@ class BlankCheck:
         return "" if self.off_tooth is None else self.off_tooth.message
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm)."""
         return {"cone_distance_mm": self.cone_distance / MM, "height_mm": self.height / MM,
                 "inside": self.inside, "reason": self.reason}
 
@@ -147,6 +148,7 @@ class GearBlank:
         return BlankCheck(cone_distance=a, height=h, off_tooth=off)
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm, rad)."""
         return {
             "apex_x_mm": self.apex_x / MM,
             "pitch_angle_rad": self.pitch_angle,

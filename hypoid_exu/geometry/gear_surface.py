@@ -91,6 +91,7 @@ class FormateGear:
         return rot @ r + np.array([0.0, 0.0, self.offset]), rot @ n
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm, rad)."""
         return {
             "flank": self.flank,
             "point_radius_mm": self.point_radius / MM,

@@ -103,6 +103,7 @@ class GeneratedPinion:
         return rot @ q + np.array([0.0, self.apex_y, 0.0]), rot @ m
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm, rad)."""
         return {
             "ratio_of_roll": self.ratio_of_roll,
             "point_radius_mm": self.point_radius / MM,

@@ -66,6 +66,7 @@ class ToothSurfaces:
         return self.gear_teeth / self.pinion_teeth
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm, rad)."""
         return {
             "side": self.side,
             "pinion": self.pinion.to_dict(),

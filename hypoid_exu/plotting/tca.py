@@ -4,22 +4,35 @@ contact on the gear flank.  matplotlib is imported here only (lazily), with Agg.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..units import ARCSEC, DEG, MM
 from .figure import pyplot, save_figure
 
+if TYPE_CHECKING:
+    from ..geometry.blank import GearBlank
+    from ..tca.analysis import TCAResult
+
 __all__ = ["plot_te", "plot_contact_path", "save_tca_figures"]
 
 
+def plot_te(result: TCAResult, ax: Any = None) -> Any:
+    """TE envelope (eq. 11) and each pair's curve, in degrees over pinion roll (Fig. 2).
 
+    Parameters
+    ----------
+    result : TCAResult
+        The TCA (TE [rad], roll [rad]).
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
 
-
-
-def plot_te(result: Any, ax: Any = None) -> Any:
-    """TE envelope (eq. 11) and each pair's curve, in degrees over pinion roll (Fig. 2)."""
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
     plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(7.0, 4.0))
@@ -40,11 +53,25 @@ def plot_te(result: Any, ax: Any = None) -> Any:
     return ax
 
 
-def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
+def plot_contact_path(result: TCAResult, blank: GearBlank | None = None, ax: Any = None
+                      ) -> Any:
     """Path of contact on the gear flank in the axial section: cone distance A vs height h.
 
-    ``blank`` (a GearBlank) draws the tooth outline (face width, face cone, pinion tip
-    line).  Working-cycle points are solid; other solved points of the pair are grey.
+    Working-cycle points are solid; other solved points of the pair are grey.
+
+    Parameters
+    ----------
+    result : TCAResult
+        The TCA.
+    blank : GearBlank, optional
+        Draws the tooth outline (face width, face cone, pinion tip line) [mm].
+    ax : matplotlib Axes, optional
+        Where to draw; default a new figure.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
     """
     plt = pyplot()
     if ax is None:
@@ -61,10 +88,13 @@ def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
         if m:
             arr = np.array(m) / MM
             ax.plot(arr[:, 0], arr[:, 1], ".", color="0.7", ms=3, label="pair, outside cycle")
-        w = np.array([(p.blank.cone_distance, p.blank.height) for p in result.path]) / MM
+        w = np.array([(p.blank.cone_distance, p.blank.height) for p in result.path
+                      if p.blank is not None]) / MM
         ax.plot(w[:, 0], w[:, 1], "o-", color="C3", ms=3, label="path of contact (cycle)")
-        ax.plot([result.mean.blank.cone_distance / MM], [result.mean.blank.height / MM],
-                "k*", ms=10, label="mean contact")
+        mean = result.mean.blank
+        if mean is not None:
+            ax.plot([mean.cone_distance / MM], [mean.height / MM], "k*", ms=10,
+                    label="mean contact")
         ax.set_xlabel("gear cone distance A [mm]")
         ax.set_ylabel("height above the pitch cone h [mm]")
     ax.set_title("Path of contact on the gear convex flank")
@@ -73,7 +103,8 @@ def plot_contact_path(result: Any, blank: Any = None, ax: Any = None) -> Any:
     return ax
 
 
-def save_tca_figures(result: Any, out_dir: Path, blank: Any = None) -> dict[str, Path]:
+def save_tca_figures(result: TCAResult, out_dir: Path, blank: GearBlank | None = None
+                     ) -> dict[str, Path]:
     """Write ``tca_te.png`` (Fig. 2) and ``tca_contact_path.png``; return their paths."""
     plt = pyplot()
     out = Path(out_dir)

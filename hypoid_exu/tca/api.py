@@ -132,6 +132,7 @@ class TCAMeshVectors:
     h2_at_mean: NDArray[np.float64]
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (deg; h in SI)."""
         return {
             "roll_deg": [float(v) / DEG for v in self.roll],
             "h1": self.h1.tolist(), "h2": self.h2.tolist(),

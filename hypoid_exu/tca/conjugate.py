@@ -54,6 +54,7 @@ class ConjugateCheck:
     u2: float
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (deg, arcsec, mm)."""
         return {"roll_deg": [float(v) / DEG for v in self.roll],
                 "te_arcsec": [float(v) / ARCSEC for v in self.te],
                 "max_abs_te_arcsec": self.max_abs_te / ARCSEC,

@@ -85,6 +85,7 @@ class ContactPoint:
         return None if self.blank is None else self.blank.off_tooth
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (mm, deg)."""
         u1, th1, phic, u2, th2 = (float(v) for v in self.parameters)
         return {
             "pinion_roll_deg": self.pinion_roll / DEG,
@@ -213,8 +214,21 @@ def _max_abs(f: NDArray[np.float64]) -> float:
 class ContactSolver:
     """Solves the contact system of a pair of flanks at given pinion roll angles.
 
-    ``analytic=False`` solves with hybr's forward-difference Jacobian (the paper's
-    method; used as the benchmark reference).
+    Solutions ``x`` are in the solver's scaled units: (u1 [mm], θ1 [rad], φc [rad],
+    u2 [mm], θ2 [rad], φ2′ [rad]).
+
+    Parameters
+    ----------
+    system : ContactSystem
+        The contact system of the two flanks.
+    analytic : bool
+        True: chord Newton, then hybr, with the analytic Jacobian; False: plain hybr with
+        MINPACK's forward-difference Jacobian (the paper's method; the benchmark's
+        reference).
+    xtol : float
+        Relative step tolerance of hybr [-].
+    ftol : float
+        Residual stop, max |F| [mm, rad] (analytic mode).
     """
 
     def __init__(self, system: ContactSystem, *, analytic: bool = True,
@@ -227,6 +241,9 @@ class ContactSolver:
     # -- raw corrector -----------------------------------------------------------------
     def correct(self, phi1: float, x0: NDArray[np.float64]) -> CorrectorResult:
         """Solve the contact system at φ1′ [rad] from the scaled start x0 (mm, rad).
+
+        Returns a CorrectorResult (scaled solution, residual evaluations, max |F|
+        [mm, rad], message).
 
         Analytic mode first tries a few chord-Newton steps with the Jacobian at the start
         (for a predicted start on a path this is all hybrj would do: its first dogleg
@@ -377,7 +394,8 @@ class ContactSolver:
         return SolvedContact(contact=cp, x=x, tangent=dx, n_evaluations=solution.nfev)
 
     def check_on_tooth(self, cp: ContactPoint) -> None:
-        """Raise ContactError if the contact lies off the flanks (blank, blade tips)."""
+        """Raise ContactError, naming the roll angle [deg] and the reason, if the contact
+        lies off the flanks (blank, blade tips)."""
         off = cp.off_tooth
         if off is not None:
             raise ContactError(
@@ -386,7 +404,11 @@ class ContactSolver:
     # -- solves ------------------------------------------------------------------------
     def solve_contact(self, phi1: float, x0: NDArray[np.float64], *, check_blank: bool = True
                       ) -> SolvedContact:
-        """Contact at φ1′ [rad] from the scaled start x0 (mm, rad): correct, then finish."""
+        """Contact at φ1′ [rad] from the scaled start x0 (mm, rad): correct, then finish.
+
+        Returns a SolvedContact; raises ConvergenceError, or ContactError (if
+        ``check_blank``) for a contact off the tooth.
+        """
         return self.finish(phi1, self.correct(phi1, x0), check_blank=check_blank)
 
     def solve(self, phi1: float, x0: NDArray[np.float64], *, check_blank: bool = True

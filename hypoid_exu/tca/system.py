@@ -185,7 +185,11 @@ class ContactSystem:
 
     # -- system ----------------------------------------------------------------------
     def residual(self, x: NDArray[np.float64], phi1: float) -> NDArray[np.float64]:
-        """F(x; φ1′) (6,), scaled units; the F-only path."""
+        """F(x; φ1′), shape (6,), the F-only path.
+
+        ``x`` scaled (u1 [mm], θ1, φc, u2 [mm], θ2, φ2′ [rad]), ``phi1`` φ1′ [rad];
+        residuals 1–3 [mm], 4–5 [-], 6 [mm/100].
+        """
         point1, normal1, _ = self.pinion(x[0], x[1], x[2], phi1, False)
         point2, normal2, _ = self.gear(x[3], x[4], x[5], False)
         f = self.meshing_only(x[0], x[1], x[2])
@@ -245,7 +249,8 @@ class ContactSystem:
     # -- helpers ---------------------------------------------------------------------
     def tangent(self, x: NDArray[np.float64], phi1: float
                 ) -> tuple[NDArray[np.float64], float]:
-        """dx/dφ1′ along the solution path, and the instantaneous ratio dφ2′/dφ1′."""
+        """dx/dφ1′ along the solution path (scaled units per rad), and the
+        instantaneous ratio dφ2′/dφ1′ [-], at the solution x of φ1′ [rad]."""
         _, jm, dphi, *_ = self.evaluate(x, phi1)
         dx = -np.linalg.solve(jm, dphi)
         return dx, float(dx[5])
