@@ -274,9 +274,10 @@ def _cold_start(ratio: float, offset_mm: float, cone_distance_mm: float
     toward the gear axis), which converges for 30°..60°.
     """
     gam0 = math.atan(ratio)
-    r20 = cone_distance_mm * math.sin(gam0)
-    eps0 = math.asin(offset_mm / r20)
-    return np.array([-cone_distance_mm * math.cos(gam0), r20 * math.cos(eps0), 0.1 * offset_mm])
+    gear_pitch_radius0 = cone_distance_mm * math.sin(gam0)
+    eps0 = math.asin(offset_mm / gear_pitch_radius0)
+    return np.array([-cone_distance_mm * math.cos(gam0), gear_pitch_radius0 * math.cos(eps0),
+                     0.1 * offset_mm])
 
 
 def _spiral_targets(pinion_spiral_angle: float) -> NDArray[np.float64]:

@@ -193,13 +193,13 @@ class ContactSystem:
         point1, normal1, _ = self.pinion(x[0], x[1], x[2], phi1, False)
         point2, normal2, _ = self.gear(x[3], x[4], x[5], False)
         f = self.meshing_only(x[0], x[1], x[2])
-        n1 = normal1
-        n2x, n2y, n2z = normal2
-        sn = math.sqrt(n2y * n2y + n2z * n2z)
+        nf1 = normal1
+        nf2x, nf2y, nf2z = normal2
+        sn = math.sqrt(nf2y * nf2y + nf2z * nf2z)
         out = np.empty(6)
         out[0:3] = point1 - point2
-        out[3] = (n1[1] * n2z - n1[2] * n2y) / sn
-        out[4] = (-sn * sn * n1[0] + n2x * (n1[1] * n2y + n1[2] * n2z)) / sn
+        out[3] = (nf1[1] * nf2z - nf1[2] * nf2y) / sn
+        out[4] = (-sn * sn * nf1[0] + nf2x * (nf1[1] * nf2y + nf1[2] * nf2z)) / sn
         out[5] = MESHING_SCALE * f
         return out
 
@@ -212,19 +212,19 @@ class ContactSystem:
         point2, normal2, d2 = self.gear(x[3], x[4], x[5], True)
         dr1, dn1, f, df = d1
         dr2, dn2 = d2
-        n1 = normal1
-        n2x, n2y, n2z = normal2
-        sn2 = n2y * n2y + n2z * n2z
+        nf1 = normal1
+        nf2x, nf2y, nf2z = normal2
+        sn2 = nf2y * nf2y + nf2z * nf2z
         sn = math.sqrt(sn2)
-        ea = np.array([0.0, n2z, -n2y]) / sn
-        eb = np.array([-sn2, n2x * n2y, n2x * n2z]) / sn
-        big_n = n1[1] * n2z - n1[2] * n2y
-        big_m = -sn2 * n1[0] + n2x * (n1[1] * n2y + n1[2] * n2z)
-        ds = np.array([0.0, n2y, n2z]) / sn
-        d4_dn2 = np.array([0.0, -n1[2], n1[1]]) / sn - big_n * ds / sn2
-        dm_dn2 = np.array([n1[1] * n2y + n1[2] * n2z,
-                           -2.0 * n2y * n1[0] + n2x * n1[1],
-                           -2.0 * n2z * n1[0] + n2x * n1[2]])
+        ea = np.array([0.0, nf2z, -nf2y]) / sn
+        eb = np.array([-sn2, nf2x * nf2y, nf2x * nf2z]) / sn
+        big_n = nf1[1] * nf2z - nf1[2] * nf2y
+        big_m = -sn2 * nf1[0] + nf2x * (nf1[1] * nf2y + nf1[2] * nf2z)
+        ds = np.array([0.0, nf2y, nf2z]) / sn
+        d4_dn2 = np.array([0.0, -nf1[2], nf1[1]]) / sn - big_n * ds / sn2
+        dm_dn2 = np.array([nf1[1] * nf2y + nf1[2] * nf2z,
+                           -2.0 * nf2y * nf1[0] + nf2x * nf1[1],
+                           -2.0 * nf2z * nf1[0] + nf2x * nf1[2]])
         d5_dn2 = dm_dn2 / sn - big_m * ds / sn2
         fvec = np.empty(6)
         fvec[0:3] = point1 - point2
