@@ -24,11 +24,11 @@ import exudyn as exu
 from hypoid_exu.design import load_preset
 from hypoid_exu.mbs import build_model
 from hypoid_exu.mbs.simulate import solver_settings
-from hypoid_exu.mesh.force_law import HarmonicTE
+from hypoid_exu.mesh.excitation import HarmonicTE
 
 
 def steps_per_second(design, connector: str, *, step: float, steps: int, repeats: int) -> float:
-    exc = HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,))
+    exc = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
     best = float("inf")
     for _ in range(repeats):
         model = build_model(design, excitation=exc, connector=connector, sensors=False)

@@ -28,12 +28,12 @@ def run(params: dict) -> dict:
     from hypoid_exu.design import load_preset
     from hypoid_exu.linear import build_linear_system, modal_analysis
     from hypoid_exu.mbs import build_model, linearize
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies=(100.0,), amplitudes=(1e-6,)),
+    model = build_model(design, excitation=HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,)),
                         connector=params.get("connector", "symbolic"), sensors=False)
     lin = linearize(model)
     rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)

@@ -23,7 +23,7 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
-from ..mesh.force_law import multisine_te, sampled_on_grid
+from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
 from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
 from .model import build_model, mesh_force_law
@@ -98,7 +98,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                     write_every=every, verbose=verbose)
     te = exc.value(resp.time)  # the exact multi-sine at the recorded times
     est = estimate_frf(resp.time, te, resp.mesh_force, segment_s=period,
-                       lines_hz=np.asarray(exc.frequencies))
+                       lines_hz=np.asarray(exc.frequencies_hz))
     ref = frequency_response(system, est.freq_hz, modal=modal).mesh_force_per_te
     peaks_hz = modal.frequencies_hz[np.array(CRITICAL_MODES) - 1]
     peaks_hz = peaks_hz[(peaks_hz >= band_hz[0]) & (peaks_hz <= band_hz[1])]

@@ -175,13 +175,13 @@ def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: A
         >>> import hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
         >>> h = mbs.CreateHypoidGearMesh(pinionNode=nP, gearNode=nG, meshVector=b,
         ...                             stiffness=6e8, damping=2.7e3,
-        ...                             excitation=HarmonicTE(frequencies=(800.,),
-        ...                                                   amplitudes=(1e-6,)))
+        ...                             excitation=HarmonicTE(frequencies_hz=(800.,),
+        ...                                                   amplitudes_m=(1e-6,)))
     """
     if excitation is None:
-        from ..mesh.force_law import UserTE
+        from ..mesh.excitation import UserTE
 
-        excitation = UserTE(function=lambda t, xp: 0.0 * t, max_frequency=1.0,
+        excitation = UserTE(function=lambda t, xp: 0.0 * t, max_frequency_hz=1.0,
                             rate_function=lambda t, xp: 0.0 * t, symbolic=True)
     return create_hypoid_gear_mesh(
         mbs, pinion_node=pinionNode, gear_node=gearNode, mesh_vector=meshVector,

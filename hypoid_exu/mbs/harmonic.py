@@ -18,7 +18,7 @@ from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
-from ..mesh.force_law import HarmonicTE
+from ..mesh.excitation import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
 from ..post.planning import (
     DEFAULT_MAX_STEPS,
@@ -97,7 +97,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     modal = modal_analysis(system)
     plan = plan_harmonic(system, freq_hz, step=step, duration=duration, step_tol=step_tol,
                          transient_tol=transient_tol, max_steps=max_steps, modal=modal)
-    exc = HarmonicTE(frequencies=(freq_hz,), amplitudes=(amplitude,))
+    exc = HarmonicTE(frequencies_hz=(freq_hz,), amplitudes_m=(amplitude,))
     model = build_model(design, excitation=exc, connector=connector)
     resp = simulate(model, step=plan.step, end_time=plan.duration_s,
                     record_from=plan.settle_s, verbose=verbose)

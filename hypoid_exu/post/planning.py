@@ -40,6 +40,7 @@ from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem
+from ..mesh.excitation import multisine_lines
 
 __all__ = ["HarmonicPlan", "BroadbandPlan", "plan_harmonic", "plan_broadband",
            "output_log_slope", "settling_time", "decay_settling_time", "discrete_decay_rate",
@@ -361,12 +362,12 @@ def plan_broadband(modal: ModalResult, band_hz: tuple[float, float], *,
     if not (isinstance(periods, int) and periods >= 1):
         raise DesignError(f"broadband run: {periods=}, expected a whole number >= 1")
     _check_max_steps(max_steps)
-    k_lo, k_hi = math.ceil(lo / resolution_hz), math.floor(hi / resolution_hz)
-    n_lines = k_hi - k_lo + 1
+    lines = multisine_lines(lo, hi, resolution_hz)  # the excitation's own line grid
+    n_lines = int(lines.size)
     if n_lines < 2:
         raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz holds < 2 lines at"
                           f" {resolution_hz:g} Hz")
-    f_top = k_hi * resolution_hz
+    f_top = float(lines[-1])
     h_max = 1.0 / (_MIN_STEPS_PER_PERIOD * f_top)
     r0 = modal.n_rigid
     w_r, z_r = modal.omega[r0:], modal.damping_ratio[r0:]

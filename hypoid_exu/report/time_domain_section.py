@@ -24,7 +24,7 @@ def time_domain_section(out_dir: Path) -> str:
     from ..linear import build_linear_system, modal_analysis
     from ..mbs import build_model, linearize
     from ..mbs.harmonic import run_harmonic_study
-    from ..mesh.force_law import HarmonicTE
+    from ..mesh.excitation import HarmonicTE
     from ..plotting.time_domain import plot_eigen_comparison
     from .time_domain_outputs import write_harmonic_outputs
 
@@ -33,7 +33,7 @@ def time_domain_section(out_dir: Path) -> str:
     design = load_preset(DEFAULT_PRESET)
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies=(100.0,), amplitudes=(1e-6,)),
+    model = build_model(design, excitation=HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,)),
                         sensors=False)
     f_exu = linearize(model).frequencies_hz
     rel = np.abs(f_exu[1:] / f_lin[1:] - 1.0)

@@ -16,10 +16,10 @@ from hypoid_exu.design import load_preset  # noqa: E402
 from hypoid_exu.errors import DesignError  # noqa: E402
 from hypoid_exu.linear import build_linear_system, modal_analysis  # noqa: E402
 from hypoid_exu.mbs import build_model, linearize  # noqa: E402
-from hypoid_exu.mesh.force_law import HarmonicTE  # noqa: E402
+from hypoid_exu.mesh.excitation import HarmonicTE  # noqa: E402
 
 REF = json.loads((Path(__file__).parents[1] / "data" / "exudyn_reference.json").read_text())
-EXC = HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,))
+EXC = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
 
 
 @pytest.fixture(scope="module")
@@ -94,7 +94,7 @@ def test_plugin_hook_and_handles(design):
 
 
 def test_sampled_te_needs_python(design):
-    from hypoid_exu.mesh.force_law import SampledTE
+    from hypoid_exu.mesh.excitation import SampledTE
 
     exc = SampledTE(time_step=1e-4, values=np.zeros(10))
     with pytest.raises(DesignError, match="no symbolic form"):

@@ -6,13 +6,8 @@ import numpy as np
 import pytest
 
 from hypoid_exu.errors import DesignError
-from hypoid_exu.mesh.force_law import (
-    HarmonicTE,
-    LinearMeshForceLaw,
-    SampledTE,
-    UserTE,
-    multisine_te,
-)
+from hypoid_exu.mesh.excitation import HarmonicTE, SampledTE, UserTE, multisine_te
+from hypoid_exu.mesh.force_law import LinearMeshForceLaw
 
 
 def test_invalid_inputs():
@@ -21,11 +16,11 @@ def test_invalid_inputs():
     with pytest.raises(DesignError, match="damping"):
         LinearMeshForceLaw(stiffness=1.0, damping=-1.0)
     with pytest.raises(DesignError, match="amplitudes"):
-        HarmonicTE(frequencies=(100.0,), amplitudes=(0.0,))
+        HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(0.0,))
     with pytest.raises(DesignError, match="frequencies"):
-        HarmonicTE(frequencies=(-1.0,), amplitudes=(1e-6,))
+        HarmonicTE(frequencies_hz=(-1.0,), amplitudes_m=(1e-6,))
     with pytest.raises(DesignError, match="lengths"):
-        HarmonicTE(frequencies=(1.0, 2.0, 3.0), amplitudes=(1e-6, 2e-6))
+        HarmonicTE(frequencies_hz=(1.0, 2.0, 3.0), amplitudes_m=(1e-6, 2e-6))
     with pytest.raises(DesignError):
         SampledTE(time_step=0.0, values=[0.0, 1.0])
     with pytest.raises(DesignError):
@@ -43,7 +38,8 @@ def test_force_law_split():
 
 
 def test_harmonic_value_rate_phasor():
-    exc = HarmonicTE(frequencies=(50.0, 120.0), amplitudes=(1e-6, 2e-6), phases=(0.3, 0.0))
+    exc = HarmonicTE(frequencies_hz=(50.0, 120.0), amplitudes_m=(1e-6, 2e-6),
+                     phases_rad=(0.3, 0.0))
     t = np.linspace(0, 0.1, 2001)
     x = exc.value(t)
     ref = 1e-6 * np.sin(2 * np.pi * 50 * t + 0.3) + 2e-6 * np.sin(2 * np.pi * 120 * t)
@@ -58,7 +54,7 @@ def test_harmonic_value_rate_phasor():
 
 def test_multisine_rms_and_grid():
     exc = multisine_te(50.0, 4000.0, resolution_hz=2.0, rms_m=1e-6)
-    assert exc.frequencies[0] == 50.0 and exc.frequencies[-1] == 4000.0
+    assert exc.frequencies_hz[0] == 50.0 and exc.frequencies_hz[-1] == 4000.0
     t = np.arange(0, 0.5, 1e-5)  # one period of the 2 Hz grid
     rms = np.sqrt(np.mean(exc.value(t) ** 2))
     assert rms == pytest.approx(1e-6, rel=1e-3)  # discretisation of the RMS integral
@@ -70,5 +66,5 @@ def test_sampled_and_user():
     assert s.rate(0.15) == pytest.approx(20.0)
     assert s.value(1.0) == 3.0 and s.rate(1.0) == 0.0
     assert not s.symbolic
-    u = UserTE(function=lambda t, xp: 1e-6 * xp.sin(10.0 * t), max_frequency=2.0)
+    u = UserTE(function=lambda t, xp: 1e-6 * xp.sin(10.0 * t), max_frequency_hz=2.0)
     assert u.rate(0.0) == pytest.approx(1e-5, rel=1e-6)  # central difference, step 1e-7 s

@@ -165,11 +165,11 @@ def test_newton_failure_is_reported_with_time(monkeypatch):
     from hypoid_exu.design import load_preset
     from hypoid_exu.errors import SimulationError
     from hypoid_exu.mbs import build_model
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
     sim = importlib.import_module("hypoid_exu.mbs.simulate")  # the module, not the function
     model = build_model(load_preset("cheng-lim-2001"),
-                        excitation=HarmonicTE(frequencies=(50.0,), amplitudes=(1e-6,)))
+                        excitation=HarmonicTE(frequencies_hz=(50.0,), amplitudes_m=(1e-6,)))
     assert sim.newton_absolute_tolerance(model) > 1e-8  # above the floor (≈1e-9 N)
     monkeypatch.setattr(sim, "newton_absolute_tolerance", lambda model: 1e-10)
     with pytest.raises(SimulationError, match=r"TE at 50 Hz: Exudyn time integration failed"
@@ -183,10 +183,10 @@ def test_builtin_connector_refused():
     from hypoid_exu.design import load_preset
     from hypoid_exu.errors import SimulationError
     from hypoid_exu.mbs import build_model, simulate
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
     model = build_model(load_preset("cheng-lim-2001"), connector="builtin",
-                        excitation=HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,)))
+                        excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
     with pytest.raises(SimulationError, match="speed reference"):
         simulate(model, step=1e-5, end_time=1e-3)
 
