@@ -24,7 +24,7 @@ PEAK_TOL = 0.03  # issue 3
 def run(params: dict) -> dict:
     """Pure: params {"band_hz": (lo, hi), "rms_um": 1, "resolution_hz": 1, "preset"}."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.broadband import run_broadband
+    from hypoid_exu.studies.broadband import run_broadband
 
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     res = run_broadband(design, tuple(params.get("band_hz", (50.0, 4000.0))),

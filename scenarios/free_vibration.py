@@ -33,7 +33,8 @@ def run(params: dict) -> dict:
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,)),
+    te = HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,))
+    model = build_model(design, excitation=te,
                         connector=params.get("connector", "symbolic"), sensors=False)
     lin = linearize(model)
     rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)

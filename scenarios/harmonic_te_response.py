@@ -32,7 +32,7 @@ PHASE_TOL_DEG = 2.0  # issue 3
 def run(params: dict) -> dict:
     """Pure: one harmonic run; params {"freq_hz", "amplitude_um"=1, "preset", "connector"}."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic
+    from hypoid_exu.studies.harmonic import run_harmonic
 
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     r = run_harmonic(design, float(params["freq_hz"]),

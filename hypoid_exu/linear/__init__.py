@@ -1,6 +1,6 @@
 """Stage 4a: the linear 14-DOF modal module (system matrices, modes, FRFs)."""
 
-from .modal import ModalResult, modal_analysis
+from .modal import ModalResult, critical_modes, modal_analysis
 from .system import DOF_LABELS, ENERGY_GROUPS, LinearSystem, build_linear_system
 
 __all__ = [
@@ -9,6 +9,7 @@ __all__ = [
     "LinearSystem",
     "ModalResult",
     "build_linear_system",
+    "critical_modes",
     "modal_analysis",
 ]
 

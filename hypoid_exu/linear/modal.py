@@ -13,8 +13,10 @@ from ..errors import ConvergenceError
 from .describe import describe_mode
 from .system import ENERGY_GROUPS, LinearSystem
 
-__all__ = ["ModalResult", "modal_analysis"]
+__all__ = ["ModalResult", "modal_analysis", "critical_modes", "N_CRITICAL"]
 
+#: size of the critical class of Table 4: the modes with the largest modal index T_r
+N_CRITICAL = 5
 _RIGID_REL = 1e-6  # ω_r below this fraction of ω_max counts as a rigid-body mode
 #: the supports hold every translation and tilt, so only the two torsional chains can be
 #: free: 1 rigid mode, or 2 when the normal has no torque arm about one axis
@@ -124,3 +126,22 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
         dof_labels=system.dof_labels,
         design_name=system.design_name,
     )
+
+
+def critical_modes(modal: ModalResult, count: int = N_CRITICAL) -> tuple[int, ...]:
+    """The critical modes: the ``count`` modes with the largest modal index T_r.
+
+    Parameters
+    ----------
+    modal : ModalResult
+        Result of :func:`modal_analysis`.
+    count : int
+        Number of modes.
+
+    Returns
+    -------
+    tuple of int
+        1-based mode numbers, ascending (2, 4, 8, 12, 14 for the paper's baseline).
+    """
+    order = np.argsort(modal.modal_index)[::-1][:count]
+    return tuple(sorted(int(i) + 1 for i in order))

@@ -16,7 +16,11 @@ from pathlib import Path
 
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
-from .paper import TABLE4
+from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
+from ..units import UM
+from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
+from .paper import TABLE4, has_paper_reference
+from .sweep_outputs import write_sweep_outputs
 from .tables import write_text_atomic
 
 __all__ = ["reproduce", "linear_section", "studies_section", "OPTIONAL_SECTIONS"]
@@ -40,9 +44,6 @@ def _table4_rows(name: str) -> list[str]:
 
 def linear_section(out: Path) -> str:
     """Table 4, Fig. 5 energies and Figs 4, 6-8 of the linear module."""
-    from ..cli.frf import frequency_grid, write_frf_outputs
-    from ..cli.modes import write_modes_outputs
-
     lines = ["## Linear 14-DOF modal module (Table 4, Figs 4-8)", ""]
     head = ("| mode | paper f [Hz] | ours f [Hz] | error | paper T_r | ours T_r |"
             " paper description | ours |")
@@ -68,9 +69,12 @@ def linear_section(out: Path) -> str:
         e = m.strain_energy[r - 1]
         lines.append(f"| {r} | {m.frequencies_hz[r - 1]:.1f} | "
                      + " | ".join(f"{x:.3f}" for x in e) + " |")
-    modes = write_modes_outputs(design, out)
-    summary = write_frf_outputs(design, frequency_grid(20.0, 4000.0, 3981), out)
-    lines += ["", f"Critical modes drawn (largest T_r): {modes}.", "",
+    with_paper = has_paper_reference(design)
+    shapes = mode_shape_study(design)
+    write_modes_outputs(shapes, out, with_paper=with_paper)
+    frf = frf_study(design, frequency_grid(20.0, 4000.0, 3981))
+    write_frf_outputs(frf, out, with_paper=with_paper)
+    lines += ["", f"Critical modes drawn (largest T_r): {list(shapes.modes)}.", "",
               "![Fig. 4 mode shapes](fig4_mode_shapes.png)", "",
               "![Fig. 5 strain energy](fig5_strain_energy.png)", "",
               "### Figs 6-8 — transfer functions (R-scaled, normalised to K_m)", "",
@@ -78,26 +82,23 @@ def linear_section(out: Path) -> str:
               " gives no damping value, so peak heights are ours, peak frequencies are the"
               " model's.", "",
               "| F_δ peak [Hz] | |F_δ| per µm TE [N] |", "|---|---|"]
-    lines += [f"| {f:.1f} | {a:.1f} |" for f, a in zip(summary["mesh_force_peaks_hz"],
-                                                      summary["mesh_force_peaks_N_per_um"],
-                                                      strict=True)]
+    lines += [f"| {f:.1f} | {a * UM:.1f} |" for f, a in zip(frf.mesh_force_peaks_hz,
+                                                           frf.mesh_force_peaks_per_te,
+                                                           strict=True)]
     lines += [""] + [f"![{k}]({k}.png)" for k in (
         "fig6_G1_per_torsional_te", "fig7a_R11_x", "fig7b_R11_y", "fig7c_R11_z",
-        "fig8a_R11_wx", "fig8b_R11_wy", "fig8c_R11_wz", "mesh_force_per_um_te",
+        "fig8a_R11_wx", "fig8b_R11_wy", "fig8c_R11_wz", MESH_FORCE_FILE,
         "pinion_axial_bearing_force")] + [""]
     return "\n".join(lines)
 
 
 def studies_section(out: Path) -> str:
     """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
-    from ..cli.frf import frequency_grid
-    from ..cli.study import run_study, write_sweep_outputs
-
     design = load_preset("cheng-lim-2001")
     freq = frequency_grid(20.0, 4000.0, 3981)
     lines = ["## Parametric studies (Figs 9-13)", ""]
-    for which, title in (("spiral-angle", "Pinion spiral angle β₁ (Figs 9-12)"),
-                         ("drive-coast", "Drive vs coast (Fig. 13)")):
+    for which, title in (("spiral_angle", "Pinion spiral angle β₁ (Figs 9-12)"),
+                         ("drive_coast", "Drive vs coast (Fig. 13)")):
         result = run_study(design, which, freq)
         files = write_sweep_outputs(result, out)
         lines += [f"### {title}", "", result.note + ".", "",
@@ -107,7 +108,7 @@ def studies_section(out: Path) -> str:
             lines.append(f"| {c.label} | {', '.join(map(str, c.critical_modes))} | "
                          + " / ".join(f"{f:.1f}" for f in c.critical_freq_hz) + " | "
                          + " / ".join(f"{t:.3f}" for t in c.critical_modal_index)
-                         + f" | {abs(c.mesh_force_per_um).max():.0f} |")
+                         + f" | {abs(c.mesh_force_per_te * UM).max():.0f} |")
         lines += [""] + [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
     lines += ["The paper reports the critical modes lowered by about 10 % per 5° of β₁ and,"
               " for drive, a higher F_δ peak at the highest resonance but lower peaks at the"

@@ -23,9 +23,9 @@ def time_domain_section(out_dir: Path) -> str:
     from ..design import DEFAULT_PRESET, load_preset
     from ..linear import build_linear_system, modal_analysis
     from ..mbs import build_model, linearize
-    from ..mbs.harmonic import run_harmonic_study
     from ..mesh.excitation import HarmonicTE
     from ..plotting.time_domain import plot_eigen_comparison
+    from ..studies.harmonic import run_harmonic_study
     from .time_domain_outputs import write_harmonic_outputs
 
     out_dir = Path(out_dir)
@@ -33,8 +33,8 @@ def time_domain_section(out_dir: Path) -> str:
     design = load_preset(DEFAULT_PRESET)
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,)),
-                        sensors=False)
+    te = HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,))
+    model = build_model(design, excitation=te, sensors=False)
     f_exu = linearize(model).frequencies_hz
     rel = np.abs(f_exu[1:] / f_lin[1:] - 1.0)
     plot_eigen_comparison(linear_hz=f_lin, exudyn_hz=f_exu,

@@ -1,7 +1,33 @@
-"""Studies built on the stages: the paper's FRF figure sets, parameter sweeps."""
+"""Studies built on the stages: the paper's FRF figure sets, mode shapes, parameter sweeps,
+and the time-domain checks of the Exudyn model against the linear module.
 
-from .frf_figures import FIGURE_SETS, FigureCurves, paper_frf_curves
-from .sweeps import SweepCase, SweepResult, drive_coast_study, spiral_angle_study
+The time-domain studies import exudyn and are therefore not imported here: use
+:mod:`hypoid_exu.studies.harmonic` (``run_harmonic``, ``run_harmonic_study``) and
+:mod:`hypoid_exu.studies.broadband` (``run_broadband``).
+"""
 
-__all__ = ["FIGURE_SETS", "FigureCurves", "SweepCase", "SweepResult", "drive_coast_study",
-           "paper_frf_curves", "spiral_angle_study"]
+from .frf_figures import (
+    FIGURE_SETS,
+    MAX_POINTS,
+    MESH_FORCE_SET,
+    FigureCurves,
+    FRFStudy,
+    frequency_grid,
+    frf_study,
+    paper_frf_curves,
+)
+from .mode_shapes import ModeShapeStudy, mode_shape_study
+from .sweeps import (
+    DEFAULT_ANGLES_DEG,
+    STUDIES,
+    SweepCase,
+    SweepResult,
+    drive_coast_study,
+    run_study,
+    spiral_angle_study,
+)
+
+__all__ = ["DEFAULT_ANGLES_DEG", "FIGURE_SETS", "MAX_POINTS", "MESH_FORCE_SET", "STUDIES",
+           "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase", "SweepResult",
+           "drive_coast_study", "frequency_grid", "frf_study", "mode_shape_study",
+           "paper_frf_curves", "run_study", "spiral_angle_study"]

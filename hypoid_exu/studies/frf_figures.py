@@ -1,23 +1,58 @@
 """The transfer-function sets of the paper's Figs 6-8 plus F_δ and the pinion axial
-bearing force, as labelled complex curves ready to tabulate or plot.
+bearing force, as labelled complex curves ready to tabulate or plot, and their peaks.
 
 Normalisation as in the paper: R-scaled coordinates (eq. 19), G and G_b divided by K_m
-(dimensionless), R dimensionless; F_δ and the bearing force per µm of TE [N/µm].
+(dimensionless), R dimensionless; F_δ and the bearing force per unit TE [N/m] (the
+report shows them per µm).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
+from ..errors import DesignError
 from ..linear.frf import frequency_response, transfer_matrices
 from ..linear.modal import modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
+from ..units import UM
 
-__all__ = ["FigureCurves", "FIGURE_SETS", "paper_frf_curves"]
+__all__ = ["FigureCurves", "FIGURE_SETS", "MESH_FORCE_SET", "MAX_POINTS", "FRFStudy",
+           "frequency_grid", "frf_study", "paper_frf_curves"]
+
+MAX_POINTS = 50_000  #: frequencies per grid; ~30 kB of working memory each
+#: key of the figure set with F_δ and the pinion axial bearing force per unit TE [N/m]
+MESH_FORCE_SET = "mesh_force_per_te"
+#: label of the pinion axial bearing force curve in :data:`MESH_FORCE_SET`
+AXIAL_BEARING_CURVE = "pinion axial bearing force F_b,y1"
+
+
+def frequency_grid(fmin: float, fmax: float, points: int) -> NDArray[np.float64]:
+    """A validated linear frequency grid.
+
+    Parameters
+    ----------
+    fmin, fmax : float
+        First and last frequency [Hz], 0 < fmin < fmax.
+    points : int
+        Number of frequencies, 2 to :data:`MAX_POINTS`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``points`` frequencies [Hz].
+    """
+    if not (math.isfinite(fmin) and math.isfinite(fmax) and 0 < fmin < fmax):
+        raise DesignError(f"fmin={fmin} fmax={fmax}: expected 0 < fmin < fmax [Hz]")
+    if not 2 <= points <= MAX_POINTS:
+        raise DesignError(f"points={points}: expected 2 to {MAX_POINTS} (memory grows as"
+                          " 14x14 complex matrices per frequency)")
+    return np.linspace(fmin, fmax, points)
 
 #: figure key -> (title, y label, [(matrix, body, out, in, source)])
 FIGURE_SETS: dict[str, tuple[str, str, list[tuple[str, int, str, str, int]]]] = {
@@ -49,7 +84,19 @@ FIGURE_SETS: dict[str, tuple[str, str, list[tuple[str, int, str, str, int]]]] = 
 
 @dataclass(frozen=True, kw_only=True)
 class FigureCurves:
-    """Labelled complex curves of one figure over ``freq_hz``."""
+    """Labelled complex curves of one figure.
+
+    Parameters
+    ----------
+    key : str
+        Figure key (file stem of its table and picture).
+    title, ylabel : str
+        Figure title and y-axis label.
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    curves : dict of str to numpy.ndarray
+        Complex curves over ``freq_hz``; [-] for G/K_m and R, [N/m] for forces per TE.
+    """
 
     key: str
     title: str
@@ -66,23 +113,45 @@ def _label(name: str, body: int, out: str, inp: str, source: int) -> str:
 
 def paper_frf_curves(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
                      system: LinearSystem | None = None) -> dict[str, FigureCurves]:
-    """All figure sets of :data:`FIGURE_SETS` plus ``mesh_force_per_um_te`` [N/µm].
+    """All figure sets of :data:`FIGURE_SETS` plus :data:`MESH_FORCE_SET` [N/m].
 
     The G and R sets are in the paper's R-scaled coordinates when the design allows it;
     when a rotational radius is ~0 (e.g. a spiral-bevel mesh point in an axis plane) they
     are given in physical coordinates and the titles say so.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    freq_hz : array_like
+        Frequencies [Hz].
+    system : LinearSystem, optional
+        The design's linear system (either coordinates), if already built.
+
+    Returns
+    -------
+    dict of str to FigureCurves
+        Keyed by figure (:data:`FIGURE_SETS` keys and :data:`MESH_FORCE_SET`).
     """
-    system = system if system is not None else build_linear_system(design)
-    system = system.physical()
+    return _figure_sets(design, freq_hz, system=system)[0]
+
+
+def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
+                 system: LinearSystem | None = None
+                 ) -> tuple[dict[str, FigureCurves], Any]:
+    """The figure sets and the modal result of the physical system."""
+    phys = (system if system is not None else build_linear_system(design)).physical()
+    phys_modal = modal_analysis(phys)
     coords = "R-scaled"
-    if system.can_scale:
-        system = system.scaled()
+    if phys.can_scale:
+        shown = phys.scaled()
     else:
+        shown = phys
         coords = "physical coordinates (a rotational radius is 0, no R-scaling)"
-    modal = modal_analysis(system)
-    frf = frequency_response(system, freq_hz, modal=modal)
-    tm = transfer_matrices(system, freq_hz, h=frf.compliance)
-    km = system.mesh_stiffness
+    modal = modal_analysis(shown) if shown is not phys else phys_modal
+    frf = frequency_response(shown, freq_hz, modal=modal)
+    tm = transfer_matrices(shown, freq_hz, h=frf.compliance)
+    km = shown.mesh_stiffness
     out: dict[str, FigureCurves] = {}
     for key, (title, ylabel, comps) in FIGURE_SETS.items():
         curves = {}
@@ -91,13 +160,98 @@ def paper_frf_curves(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
             curves[_label(*comp)] = y / km if comp[0] in ("g", "gb") else y
         out[key] = FigureCurves(key=key, title=f"{title} [{coords}]", ylabel=ylabel,
                                 freq_hz=tm.freq_hz, curves=curves)
-    phys = frequency_response(system.physical(), freq_hz, modal=modal_analysis(system.physical()))
-    out["mesh_force_per_um_te"] = FigureCurves(
-        key="mesh_force_per_um_te",
-        title="Dynamic mesh force along the line of action per µm TE (eq. 31)",
-        ylabel="|F_delta| per µm TE [N]",
+    # forces per unit TE do not depend on the coordinates; the bearing force row of the
+    # physical system is a force [N/m of TE]
+    bearing = frequency_response(phys, freq_hz, modal=phys_modal).bearing_force_per_te[2]
+    out[MESH_FORCE_SET] = FigureCurves(
+        key=MESH_FORCE_SET,
+        title="Dynamic mesh force along the line of action per unit TE (eq. 31)",
+        ylabel="|F_delta| / TE [N/m]",
         freq_hz=frf.freq_hz,
-        curves={"F_delta": frf.mesh_force_per_te * 1e-6,
-                "pinion axial bearing force F_b,y1": phys.bearing_force_per_te[2] * 1e-6},
+        curves={"F_delta": frf.mesh_force_per_te, AXIAL_BEARING_CURVE: bearing},
     )
-    return out
+    return out, phys_modal
+
+
+def _local_maxima(y: NDArray[np.float64]) -> NDArray[np.intp]:
+    from scipy.signal import find_peaks  # type: ignore[import-untyped]
+
+    return np.asarray(find_peaks(y)[0], dtype=np.intp)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FRFStudy:
+    """The figure sets of Figs 6-8 and the resonance peaks of F_δ and F_b,y1.
+
+    Parameters
+    ----------
+    design_name : str
+        Name of the design.
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    sets : dict of str to FigureCurves
+        As :func:`paper_frf_curves`.
+    natural_frequencies_hz : numpy.ndarray
+        Natural frequencies of the design [Hz] (rigid mode first).
+    mesh_force_peaks_hz : numpy.ndarray
+        Frequencies of the local maxima of |F_δ/ε| [Hz].
+    mesh_force_peaks_per_te : numpy.ndarray
+        |F_δ/ε| at those maxima [N/m].
+    pinion_axial_bearing_force_peaks_hz : numpy.ndarray
+        Frequencies of the local maxima of |F_b,y1/ε| [Hz].
+    pinion_axial_bearing_force_peaks_per_te : numpy.ndarray
+        |F_b,y1/ε| at those maxima [N/m].
+    """
+
+    design_name: str
+    freq_hz: NDArray[np.float64]
+    sets: dict[str, FigureCurves]
+    natural_frequencies_hz: NDArray[np.float64]
+    mesh_force_peaks_hz: NDArray[np.float64]
+    mesh_force_peaks_per_te: NDArray[np.float64]
+    pinion_axial_bearing_force_peaks_hz: NDArray[np.float64]
+    pinion_axial_bearing_force_peaks_per_te: NDArray[np.float64]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``frf --json`` summary; forces per µm TE, as the paper plots them [N/µm]."""
+        return {
+            "design": self.design_name,
+            "mesh_force_peaks_hz": [float(f) for f in self.mesh_force_peaks_hz],
+            "mesh_force_peaks_N_per_um": [float(a * UM) for a in self.mesh_force_peaks_per_te],
+            "pinion_axial_bearing_force_peaks_hz": [
+                float(f) for f in self.pinion_axial_bearing_force_peaks_hz],
+            "pinion_axial_bearing_force_peaks_N_per_um": [
+                float(a * UM) for a in self.pinion_axial_bearing_force_peaks_per_te],
+            "natural_frequencies_hz": [float(f) for f in self.natural_frequencies_hz],
+        }
+
+
+def frf_study(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
+              simple_mesh: bool = False) -> FRFStudy:
+    """Figure sets of Figs 6-8, F_δ and F_b,y1 per unit TE, and their peaks.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    freq_hz : array_like
+        Frequencies [Hz] (e.g. :func:`frequency_grid`).
+    simple_mesh : bool
+        Use the earlier simple mesh model's normal (0, 0, ∓1) at the same point.
+
+    Returns
+    -------
+    FRFStudy
+    """
+    freq = np.asarray(freq_hz, dtype=float)
+    system = build_linear_system(design, simple_mesh=simple_mesh)
+    sets, modal = _figure_sets(design, freq, system=system)
+    curves = sets[MESH_FORCE_SET].curves
+    fd = np.abs(curves["F_delta"])
+    fb = np.abs(curves[AXIAL_BEARING_CURVE])
+    peaks, peaks_b = _local_maxima(fd), _local_maxima(fb)
+    return FRFStudy(design_name=design.name, freq_hz=freq, sets=sets,
+                    natural_frequencies_hz=modal.frequencies_hz,
+                    mesh_force_peaks_hz=freq[peaks], mesh_force_peaks_per_te=fd[peaks],
+                    pinion_axial_bearing_force_peaks_hz=freq[peaks_b],
+                    pinion_axial_bearing_force_peaks_per_te=fb[peaks_b])

@@ -12,7 +12,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,41 +22,77 @@ from numpy.typing import NDArray
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from ..linear.frf import frequency_response, transfer_matrices
-from ..linear.modal import modal_analysis
+from ..linear.modal import critical_modes, modal_analysis
 from ..linear.system import build_linear_system
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, mirrored_coast_normal
+from ..units import UM
 
-__all__ = ["SweepCase", "SweepResult", "spiral_angle_study", "drive_coast_study"]
+__all__ = ["SweepCase", "SweepResult", "spiral_angle_study", "drive_coast_study",
+           "STUDIES", "run_study", "DEFAULT_ANGLES_DEG"]
 
-_N_CRITICAL = 5  # the critical class of Table 4: the five modes with the largest T_r
+#: pinion mean spiral angles of Figs 9-12 [deg]
+DEFAULT_ANGLES_DEG = (41.0, 46.0, 51.0)
 
 
 @dataclass(frozen=True, kw_only=True)
 class SweepCase:
-    """One run of a study: its mesh, critical modes and the curves of Figs 9-13."""
+    """One run of a study: its mesh, critical modes and the curves of Figs 9-13.
+
+    Parameters
+    ----------
+    label : str
+        Name of the case.
+    mesh_point : MeshPoint
+        Mesh point [m] and unit normal in S_f.
+    critical_modes : tuple of int
+        1-based mode numbers of the critical class, ascending.
+    critical_freq_hz : numpy.ndarray
+        Their natural frequencies [Hz].
+    critical_modal_index : numpy.ndarray
+        Their modal indices T_r [-].
+    mesh_force_per_te : numpy.ndarray
+        F_δ/ε over the study's frequencies [N/m] (Figs 9, 13).
+    pinion_axial_bearing_force_per_te : numpy.ndarray
+        Pinion axial bearing force F_b,y1/ε [N/m] (Fig. 10).
+    g1_x_wy, g1_y_wy : numpy.ndarray
+        G(1)_{x-wy}/K_m and G(1)_{y-wy}/K_m [-], R-scaled if possible (Figs 11, 12; C25).
+    """
 
     label: str
-    mesh_point: MeshPoint  # S_f [m], unit normal
-    critical_modes: tuple[int, ...]  # 1-based mode numbers, ascending
+    mesh_point: MeshPoint
+    critical_modes: tuple[int, ...]
     critical_freq_hz: NDArray[np.float64]
     critical_modal_index: NDArray[np.float64]
-    mesh_force_per_um: NDArray[np.complex128]  # F_δ per µm TE [N] (Figs 9, 13)
-    pinion_axial_bearing_force_per_um: NDArray[np.complex128]  # [N] per µm TE (Fig. 10)
-    g1_x_wy: NDArray[np.complex128]  # G(1)_{x-wy}/K_m, R-scaled if possible (Fig. 11)
-    g1_y_wy: NDArray[np.complex128]  # G(1)_{y-wy}/K_m, R-scaled if possible (Fig. 12, C25)
+    mesh_force_per_te: NDArray[np.complex128]
+    pinion_axial_bearing_force_per_te: NDArray[np.complex128]
+    g1_x_wy: NDArray[np.complex128]
+    g1_y_wy: NDArray[np.complex128]
 
 
 @dataclass(frozen=True, kw_only=True)
 class SweepResult:
-    """A study: the cases over a common frequency grid, and what was approximated."""
+    """A study: the cases over a common frequency grid, and what was approximated.
+
+    Parameters
+    ----------
+    name : str
+        "spiral_angle" or "drive_coast".
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    cases : tuple of SweepCase
+        The runs.
+    note : str
+        What was approximated (shown with every output).
+    """
 
     name: str
     freq_hz: NDArray[np.float64]
     cases: tuple[SweepCase, ...]
     note: str
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
+        """The ``study --json`` object; the F_δ peak per µm TE, as the paper plots it."""
         return {
             "study": self.name,
             "note": self.note,
@@ -65,7 +103,7 @@ class SweepResult:
                 "critical_modes": list(c.critical_modes),
                 "critical_freq_hz": c.critical_freq_hz.tolist(),
                 "critical_modal_index": c.critical_modal_index.tolist(),
-                "mesh_force_peak_N_per_um": float(np.abs(c.mesh_force_per_um).max()),
+                "mesh_force_peak_N_per_um": float(np.abs(c.mesh_force_per_te * UM).max()),
             } for c in self.cases],
         }
 
@@ -76,27 +114,42 @@ def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
     if scaled.can_scale:
         scaled = scaled.scaled()  # G/K_m as in the paper; F_δ and F_b do not depend on it
     modal = modal_analysis(scaled)
-    order = np.sort(np.argsort(modal.modal_index)[::-1][:_N_CRITICAL])
+    modes = critical_modes(modal)
+    order = np.array(modes) - 1
     frf = frequency_response(scaled, freq_hz, modal=modal)
     tm = transfer_matrices(scaled, freq_hz, h=frf.compliance)
     km = scaled.mesh_stiffness
     return SweepCase(
         label=label,
         mesh_point=mesh_point,
-        critical_modes=tuple(int(i) + 1 for i in order),
+        critical_modes=modes,
         critical_freq_hz=modal.frequencies_hz[order],
         critical_modal_index=modal.modal_index[order],
-        mesh_force_per_um=frf.mesh_force_per_te * 1e-6,
+        mesh_force_per_te=frf.mesh_force_per_te,
         # translations are not scaled, so the y1 row is a force [N] per metre of TE
-        pinion_axial_bearing_force_per_um=frf.bearing_force_per_te[2] * 1e-6,
+        pinion_axial_bearing_force_per_te=frf.bearing_force_per_te[2],
         g1_x_wy=tm.component("g", 1, "x", "wy") / km,
         g1_y_wy=tm.component("g", 1, "y", "wy") / km,
     )
 
 
-def spiral_angle_study(design: GearSetDesign, freq_hz, *,
-                       angles_deg=(41.0, 46.0, 51.0)) -> SweepResult:
-    """Figs 9-12: the pitch-cone mesh at each pinion mean spiral angle β₁ [deg]."""
+def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
+                       angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG) -> SweepResult:
+    """Figs 9-12: the pitch-cone mesh at each pinion mean spiral angle β₁.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (blank data for the pitch cone).
+    freq_hz : array_like
+        Frequencies [Hz].
+    angles_deg : sequence of float
+        Pinion mean spiral angles β₁ [deg], in (0, 90).
+
+    Returns
+    -------
+    SweepResult
+    """
     from ..geometry.pitch_cone import pitch_cone_from_design
     from ..units import DEG
 
@@ -113,8 +166,20 @@ def spiral_angle_study(design: GearSetDesign, freq_hz, *,
                             " cone distance and cutter radius fixed")
 
 
-def drive_coast_study(design: GearSetDesign, freq_hz) -> SweepResult:
-    """Fig. 13: the drive mesh of the design and its coast counterpart."""
+def drive_coast_study(design: GearSetDesign, freq_hz: Any) -> SweepResult:
+    """Fig. 13: the drive mesh of the design and its coast counterpart.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    freq_hz : array_like
+        Frequencies [Hz].
+
+    Returns
+    -------
+    SweepResult
+    """
     freq = np.asarray(freq_hz, dtype=float)
     if design.mesh.source == "pitch_cone":
         drive = resolve_mesh_point(replace(design, mesh=replace(design.mesh, side="drive")))
@@ -135,3 +200,36 @@ def drive_coast_study(design: GearSetDesign, freq_hz) -> SweepResult:
                     " pitch plane at the same point (A9)")
     cases = (_case(design, "drive", drive, freq), _case(design, "coast", coast, freq))
     return SweepResult(name="drive_coast", freq_hz=freq, cases=cases, note=note)
+
+
+#: the studies by name (:attr:`SweepResult.name`)
+STUDIES: dict[str, Callable[..., SweepResult]] = {
+    "spiral_angle": spiral_angle_study,
+    "drive_coast": drive_coast_study,
+}
+
+
+def run_study(design: GearSetDesign, name: str, freq_hz: Any, *,
+              angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG) -> SweepResult:
+    """Run the study ``name`` of :data:`STUDIES` on ``design``.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    name : str
+        "spiral_angle" (Figs 9-12) or "drive_coast" (Fig. 13).
+    freq_hz : array_like
+        Frequencies [Hz].
+    angles_deg : sequence of float
+        Pinion mean spiral angles [deg] of the spiral-angle study.
+
+    Returns
+    -------
+    SweepResult
+    """
+    if name not in STUDIES:
+        raise DesignError(f"study={name!r}: expected one of {', '.join(STUDIES)}")
+    if name == "spiral_angle":
+        return spiral_angle_study(design, freq_hz, angles_deg=angles_deg)
+    return drive_coast_study(design, freq_hz)

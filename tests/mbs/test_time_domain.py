@@ -75,8 +75,8 @@ def test_bad_input_clear_message(argv, message, capsys, monkeypatch):
 
 
 def _forbid_integration(monkeypatch):
-    import hypoid_exu.mbs.broadband as bb
-    import hypoid_exu.mbs.harmonic as hm
+    import hypoid_exu.studies.broadband as bb
+    import hypoid_exu.studies.harmonic as hm
 
     def refuse(*args, **kwargs):
         raise AssertionError("the run was started (model built / signal generated)")
@@ -99,9 +99,9 @@ def test_outputs_all_or_nothing(tmp_path, monkeypatch):
     """A failure while writing (here: the second figure) leaves no partial file set."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.linear import build_linear_system
-    from hypoid_exu.mbs.harmonic import run_harmonic_study
     from hypoid_exu.plotting import time_domain
     from hypoid_exu.report.time_domain_outputs import write_harmonic_outputs
+    from hypoid_exu.studies.harmonic import run_harmonic_study
 
     design = load_preset("cheng-lim-2001")
     study = run_harmonic_study(design, [50.0, 100.0], amplitude=1e-6)
@@ -126,7 +126,7 @@ def test_low_frequency_matches_frf(freq):
     unresolved by the step never settled).  |F_δ| within 1 % / 2° of the linear FRF
     (acceptance of issue 3; measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic
+    from hypoid_exu.studies.harmonic import run_harmonic
 
     run = run_harmonic(load_preset("cheng-lim-2001"), freq, amplitude=1e-6)
     c = run.comparison.mesh_force
@@ -142,7 +142,7 @@ def test_quasi_static_frequency():
     """0.01 Hz: the TE is taken up by the rigid driveline rotation, |F_δ| = 5.9e-8 N per
     µm; still within 1 % (measured 1.3e-5), the residual is round-off (measured 0.9 %)."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic
+    from hypoid_exu.studies.harmonic import run_harmonic
 
     c = run_harmonic(load_preset("cheng-lim-2001"), 0.01, amplitude=1e-6).comparison
     assert abs(c.mesh_force.relative_error) < 0.01 and abs(c.mesh_force.phase_error_deg) < 2
@@ -207,7 +207,7 @@ def test_modal_damping_design_refused(tmp_path, capsys):
 def test_harmonic_critical_and_between_frequencies():
     """Issue 3 acceptance at the five critical modes and five frequencies between them."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic_study
+    from hypoid_exu.studies.harmonic import run_harmonic_study
 
     freqs = REF["critical_frequencies_hz"]["values"] + REF["between_peak_frequencies_hz"]["values"]
     study = run_harmonic_study(load_preset("cheng-lim-2001"), freqs, amplitude=1e-6)
@@ -226,7 +226,7 @@ def test_harmonic_critical_and_between_frequencies():
 def test_broadband_estimate_at_peaks():
     """Issue 3 acceptance: H1 within 3 % of the modal FRF at the five resonance peaks."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.broadband import run_broadband
+    from hypoid_exu.studies.broadband import run_broadband
 
     res = run_broadband(load_preset("cheng-lim-2001"), (50.0, 4000.0))
     assert len(res.peaks) == 5

@@ -41,7 +41,7 @@ def test_drive_coast_labelled_approximation(baseline, linear_ref):
     assert np.allclose(coast.critical_freq_hz[-3:], [711.0, 1618.0, 2850.7], rtol=2e-3)
     # paper Fig. 13: drive higher at the highest resonance
     hi = FREQ > 2500
-    assert np.abs(drive.mesh_force_per_um[hi]).max() > np.abs(coast.mesh_force_per_um[hi]).max()
+    assert np.abs(drive.mesh_force_per_te[hi]).max() > np.abs(coast.mesh_force_per_te[hi]).max()
 
 
 def test_bad_angle(baseline):

@@ -4,10 +4,9 @@ The multi-sine (Schroeder phases, equal lines on a grid of ``resolution_hz``) is
 periodic with T = 1/resolution.  The run waits until every elastic mode has decayed by
 ``transient_tol`` (ln(1/tol)/min σ̃_r at the trapezoidal rule's decay rates for the
 step, rounded up to whole periods; :func:`hypoid_exu.post.planning.plan_broadband`), then
-records
-``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
+records ``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
 segments) estimates F_δ/ε, which is compared with the linear module's modal FRF at the
-lines nearest the resonance peaks.
+lines nearest the resonance peaks.  Imports exudyn (through :mod:`hypoid_exu.mbs`).
 """
 
 from __future__ import annotations
@@ -23,13 +22,13 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
+from ..mbs.model import build_model, mesh_force_law
+from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
 from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
-from .model import build_model, mesh_force_law
-from .simulate import TimeResponse, simulate
 
-__all__ = ["BroadbandRun", "run_broadband", "parse_band", "CRITICAL_MODES"]
+__all__ = ["BroadbandRun", "run_broadband", "CRITICAL_MODES"]
 
 #: the five critical modes of Table 4 (1-based mode numbers)
 CRITICAL_MODES = (2, 4, 8, 12, 14)
@@ -56,18 +55,6 @@ class BroadbandRun:
                 "max_peak_relative_error": self.max_peak_error(),
                 "steps": self.response.steps, "step_s": self.response.step,
                 "wall_s": self.response.wall_s, "connector": self.response.connector}
-
-
-def parse_band(text: str) -> tuple[float, float]:
-    """``"50:4000"`` -> (50.0, 4000.0) [Hz]."""
-    try:
-        lo, hi = (float(x) for x in text.split(":"))
-    except ValueError:
-        raise DesignError(f"--te-broadband {text!r}: expected FMIN:FMAX in Hz,"
-                          " e.g. 50:4000") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise DesignError(f"--te-broadband {text!r}: expected 0 < FMIN < FMAX [Hz]")
-    return lo, hi
 
 
 def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,

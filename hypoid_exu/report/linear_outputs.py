@@ -1,0 +1,102 @@
+"""Files of the linear module's figures: FRF sets (Figs 6-8, F_δ, bearing force) and
+mode shapes / strain energy (Figs 4, 5) as CSV tables and PNG pictures.
+
+The numbers come from :mod:`hypoid_exu.studies`; this module only writes them.  Forces
+per unit TE are shown per µm of TE, as the paper plots them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..studies.frf_figures import MESH_FORCE_SET, FigureCurves, FRFStudy
+from ..studies.mode_shapes import ModeShapeStudy
+from ..units import UM
+from .paper import TABLE4
+from .tables import curves_to_columns, write_csv
+
+__all__ = ["write_frf_outputs", "write_modes_outputs", "MESH_FORCE_FILE"]
+
+#: file stem of the F_δ / bearing-force set, shown per µm TE
+MESH_FORCE_FILE = "mesh_force_per_um_te"
+
+
+def _per_um(fc: FigureCurves) -> FigureCurves:
+    """The F_δ / bearing-force set per µm of TE [N/µm] instead of per metre [N/m]."""
+    return FigureCurves(
+        key=MESH_FORCE_FILE,
+        title="Dynamic mesh force along the line of action per µm TE (eq. 31)",
+        ylabel="|F_delta| per µm TE [N]", freq_hz=fc.freq_hz,
+        curves={label: y * UM for label, y in fc.curves.items()})
+
+
+def write_frf_outputs(study: FRFStudy, out: Path, *, with_paper: bool = False,
+                      plots: bool = True) -> list[str]:
+    """One CSV (|y| and phase per curve) and PNG per figure set of ``study``.
+
+    Parameters
+    ----------
+    study : FRFStudy
+        Result of :func:`hypoid_exu.studies.frf_study`.
+    out : Path
+        Output folder (exists).
+    with_paper : bool
+        Mark the paper's Table 4 frequencies in the figures.
+    plots : bool
+        Write the PNG files too.
+
+    Returns
+    -------
+    list of str
+        The written file names, in order.
+    """
+    out = Path(out)
+    markers = [TABLE4[r][1] for r in TABLE4] if with_paper else []
+    files = []
+    for key, fc in study.sets.items():
+        if key == MESH_FORCE_SET:
+            fc = _per_um(fc)
+        write_csv(out / f"{fc.key}.csv", curves_to_columns(fc.freq_hz, fc.curves))
+        files.append(f"{fc.key}.csv")
+        if plots:
+            from ..plotting.linear import plot_frf_curves
+
+            plot_frf_curves(fc.freq_hz, fc.curves, title=f"{study.design_name}: {fc.title}",
+                            ylabel=fc.ylabel, path=out / f"{fc.key}.png", markers=markers)
+            files.append(f"{fc.key}.png")
+    return files
+
+
+def write_modes_outputs(study: ModeShapeStudy, out: Path, *,
+                        with_paper: bool = False) -> list[str]:
+    """Fig. 4 mode shapes, Fig. 5 strain-energy bars (PNG) and ``strain_energy.csv``.
+
+    Parameters
+    ----------
+    study : ModeShapeStudy
+        Result of :func:`hypoid_exu.studies.mode_shape_study`.
+    out : Path
+        Output folder (exists).
+    with_paper : bool
+        Give the paper's Table 4 frequency beside each drawn mode.
+
+    Returns
+    -------
+    list of str
+        The written file names.
+    """
+    from ..plotting.linear import plot_mode_shapes, plot_strain_energy
+
+    out = Path(out)
+    modal, modes = study.modal, list(study.modes)
+    paper = {r: v[1] for r, v in TABLE4.items()} if with_paper else None
+    plot_strain_energy(modal, modes, out / "fig5_strain_energy.png", paper_freq=paper)
+    plot_mode_shapes(study.system, modal, modes, out / "fig4_mode_shapes.png")
+    cols = {"mode": np.arange(1, len(modal.omega) + 1), "freq_hz": modal.frequencies_hz,
+            "modal_index": modal.modal_index}
+    for g, name in enumerate(modal.energy_groups):
+        cols[f"strain_energy_{name}"] = modal.strain_energy[:, g]
+    write_csv(out / "strain_energy.csv", cols)
+    return ["fig5_strain_energy.png", "fig4_mode_shapes.png", "strain_energy.csv"]

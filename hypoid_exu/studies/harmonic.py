@@ -1,0 +1,247 @@
+"""Harmonic TE runs in the time domain compared with the linear FRF (one run per line).
+
+Each frequency is its own run from rest: the step, settling time and coherent window
+come from :func:`hypoid_exu.post.planning.plan_harmonic` (modal damping based), the
+steady state is analysed by :func:`hypoid_exu.post.compare.compare_harmonic`.  Imports
+exudyn (through :mod:`hypoid_exu.mbs`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError, SimulationError
+from ..linear.frf import frequency_response
+from ..linear.modal import ModalResult, modal_analysis
+from ..linear.system import LinearSystem, build_linear_system
+from ..mbs.model import build_model, mesh_force_law
+from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
+from ..mesh.excitation import HarmonicTE
+from ..post.compare import HarmonicComparison, compare_harmonic
+from ..post.planning import (
+    DEFAULT_MAX_STEPS,
+    DEFAULT_STEP_TOL,
+    DEFAULT_TRANSIENT_TOL,
+    HarmonicPlan,
+    plan_harmonic,
+)
+
+__all__ = ["HarmonicRun", "HarmonicStudy", "run_harmonic", "run_harmonic_study",
+           "STEADY_TOL"]
+
+STEADY_TOL = 0.01  # RMS residual of F_δ beyond its line / amplitude: above = not steady
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicRun:
+    """One harmonic run.
+
+    Parameters
+    ----------
+    plan : HarmonicPlan
+        Step [s], settling time [s] and analysis window of the run.
+    comparison : HarmonicComparison
+        Amplitudes and phases of the compared outputs against the linear FRF.
+    response : TimeResponse
+        The recorded time histories (SI).
+    """
+
+    plan: HarmonicPlan
+    comparison: HarmonicComparison
+    response: TimeResponse
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``results[]`` entry of ``simulate --json`` (SI values, units in the keys)."""
+        return {**self.comparison.to_dict(), "steps": self.response.steps,
+                "step_s": self.response.step, "wall_s": self.response.wall_s,
+                "settle_s": self.plan.settle_s, "notes": list(self.plan.notes)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class HarmonicStudy:
+    """Harmonic runs of one design at several frequencies.
+
+    Parameters
+    ----------
+    design_name : str
+        Name of the design.
+    amplitude_m : float
+        TE amplitude of every run [m].
+    connector : str
+        Mesh user-function form that was used ("symbolic" or "python").
+    runs : tuple of HarmonicRun
+        One run per frequency, in the order given.
+    """
+
+    design_name: str
+    amplitude_m: float
+    connector: str
+    runs: tuple[HarmonicRun, ...]
+
+    def max_errors(self, name: str = "mesh_force") -> tuple[float, float]:
+        """(max |relative error| [-], max |phase error| [deg]) of one output over the runs."""
+        errs = [r.comparison.outputs[name] for r in self.runs]
+        return (max(abs(e.relative_error) for e in errs),
+                max(abs(e.phase_error_deg) for e in errs))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``simulate --json`` object (amplitude in µm, as the command line takes it)."""
+        return {
+            "design": self.design_name,
+            "te_amplitude_um": self.amplitude_m * 1e6,
+            "connector": self.connector,
+            "solver": "generalized_alpha (rho_inf = 1)",
+            "results": [r.to_dict() for r in self.runs],
+            "steps": int(sum(r.response.steps for r in self.runs)),
+            "wall_s": float(sum(r.response.wall_s for r in self.runs)),
+        }
+
+
+def _check_amplitude(amplitude: float) -> None:
+    if not (isinstance(amplitude, (int, float)) and math.isfinite(amplitude)
+            and amplitude > 0):
+        raise DesignError(f"TE amplitude = {amplitude!r}: expected a finite number > 0 [m]")
+
+
+def _window_signals(resp: TimeResponse, n: int) -> tuple[slice, dict[str, NDArray]]:
+    """The last ``n`` samples (the analysis window) of every compared output."""
+    sl = slice(len(resp.time) - n, None)
+    signals = {"mesh_force": resp.mesh_force[sl], "dte": resp.dte[sl]}
+    for i, c in enumerate("xyz"):
+        signals[f"pinion_bearing_{c}"] = resp.pinion_bearing_force[i, sl]
+    return sl, signals
+
+
+def _not_steady_reason(comp: HarmonicComparison, resolution: float) -> str:
+    """Why a window is not steady: the force is near the solver's resolution, or short."""
+    amp = comp.mesh_force.amplitude
+    if amp < 100 * resolution:
+        return (f"; |F_δ| = {amp:.3g} N is close to the solver's force resolution"
+                f" ≈ {resolution:.2g} N: use a larger TE amplitude or a higher frequency")
+    return "; increase the duration"
+
+
+def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
+                 plan: HarmonicPlan, *, amplitude: float, connector: str,
+                 check_steady: bool, verbose: bool) -> HarmonicRun:
+    """Integrate one planned run and compare its steady window with the FRF."""
+    freq_hz = plan.freq_hz
+    exc = HarmonicTE(frequencies_hz=(freq_hz,), amplitudes_m=(amplitude,))
+    model = build_model(design, excitation=exc, connector=connector)
+    resp = simulate(model, step=plan.step, end_time=plan.duration_s,
+                    record_from=plan.settle_s, verbose=verbose)
+    n = plan.window_periods * plan.steps_per_period
+    if len(resp.time) < n:
+        raise SimulationError(f"{freq_hz:g} Hz: recorded {len(resp.time)} samples, expected"
+                              f" >= {n}")
+    sl, signals = _window_signals(resp, n)
+    frf = frequency_response(system, [freq_hz], modal=modal)
+    comp = compare_harmonic(time=resp.time[sl], te=resp.te[sl], signals=signals, frf=frf,
+                            freq_hz=freq_hz)
+    if check_steady and comp.steady_residual > STEADY_TOL:
+        resolution = newton_absolute_tolerance(model) / 100.0  # ≈ eps·K·|x_ref| [N]
+        raise SimulationError(
+            f"{freq_hz:g} Hz: the response is not steady in the analysis window (residual"
+            f" {comp.steady_residual:.3g} > {STEADY_TOL})"
+            f"{_not_steady_reason(comp, resolution)}")
+    return HarmonicRun(plan=plan, comparison=comp, response=resp)
+
+
+def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
+                 connector: str = "auto", step: float | None = None,
+                 duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
+                 transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                 max_steps: int = DEFAULT_MAX_STEPS,
+                 system: LinearSystem | None = None, check_steady: bool = True,
+                 verbose: bool = False) -> HarmonicRun:
+    """One harmonic TE run ε = amplitude·sin(2πft) and its FRF comparison.
+
+    The plan (:func:`hypoid_exu.post.planning.plan_harmonic`) refuses runs longer than
+    ``max_steps`` steps before the model is built.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+    freq_hz : float
+        Excitation frequency [Hz].
+    amplitude : float
+        TE amplitude [m].
+    connector : str
+        Mesh user-function form: "symbolic", "python" or "auto".
+    step, duration : float, optional
+        Time step [s] and simulated time [s]; default from the plan.
+    step_tol, transient_tol : float
+        Planning tolerances [-] (:func:`~hypoid_exu.post.planning.plan_harmonic`).
+    max_steps : int
+        Largest admissible number of steps of the run.
+    system : LinearSystem, optional
+        The design's linear system (physical coordinates), if already built.
+    check_steady : bool
+        Raise :class:`SimulationError` if the window is not steady.
+    verbose : bool
+        Exudyn's own solver output.
+
+    Returns
+    -------
+    HarmonicRun
+    """
+    _check_amplitude(amplitude)
+    mesh_force_law(design)  # refuses modal damping with a clear message
+    if system is None:
+        system = build_linear_system(design)
+    modal = modal_analysis(system)
+    plan = plan_harmonic(system, freq_hz, step=step, duration=duration, step_tol=step_tol,
+                         transient_tol=transient_tol, max_steps=max_steps, modal=modal)
+    return _run_planned(design, system, modal, plan, amplitude=amplitude,
+                        connector=connector, check_steady=check_steady, verbose=verbose)
+
+
+def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float,
+                       connector: str = "auto", step: float | None = None,
+                       duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
+                       transient_tol: float = DEFAULT_TRANSIENT_TOL,
+                       max_steps: int = DEFAULT_MAX_STEPS,
+                       verbose: bool = False) -> HarmonicStudy:
+    """:func:`run_harmonic` for each frequency, every run planned before the first starts.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+    freqs_hz : array_like
+        Excitation frequencies [Hz], > 0.
+    amplitude : float
+        TE amplitude of every run [m].
+    connector, step, duration, step_tol, transient_tol, verbose
+        As for :func:`run_harmonic`.
+    max_steps : int
+        Largest admissible number of steps of each run (a plan above it is refused
+        before any run).
+
+    Returns
+    -------
+    HarmonicStudy
+    """
+    _check_amplitude(amplitude)
+    f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise DesignError(f"TE harmonic frequencies = {freqs_hz!r}: expected numbers > 0 [Hz]")
+    mesh_force_law(design)
+    system = build_linear_system(design)
+    modal = modal_analysis(system)
+    # every plan first: a bad step/duration/length is reported before any time is spent
+    plans = [plan_harmonic(system, float(fi), step=step, duration=duration,
+                           step_tol=step_tol, transient_tol=transient_tol,
+                           max_steps=max_steps, modal=modal) for fi in f]
+    runs = tuple(_run_planned(design, system, modal, plan, amplitude=amplitude,
+                              connector=connector, check_steady=True, verbose=verbose)
+                 for plan in plans)
+    return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
+                         connector=runs[0].response.connector, runs=runs)
