@@ -3,13 +3,14 @@
 (a) symbolic mesh connector (ObjectGenericODE2 + symbolic forceUserFunction, C++),
 (b) the same connector with a plain Python forceUserFunction,
 (c) Exudyn's built-in ObjectConnectorRigidBodySpringDamper emulating the linear mesh at
-    zero speed (joint x = n, offset = −ε set in a preStep function).
+    zero speed (joint x = n, offset = −ε set in a preStep function;
+    benchmarks/reference_connector.py), the speed reference.
 
 Implicit generalized-α (ρ∞ = 1, modified Newton), h = 1e-5 s, 20000 steps, harmonic TE
 1 µm at 800 Hz, no sensors, no files; best of 3 repeats (fresh model each).  Last line:
 JSON {"ratio": steps/s (a) / steps/s (c), "python_ratio": steps/s (b) / steps/s (c)}.
 
-Run: /work/venv/bin/python benchmarks/bench_mesh_connector.py [--steps N] [--repeats R]
+Run: python benchmarks/bench_mesh_connector.py [--steps N] [--repeats R]
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import sys
 import time
 
 import exudyn as exu
+from reference_connector import build_reference_model
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.mbs import build_model
@@ -31,7 +33,10 @@ def steps_per_second(design, connector: str, *, step: float, steps: int, repeats
     exc = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
     best = float("inf")
     for _ in range(repeats):
-        model = build_model(design, excitation=exc, connector=connector, sensors=False)
+        if connector == "builtin":
+            model = build_reference_model(design, excitation=exc, sensors=False)
+        else:
+            model = build_model(design, excitation=exc, connector=connector, sensors=False)
         s = solver_settings(step=step, start=0.0, end=step * steps, write_period=1e3)
         previous = exu.config.printToConsole
         exu.config.printToConsole = False

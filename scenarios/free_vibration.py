@@ -8,7 +8,7 @@ Expected outcome: the 13 elastic frequencies agree to < 1e-6 relative (measured 
 the rigid driveline mode is ~1e-4 Hz.
 Reference: hypoid_exu.linear (independent numpy model of dynamics.md).
 
-Run: /work/venv/bin/python scenarios/free_vibration.py [--connector symbolic|python|builtin]
+Run: python scenarios/free_vibration.py [--connector symbolic|python]
 Exit code 0 if the self-check passes, 1 otherwise.
 """
 
@@ -54,7 +54,7 @@ def run(params: dict) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Exudyn eigenfrequencies vs linear module")
     ap.add_argument("--preset", default="cheng-lim-2001")
-    ap.add_argument("--connector", default="symbolic", choices=("symbolic", "python", "builtin"))
+    ap.add_argument("--connector", default="symbolic", choices=("symbolic", "python"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     res = run({"preset": args.preset, "connector": args.connector})

@@ -15,12 +15,13 @@ from .connector import (
     CreateHypoidGearMesh,
     MeshConnectorHandles,
     create_hypoid_gear_mesh,
-    create_reference_mesh_connector,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
 from .linearize import LinearizedModel, linearize
 from .model import (
+    BodyHandles,
     ExudynModel,
+    MeshBuilder,
     SensorHandles,
     TransmissionHandles,
     build_model,
@@ -30,10 +31,12 @@ from .model import (
 from .simulate import TimeResponse, simulate
 
 __all__ = [
+    "BodyHandles",
     "CONNECTOR_KINDS",
     "CreateHypoidGearMesh",
     "ExudynModel",
     "LinearizedModel",
+    "MeshBuilder",
     "MODEL_COORDINATE_LABELS",
     "MeshConnectorHandles",
     "SensorHandles",
@@ -42,7 +45,6 @@ __all__ = [
     "build_model",
     "create_hypoid_gear_mesh",
     "create_hypoid_transmission",
-    "create_reference_mesh_connector",
     "linearize",
     "mesh_force_law",
     "mesh_vector_model",

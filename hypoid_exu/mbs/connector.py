@@ -12,8 +12,6 @@ the linear law).  The user function exists in two forms:
 
 :func:`CreateHypoidGearMesh` is also bound as ``mbs.CreateHypoidGearMesh`` through
 Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn ≥ 1.13).
-:func:`create_reference_mesh_connector` is the built-in emulation used as the speed
-reference (an ``ObjectConnectorRigidBodySpringDamper`` along n, valid at zero speed).
 """
 
 from __future__ import annotations
@@ -24,21 +22,17 @@ from typing import Any
 import exudyn as exu
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
-from exudyn.itemInterface import (
-    MarkerBodyRigid,
-    ObjectConnectorRigidBodySpringDamper,
-    ObjectGenericODE2,
-)
+from exudyn.itemInterface import ObjectGenericODE2
 
 from ..errors import DesignError, SimulationError
-from ..mesh.force_law import LinearMeshForceLaw, TEExcitation
+from ..mesh.excitation import TEExcitation
+from ..mesh.force_law import LinearMeshForceLaw
 
 __all__ = [
     "CONNECTOR_KINDS",
     "MeshConnectorHandles",
     "CreateHypoidGearMesh",
     "create_hypoid_gear_mesh",
-    "create_reference_mesh_connector",
     "resolve_connector_kind",
 ]
 
@@ -48,17 +42,37 @@ CONNECTOR_KINDS = ("symbolic", "python", "auto")
 
 @dataclass(frozen=True, kw_only=True)
 class MeshConnectorHandles:
-    """Indices and live objects of one mesh connector."""
+    """Indices and live objects of one mesh connector.
 
-    object_number: Any  # exu.ObjectIndex of the ObjectGenericODE2 (or RBSD for "builtin")
-    node_numbers: tuple[Any, Any]  # pinion, gear node
-    kind: str  # "symbolic" | "python" | "builtin"
-    mesh_vector: np.ndarray  # b (12,) on the node coordinates: δ = b·q
+    Parameters
+    ----------
+    object_number : exudyn.ObjectIndex
+        The connector object (an ``ObjectGenericODE2``).
+    node_numbers : tuple
+        Pinion and gear node indices.
+    kind : str
+        User-function form: "symbolic" or "python".
+    mesh_vector : numpy.ndarray
+        b (12,) on the node coordinates, δ = b·q ([-] for displacements, [m] for angles).
+    force_law : LinearMeshForceLaw
+        The mesh force law (K_m [N/m], C_m [N s/m]).
+    excitation : TEExcitation
+        The TE ε(t) [m].
+    keep_alive : list
+        Symbolic user-function objects and Python closures that Exudyn references but
+        does not own: they must live as long as ``mbs`` (docs/exudyn.md, pitfalls).
+    marker_numbers : tuple
+        Markers the connector added (none for the ``ObjectGenericODE2`` on nodes).
+    """
+
+    object_number: Any
+    node_numbers: tuple[Any, Any]
+    kind: str
+    mesh_vector: np.ndarray
     force_law: LinearMeshForceLaw
     excitation: TEExcitation
-    # symbolic UF objects / Python closures: must live as long as mbs (notes §9 item 5)
-    keep_alive: list = field(default_factory=list, repr=False)
-    marker_numbers: tuple = ()
+    keep_alive: list[Any] = field(default_factory=list, repr=False)
+    marker_numbers: tuple[Any, ...] = ()
 
 
 def resolve_connector_kind(kind: str, excitation: TEExcitation) -> str:
@@ -187,47 +201,3 @@ def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: A
         mbs, pinion_node=pinionNode, gear_node=gearNode, mesh_vector=meshVector,
         force_law=LinearMeshForceLaw(stiffness=float(stiffness), damping=float(damping)),
         excitation=excitation, kind=userFunction, name=name)
-
-
-def create_reference_mesh_connector(mbs: Any, *, pinion_body: Any, gear_body: Any,
-                                    pinion_rotation: np.ndarray, gear_rotation: np.ndarray,
-                                    pinion_contact_local: np.ndarray,
-                                    gear_contact_local: np.ndarray, normal_global: np.ndarray,
-                                    force_law: LinearMeshForceLaw, excitation: TEExcitation,
-                                    pinion_node: Any = None, gear_node: Any = None,
-                                    ) -> MeshConnectorHandles:
-    """Built-in emulation of the linear mesh (speed reference; zero mean speed only).
-
-    An ``ObjectConnectorRigidBodySpringDamper`` between the contact points on both bodies
-    with its joint x axis along n and only K_m, C_m on that axis; ε enters as
-    ``offset[0] = −ε(t)``, set once per step in a Python preStep function (it replaces
-    any other preStep function of ``mbs``).  The C_m ε̇ term is not represented.
-    """
-    n = np.asarray(normal_global, float)
-    n = n / np.linalg.norm(n)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e2 = np.cross(n, helper)
-    e2 /= np.linalg.norm(e2)
-    joint = np.column_stack([n, e2, np.cross(n, e2)])  # joint frame -> global, x = n
-    m0 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=pinion_body, localHT=exu.HT(
-        rotation=pinion_rotation.T @ joint, translation=np.asarray(pinion_contact_local, float))))
-    m1 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=gear_body, localHT=exu.HT(
-        rotation=gear_rotation.T @ joint, translation=np.asarray(gear_contact_local, float))))
-    k6 = np.zeros((6, 6))
-    k6[0, 0] = force_law.tangent_stiffness
-    d6 = np.zeros((6, 6))
-    d6[0, 0] = force_law.tangent_damping
-    obj = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
-        markerNumbers=[m0, m1], stiffness=k6, damping=d6,
-        useIntrinsicFormulation=False))
-
-    def pre_step(mbs_, t):
-        mbs_.SetObjectParameter(obj, "offset", [-float(excitation.value(t)), 0.0, 0.0, 0.0,
-                                                 0.0, 0.0])
-        return True
-
-    mbs.SetPreStepUserFunction(pre_step)
-    return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
-                                kind="builtin", mesh_vector=np.zeros(12), force_law=force_law,
-                                excitation=excitation, keep_alive=[pre_step],
-                                marker_numbers=(m0, m1))

@@ -175,12 +175,6 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         raise SimulationError(f"simulate: {end_time=}, expected > step = {step} [s]")
     if model.handles.sensors is None:
         raise SimulationError("simulate: the model was built with sensors=False")
-    if model.connector == "builtin":
-        raise SimulationError(
-            "simulate: the 'builtin' mesh connector is the benchmark speed reference only:"
-            " it omits the C_m·dε/dt force and applies ε once per step through a preStep"
-            " function, so its F_δ is not the mesh law's; use connector 'symbolic' or"
-            " 'python'")
     abs_tol = newton_absolute_tolerance(model)
     n_settle = int(round(record_from / step))
     t_rec = n_settle * step

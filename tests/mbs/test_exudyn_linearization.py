@@ -43,10 +43,26 @@ def test_modal_damping_refused(design):
         build_model(bad, excitation=EXC)
 
 
-@pytest.mark.parametrize("connector", ["symbolic", "python", "builtin"])
+def _reference_connector():
+    """benchmarks/reference_connector.py: the spring-damper emulation of the mesh."""
+    import importlib.util
+
+    path = Path(__file__).parents[2] / "benchmarks" / "reference_connector.py"
+    spec = importlib.util.spec_from_file_location("reference_connector", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("connector", ["symbolic", "python", "reference"])
 def test_matrices_and_eigenfrequencies(design, linear, connector):
+    """The benchmark's speed reference is checked too: a faithful emulation of K_m, C_m."""
     system, modal = linear
-    lin = linearize(build_model(design, excitation=EXC, connector=connector, sensors=False))
+    if connector == "reference":
+        model = _reference_connector().build_reference_model(design, excitation=EXC)
+    else:
+        model = build_model(design, excitation=EXC, connector=connector, sensors=False)
+    lin = linearize(model)
     # M: both sides hold the same diagonal inertias; only round-off of the mapping T
     np.testing.assert_allclose(lin.mass, system.mass, rtol=0, atol=1e-12 * system.mass.max())
     # K: Exudyn's numerical differentiation (relative epsilon 1e-7) of the bearing

@@ -177,18 +177,18 @@ def test_newton_failure_is_reported_with_time(monkeypatch):
         sim.simulate(model, step=1.0 / (50 * 59), end_time=3.0, record_from=2.9)
 
 
-def test_builtin_connector_refused():
-    """Review 4: the speed-reference connector has no C_m ε̇ term and a preStep ε; its
-    F_δ would be misreported, so simulate refuses it."""
+def test_unknown_connector_kind_refused():
+    """Only the mesh law's own user functions are connector kinds of the package (the
+    benchmark's spring-damper speed reference lives in benchmarks/)."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.errors import SimulationError
-    from hypoid_exu.mbs import build_model, simulate
+    from hypoid_exu.errors import DesignError
+    from hypoid_exu.mbs import CONNECTOR_KINDS, build_model
     from hypoid_exu.mesh.excitation import HarmonicTE
 
-    model = build_model(load_preset("cheng-lim-2001"), connector="builtin",
-                        excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
-    with pytest.raises(SimulationError, match="speed reference"):
-        simulate(model, step=1e-5, end_time=1e-3)
+    assert set(CONNECTOR_KINDS) == {"symbolic", "python", "auto"}
+    with pytest.raises(DesignError, match="expected one of symbolic, python, auto"):
+        build_model(load_preset("cheng-lim-2001"), connector="builtin",
+                    excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
 
 
 def test_modal_damping_design_refused(tmp_path, capsys):
