@@ -155,7 +155,7 @@ def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
             f"{_describe(model)}: Exudyn time integration failed at t = {t:.6g} s (fixed"
             f" step {h:.3g} s, {solver}; Newton did not reach the relative tolerance"
             f" {ti.newton.relativeTolerance:g} or the absolute one"
-            f" {ti.newton.absoluteTolerance:.2g} N); rerun with verbose=True / --verbose")
+            f" {ti.newton.absoluteTolerance:.2g} N); rerun with verbose=True")
 
 
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,

@@ -5,6 +5,7 @@ Acceptance of issue 3: |F_δ| within 1 %, phase within 2°.
 """
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -66,12 +67,28 @@ def test_python_connector_same_result(capsys):
     (["--te-broadband", "50:4000", "--resolution-hz", "0.001"], "more than max_steps"),
     (["--te-broadband", "50:4000", "--resolution-hz", "nan"], "expected a finite number > 0"),
     (["--te-harmonic", "800", "--max-steps", "1e3"], "more than max_steps = 1e+03"),
+    # the library's parameter names come out as the command's flags
+    (["--te-harmonic", "800", "--step", "1e-9"], "use a larger --step or omit it, or raise"
+     " --max-steps"),
+    (["--te-harmonic", "800", "--duration", "1e3"], "use a shorter --duration or omit it"),
+    (["--te-harmonic", "800", "--max-steps", "1e3"], "raise --max-steps"),
+    (["--te-broadband", "50:4000", "--resolution-hz", "0.001"], "use a coarser"
+     " --resolution-hz (the period is 1/resolution)"),
 ])
 def test_bad_input_clear_message(argv, message, capsys, monkeypatch):
-    _forbid_integration(monkeypatch)  # review 2, 3: refused before anything is computed
+    _forbid_integration(monkeypatch)  # refused before anything is computed
     assert main(["simulate", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1  # one line, no traceback
+    # no library parameter name is left untranslated
+    assert not re.search(r"(?<![\w-])(step|duration|max_steps|resolution_hz|kind)=", err)
+
+
+def test_connector_message_names_the_flag(capsys):
+    """A sampled (broadband) TE has no symbolic form: the message names --connector."""
+    assert main(["simulate", "--te-broadband", "50:4000", "--connector", "symbolic"]) == 2
+    err = capsys.readouterr().err
+    assert "use --connector 'python' (or 'auto')" in err and "kind=" not in err
 
 
 def _forbid_integration(monkeypatch):

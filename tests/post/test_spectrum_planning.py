@@ -155,20 +155,21 @@ def test_low_frequency_plan_uses_discrete_decay(system):
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"freq_hz": 1e6}, "320 x the highest natural frequency"),
-    ({"freq_hz": 800.0, "step": 1e-9}, "larger --step"),
-    ({"freq_hz": 800.0, "duration": 1e3}, "shorter --duration"),
-    ({"freq_hz": 800.0, "max_steps": 1000}, "raise --max-steps"),
+    ({"freq_hz": 800.0, "step": 1e-9}, "larger step="),
+    ({"freq_hz": 800.0, "duration": 1e3}, "shorter duration="),
+    ({"freq_hz": 800.0, "max_steps": 1000}, "raise max_steps="),
 ])
 def test_plan_refuses_long_harmonic_runs(system, kwargs, message):
     """Review 2: a run above max_steps is refused at planning time (no integration)."""
     with pytest.raises(SimulationError, match="more than max_steps") as info:
         plan_harmonic(system, **kwargs)
     assert message in str(info.value) and "\n" not in str(info.value)
+    assert "--" not in str(info.value)  # the library names parameters, never CLI flags
 
 
 def test_plan_refuses_long_broadband_runs(system):
     modal = modal_analysis(system)
-    with pytest.raises(SimulationError, match="coarser --resolution-hz") as info:
+    with pytest.raises(SimulationError, match="coarser resolution_hz=") as info:
         plan_broadband(modal, (50.0, 4000.0), resolution_hz=0.001)
     assert "3.8e+08 steps" in str(info.value).replace("3.82e+08", "3.8e+08")
     for bad in (math.nan, math.inf, 0.0, -1.0):
