@@ -42,9 +42,9 @@ def _check_freq(freq_hz: Any) -> NDArray[np.float64]:
     return f
 
 
-def _element_damping(system: LinearSystem, omega: NDArray[np.float64],
-                     matrix: NDArray[np.float64]) -> NDArray[np.complex128]:
-    """D = K + iωC for an element matrix (mesh or supports); (n, n, n_freq).
+def _element_dynamic_stiffness(system: LinearSystem, omega: NDArray[np.float64],
+                               matrix: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """Dynamic stiffness D = K + iωC of an element matrix (mesh or supports); (n, n, n_freq).
 
     With stiffness-proportional damping C = βK element by element; with modal damping
     the elements carry no damping of their own (it acts through H).
@@ -196,8 +196,9 @@ def kinematic_te_motion(system: LinearSystem) -> NDArray[np.float64]:
     other choice differs by the rigid-body mode, which K and C do not see.
     """
     e = np.zeros(system.n_dof)
-    arm1 = abs(system.mesh.h1[4]) / max(system.mesh.radii1[1], 1e-30)
-    idx = (0, 5) if arm1 > 1e-6 else (7, 12)
+    # lever arm λ₁ of n about the pinion axis relative to the point's radius [-]
+    relative_arm1 = abs(system.mesh.h1[4]) / max(system.mesh.radii1[1], 1e-30)
+    idx = (0, 5) if relative_arm1 > 1e-6 else (7, 12)
     e[list(idx)] = 1.0
     if system.is_scaled:
         e = system.scaling * e  # q_s = S q
@@ -220,12 +221,12 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     omega = 2.0 * np.pi * f
     h = dynamic_compliance(system, f, method=method, modal=modal)
     v = system.v
-    d_m = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    d_m = system.mesh_stiffness + 1j * omega * system.mesh_damping
     qk = kinematic_te_motion(system)
     f_int = (system.stiffness @ qk)[:, None] + 1j * omega[None, :] * (system.damping @ qk)[:, None]
     q = np.einsum("ijf,jf->if", h, f_int)  # Q/ε (elastic part)
     dte = v @ q
-    d_b = _element_damping(system, omega, system.support_stiffness_matrix)
+    d_b = _element_dynamic_stiffness(system, omega, system.support_stiffness_matrix)
     fb = -np.einsum("ijf,jf->if", d_b, q)
     return FRFResult(
         freq_hz=f,

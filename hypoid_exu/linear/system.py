@@ -62,7 +62,7 @@ class LinearSystem:
     energy_group_matrices: tuple[NDArray[np.float64], ...]  # K_g, g = 1..7 (sum = K)
     v: NDArray[np.float64]  # (14,) mesh deformation vector
     mesh_stiffness: float  # K_m [N/m]
-    mesh_damping_coefficient: float  # C_m [N s/m] of the mesh spring (0 for "modal")
+    mesh_damping: float  # C_m [N s/m] of the mesh spring (0 for "modal")
     damping_model: str  # "stiffness_proportional" | "modal"
     beta: float  # [s] for stiffness-proportional damping
     modal_damping_ratio: float  # [-] for "modal"
@@ -218,7 +218,7 @@ def build_linear_system(
         energy_group_matrices=tuple(groups) + (k_mesh,),
         v=v,
         mesh_stiffness=km,
-        mesh_damping_coefficient=c_mesh,
+        mesh_damping=c_mesh,
         damping_model=model,
         beta=beta,
         modal_damping_ratio=ratio,

@@ -100,19 +100,30 @@ class MeshVectors:
         return np.concatenate(([0.0], -self.h1, [0.0], self.h2))
 
     def h_scaled(self, body: int) -> NDArray[np.float64]:
-        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, λ_j / R_j)."""
+        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, (R × n)_j / R_j)."""
         h, radii = (self.h1, self.radii1) if body == 1 else (self.h2, self.radii2)
         return np.concatenate((h[:3], h[3:] / radii))
 
-    def meshing_ratio(self) -> float:
-        """λ_y of the pinion about its axis over λ of the gear about its axis [-].
-
-        For a kinematically consistent mesh point this is close to N1/N2 (dynamics.md §3.2).
-        """
+    @property
+    def lever_arm1(self) -> float:
+        """λ₁: lever arm of n about the pinion spin axis y_f, (P × n)·y_f [m]."""
         p, n = self.mesh_point.position, self.mesh_point.normal
-        lam1 = np.cross(p, n)[1]
-        lam2 = np.cross(p - np.array([0.0, 0.0, self.offset]), n)[0]
-        return float(lam1 / lam2)
+        return float(np.cross(p, n)[1])
+
+    @property
+    def lever_arm2(self) -> float:
+        """λ₂: lever arm of n about the gear spin axis (∥ x_f through (0, 0, E)) [m]."""
+        p, n = self.mesh_point.position, self.mesh_point.normal
+        return float(np.cross(p - np.array([0.0, 0.0, self.offset]), n)[0])
+
+    def meshing_ratio(self) -> float:
+        """λ₁/λ₂: the pinion's lever arm over the gear's [-].
+
+        The common normal velocity at P is ω₁λ₁ = ω₂λ₂ for a conjugate contact, so a
+        mesh point that is kinematically consistent gives λ₁/λ₂ = ω₂/ω₁ ≈ N₁/N₂
+        (docs/conventions.md, frame S_f).
+        """
+        return self.lever_arm1 / self.lever_arm2
 
 
 def simple_mesh_normal(side: str) -> NDArray[np.float64]:
@@ -183,10 +194,10 @@ def mesh_vectors(
     # gear: foot of P on the gear axis (t, 0, E), shifted away from its crossing point
     sign_g = 1.0 if p[0] >= 0.0 else -1.0
     c2 = np.array([p[0] + sign_g * design.gear.centroid_axial_offset, 0.0, e])
-    lam1 = np.eye(3)
-    lam2 = gear_frame(gear_frame_option)
-    r1, r2 = lam1.T @ (p - c1), lam2.T @ (p - c2)
-    n1, n2 = lam1.T @ n, lam2.T @ n
+    frame1 = np.eye(3)  # Λ_1
+    frame2 = gear_frame(gear_frame_option)  # Λ_2
+    r1, r2 = frame1.T @ (p - c1), frame2.T @ (p - c2)
+    n1, n2 = frame1.T @ n, frame2.T @ n
     h1 = np.concatenate((n1, np.cross(r1, n1)))  # eq. 12b, 13 (physical)
     h2 = np.concatenate((n2, np.cross(r2, n2)))
     radii1, radii2 = _radii(r1), _radii(r2)
@@ -201,8 +212,8 @@ def mesh_vectors(
         offset=e,
         pinion_centroid_f=c1,
         gear_centroid_f=c2,
-        pinion_frame=lam1,
-        gear_frame=lam2,
+        pinion_frame=frame1,
+        gear_frame=frame2,
         r1=r1,
         r2=r2,
         n1=n1,

@@ -87,12 +87,12 @@ def _modal_transient_bound(system: LinearSystem, modal: ModalResult,
     r0 = modal.n_rigid
     phi, wr, zr = modal.modes[:, r0:], modal.omega[r0:], modal.damping_ratio[r0:]
     w = 2 * math.pi * freq_hz
-    d_m = system.mesh_stiffness + 1j * w * system.mesh_damping_coefficient
+    d_m = system.mesh_stiffness + 1j * w * system.mesh_damping
     # modal steady amplitude per unit ε: η̂_r = −D_m φ_rᵀv / (ω_r² − ω² + 2iξ_r ω ω_r)
     eta = -d_m * (phi.T @ system.v) / (wr**2 - w**2 + 2j * zr * w * wr)
     a = np.abs(eta) * np.maximum(1.0, w / wr)
     # output of a unit modal transient (at its own frequency ω_r)
-    dmr = np.abs(system.mesh_stiffness + 1j * wr * system.mesh_damping_coefficient)
+    dmr = np.abs(system.mesh_stiffness + 1j * wr * system.mesh_damping)
     vphi = np.abs(phi.T @ system.v)
     kb = system.support_stiffness_matrix
     dbr = np.abs(1 + 1j * wr * system.beta)

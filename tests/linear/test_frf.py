@@ -93,7 +93,7 @@ def test_rank_one_identities(system):
     assert _rel(tm.g[0], g1) < 1e-10  # G(1) = (F_d/eps) h1ᵀh1 (dynamics.md 10)
     assert _rel(tm.g[1], g2) < 1e-10  # G(2) = -(F_d/eps) h2ᵀh1
     omega = 2 * np.pi * FREQ
-    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping
     vh = np.einsum("i,ijf->jf", v, frf.compliance)
     r11 = dm[None, None, :] * h1b[:, None, None] * vh[None, :7, :]
     assert _rel(tm.r[0][0], r11) < 1e-10  # R(11) = D_m h1ᵀ (vᵀH)_block1
@@ -102,7 +102,7 @@ def test_rank_one_identities(system):
 def test_dte_and_mesh_force_consistent(system):
     frf = frequency_response(system, FREQ)
     omega = 2 * np.pi * FREQ
-    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping_coefficient
+    dm = system.mesh_stiffness + 1j * omega * system.mesh_damping
     # F_delta = D_m (delta + eps) with delta = vᵀQ
     assert _rel(frf.mesh_force_per_te, dm * (frf.dte_per_te + 1.0)) < 1e-12
     assert _rel(frf.dte_per_te, system.v @ frf.response_per_te) < 1e-12
@@ -114,7 +114,7 @@ def test_direct_forced_solution_matches(system):
     w = 2 * np.pi * f
     frf = frequency_response(system, [f])
     z = system.stiffness - w**2 * system.mass + 1j * w * system.damping
-    dm = system.mesh_stiffness + 1j * w * system.mesh_damping_coefficient
+    dm = system.mesh_stiffness + 1j * w * system.mesh_damping
     q = np.linalg.solve(z, -dm * system.v)
     # the direct solution contains the rigid mode, which produces no mesh deformation
     assert system.v @ q == pytest.approx(frf.dte_per_te[0], rel=1e-9)
