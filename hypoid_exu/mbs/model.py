@@ -337,7 +337,9 @@ class ExudynModel:
             ip, ig = m.GetNodeODE2Index(h.pinion_node), m.GetNodeODE2Index(h.gear_node)
             idx = [m.GetNodeODE2Index(h.engine_node)] + [ip + i for i in range(6)]
             idx += [m.GetNodeODE2Index(h.load_node)] + [ig + i for i in range(6)]
-            self._cache["idx"] = np.asarray(idx, dtype=int)
+            cached = np.asarray(idx, dtype=int)
+            cached.setflags(write=False)  # handed out on every call: read-only
+            self._cache["idx"] = cached
         return self._cache["idx"]
 
 

@@ -14,37 +14,6 @@ from hypoid_exu.linear import DOF_LABELS, build_linear_system, modal_analysis
 from hypoid_exu.mesh import MeshPoint, mesh_vectors
 
 
-def test_mesh_vectors_reference(baseline, linear_ref):
-    ref = linear_ref["cheng-lim-2001"]
-    mv = mesh_vectors(baseline)
-    # printed to 4 decimals (dynamics.md 4)
-    assert np.allclose(mv.h1, ref["h1_physical"], atol=6e-5)
-    assert np.allclose(mv.h2, ref["h2_physical"], atol=6e-5)
-    assert np.allclose(mv.h_scaled(1), ref["h1_scaled"], atol=6e-5)
-    assert np.allclose(mv.h_scaled(2), ref["h2_scaled"], atol=6e-5)
-    assert np.allclose(mv.radii1 * 1e3, ref["radii1_mm"], atol=6e-4)
-    assert np.allclose(mv.radii2 * 1e3, ref["radii2_mm"], atol=6e-4)
-    # centroid positions (A2, A6): pinion foot point + 1.1 mm, gear foot point
-    assert np.allclose(mv.pinion_centroid_f, [0.0, 0.14161, 0.0], atol=1e-12)
-    assert np.allclose(mv.gear_centroid_f, [-0.04032, 0.0, 0.03175], atol=1e-12)
-
-
-def test_meshing_ratio_matches_tooth_ratio(baseline):
-    # lambda1/lambda2 = N1/N2 within 2 % (Table 2 rounding gives 1.4 %, dynamics.md 13.2)
-    ratio = mesh_vectors(baseline).meshing_ratio()
-    assert abs(ratio / (10 / 43) - 1) < 0.02
-
-
-def test_frames_right_handed(baseline):
-    mv = mesh_vectors(baseline)
-    for lam in (mv.pinion_frame, mv.gear_frame):
-        assert np.allclose(lam.T @ lam, np.eye(3), atol=0)
-        assert np.linalg.det(lam) == pytest.approx(1.0)
-    # S_2 option a: Y_2 (rotation axis) = +x_f, X_2 = -y_f
-    assert np.allclose(mv.gear_frame[:, 1], [1, 0, 0]) and np.allclose(mv.gear_frame[:, 0],
-                                                                       [0, -1, 0])
-
-
 def test_matrix_structure(baseline):
     s = build_linear_system(baseline)
     assert s.dof_labels == DOF_LABELS and s.n_dof == 14

@@ -117,3 +117,12 @@ def test_sampled_te_needs_python(design):
         build_model(design, excitation=exc, connector="symbolic", sensors=False)
     model = build_model(design, excitation=exc, connector="auto", sensors=False)
     assert model.connector == "python"
+
+
+def test_cached_coordinate_indices_are_read_only(design):
+    """The ODE2 index map is cached on the model: a caller cannot corrupt it."""
+    model = build_model(design, excitation=EXC, sensors=False)
+    idx = model.model_coordinate_indices()
+    with pytest.raises(ValueError, match="read-only"):
+        idx[0] = 99
+    assert model.model_coordinate_indices() is idx and idx[0] != 99

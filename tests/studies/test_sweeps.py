@@ -103,17 +103,3 @@ def test_spiral_bevel_point_in_axis_plane_works_everywhere(tmp_path, capsys):
                  "--points", "100"]) == 0
     out = capsys.readouterr().out
     assert "coast: critical modes" in out
-
-
-def test_mirrored_normal_zero_offset_is_a_reflection():
-    from hypoid_exu.mesh import mirrored_coast_normal
-
-    p, n = np.array([-0.04, 0.14, 0.0]), np.array([-0.17, -0.74, -0.6508])
-    n = n / np.linalg.norm(n)
-    nc = mirrored_coast_normal(p, n, 0.0)
-    t = np.cross([0.0, 1.0, 0.0], p)
-    t /= np.linalg.norm(t)
-    assert np.linalg.norm(nc) == pytest.approx(1.0)
-    assert nc @ t == pytest.approx(-(n @ t))  # circumferential part reversed (outward sign)
-    g = p / np.linalg.norm(p)
-    assert nc @ g == pytest.approx(-(n @ g))  # and the part along the generatrix

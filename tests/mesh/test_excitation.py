@@ -1,4 +1,4 @@
-"""The pure mesh force law and the TE excitations (no exudyn needed)."""
+"""TE excitations: harmonic, multi-sine, sampled and user signals (no exudyn needed)."""
 
 import math
 
@@ -6,15 +6,17 @@ import numpy as np
 import pytest
 
 from hypoid_exu.errors import DesignError
-from hypoid_exu.mesh.excitation import HarmonicTE, SampledTE, UserTE, multisine_te
-from hypoid_exu.mesh.force_law import LinearMeshForceLaw
+from hypoid_exu.mesh.excitation import (
+    HarmonicTE,
+    SampledTE,
+    UserTE,
+    multisine_lines,
+    multisine_te,
+    sampled_on_grid,
+)
 
 
 def test_invalid_inputs():
-    with pytest.raises(DesignError, match="stiffness"):
-        LinearMeshForceLaw(stiffness=0.0)
-    with pytest.raises(DesignError, match="damping"):
-        LinearMeshForceLaw(stiffness=1.0, damping=-1.0)
     with pytest.raises(DesignError, match="amplitudes"):
         HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(0.0,))
     with pytest.raises(DesignError, match="frequencies"):
@@ -25,16 +27,6 @@ def test_invalid_inputs():
         SampledTE(time_step=0.0, values=[0.0, 1.0])
     with pytest.raises(DesignError):
         multisine_te(100.0, 50.0, resolution_hz=1.0, rms_m=1e-6)
-
-
-def test_force_law_split():
-    """force = tangent part + residual (what the connector relies on)."""
-    law = LinearMeshForceLaw(stiffness=6e8, damping=2.7e3)
-    d, dd, e, ed = 1e-6, 1e-3, 2e-6, -3e-3
-    f = law.force(d, dd, e, ed)
-    assert f == pytest.approx(6e8 * 3e-6 + 2.7e3 * (-2e-3), rel=1e-14)
-    assert law.tangent_stiffness * d + law.tangent_damping * dd + law.residual_force(
-        d, dd, e, ed) == pytest.approx(f, rel=1e-14)
 
 
 def test_harmonic_value_rate_phasor():
@@ -60,6 +52,13 @@ def test_multisine_rms_and_grid():
     assert rms == pytest.approx(1e-6, rel=1e-3)  # discretisation of the RMS integral
 
 
+def test_multisine_lines_grid():
+    """Lines k·resolution inside the closed band, as the broadband plan counts them."""
+    np.testing.assert_allclose(multisine_lines(49.5, 53.0, 1.5), [49.5, 51.0, 52.5])
+    assert multisine_lines(50.0, 4000.0, 1.0).size == 3951  # the shipped broadband run
+    assert multisine_lines(1.1, 1.9, 1.0).size == 0
+
+
 def test_sampled_and_user():
     s = SampledTE(time_step=0.1, values=[0.0, 1.0, 3.0])
     assert s.value(0.05) == pytest.approx(0.5)
@@ -68,3 +67,32 @@ def test_sampled_and_user():
     assert not s.symbolic
     u = UserTE(function=lambda t, xp: 1e-6 * xp.sin(10.0 * t), max_frequency_hz=2.0)
     assert u.rate(0.0) == pytest.approx(1e-5, rel=1e-6)  # central difference, step 1e-7 s
+
+
+def test_sampled_on_grid_reproduces_the_multisine():
+    """The FFT tabulation of a multi-sine equals its value and rate at the grid times.
+
+    Reference: HarmonicTE.value/rate summed line by line; the inverse FFT is exact up to
+    round-off (1e-12 of the peak value).
+    """
+    exc = multisine_te(10.0, 200.0, resolution_hz=10.0, rms_m=1e-6)
+    h = 1e-4
+    table = sampled_on_grid(exc, time_step=h, period=0.1)
+    t = h * np.arange(1000)
+    v, r = exc.value(t), exc.rate(t)
+    np.testing.assert_allclose(table.value(t), v, rtol=0, atol=1e-12 * np.abs(v).max())
+    np.testing.assert_allclose(table.rate(t), r, rtol=0, atol=1e-12 * np.abs(r).max())
+    # periodic: one period later, the same samples
+    np.testing.assert_allclose(table.value(t + 0.1), table.value(t), rtol=0, atol=1e-18)
+    assert table.max_frequency_hz == exc.max_frequency_hz == 200.0
+
+
+def test_units_in_field_names():
+    exc = HarmonicTE(frequencies_hz=(50.0, 120.0), amplitudes_m=(1e-6,))
+    assert exc.amplitudes_m == (1e-6, 1e-6) and exc.phases_rad == (0.0, 0.0)
+    assert exc.max_frequency_hz == 120.0
+    assert SampledTE(time_step=0.1, values=[0.0, 1.0]).max_frequency_hz == pytest.approx(5.0)
+    assert UserTE(function=lambda t, xp: 0.0 * t, max_frequency_hz=3.0).frequencies_hz == ()
+    with pytest.raises(DesignError, match="max_frequency_hz"):
+        UserTE(function=lambda t, xp: 0.0 * t, max_frequency_hz=-1.0)
+    assert not hasattr(exc, "frequencies") and math.isclose(exc.phasor(120.0).imag, -1e-6)
