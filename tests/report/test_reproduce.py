@@ -7,12 +7,50 @@ import pytest
 from hypoid_exu.report import reproduce as rep
 
 
-def test_reproduce_linear_report(tmp_path, monkeypatch):
+def _table4(text: str, preset: str) -> dict[int, list[str]]:
+    """Rows of the Table 4 section of ``preset``: mode -> the cells after the mode."""
+    section = text.split(f"### Table 4 — preset `{preset}`", 1)[1].split("###", 1)[0]
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells and cells[0].isdigit():
+            rows[int(cells[0])] = cells[1:]
+    return rows
+
+
+def _percent(cell: str) -> float:
+    return float(cell.replace("%", "").strip())
+
+
+def test_reproduce_linear_report(tmp_path, monkeypatch, linear_ref):
     monkeypatch.setattr(rep, "OPTIONAL_SECTIONS", ())
     report = rep.reproduce(tmp_path / "out")
     text = report.read_text()
-    assert "| 14 | 3120.8 | 3121.12 | +0.01 % | 1.000 | 1.000 |" in text
-    assert "| 2 | 206.3 | 206.59 |" in text  # the literal Table 3 set is reported too
+    paper = linear_ref["paper_table4"]
+    for preset in ("cheng-lim-2001", "cheng-lim-2001-table3"):  # Table 3 taken literally too
+        rows = _table4(text, preset)
+        assert sorted(rows) == paper["modes"]
+        ours_ref = linear_ref[preset]["freq_hz"]  # golden values, given to 0.01 Hz
+        for mode, f_paper, t_paper, f_ours in zip(paper["modes"], paper["freq_hz"],
+                                                  paper["modal_index"], ours_ref,
+                                                  strict=True):
+            cells = rows[mode]
+            # the paper's columns are copied (printed to 0.1 Hz and 3 decimals)
+            assert float(cells[0]) == pytest.approx(f_paper, abs=0.05)
+            assert float(cells[3]) == pytest.approx(t_paper, abs=5e-4)
+            # ours: printed to 0.01 Hz; the golden values are themselves rounded to 0.01
+            assert float(cells[1]) == pytest.approx(f_ours, abs=0.011), (preset, mode)
+            # the error column is ours/paper − 1 of the printed values, to its 0.01 %
+            err = (float(cells[1]) / float(cells[0]) - 1) * 100
+            assert _percent(cells[2]) == pytest.approx(err, abs=0.006), (preset, mode)
+            t_ours = float(cells[4])
+            assert 0.0 <= t_ours <= 1.0
+    rows = _table4(text, "cheng-lim-2001")
+    # the five modal indices match the paper to the printed three decimals (± 1 digit);
+    # mode 14 is the normalisation T_r = 1
+    for mode, t_paper in zip(paper["modes"], paper["modal_index"], strict=True):
+        assert float(rows[mode][4]) == pytest.approx(t_paper, abs=1.5e-3), mode
+    assert float(rows[14][4]) == 1.0
     for name in ("fig4_mode_shapes.png", "fig5_strain_energy.png", "fig6_G1_per_torsional_te.png",
                  "fig7a_R11_x.png", "fig8c_R11_wz.png", "mesh_force_per_um_te.csv"):
         assert (tmp_path / "out" / name).is_file(), name

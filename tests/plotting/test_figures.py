@@ -1,0 +1,122 @@
+"""Every figure of plotting.figure/linear/time_domain writes a PNG (Agg backend) with the
+expected content: axes and drawn lines counted on the figure just before it is saved."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+
+from hypoid_exu.linear import build_linear_system, modal_analysis  # noqa: E402
+from hypoid_exu.plotting import figure, linear, time_domain  # noqa: E402
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture
+def saved(monkeypatch):
+    """Record, for each saved figure, its axes and their line and bar counts."""
+    records = []
+    original = figure.save_figure
+
+    def record_then_save(fig, path):
+        records.append({"path": path, "axes": [
+            {"lines": len(ax.lines), "bars": len(ax.patches), "yscale": ax.get_yscale(),
+             "name": ax.name} for ax in fig.axes]})
+        original(fig, path)
+
+    for module in (figure, linear, time_domain):
+        monkeypatch.setattr(module, "save_figure", record_then_save)
+    return records
+
+
+def _check_png(path):
+    data = path.read_bytes()
+    assert len(data) > 1000 and data[:8] == PNG_SIGNATURE, path
+    assert not list(path.parent.glob("*.tmp.png"))  # the temporary file was renamed
+
+
+@pytest.fixture(scope="module")
+def system(baseline):
+    return build_linear_system(baseline)
+
+
+def test_frf_curves(tmp_path, saved):
+    f = np.linspace(10.0, 1000.0, 200)
+    curves = {"a": 1 / (1 + 1j * f / 100), "b": 2 / (1 + 1j * f / 300), "zero": 0 * f}
+    linear.plot_frf_curves(f, curves, title="t\nsecond line", ylabel="|y|",
+                           path=tmp_path / "frf.png", markers=(206.3, 799.8))
+    _check_png(tmp_path / "frf.png")
+    (ax,) = saved[0]["axes"]
+    # three curves (the identically zero one as an empty legend entry) + two markers
+    assert ax["lines"] == 5 and ax["yscale"] == "log"
+
+
+def test_strain_energy_bars(tmp_path, saved, system):
+    modal = modal_analysis(system)
+    linear.plot_strain_energy(modal, [2, 14], tmp_path / "se.png", paper_freq={2: 206.3})
+    _check_png(tmp_path / "se.png")
+    axes = saved[0]["axes"]
+    assert len(axes) == 2 and all(a["bars"] == 7 for a in axes)  # 7 energy groups
+
+
+def test_mode_shapes(tmp_path, saved, system):
+    modal = modal_analysis(system)
+    linear.plot_mode_shapes(system, modal, [2, 8, 14], tmp_path / "modes.png")
+    _check_png(tmp_path / "modes.png")
+    axes = saved[0]["axes"]
+    # per mode: 2 bodies x (axis, spoke) x (original, deflected) + the line of action
+    assert len(axes) == 3 and all(a["name"] == "3d" and a["lines"] == 9 for a in axes)
+
+
+def test_harmonic_run(tmp_path, saved):
+    f0, h = 800.0, 1.0 / (800.0 * 40)
+    t = h * np.arange(40 * 20)
+    te = 1e-6 * np.sin(2 * np.pi * f0 * t)
+    force = 1500.0 * np.sin(2 * np.pi * f0 * t + 0.2)
+    spec_f = np.fft.rfftfreq(t.size, h)
+    spec_a = np.abs(np.fft.rfft(force)) * 2 / t.size
+    frf_f = np.linspace(10.0, 4000.0, 300)
+    time_domain.plot_harmonic_run(
+        time=t, mesh_force=force, te=te, spectrum_freq_hz=spec_f, spectrum_amplitude=spec_a,
+        frf_freq_hz=frf_f, frf_amplitude=1e3 + frf_f, freq_hz=f0, amplitude_td=1500.0,
+        amplitude_frf=1501.0, title="run", path=tmp_path / "run.png")
+    _check_png(tmp_path / "run.png")
+    top, spectrum, twin = saved[0]["axes"]
+    # F_δ(t) and ε(t) (twin axis); FRF curve, spectrum, FRF marker, Exudyn marker
+    assert top["lines"] == 1 and twin["lines"] == 1 and spectrum["lines"] == 4
+    assert spectrum["yscale"] == "log"
+
+
+def test_frf_estimate(tmp_path, saved):
+    f = np.arange(50.0, 400.0)
+    ref = 6e8 / (1 - (f / 206.0) ** 2 + 0.01j)
+    time_domain.plot_frf_estimate(freq_hz=f, estimate=ref * 1.001, reference=ref,
+                                  peaks_hz=[206.0, 352.0], title="bb",
+                                  path=tmp_path / "bb.png")
+    _check_png(tmp_path / "bb.png")
+    (ax,) = saved[0]["axes"]
+    assert ax["lines"] == 4 and ax["yscale"] == "log"  # reference, estimate, 2 peaks
+
+
+def test_eigen_comparison(tmp_path, saved, system):
+    f = modal_analysis(system).frequencies_hz
+    time_domain.plot_eigen_comparison(linear_hz=f, exudyn_hz=f * (1 + 1e-14), title="eig",
+                                      path=tmp_path / "eig.png")
+    _check_png(tmp_path / "eig.png")
+    (ax,) = saved[0]["axes"]
+    assert ax["lines"] == 2 and ax["yscale"] == "log"  # deviations + the 1e-6 limit
+
+
+def test_save_figure_all_or_nothing(tmp_path):
+    """A failing save leaves neither the target nor the temporary file."""
+    plt = figure.pyplot()
+    fig, _ = plt.subplots()
+    with pytest.raises(ValueError):
+        figure.save_figure(fig, tmp_path / "bad.unknownformat")
+    assert list(tmp_path.iterdir()) == []
+    fig, ax = plt.subplots()
+    ax.plot([1, 2], [3, 4], label="x")
+    figure.finish_and_save(fig, ax, title="ok", path=tmp_path / "sub" / "ok.png")
+    _check_png(tmp_path / "sub" / "ok.png")
