@@ -1,30 +1,208 @@
-"""Layout rules of docs/style: exudyn only in mbs/, matplotlib only in plotting/ (lazily)."""
+"""Layout rules of the package (docs/conventions.md, house style):
+
+* stage order design -> geometry -> tca -> mesh -> linear | mbs -> post -> studies ->
+  plotting -> report -> cli, with errors/units as the base: a module imports only its
+  own stage or earlier ones, and linear and mbs (one rank) never import each other;
+* exudyn only in mbs/, matplotlib only in plotting/ (lazily).
+
+Imports are read with ``ast`` from every module, at any depth (lazy imports inside
+functions count), relative ones resolved against the module's package, plus
+``importlib.import_module("...")`` calls with a constant name.
+"""
 
 from __future__ import annotations
 
 import ast
 import subprocess
 import sys
+from collections.abc import Set as AbstractSet
 from pathlib import Path
 
+import pytest
+
 PACKAGE = Path(__file__).resolve().parents[1] / "hypoid_exu"
+ROOT = "hypoid_exu"
+
+#: stage -> rank; equal ranks are siblings that must not import each other
+STAGE_RANK: dict[str, int] = {
+    "errors": 0, "units": 0,
+    "design": 1, "geometry": 2, "tca": 3, "mesh": 4,
+    "linear": 5, "mbs": 5,
+    "post": 6, "studies": 7, "plotting": 8, "report": 9, "cli": 10,
+}
+#: stage -> earlier stages it must not import either: post analyses time data and the
+#: linear module with numpy/scipy and is used without exudyn
+FORBIDDEN: dict[str, set[str]] = {"post": {"mbs"}}
+#: (module, imported module) pairs that break the order today and are being removed:
+#: MeshPoint, made by geometry and tca, moves from mesh/vectors.py into geometry.  An
+#: entry that no longer occurs fails test_known_exceptions_still_occur: delete it then.
+KNOWN_EXCEPTIONS: set[tuple[str, str]] = {
+    ("hypoid_exu.geometry.pitch_cone", "hypoid_exu.mesh.vectors"),
+    ("hypoid_exu.tca.api", "hypoid_exu.mesh.vectors"),
+}
+#: the top-level package re-exports the public API of every stage: it may import any
+#: stage, and no stage may import it (that would be an import of every stage)
+FACADE = ROOT
 
 
-def _imports(path: Path) -> set[str]:
-    tree = ast.parse(path.read_text())
-    names = set()
-    for node in ast.walk(tree):
+def module_name(path: Path, root: Path = PACKAGE) -> str:
+    """Dotted name of a module file of the package (``hypoid_exu.mbs.model``)."""
+    parts = list(path.relative_to(root).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts = parts[:-1]
+    return ".".join([ROOT, *parts])
+
+
+def imported_modules(source: str, module: str, *, is_package: bool = False) -> set[str]:
+    """Absolute names of every module ``source`` (module ``module``) imports."""
+    package = module if is_package else module.rpartition(".")[0]
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
-            names |= {a.name.split(".")[0] for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module.split(".")[0])
+            names |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if target == ROOT:  # ``from .. import units``: the names are submodules
+                names |= {f"{ROOT}.{a.name}" for a in node.names}
+            else:
+                names.add(target)
+        elif (isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(
+                node.func, "id", None)) == "import_module" and node.args
+              and isinstance(node.args[0], ast.Constant)
+              and isinstance(node.args[0].value, str)
+              and not node.args[0].value.startswith(".")):
+            names.add(node.args[0].value)
     return names
+
+
+def stage_of(name: str) -> str | None:
+    """Stage of a module of the package, FACADE for the package itself, None outside."""
+    parts = name.split(".")
+    if parts[0] != ROOT:
+        return None
+    if len(parts) == 1:
+        return FACADE
+    return parts[1] if parts[1] in STAGE_RANK else None
+
+
+def stage_violations(source: str, module: str, *, is_package: bool = False,
+                     exceptions: AbstractSet[tuple[str, str]] = frozenset()) -> list[str]:
+    """Every import of ``module`` that breaks the stage order, as readable lines."""
+    own = stage_of(module)
+    if own is None or own == FACADE:
+        return []
+    out = []
+    for target in sorted(imported_modules(source, module, is_package=is_package)):
+        other = stage_of(target)
+        if other is None or other == own or (module, target) in exceptions:
+            continue
+        if other == FACADE:
+            out.append(f"{module} imports the package facade {target!r}")
+        elif STAGE_RANK[other] > STAGE_RANK[own]:
+            out.append(f"{module} ({own}) imports the later stage {target!r}")
+        elif STAGE_RANK[other] == STAGE_RANK[own]:
+            out.append(f"{module} ({own}) imports its sibling stage {target!r}")
+        elif other in FORBIDDEN.get(own, set()):
+            out.append(f"{module} ({own}) imports {target!r}")
+    return out
+
+
+def package_violations(root: Path = PACKAGE, *,
+                       exceptions: AbstractSet[tuple[str, str]] = frozenset()) -> list[str]:
+    out = []
+    for path in sorted(root.rglob("*.py")):
+        out += stage_violations(path.read_text(), module_name(path, root),
+                                is_package=path.name == "__init__.py", exceptions=exceptions)
+    return out
+
+
+def test_every_stage_imports_only_itself_and_earlier_stages():
+    modules = list(PACKAGE.rglob("*.py"))
+    assert len(modules) > 50  # the walk found the package
+    # every sub-package is a known stage (a new one must be ranked here)
+    for path in modules:
+        assert stage_of(module_name(path)) is not None, path
+    assert package_violations(exceptions=KNOWN_EXCEPTIONS) == []
+
+
+def test_known_exceptions_still_occur():
+    """Each tolerated import is still there (else its entry must go)."""
+    found = package_violations()
+    for module, target in KNOWN_EXCEPTIONS:
+        assert any(line.startswith(f"{module} (") and f"{target!r}" in line
+                   for line in found), (module, target)
+
+
+@pytest.mark.parametrize("source, module, is_package, expected", [
+    # a later stage, relative, at module level
+    ("from ..studies import run_study\n", "hypoid_exu.mesh.fake", False,
+     "(mesh) imports the later stage 'hypoid_exu.studies'"),
+    # a lazy import inside a function, absolute
+    ("def f():\n    import hypoid_exu.report.tables\n", "hypoid_exu.post.fake", False,
+     "(post) imports the later stage 'hypoid_exu.report.tables'"),
+    # the same-rank sibling linear -> mbs
+    ("from ..mbs.model import build_model\n", "hypoid_exu.linear.fake", False,
+     "(linear) imports its sibling stage 'hypoid_exu.mbs.model'"),
+    # a sub-package's __init__: one dot is the package itself, two dots the root
+    ("from ..cli.main import main\n", "hypoid_exu.plotting", True,
+     "(plotting) imports the later stage 'hypoid_exu.cli.main'"),
+    # ``from .. import x`` names submodules of the root
+    ("from .. import studies\n", "hypoid_exu.tca.fake", False,
+     "(tca) imports the later stage 'hypoid_exu.studies'"),
+    # an importlib call with a constant name
+    ("import importlib\nimportlib.import_module('hypoid_exu.studies')\n",
+     "hypoid_exu.post.fake", False, "(post) imports the later stage 'hypoid_exu.studies'"),
+    # post works on time data and the linear module only (no Exudyn model)
+    ("from ..mbs.simulate import TimeResponse\n", "hypoid_exu.post.fake", False,
+     "(post) imports 'hypoid_exu.mbs.simulate'"),
+    # the facade re-exports every stage
+    ("import hypoid_exu\n", "hypoid_exu.design.fake", False, "imports the package facade"),
+])
+def test_checker_reports_a_bad_import(source, module, is_package, expected):
+    """The checker itself: a synthetic module with one bad import is reported."""
+    found = stage_violations(source, module, is_package=is_package)
+    assert len(found) == 1 and expected in found[0], found
+
+
+def test_checker_accepts_allowed_imports():
+    source = ("from ..errors import DesignError\nfrom ..linear.frf import frequency_response\n"
+              "from .spectrum import Spectrum\nimport numpy as np\n"
+              "def f():\n    from ..mesh import excitation\n")
+    assert stage_violations(source, "hypoid_exu.post.fake") == []
+    # the package facade may re-export every stage
+    assert stage_violations("from .cli import main\n", "hypoid_exu", is_package=True) == []
+
+
+def test_checker_on_a_temporary_package(tmp_path):
+    """The whole walk on a small package tree with one upward import."""
+    for rel, text in (("__init__.py", "from .mesh import x\n"),
+                      ("mesh/__init__.py", "from .vectors import x\n"),
+                      ("mesh/vectors.py", "x = 1\n"),
+                      ("linear/__init__.py", ""),
+                      ("linear/system.py", "def f():\n    from ..post import planning\n"),
+                      ("post/__init__.py", ""),
+                      ("post/planning.py", "from ..linear import system\n")):
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    found = package_violations(tmp_path)
+    assert found == ["hypoid_exu.linear.system (linear) imports the later stage"
+                     " 'hypoid_exu.post'"]
+
+
+def _third_party(path: Path) -> set[str]:
+    return {n.split(".")[0] for n in imported_modules(path.read_text(), module_name(path))}
 
 
 def test_exudyn_and_matplotlib_imported_only_in_their_stages():
     for path in PACKAGE.rglob("*.py"):
         rel = path.relative_to(PACKAGE).parts
-        names = _imports(path)
+        names = _third_party(path)
         if "exudyn" in names:
             assert rel[0] == "mbs", path
         if "matplotlib" in names:
@@ -34,7 +212,7 @@ def test_exudyn_and_matplotlib_imported_only_in_their_stages():
 def test_numeric_core_imports_without_exudyn_or_matplotlib():
     code = ("import sys, hypoid_exu as hx; d = hx.load_preset('cheng-lim-2001');"
             " hx.modal_analysis(hx.build_linear_system(d)); import hypoid_exu.tca;"
-            " import hypoid_exu.studies;"
+            " import hypoid_exu.studies; import hypoid_exu.post; import hypoid_exu.report;"
             " print('exudyn' in sys.modules, 'matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()

@@ -4,7 +4,6 @@ References are closed forms: synthetic sinusoids, a synthesized periodic respons
 a known transfer function, and the trapezoidal-rule frequency warp.
 """
 
-import ast
 import json
 import math
 from pathlib import Path
@@ -200,22 +199,3 @@ def test_between_peak_frequencies_lie_between_peaks(system):
         assert 0 < i < len(peaks), fb  # above the first peak, below the last
         assert peaks[i - 1] * 1.02 < fb < peaks[i] / 1.02, fb  # clear of both peaks
     assert all(fl < peaks[0] for fl in REF["low_frequencies_hz"]["values"])
-
-
-def test_post_does_not_import_downstream_stages():
-    """Review 5 / style: post -> studies -> plotting, report, cli; post imports none."""
-    post = Path(__file__).parents[2] / "hypoid_exu" / "post"
-    downstream = {"studies", "plotting", "report", "cli", "mbs"}
-    for path in post.glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom):
-                mod = node.module or ""
-                parts = mod.split(".")
-                stage = (parts[1] if node.level == 0 and parts[0] == "hypoid_exu"
-                         and len(parts) > 1 else parts[0] if node.level == 2 else None)
-                assert stage not in downstream, f"{path.name} imports {mod}"
-            elif isinstance(node, ast.Import):
-                for alias in node.names:
-                    parts = alias.name.split(".")
-                    assert not (parts[0] == "hypoid_exu" and len(parts) > 1
-                                and parts[1] in downstream), f"{path.name}: {alias.name}"
