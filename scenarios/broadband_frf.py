@@ -8,7 +8,7 @@ Expected outcome: within 3 % at the peaks (measured ≤ 0.3 %); coherence ≈ 1.
 Reference: hypoid_exu.linear.frequency_response (modal, same damping).
 Takes about a minute (about 0.8 M steps with the Python table-look-up connector).
 
-Run: /work/venv/bin/python scenarios/broadband_frf.py [--out DIR] [--json]
+Run: python scenarios/broadband_frf.py [--out DIR] [--json]
 Exit code 0 if the self-check passes, 1 otherwise.
 """
 
@@ -18,7 +18,7 @@ import argparse
 import json
 import sys
 
-PEAK_TOL = 0.03  # issue 3
+PEAK_TOL = 0.03  # H1 vs modal FRF at the peaks (measured <= 0.3 %; leakage-free estimate)
 
 
 def run(params: dict) -> dict:

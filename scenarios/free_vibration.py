@@ -6,7 +6,7 @@ linearize it (``ComputeLinearizedSystem``, ``ComputeODE2Eigenvalues``) and compa
 numpy linear module.
 Expected outcome: the 13 elastic frequencies agree to < 1e-6 relative (measured 3e-14);
 the rigid driveline mode is ~1e-4 Hz.
-Reference: hypoid_exu.linear (independent numpy model of dynamics.md).
+Reference: hypoid_exu.linear (the independent numpy model of docs/linear.md).
 
 Run: python scenarios/free_vibration.py [--connector symbolic|python]
 Exit code 0 if the self-check passes, 1 otherwise.
@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-TOLERANCE = 1e-6  # issue 3: relative, 13 elastic modes
+TOLERANCE = 1e-6  # relative, 13 elastic modes: far above round-off, below any model error
 
 
 def run(params: dict) -> dict:

@@ -11,7 +11,7 @@ Reference: hypoid_exu.linear.frequency_response with the same damping (C = βK).
 
 ``run(params)`` is a pure parameter function for ``exudyn.processing.ParameterVariation``
 (params: freq_hz, amplitude_um, preset, connector).
-Run: /work/venv/bin/python scenarios/harmonic_te_response.py [--parallel] [--json]
+Run: python scenarios/harmonic_te_response.py [--parallel] [--json]
 Exit code 0 if the self-check passes, 1 otherwise.
 """
 
@@ -25,8 +25,10 @@ CRITICAL_HZ = [206.3, 351.8, 799.8, 1419.7, 3120.8]
 # strictly between adjacent peaks of |F_δ/ε| (tests/data/exudyn_reference.json)
 BETWEEN_HZ = [269.4, 373.1, 530.4, 1065.6, 2104.9]
 LOW_HZ = [20.0, 100.0, 150.0]  # below the first peak (206.3 Hz)
-AMPLITUDE_TOL = 0.01  # issue 3
-PHASE_TOL_DEG = 2.0  # issue 3
+#: |F_δ| and phase against the linear FRF: the planned step keeps the integrator's
+#: frequency warp at ≈ 0.2 % / 0.1°, so 1 % / 2° leaves a clear margin
+AMPLITUDE_TOL = 0.01
+PHASE_TOL_DEG = 2.0
 
 
 def run(params: dict) -> dict:

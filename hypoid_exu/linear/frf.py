@@ -127,7 +127,7 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
     if h is None:
         h = dynamic_compliance(system, f, modal=modal)
     # The mesh is the single spring K_e = K_m v vᵀ (eq. 30), so with D = (1 + iωβ) K the
-    # products of eqs 28-29 collapse to outer products with w = vᵀH (dynamics.md 10):
+    # products of eqs 28-29 collapse to outer products with w = vᵀH (docs/linear.md):
     #   D_l1 H1k + D_l2 H2k = D_m v_l w_kᵀ,  G(l) = (F_δ/ε) v_l v_1ᵀ,
     #   H_l1 D11 + H_l2 D21 = D_m (H v)_l v_1ᵀ.
     hf = np.moveaxis(h, -1, 0)  # (n_freq, 14, 14)
@@ -212,10 +212,10 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     The TE is a kinematic offset: with q_k the strain-free motion that takes it up
     (:func:`kinematic_te_motion`), the excitation is F_int = (K + iωC) q_k and the
     damping acts on the elastic deformation q − q_k only.  For stiffness-proportional
-    damping this is the spec's −D_m ε v, so F_δ/ε = D_m [1 − D_m vᵀH v] and
-    δ_d/ε = −D_m vᵀH v (eq. 31), D_m = K_m + iωC_m.  With modal damping (C_m = 0) it
-    keeps F_δ → 0 as ω² for ω → 0, instead of the O(ω) floor that −K_m ε v alone
-    leaves when C is not proportional to the mesh stiffness.
+    damping this is the plain excitation −D_m ε v (eq. 23, corrected), so
+    F_δ/ε = D_m [1 − D_m vᵀH v] and δ_d/ε = −D_m vᵀH v (eq. 31), D_m = K_m + iωC_m.
+    With modal damping (C_m = 0) it keeps F_δ → 0 as ω² for ω → 0, instead of the O(ω)
+    floor that −K_m ε v alone leaves when C is not proportional to the mesh stiffness.
     """
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f

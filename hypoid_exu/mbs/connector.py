@@ -1,11 +1,12 @@
 """The hypoid mesh connector: K_m b bᵀ, C_m b bᵀ and the TE excitation ε(t) in Exudyn.
 
 The connector is an ``ObjectGenericODE2`` on the node coordinates of the pinion and gear
-Rxyz nodes (exudyn-notes.md §1, §7.3).  Its constant stiffness and damping matrices are
-the tangent of the mesh force law (:mod:`hypoid_exu.mesh.force_law`), so the solver's
-Jacobian and Exudyn's linearization see them exactly; its ``forceUserFunction`` adds the
-rest of the law, −r(δ, δ̇, ε, ε̇) b, with r = ``law.residual_force`` (K_m ε + C_m ε̇ for
-the linear law).  The user function exists in two forms:
+Rxyz nodes (docs/exudyn.md, model and coordinate mapping). Its constant stiffness and
+damping matrices are the tangent of the mesh force law (:mod:`hypoid_exu.mesh.force_law`),
+so the solver's Jacobian and Exudyn's linearization see them exactly; its
+``forceUserFunction`` adds the rest of the law, −r(δ, δ̇, ε, ε̇) b, with
+r = ``law.residual_force`` (K_m ε + C_m ε̇ for the linear law).  The user function exists
+in two forms:
 
 * ``"symbolic"`` — recorded once with ``exudyn.symbolic`` and evaluated in C++;
 * ``"python"`` — a plain Python function (for users' own force laws).

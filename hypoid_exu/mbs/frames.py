@@ -1,6 +1,6 @@
 """Frames and the coordinate mapping between the Exudyn model and the 14 paper DOFs.
 
-Pure numpy (no exudyn import).  Conventions (dynamics.md §3.4, exudyn-notes.md §7.3):
+Pure numpy (no exudyn import).  Conventions (docs/conventions.md, docs/exudyn.md):
 
 * Exudyn global frame = S_f rotated by Q = R_y(−π/2): x_f → z, y_f → y, z_f → −x, so
   that the pinion axis is global y and the gear axis global z (no spin axis along x).

@@ -1,4 +1,4 @@
-"""Builder of the 14-DOF hypoid transmission in Exudyn (dynamics.md, exudyn-notes.md).
+"""Builder of the 14-DOF hypoid transmission in Exudyn (model mapping: docs/exudyn.md).
 
 * pinion and gear: 6-DOF rigid bodies on ``RotationRxyz`` nodes, local z' along the
   rotation axis, placed at their centroids (Exudyn global = Q·S_f, :mod:`.frames`);

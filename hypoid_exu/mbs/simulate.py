@@ -102,7 +102,7 @@ def solver_settings(*, step: float, start: float, end: float, write_period: floa
                     solver: str = "generalized_alpha", spectral_radius: float = 1.0,
                     absolute_tolerance: float = DEFAULT_NEWTON_ABSOLUTE_TOLERANCE,
                     verbose: bool = False) -> Any:
-    """Quiet Exudyn settings (exudyn-notes.md §10): no files, no statistics; fixed step.
+    """Quiet Exudyn settings: no files, no statistics, no timers; a fixed step.
 
     ``absolute_tolerance`` is Newton's absolute residual tolerance [N] (see the module
     docstring; :func:`simulate` passes :func:`newton_absolute_tolerance` of its model).
@@ -184,7 +184,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
                               " steps")
     mbs = model.mbs
     previous = exu.config.printToConsole
-    exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (notes §10)
+    exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (docs/exudyn.md)
     wall = 0.0
     try:
         if n_settle > 0:

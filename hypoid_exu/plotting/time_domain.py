@@ -80,7 +80,7 @@ def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[
     modes = np.arange(2, len(linear_hz) + 1)
     rel = np.abs(exudyn_hz[1:] / linear_hz[1:] - 1.0)
     ax.semilogy(modes, np.maximum(rel, 1e-17), "o-")
-    ax.axhline(1e-6, color="C3", ls="--", lw=1, label="acceptance 1e-6")
+    ax.axhline(1e-6, color="C3", ls="--", lw=1, label="tolerance 1e-6")
     ax.set_xlabel("mode")
     ax.set_ylabel("|f_Exudyn / f_linear − 1|")
     finish_and_save(fig, ax, title=title, path=path)

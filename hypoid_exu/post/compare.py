@@ -64,7 +64,7 @@ class HarmonicComparison:
                    and abs(self.outputs[n].phase_error_deg) <= phase_tol_deg for n in names)
 
     def to_dict(self) -> dict[str, Any]:
-        """The per-frequency object of ``simulate --json`` (design-file.md) plus details."""
+        """The per-frequency object of ``simulate --json`` (docs/design-file.md) plus details."""
         mf = self.mesh_force
         return {
             "freq_hz": self.freq_hz,

@@ -47,7 +47,8 @@ __all__ = ["HarmonicPlan", "BroadbandPlan", "plan_harmonic", "plan_broadband",
            "check_run_length", "DEFAULT_STEP_TOL", "DEFAULT_TRANSIENT_TOL",
            "DEFAULT_MAX_STEPS", "STEPS_PER_SECOND"]
 
-DEFAULT_STEP_TOL = 2e-3  # allowed Δ·slope: ≈0.2 % amplitude / 0.1° phase (acceptance 1 %/2°)
+DEFAULT_STEP_TOL = 2e-3  # allowed Δ·slope: ≈0.2 % amplitude / 0.1° phase, well inside the
+#: 1 % / 2° to which the time domain is compared with the FRF
 DEFAULT_TRANSIENT_TOL = 1e-3  # residual transient / steady amplitude at the window start
 _MIN_STEPS_PER_PERIOD = 20  # never fewer, whatever the slope (resolves the waveform)
 _MIN_WINDOW_PERIODS = 20
@@ -58,7 +59,7 @@ DEFAULT_MAX_STEPS = 5_000_000  # per run: ≈ 1 min of solver time at STEPS_PER_
 #: the run-time estimate in messages [steps/s]
 STEPS_PER_SECOND = 1e5
 _PEAK_STEP_TOL = 0.02  # broadband: allowed warp/ξ_r at each resonance in the band
-# (measured 0.3 % at the peaks, acceptance 3 %)
+# (measured 0.3 % at the peaks against the 3 % the broadband check allows)
 _OVERSAMPLE = 2.5  # broadband: recorded samples per period of the highest line, at least
 
 

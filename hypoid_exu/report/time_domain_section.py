@@ -14,8 +14,12 @@ import numpy as np
 __all__ = ["time_domain_section", "QUICK_FREQUENCIES_HZ"]
 
 QUICK_FREQUENCIES_HZ = (799.8, 1419.7, 3120.8)
-_EIGEN_TOL = 1e-6  # issue 3 acceptance
-_AMP_TOL, _PHASE_TOL = 0.01, 2.0  # issue 3 acceptance
+#: relative eigenfrequency deviation allowed: far above round-off (measured 3e-14), far
+#: below any modelling difference (a wrong coordinate map shows at 1e-3 or more)
+_EIGEN_TOL = 1e-6
+#: harmonic check: |F_δ| within 1 % and its phase within 2° of the linear FRF, the
+#: accuracy a planned run reaches with margin (measured ≤ 0.2 %, ≤ 0.14°)
+_AMP_TOL, _PHASE_TOL = 0.01, 2.0
 
 
 def time_domain_section(out_dir: Path) -> str:
@@ -50,7 +54,7 @@ def time_domain_section(out_dir: Path) -> str:
         " time domain (generalized-α, ρ∞ = 1, coherent FFT) vs the linear FRF.",
         "",
         f"Eigenfrequencies: max relative error over the 13 elastic modes {rel.max():.2e}"
-        f" (acceptance {_EIGEN_TOL:g}): **{'pass' if rel.max() < _EIGEN_TOL else 'FAIL'}**."
+        f" (tolerance {_EIGEN_TOL:g}): **{'pass' if rel.max() < _EIGEN_TOL else 'FAIL'}**."
         " ![eigenfrequencies](exudyn_eigenfrequencies.png)",
         "",
         "| mode | linear [Hz] | Exudyn [Hz] | rel. error |",
@@ -68,6 +72,6 @@ def time_domain_section(out_dir: Path) -> str:
                      f" | {c.relative_error:+.2e} | {c.phase_error_deg:+.3f} |"
                      f" {r.response.steps} | {r.response.step:.3g} |"
                      f" {'pass' if ok else 'FAIL'} |")
-    lines += ["", "Acceptance: 1 % in amplitude, 2° in phase. Figures: "
+    lines += ["", "Tolerances: 1 % in amplitude, 2° in phase. Figures: "
               + ", ".join(f"![{f}]({f})" for f in files if f.endswith(".png")), ""]
     return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""Forced response: identities of dynamics.md 10 and 12.8, limits and reciprocity."""
+"""Forced response: the rank-one identities of docs/linear.md, limits and reciprocity."""
 
 from __future__ import annotations
 
@@ -90,7 +90,7 @@ def test_rank_one_identities(system):
     fd = frf.mesh_force_per_te
     g1 = fd[None, None, :] * np.outer(h1b, h1b)[:, :, None]
     g2 = -fd[None, None, :] * np.outer(h2b, h1b)[:, :, None]
-    assert _rel(tm.g[0], g1) < 1e-10  # G(1) = (F_d/eps) h1ᵀh1 (dynamics.md 10)
+    assert _rel(tm.g[0], g1) < 1e-10  # G(1) = (F_d/eps) h1ᵀh1 (docs/linear.md)
     assert _rel(tm.g[1], g2) < 1e-10  # G(2) = -(F_d/eps) h2ᵀh1
     omega = 2 * np.pi * FREQ
     dm = system.mesh_stiffness + 1j * omega * system.mesh_damping
@@ -129,7 +129,7 @@ def test_scaling_changes_components_not_physics(baseline):
     assert _rel(fs.mesh_force_per_te, fp.mesh_force_per_te) < 1e-10
     tp, ts = transfer_matrices(phys, FREQ), transfer_matrices(scal, FREQ)
     s1 = phys.scaling[:7]
-    # G_s = S⁻¹ G_p S⁻¹ (dynamics.md 4)
+    # G_s = S⁻¹ G_p S⁻¹ (change of coordinates q_s = S q, docs/conventions.md)
     assert _rel(ts.g[0], tp.g[0] / s1[:, None, None] / s1[None, :, None]) < 1e-10
 
 

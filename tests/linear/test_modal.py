@@ -21,10 +21,10 @@ def base_modal(baseline):
 def test_table4_reproduced_within_half_percent(base_modal, linear_ref):
     paper = linear_ref["paper_table4"]
     f = base_modal.frequencies_hz[np.array(paper["modes"]) - 1]
-    # 0.5 %: the issue's acceptance band for an assumption-based reconstruction
+    # 0.5 %: the band an assumption-based reconstruction is held to (docs/assumptions.md)
     assert np.all(np.abs(f / np.array(paper["freq_hz"]) - 1) < 5e-3), f
     t = base_modal.modal_index[np.array(paper["modes"]) - 1]
-    # T_r is printed to 3 decimals; +-0.005 per the issue
+    # T_r is printed to 3 decimals; +-0.005 for the reconstruction
     assert np.all(np.abs(t - np.array(paper["modal_index"])) <= 5e-3), t
     assert np.all(np.diff(t) > 0)  # ranking T2 < T4 < T8 < T12 < T14
 
@@ -48,8 +48,9 @@ def test_table3_literal_golden(table3, linear_ref):
     m = modal_analysis(build_linear_system(table3))
     ref = linear_ref["cheng-lim-2001-table3"]
     idx = np.array(CRITICAL) - 1
-    assert np.allclose(m.frequencies_hz[idx], ref["freq_hz"], atol=0.2, rtol=0)  # spec +-0.2 Hz
-    assert np.allclose(m.modal_index[idx], ref["modal_index"], atol=2e-3, rtol=0)  # spec +-0.002
+    # the prototype's values, to +-0.2 Hz and +-0.002
+    assert np.allclose(m.frequencies_hz[idx], ref["freq_hz"], atol=0.2, rtol=0)
+    assert np.allclose(m.modal_index[idx], ref["modal_index"], atol=2e-3, rtol=0)
 
 
 def test_strain_energy_fig5(base_modal, linear_ref):
@@ -62,7 +63,7 @@ def test_strain_energy_fig5(base_modal, linear_ref):
 
 
 def test_mesh_energy_identity(baseline, base_modal):
-    # e_mesh,r = K_m T~_r^2 / w_r^2 (dynamics.md 9): mesh energy over total modal energy
+    # e_mesh,r = K_m T~_r^2 / w_r^2 (docs/linear.md): mesh energy over total modal energy
     w = base_modal.omega[1:]
     km = baseline.mesh.stiffness
     expected = km * base_modal.mesh_deformation[1:] ** 2 / w**2
@@ -80,7 +81,7 @@ def test_modes_mass_normalised(baseline, base_modal):
 def test_r_scaling_invariance(baseline):
     phys = modal_analysis(build_linear_system(baseline))
     scal = modal_analysis(build_linear_system(baseline, scaled=True))
-    # pure change of coordinates: 1e-10 relative (spec 13.2)
+    # pure change of coordinates: 1e-10 relative (round-off of S⁻¹ A S⁻¹)
     assert np.allclose(scal.frequencies_hz[1:], phys.frequencies_hz[1:], rtol=1e-10, atol=0)
     assert np.allclose(scal.modal_index, phys.modal_index, atol=1e-10)
     assert np.allclose(scal.strain_energy, phys.strain_energy, atol=1e-10)
@@ -122,7 +123,7 @@ def test_mirrored_coast_golden(baseline, linear_ref):
     ref = linear_ref["coast_mirrored_fitted_optimum"]
     p, n = baseline.mesh.point, baseline.mesh.normal
     nc = mirrored_coast_normal(p, n, baseline.offset_m)
-    # printed to 4 decimals; the spec prints the mirrored vector, we return it signed
+    # printed to 4 decimals; the prototype prints the mirrored vector, we return it signed
     # outward from the pinion convex flank (docs/conventions.md): the same line of action
     assert np.allclose(-nc, ref["normal"], atol=1e-4)
     opt = replace(baseline, pinion=replace(baseline.pinion, polar_inertia=0.00941,

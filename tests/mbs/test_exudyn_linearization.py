@@ -73,11 +73,11 @@ def test_matrices_and_eigenfrequencies(design, linear, connector):
     # leaves ~3e-10 of max|D| (measured), far below any effect on the response
     np.testing.assert_allclose(lin.damping, system.damping, rtol=0,
                                atol=1e-8 * np.abs(system.damping).max())
-    # issue 3 acceptance: 1e-6 relative over the 13 elastic modes (measured 3e-14)
+    # 1e-6 relative over the 13 elastic modes: far above round-off (measured 3e-14)
     f_lin = modal.frequencies_hz
     rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)
     assert rel.max() < 1e-6
-    # rigid mode: numerically ~1e-4 Hz; excluded by index (exudyn-notes §9 item 13)
+    # rigid mode: numerically ~1e-4 Hz from Exudyn's eigen solver; excluded by index
     assert lin.frequencies_hz[0] < 0.2
 
 
@@ -85,7 +85,7 @@ def test_golden_critical_frequencies(design):
     lin = linearize(build_model(design, excitation=EXC, sensors=False))
     ref = REF["linear_golden_frequencies_hz"]
     f = lin.frequencies_hz[np.array(ref["modes"]) - 1]
-    # golden values are given to ±0.2 Hz (dynamics.md §13.2)
+    # golden values of the independent prototype are given to ±0.2 Hz
     np.testing.assert_allclose(f, ref["values"], atol=0.2)
 
 

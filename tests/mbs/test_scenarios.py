@@ -33,7 +33,7 @@ def test_free_vibration_self_check(capsys):
 
 def test_harmonic_run_is_a_parameter_function():
     res = _load("harmonic_te_response").run({"freq_hz": 1100.0})
-    assert abs(res["relative_error"]) < 0.01  # issue 3 acceptance
+    assert abs(res["relative_error"]) < 0.01  # the scenario's 1 % tolerance
 
 
 @pytest.mark.slow

@@ -1,7 +1,8 @@
 """Exudyn time response -> coherent FFT = linear FRF (SDyPy-style round trip).
 
 Reference: the linear module's FRF with the same stiffness-proportional damping.
-Acceptance of issue 3: |F_δ| within 1 %, phase within 2°.
+Tolerance: |F_δ| within 1 %, phase within 2° (the planned step keeps the integrator's
+frequency warp at ≈ 0.2 % / 0.1°, docs/exudyn.md).
 """
 
 import json
@@ -29,7 +30,7 @@ def test_simulate_short_run_json_and_files(tmp_path, capsys):
     for key in ("freq_hz", "mesh_force_amplitude_N", "mesh_force_amplitude_frf_N",
                 "relative_error", "phase_error_deg", "steps", "step_s", "wall_s"):
         assert key in r
-    # acceptance tolerances of the issue (measured 2.0e-3 and 0.0004°)
+    # the module tolerance (measured 2.0e-3 and 0.0004°)
     assert abs(r["relative_error"]) < 0.01 and abs(r["phase_error_deg"]) < 2.0
     # the other compared outputs obey the same tolerance
     for o in r["outputs"].values():
@@ -104,7 +105,7 @@ def _forbid_integration(monkeypatch):
 
 
 def test_bad_out_fails_before_any_run(tmp_path, capsys, monkeypatch):
-    """Review 3: the output folder is prepared before the (minutes-long) runs."""
+    """The output folder is prepared before the (minutes-long) runs."""
     _forbid_integration(monkeypatch)
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
@@ -139,9 +140,9 @@ def test_outputs_all_or_nothing(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("freq", REF["low_frequencies_hz"]["values"])
 def test_low_frequency_matches_frf(freq):
-    """Review 1: below ~130 Hz every run failed (step silently shrunk by Exudyn; modes
-    unresolved by the step never settled).  |F_δ| within 1 % / 2° of the linear FRF
-    (acceptance of issue 3; measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
+    """Low frequencies, where an adaptive step was silently shrunk by Exudyn and modes
+    unresolved by the step never settled (docs/exudyn.md): |F_δ| within 1 % / 2° of the
+    linear FRF (measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.harmonic import run_harmonic
 
@@ -174,8 +175,8 @@ def test_fixed_step_solver_settings():
 
 
 def test_newton_failure_is_reported_with_time(monkeypatch):
-    """With Exudyn's default 1e-10 N absolute tolerance Newton stalls at 50 Hz (review:
-    relative error 1.46e-8 at the round-off floor); the fixed-step solver must then stop
+    """With Exudyn's default 1e-10 N absolute tolerance Newton stalls at 50 Hz
+    (relative error 1.46e-8 at the round-off floor); the fixed-step solver must then stop
     with a SimulationError naming the excitation and the time, not shrink the step."""
     import importlib
 
@@ -222,7 +223,7 @@ def test_modal_damping_design_refused(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_harmonic_critical_and_between_frequencies():
-    """Issue 3 acceptance at the five critical modes and five frequencies between them."""
+    """1 % / 2° at the five critical modes and five frequencies between them."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.harmonic import run_harmonic_study
 
@@ -230,8 +231,8 @@ def test_harmonic_critical_and_between_frequencies():
     study = run_harmonic_study(load_preset("cheng-lim-2001"), freqs, amplitude=1e-6)
     for run in study.runs:
         c = run.comparison.mesh_force
-        assert abs(c.relative_error) < 0.01, run.comparison.freq_hz  # issue: 1 %
-        assert abs(c.phase_error_deg) < 2.0, run.comparison.freq_hz  # issue: 2°
+        assert abs(c.relative_error) < 0.01, run.comparison.freq_hz  # 1 %
+        assert abs(c.phase_error_deg) < 2.0, run.comparison.freq_hz  # 2°
     rel, ph = study.max_errors()
     # regression on this implementation's accuracy (measured 2.0e-3 / 0.14°)
     assert rel < 5e-3 and ph < 0.5
@@ -241,7 +242,8 @@ def test_harmonic_critical_and_between_frequencies():
 
 @pytest.mark.slow
 def test_broadband_estimate_at_peaks():
-    """Issue 3 acceptance: H1 within 3 % of the modal FRF at the five resonance peaks."""
+    """H1 within 3 % of the modal FRF at the five resonance peaks (leakage-free periodic
+    estimate; measured ≤ 0.3 %)."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.broadband import run_broadband
 

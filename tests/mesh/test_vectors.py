@@ -11,7 +11,7 @@ from hypoid_exu.mesh import mesh_vectors
 def test_mesh_vectors_reference(baseline, linear_ref):
     ref = linear_ref["cheng-lim-2001"]
     mv = mesh_vectors(baseline)
-    # printed to 4 decimals (dynamics.md 4)
+    # reference values printed to 4 decimals (independent prototype, docs/assumptions.md)
     assert np.allclose(mv.h1, ref["h1_physical"], atol=6e-5)
     assert np.allclose(mv.h2, ref["h2_physical"], atol=6e-5)
     assert np.allclose(mv.h_scaled(1), ref["h1_scaled"], atol=6e-5)
@@ -24,7 +24,7 @@ def test_mesh_vectors_reference(baseline, linear_ref):
 
 
 def test_meshing_ratio_matches_tooth_ratio(baseline):
-    # lambda1/lambda2 = N1/N2 within 2 % (Table 2 rounding gives 1.4 %, dynamics.md 13.2)
+    # λ₁/λ₂ = N1/N2 within 2 % (the rounding of Table 2's point and normal gives 1.4 %)
     ratio = mesh_vectors(baseline).meshing_ratio()
     assert abs(ratio / (10 / 43) - 1) < 0.02
 

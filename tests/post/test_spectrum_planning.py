@@ -61,7 +61,8 @@ def test_hann_spectrum_amplitude():
 def test_plan_validation(system):
     with pytest.raises(DesignError):
         plan_harmonic(system, -5.0)
-    for bad in (math.nan, math.inf, -1.0, 0.0):  # review: nan -> ValueError, inf -> Overflow
+    # nan and inf are refused as DesignError too (not a ValueError/OverflowError later)
+    for bad in (math.nan, math.inf, -1.0, 0.0):
         with pytest.raises(DesignError, match="duration"):
             plan_harmonic(system, 800.0, duration=bad)
     for bad in (0, -3, 2.5, True):
@@ -123,7 +124,8 @@ def test_discrete_decay_rate_closed_form_and_limits(system):
     np.testing.assert_allclose(cont, modal.damping_ratio[1:] * modal.omega[1:], rtol=0)
     # ω h -> 0: the continuous rate (relative deviation O((ωh)²))
     np.testing.assert_allclose(discrete_decay_rate(modal, 1e-9), cont, rtol=1e-9)
-    # the review's number: 5 Hz, h = 1/(5·58) s, top mode (3121 Hz) |z| = 0.9974 per step
+    # closed form at 5 Hz, h = 1/(5·58) s (the accuracy step there): top mode (3121 Hz)
+    # |z| = 0.9974 per step
     h = 1.0 / (5.0 * 58)
     w, z = modal.omega[-1], modal.damping_ratio[-1]
     s_pole = w * (-z + 1j * math.sqrt(1 - z * z))
@@ -136,7 +138,7 @@ def test_discrete_decay_rate_closed_form_and_limits(system):
 
 
 def test_low_frequency_plan_uses_discrete_decay(system):
-    """Review 1b: at 5 Hz the accuracy step leaves the 3121 Hz mode unresolved; the plan
+    """At 5 Hz the accuracy step leaves the 3121 Hz mode unresolved (ω h ≈ 68); the plan
     must wait for the integrator's (slow) decay, not the continuous one."""
     modal = modal_analysis(system)
     for f in (0.01, 5.0, 20.0):
@@ -144,11 +146,11 @@ def test_low_frequency_plan_uses_discrete_decay(system):
         bound_t = settling_time(system, f, step=p.step, modal=modal)
         assert p.settle_s >= bound_t - 1e-12  # waits for the discrete decay at its step
         assert p.steps <= DEFAULT_MAX_STEPS
-    h_acc = 1.0 / (5.0 * 58)  # the accuracy step at 5 Hz (review: 3.45 ms)
-    # continuous settling (3.8 s) would be far too short at that step (9.2 s in the review)
+    h_acc = 1.0 / (5.0 * 58)  # the accuracy step at 5 Hz (3.45 ms)
+    # continuous settling (3.8 s) would be far too short at that step (9.2 s, below)
     assert settling_time(system, 5.0, step=h_acc, modal=modal) > 2 * settling_time(
         system, 5.0, modal=modal)
-    # the review's figure: the 3121 Hz mode alone needs 9.2 s to decay by 1e-3 at that step
+    # ln(1e3)/σ̃: the 3121 Hz mode alone needs 9.2 s to decay by 1e-3 at that step
     assert math.log(1e3) / discrete_decay_rate(modal, h_acc)[-1] == pytest.approx(9.2, rel=0.01)
 
 
@@ -159,7 +161,8 @@ def test_low_frequency_plan_uses_discrete_decay(system):
     ({"freq_hz": 800.0, "max_steps": 1000}, "raise max_steps="),
 ])
 def test_plan_refuses_long_harmonic_runs(system, kwargs, message):
-    """Review 2: a run above max_steps is refused at planning time (no integration)."""
+    """A run above max_steps is refused at planning time (no integration), with a hint
+    that names the parameter to change."""
     with pytest.raises(SimulationError, match="more than max_steps") as info:
         plan_harmonic(system, **kwargs)
     assert message in str(info.value) and "\n" not in str(info.value)
@@ -187,7 +190,7 @@ def test_check_run_length_message():
 
 
 def test_between_peak_frequencies_lie_between_peaks(system):
-    """Review 6: every 'between the peaks' frequency lies strictly between two adjacent
+    """Every 'between the peaks' frequency lies strictly between two adjacent
     local maxima of the linear |F_δ/ε| (none below the first peak)."""
     f = np.linspace(100.0, 4000.0, 20_000)  # 0.2 Hz, peaks ≥ 20 Hz apart
     a = np.abs(frequency_response(system, f).mesh_force_per_te)

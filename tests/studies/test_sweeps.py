@@ -15,11 +15,12 @@ FREQ = np.linspace(20.0, 4000.0, 800)
 def test_spiral_angle_46_matches_pitch_cone_reference(baseline, linear_ref):
     r = spiral_angle_study(baseline, FREQ, angles_deg=(46.0,))
     c = r.cases[0]
-    # Table 2 row 1 (pitch cone), within the 0.05 mm of the TCA issue
+    # Table 2 row 1 (pitch cone), within 0.05 mm (the paper prints 0.01 mm; our pitch cone
+    # differs in the last digits, docs/tca.md)
     assert np.allclose(c.mesh_point.position * 1e3, [-40.31, 142.31, 2.532], atol=0.05)
-    # dynamics.md 12.3: pitch-cone P, n with I_py = 0.0094 (foot points) gives
+    # independent prototype: pitch-cone P, n with I_py = 0.0094 (foot points) gives
     # 206.6 / 352.6 / 798.7 / 1421.7 / 3123.0 Hz; ours has the +1.1 mm offset, which moves
-    # modes 12/14 by ~0.3 % (dynamics.md 3.5), so 0.5 % here
+    # modes 12/14 by ~0.3 % (docs/assumptions.md, A6), so 0.5 % here
     assert np.allclose(c.critical_freq_hz, [206.6, 352.6, 798.7, 1421.7, 3123.0], rtol=5e-3)
     assert c.critical_modes == (2, 4, 8, 12, 14)
 
@@ -36,7 +37,7 @@ def test_drive_coast_labelled_approximation(baseline, linear_ref):
     assert "APPROXIMATION" in r.note
     drive, coast = r.cases
     assert np.allclose(drive.critical_freq_hz, linear_ref["cheng-lim-2001"]["freq_hz"], atol=0.2)
-    # dynamics.md 12.7: coast modes 8/12/14 at 711.0 / 1618.0 / 2850.7 Hz (fitted optimum,
+    # independent prototype: coast modes 8/12/14 at 711.0 / 1618.0 / 2850.7 Hz (fitted optimum,
     # I_py = 0.00941); ours I_py = 0.0094: within 0.2 %
     assert np.allclose(coast.critical_freq_hz[-3:], [711.0, 1618.0, 2850.7], rtol=2e-3)
     # paper Fig. 13: drive higher at the highest resonance
