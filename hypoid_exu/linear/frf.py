@@ -75,13 +75,13 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
         n = system.n_dof
         outer = (phi.T[:, :, None] * phi.T[:, None, :]).reshape(len(wr), n * n)  # φ_r φ_rᵀ
         hf = ((1.0 / den) @ outer).reshape(len(f), n, n)  # one BLAS call over frequency
-        return np.moveaxis(hf, 0, -1)
+        return np.moveaxis(hf.astype(np.complex128, copy=False), 0, -1)
     m, k, c = system.mass, system.stiffness, system.damping
     z = (k[None] - omega[:, None, None] ** 2 * m[None] + 1j * omega[:, None, None] * c[None])
     inv = np.linalg.inv(z)  # batched over frequency
     phi0 = modal.modes[:, :r0]
     proj = np.eye(system.n_dof) - m @ phi0 @ phi0.T
-    return np.moveaxis(proj.T @ inv @ proj, 0, -1)
+    return np.moveaxis((proj.T @ inv @ proj).astype(np.complex128, copy=False), 0, -1)
 
 
 @dataclass(frozen=True, kw_only=True)

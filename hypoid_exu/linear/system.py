@@ -149,7 +149,7 @@ def _support_blocks(design: GearSetDesign) -> list[NDArray[np.float64]]:
 def modal_damping_matrix(mass: NDArray[np.float64], stiffness: NDArray[np.float64],
                          ratio: float) -> NDArray[np.float64]:
     """C = M Φ diag(2 ξ ω_r) Φᵀ M: constant modal damping ratio ξ on every elastic mode."""
-    import scipy.linalg
+    import scipy.linalg  # type: ignore[import-untyped]  # scipy ships no stubs
 
     w2, phi = scipy.linalg.eigh(stiffness, mass)
     omega = np.sqrt(np.clip(w2, 0.0, None))

@@ -20,8 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import exudyn as exu
 import numpy as np
+from exudyn import symbolic as esym
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 from exudyn.itemInterface import ObjectGenericODE2
 
@@ -136,11 +136,11 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
                           " values")
     kind = resolve_connector_kind(kind, excitation)
     bb = np.outer(b, b)
-    keep: list = []
+    keep: list[Any] = []
     if kind == "python":
         uf = _force_function(b, force_law, excitation, np)
     else:
-        py_function = _force_function(b, force_law, excitation, exu.symbolic)
+        py_function = _force_function(b, force_law, excitation, esym)
         # the recorded expression references the constant esym.Vector held by the closure:
         # keep the closure (and so the vector) alive with the handles, or Exudyn crashes
         keep.append(py_function)
@@ -179,7 +179,7 @@ def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: A
         meshVector: 12 values b with δ = b·[q_pinion, q_gear] (node coordinates).
         stiffness: mesh stiffness K_m [N/m].
         damping: mesh damping C_m [N s/m].
-        excitation: TE ε(t) (``hypoid_exu.mesh.force_law.HarmonicTE`` ...); None: ε = 0.
+        excitation: TE ε(t) (``hypoid_exu.mesh.excitation.HarmonicTE`` ...); None: ε = 0.
         userFunction: "symbolic" (C++), "python" or "auto".
         name: object name.
 

@@ -182,11 +182,10 @@ def _add_bearings(mbs: Any, design: GearSetDesign, ground: Any, bodies: BodyHand
              bodies.gear_position)):
         k6 = np.diag([spec.lateral_stiffness, spec.lateral_stiffness, spec.axial_stiffness,
                       spec.bending_stiffness, spec.bending_stiffness, 0.0])
-        m0 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground,
-                                           localHT=exu.HT(rotation=a, translation=c)))
-        m1 = mbs.AddMarker(MarkerBodyRigid(bodyNumber=body,
-                                           localHT=exu.HT(rotation=np.eye(3),
-                                                          translation=np.zeros(3))))
+        m0 = mbs.AddMarker(MarkerBodyRigid(
+            bodyNumber=ground, localHT=exu.HT().Set(rotation=a, translation=c)))
+        m1 = mbs.AddMarker(MarkerBodyRigid(
+            bodyNumber=body, localHT=exu.HT().Set(rotation=np.eye(3), translation=np.zeros(3))))
         markers[f"{key}_bearing_ground"] = m0
         markers[f"{key}_bearing_body"] = m1
         bearings[key] = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(

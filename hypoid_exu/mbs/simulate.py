@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from ..errors import SimulationError
 from .frames import LOCAL_FROM_PAPER
-from .model import ExudynModel
+from .model import ExudynModel, SensorHandles
 
 __all__ = ["TimeResponse", "simulate", "solver_settings", "newton_absolute_tolerance",
            "SOLVERS", "DEFAULT_NEWTON_ABSOLUTE_TOLERANCE", "NEWTON_RELATIVE_TOLERANCE"]
@@ -214,14 +214,15 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         wall += time.perf_counter() - t0
     finally:
         exu.config.printToConsole = previous
-    return _collect(model, step=step, steps=n_settle + n_rec, record_from=t_rec, wall=wall,
-                    solver=solver, write_period=write_every * step)
+    return _collect(model, model.handles.sensors, step=step, steps=n_settle + n_rec,
+                    record_from=t_rec, wall=wall, solver=solver,
+                    write_period=write_every * step)
 
 
-def _collect(model: ExudynModel, *, step: float, steps: int, record_from: float,
-             wall: float, solver: str, write_period: float) -> TimeResponse:
+def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
+             record_from: float, wall: float, solver: str,
+             write_period: float) -> TimeResponse:
     mbs, h = model.mbs, model.handles
-    sh = h.sensors
 
     def data(sensor):
         return np.asarray(mbs.GetSensorStoredData(sensor))

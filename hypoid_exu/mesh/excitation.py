@@ -168,7 +168,7 @@ def multisine_lines(f_min_hz: float, f_max_hz: float, resolution_hz: float
         Line frequencies [Hz], ascending (empty if the band holds no line).
     """
     k = np.arange(math.ceil(f_min_hz / resolution_hz), math.floor(f_max_hz / resolution_hz) + 1)
-    return k * resolution_hz
+    return (k * resolution_hz).astype(np.float64, copy=False)
 
 
 def multisine_te(f_min_hz: float, f_max_hz: float, *, resolution_hz: float,

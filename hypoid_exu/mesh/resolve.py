@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..design.spec import GearSetDesign
+from ..errors import DesignError
 from .vectors import MeshPoint, simple_mesh_normal
 
 __all__ = ["resolve_mesh_point"]
@@ -18,6 +19,8 @@ def resolve_mesh_point(design: GearSetDesign, *, simple: bool = False) -> MeshPo
     """
     source = design.mesh.source
     if source == "explicit":
+        if design.mesh.point is None or design.mesh.normal is None:
+            raise DesignError('[mesh] source = "explicit": expected point_mm and normal')
         point = MeshPoint(position=design.mesh.point, normal=design.mesh.normal)
     elif source == "tca":
         from ..tca import tca_mesh_point  # lazy: the TCA stage is heavier

@@ -84,11 +84,11 @@ def plot_mode_shapes(system, modal, modes: Sequence[int], path: Path) -> None:
         bodies = ((mv.pinion_centroid_f, mv.pinion_frame, phi[1:7]),
                   (mv.gear_centroid_f, mv.gear_frame, phi[8:14]))
         # scale: largest point displacement drawn as 15 mm
-        disp = []
+        disp: list[float] = []
         for _c, _lam, q in bodies:
             for s in (-half, half):
                 p_local = np.array([0.0, s, 0.0])
-                disp.append(np.linalg.norm(q[:3] + np.cross(q[3:], p_local)))
+                disp.append(float(np.linalg.norm(q[:3] + np.cross(q[3:], p_local))))
         scale = 0.015 / max(max(disp), 1e-30)
         spokes = (mv.r1, mv.r2)  # centroid -> mesh point, rigid with the body
         for (c, lam, q), spoke, color in zip(bodies, spokes, ("tab:red", "tab:blue"),

@@ -101,8 +101,8 @@ def compare_harmonic(*, time: NDArray[np.float64], te: NDArray[np.float64],
         h_ref = complex(ref[name])
         ratio = h_td / h_ref
         out[name] = OutputComparison(
-            name=name, unit=OUTPUTS[name], amplitude=abs(h_td) * abs(e),
-            amplitude_frf=abs(h_ref) * abs(e), relative_error=abs(ratio) - 1.0,
+            name=name, unit=OUTPUTS[name], amplitude=float(abs(h_td) * abs(e)),
+            amplitude_frf=float(abs(h_ref) * abs(e)), relative_error=abs(ratio) - 1.0,
             phase_error_deg=math.degrees(math.atan2(ratio.imag, ratio.real)),
             transfer=h_td, transfer_frf=h_ref)
     res = steady_residual(time, signals["mesh_force"], freq_hz)

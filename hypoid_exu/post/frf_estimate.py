@@ -41,7 +41,7 @@ def estimate_frf(time: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[n
 
     ``lines_hz``: return the estimate only at these frequencies (nearest bins).
     """
-    from scipy import signal
+    from scipy import signal  # type: ignore[import-untyped]  # scipy ships no stubs
 
     t = np.asarray(time, float)
     dt = float(np.mean(np.diff(t)))

@@ -266,7 +266,7 @@ def _automatic_step(ctx: _HarmonicContext, h_auto: float, n_win: int) -> _StepCh
             break
         npp *= 2
     _, npp, t_set, settle = best
-    notes = ()
+    notes: tuple[str, ...] = ()
     if npp > math.ceil(period / h_auto):
         notes = (f"step {period / npp:.3g} s below the accuracy step {h_auto:.3g} s:"
                  " fewer steps in total, as the highest modes then settle faster",)

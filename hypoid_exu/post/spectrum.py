@@ -63,8 +63,9 @@ def harmonic_phasor(t: NDArray[np.float64], x: NDArray[np.float64], freq_hz: flo
         raise SimulationError(
             f"spectrum: the window of {n} samples × {h:.6g} s holds {cycles:.6f} periods of"
             f" {freq_hz:g} Hz; coherent sampling needs a whole number")
-    e = np.exp(-2j * math.pi * freq_hz * np.asarray(t, float))
-    return (2.0 / n) * (np.asarray(x, float) @ e)
+    e: NDArray[np.complex128] = np.exp(-2j * math.pi * freq_hz * np.asarray(t, float))
+    phasor: NDArray[np.complex128] = (2.0 / n) * (np.asarray(x, float) @ e)
+    return phasor
 
 
 def steady_residual(t: NDArray[np.float64], x: NDArray[np.float64],
@@ -93,7 +94,7 @@ def amplitude_spectrum(t: NDArray[np.float64], x: NDArray[np.float64], *,
     else:
         raise SimulationError(f"spectrum: {window=}, expected 'rect' or 'hann'")
     xf = np.fft.rfft((x - x.mean(axis=-1, keepdims=True)) * w, axis=-1) * (2.0 / w.sum())
-    f = np.fft.rfftfreq(n, h)
+    f = np.fft.rfftfreq(n, h).astype(np.float64, copy=False)
     # rfft is relative to t[0]; shift the phase to absolute time
     xf = xf * np.exp(-2j * math.pi * f * t[0])
     return Spectrum(freq_hz=f, phasor=xf, window=window)

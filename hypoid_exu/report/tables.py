@@ -6,10 +6,12 @@ import csv
 import io
 import os
 import tempfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["write_csv", "write_text_atomic", "curves_to_columns"]
 
@@ -28,7 +30,7 @@ def write_text_atomic(path: Path, text: str) -> None:
         raise
 
 
-def write_csv(path: Path, columns: Mapping[str, Sequence[float]]) -> None:
+def write_csv(path: Path, columns: Mapping[str, ArrayLike]) -> None:
     """One column per key (header = key, with its unit), equal lengths."""
     names = list(columns)
     data = [np.asarray(columns[n], dtype=float) for n in names]
@@ -43,9 +45,10 @@ def write_csv(path: Path, columns: Mapping[str, Sequence[float]]) -> None:
     write_text_atomic(path, buf.getvalue())
 
 
-def curves_to_columns(freq_hz, curves: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+def curves_to_columns(freq_hz: ArrayLike,
+                      curves: Mapping[str, NDArray[np.complex128]]) -> dict[str, NDArray[Any]]:
     """freq_hz, then |c| and phase [deg] of each complex curve."""
-    cols: dict[str, np.ndarray] = {"freq_hz": np.asarray(freq_hz)}
+    cols: dict[str, NDArray[Any]] = {"freq_hz": np.asarray(freq_hz)}
     for label, y in curves.items():
         cols[f"abs({label})"] = np.abs(y)
         cols[f"phase_deg({label})"] = np.degrees(np.angle(y))
