@@ -34,7 +34,22 @@ _MAX_MOTIONS = 3  # at most this many body motions are named, largest first
 
 def describe_mode(kinetic: NDArray[np.float64], strain: NDArray[np.float64],
                   dof_labels: tuple[str, ...]) -> str:
-    """Description from kinetic-energy fractions (per DOF) and strain-energy groups (7)."""
+    """Description of a mode in the words of Table 4.
+
+    Parameters
+    ----------
+    kinetic : numpy.ndarray
+        Kinetic-energy fraction of each coordinate [-] (sums to 1).
+    strain : numpy.ndarray
+        Strain-energy fractions of the seven groups of Fig. 5 [-].
+    dof_labels : tuple of str
+        Names of the coordinates, as ``hypoid_exu.linear.DOF_LABELS``.
+
+    Returns
+    -------
+    str
+        E.g. "out-of-phase torsion, pinion yaw motion".
+    """
     ke = dict(zip(dof_labels, kinetic, strict=True))
     words: list[str] = []
     torsion = sum(ke[d] for d in _TORSION)

@@ -60,6 +60,22 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     ``modal``: Σ_{elastic r} φ_r φ_rᵀ / (ω_r² − ω² + 2iξ_r ω ω_r) (eq. 26), valid for
     proportional damping.  ``direct``: Pᵀ (K − ω²M + iωC)⁻¹ P with P = I − M Φ_0 Φ_0ᵀ
     removing the rigid-body modes Φ_0 — the same quantity without the modal assumption.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (physical or R-scaled coordinates).
+    freq_hz : array_like
+        Frequencies [Hz], finite and > 0.
+    method : str
+        "modal" (eq. 26) or "direct".
+    modal : ModalResult, optional
+        Modes of ``system``, if already computed.
+
+    Returns
+    -------
+    numpy.ndarray
+        H, (n_dof, n_dof, n_freq) complex [m/N, rad/(N m), ...].
     """
     if method not in _METHODS:
         raise DesignError(f"method = {method!r}: expected one of {', '.join(_METHODS)}")
@@ -89,7 +105,24 @@ class TransferMatrices:
     """Mesh and bearing transfer matrices of one body pair (eqs 27-29), each (7, 7, n_freq).
 
     Index l = 1 pinion block (w_E, x1 … w_z1), l = 2 gear block (w_o, x2 … w_z2).
-    ``g[l-1]`` = G⁽ˡ⁾, ``r[l-1][k-1]`` = R⁽ˡᵏ⁾, ``gb[l-1]`` = G_b⁽ˡ⁾, ``rb[l-1][k-1]`` = R_b⁽ˡᵏ⁾.
+
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    g : tuple of numpy.ndarray
+        ``g[l-1]`` = G⁽ˡ⁾: mesh force on body l per unit torsional TE of body 1 [N/m ...].
+    r : tuple of tuple of numpy.ndarray
+        ``r[l-1][k-1]`` = R⁽ˡᵏ⁾: mesh force on body l per unit motion of body k [N/m ...].
+    gb : tuple of numpy.ndarray
+        ``gb[l-1]`` = G_b⁽ˡ⁾: bearing force of body l per unit torsional TE [N/m ...].
+    rb : tuple of tuple of numpy.ndarray
+        ``rb[l-1][k-1]`` = R_b⁽ˡᵏ⁾: bearing force of body l per unit motion of body k.
+    block_labels : tuple of tuple of str
+        Coordinate names of the two 7-DOF blocks.
+
+    The units are those of the system's coordinates (N/m, N, N m/rad ... physical; the
+    R-scaled forms are N/m throughout).
     """
 
     freq_hz: NDArray[np.float64]
@@ -121,7 +154,24 @@ class TransferMatrices:
 def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
                       h: NDArray[np.complex128] | None = None,
                       modal: ModalResult | None = None) -> TransferMatrices:
-    """G⁽ˡ⁾, R⁽ˡᵏ⁾, G_b⁽ˡ⁾, R_b⁽ˡᵏ⁾ for l, k = 1, 2 (eqs 28-29 as corrected, C13-C19)."""
+    """G⁽ˡ⁾, R⁽ˡᵏ⁾, G_b⁽ˡ⁾, R_b⁽ˡᵏ⁾ for l, k = 1, 2 (eqs 28-29 as corrected, C13-C19).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (physical or R-scaled coordinates).
+    freq_hz : array_like
+        Frequencies [Hz], finite and > 0.
+    h : numpy.ndarray, optional
+        H of :func:`dynamic_compliance` at ``freq_hz``, if already computed.
+    modal : ModalResult, optional
+        Modes of ``system``, if already computed.
+
+    Returns
+    -------
+    TransferMatrices
+        Each matrix (7, 7, n_freq), complex.
+    """
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f
     if h is None:
@@ -164,9 +214,27 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
 class FRFResult:
     """Response to a transmission-error excitation ε(ω) of unit amplitude.
 
-    ``mesh_force_per_te`` = F_δ/ε [N/m] (eq. 31); ``dte_per_te`` = δ_d/ε [-];
-    ``response_per_te`` = Q/ε (n_dof, n_freq); ``bearing_force_per_te`` = −D_b Q/ε
-    (n_dof, n_freq): force (or moment) of the supports and shafts on each coordinate.
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    mesh_force_per_te : numpy.ndarray
+        F_δ/ε (n_freq,) [N/m] (eq. 31).
+    dte_per_te : numpy.ndarray
+        δ_d/ε (n_freq,) [-].
+    response_per_te : numpy.ndarray
+        Q/ε (n_dof, n_freq) [-, rad/m] in the system's coordinates.
+    bearing_force_per_te : numpy.ndarray
+        −D_b Q/ε (n_dof, n_freq): force [N/m] or moment [N m/m] of the supports and
+        shafts on each coordinate.
+    compliance : numpy.ndarray
+        H (n_dof, n_dof, n_freq) [m/N ...].
+    dof_labels : tuple of str
+        Coordinate names.
+    is_scaled : bool
+        True in R-scaled coordinates.
+    mesh_stiffness : float
+        K_m [N/m].
     """
 
     freq_hz: NDArray[np.float64]
@@ -174,12 +242,13 @@ class FRFResult:
     dte_per_te: NDArray[np.complex128]
     response_per_te: NDArray[np.complex128]
     bearing_force_per_te: NDArray[np.complex128]
-    compliance: NDArray[np.complex128]  # H (n_dof, n_dof, n_freq)
+    compliance: NDArray[np.complex128]
     dof_labels: tuple[str, ...]
     is_scaled: bool
     mesh_stiffness: float
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON form; |F_δ| per µm TE [N/µm], as the paper plots it."""
         return {
             "freq_hz": self.freq_hz.tolist(),
             "mesh_force_per_um_te_N_abs": (np.abs(self.mesh_force_per_te) * 1e-6).tolist(),
@@ -194,6 +263,16 @@ def kinematic_te_motion(system: LinearSystem) -> NDArray[np.float64]:
     The pinion chain (w_E and w_y1 together) turns against the gear chain; if the mesh
     normal has no torque arm about the pinion axis the gear chain turns instead.  Any
     other choice differs by the rigid-body mode, which K and C do not see.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (physical or R-scaled coordinates).
+
+    Returns
+    -------
+    numpy.ndarray
+        q_k (n_dof,) per metre of TE [rad/m, or m/m for R-scaled rotations].
     """
     e = np.zeros(system.n_dof)
     # lever arm λ₁ of n about the pinion axis relative to the point's radius [-]
@@ -216,6 +295,22 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     F_δ/ε = D_m [1 − D_m vᵀH v] and δ_d/ε = −D_m vᵀH v (eq. 31), D_m = K_m + iωC_m.
     With modal damping (C_m = 0) it keeps F_δ → 0 as ω² for ω → 0, instead of the O(ω)
     floor that −K_m ε v alone leaves when C is not proportional to the mesh stiffness.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (physical or R-scaled coordinates).
+    freq_hz : array_like
+        Frequencies [Hz], finite and > 0.
+    method : str
+        Compliance method of :func:`dynamic_compliance`, "modal" or "direct".
+    modal : ModalResult, optional
+        Modes of ``system``, if already computed.
+
+    Returns
+    -------
+    FRFResult
+        Responses per unit TE [N/m, -, ...] over ``freq_hz``.
     """
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f

@@ -25,17 +25,45 @@ _MAX_RIGID = 2
 
 @dataclass(frozen=True, kw_only=True)
 class ModalResult:
-    """Undamped modes of a :class:`LinearSystem` (columns mass-normalised, ΦᵀMΦ = I)."""
+    """Undamped modes of a :class:`LinearSystem` (columns mass-normalised, ΦᵀMΦ = I).
 
-    omega: NDArray[np.float64]  # (n_modes,) [rad/s], ascending
-    modes: NDArray[np.float64]  # (n_dof, n_modes), in the system's coordinates
-    damping_ratio: NDArray[np.float64]  # (n_modes,) ξ_r = φᵀCφ/(2ω_r) [-], 0 for rigid
-    mesh_deformation: NDArray[np.float64]  # (n_modes,) T̃_r = |φ_rᵀ v| [m / sqrt(kg)]
-    modal_index: NDArray[np.float64]  # (n_modes,) T_r = T̃_r / max over elastic modes [-]
-    strain_energy: NDArray[np.float64]  # (n_modes, 7) fractions of ENERGY_GROUPS
-    kinetic_energy: NDArray[np.float64]  # (n_modes, n_dof) fractions φ_ir² M_ii / Σ
-    descriptions: tuple[str, ...]  # words of Table 4, e.g. "out-of-phase torsion, ..."
-    n_rigid: int  # number of rigid-body modes (1 for the free driveline)
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        (n_modes,) natural circular frequencies ω_r [rad/s], ascending.
+    modes : numpy.ndarray
+        (n_dof, n_modes) mode shapes in the system's coordinates [1/√kg, 1/(√kg m)].
+    damping_ratio : numpy.ndarray
+        (n_modes,) ξ_r = φᵀCφ/(2ω_r) [-], 0 for rigid modes.
+    mesh_deformation : numpy.ndarray
+        (n_modes,) T̃_r = |φ_rᵀ v| [m/√kg].
+    modal_index : numpy.ndarray
+        (n_modes,) T_r = T̃_r / max over the elastic modes [-] (Table 4).
+    strain_energy : numpy.ndarray
+        (n_modes, 7) fractions of the strain energy in :data:`ENERGY_GROUPS` [-].
+    kinetic_energy : numpy.ndarray
+        (n_modes, n_dof) kinetic-energy fractions φ_ir² M_ii / Σ [-].
+    descriptions : tuple of str
+        Words of Table 4, e.g. "out-of-phase torsion, pinion yaw motion".
+    n_rigid : int
+        Number of rigid-body modes (1 for the free driveline).
+    dof_labels : tuple of str
+        Coordinate names.
+    energy_groups : tuple of str
+        Names of the strain-energy groups.
+    design_name : str
+        Name of the design.
+    """
+
+    omega: NDArray[np.float64]
+    modes: NDArray[np.float64]
+    damping_ratio: NDArray[np.float64]
+    mesh_deformation: NDArray[np.float64]
+    modal_index: NDArray[np.float64]
+    strain_energy: NDArray[np.float64]
+    kinetic_energy: NDArray[np.float64]
+    descriptions: tuple[str, ...]
+    n_rigid: int
     dof_labels: tuple[str, ...]
     energy_groups: tuple[str, ...] = ENERGY_GROUPS
     design_name: str = ""
@@ -63,6 +91,16 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
 
     T_r is the modal mesh deformation |φ_rᵀ v| normalised to 1 over the elastic modes
     (correction C21); the strain energy of group g is φ_rᵀ K_g φ_r / ω_r².
+
+    Parameters
+    ----------
+    system : LinearSystem
+        M [kg, kg m²], K [N/m, N m/rad], C and v, either coordinates.
+
+    Returns
+    -------
+    ModalResult
+        Natural frequencies [rad/s, Hz], modes, ξ_r, T_r, energy fractions.
     """
     m, k = system.mass, system.stiffness
     try:

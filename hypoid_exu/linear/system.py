@@ -51,29 +51,68 @@ class LinearSystem:
     """M q'' + C q' + K q = f, with K = K_e (mesh) + K_b (supports and shafts).
 
     All matrices are 14×14 in the coordinates named by ``dof_labels`` (physical unless
-    ``is_scaled``).  ``v`` gives the dynamic transmission error δ = vᵀq (eq. 14).
+    ``is_scaled``; R-scaled rotations are lengths R_j·w_j [m]).
+
+    Parameters
+    ----------
+    mass : numpy.ndarray
+        M [kg, kg m²].
+    stiffness : numpy.ndarray
+        K = K_e + K_b [N/m, N m/rad, N/rad].
+    damping : numpy.ndarray
+        C [N s/m, N m s/rad, N s/rad].
+    mesh_stiffness_matrix : numpy.ndarray
+        K_e = K_m v vᵀ, same units as K.
+    support_stiffness_matrix : numpy.ndarray
+        K_b of the bearings, bending supports and shafts, same units as K.
+    energy_group_matrices : tuple of numpy.ndarray
+        K_g of the seven groups of :data:`ENERGY_GROUPS` (they sum to K).
+    v : numpy.ndarray
+        (14,) mesh vector with δ = vᵀq (eq. 14) [-, m].
+    mesh_stiffness : float
+        K_m [N/m].
+    mesh_damping : float
+        C_m of the mesh spring [N s/m] (0 for "modal" damping).
+    damping_model : str
+        "stiffness_proportional" or "modal".
+    beta : float
+        β of stiffness-proportional damping C = βK [s] (0 for "modal").
+    modal_damping_ratio : float
+        ξ of "modal" damping [-] (0 otherwise).
+    mesh : MeshVectors
+        The mesh geometry the matrices were built from (physical, SI).
+    scaling : numpy.ndarray
+        (14,) diagonal of S: the rotational radius R_j [m] for rotations, 1 for
+        translations.
+    is_scaled : bool
+        True in the paper's R-scaled coordinates (eq. 19).
+    dof_labels : tuple of str
+        Names of the 14 coordinates (:data:`DOF_LABELS`).
+    design_name : str
+        Name of the design.
     """
 
-    mass: NDArray[np.float64]  # M [kg, kg m^2]
-    stiffness: NDArray[np.float64]  # K = K_e + K_b [N/m, N m/rad, N/rad]
-    damping: NDArray[np.float64]  # C [N s/m ...]
-    mesh_stiffness_matrix: NDArray[np.float64]  # K_e = K_m v vᵀ
-    support_stiffness_matrix: NDArray[np.float64]  # K_b (bearings, bending, shafts)
-    energy_group_matrices: tuple[NDArray[np.float64], ...]  # K_g, g = 1..7 (sum = K)
-    v: NDArray[np.float64]  # (14,) mesh deformation vector
-    mesh_stiffness: float  # K_m [N/m]
-    mesh_damping: float  # C_m [N s/m] of the mesh spring (0 for "modal")
-    damping_model: str  # "stiffness_proportional" | "modal"
-    beta: float  # [s] for stiffness-proportional damping
-    modal_damping_ratio: float  # [-] for "modal"
-    mesh: MeshVectors  # geometry the matrices were built from
-    scaling: NDArray[np.float64]  # (14,) diag of S (R_j for rotations, 1 for translations)
+    mass: NDArray[np.float64]
+    stiffness: NDArray[np.float64]
+    damping: NDArray[np.float64]
+    mesh_stiffness_matrix: NDArray[np.float64]
+    support_stiffness_matrix: NDArray[np.float64]
+    energy_group_matrices: tuple[NDArray[np.float64], ...]
+    v: NDArray[np.float64]
+    mesh_stiffness: float
+    mesh_damping: float
+    damping_model: str
+    beta: float
+    modal_damping_ratio: float
+    mesh: MeshVectors
+    scaling: NDArray[np.float64]
     is_scaled: bool = False
     dof_labels: tuple[str, ...] = field(default=DOF_LABELS)
     design_name: str = ""
 
     @property
     def n_dof(self) -> int:
+        """Number of coordinates (14)."""
         return self.mass.shape[0]
 
     def body_slices(self) -> tuple[slice, slice]:
@@ -148,7 +187,20 @@ def _support_blocks(design: GearSetDesign) -> list[NDArray[np.float64]]:
 
 def modal_damping_matrix(mass: NDArray[np.float64], stiffness: NDArray[np.float64],
                          ratio: float) -> NDArray[np.float64]:
-    """C = M Φ diag(2 ξ ω_r) Φᵀ M: constant modal damping ratio ξ on every elastic mode."""
+    """C = M Φ diag(2 ξ ω_r) Φᵀ M: constant modal damping ratio ξ on every elastic mode.
+
+    Parameters
+    ----------
+    mass, stiffness : numpy.ndarray
+        M [kg, kg m²] and K [N/m, N m/rad], symmetric, M positive definite.
+    ratio : float
+        Modal damping ratio ξ [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        C [N s/m, N m s/rad], symmetric.
+    """
     import scipy.linalg  # type: ignore[import-untyped]  # scipy ships no stubs
 
     w2, phi = scipy.linalg.eigh(stiffness, mass)
@@ -169,11 +221,21 @@ def build_linear_system(
 
     Parameters
     ----------
-    design : the validated design (SI).
-    mesh_point : effective mesh point and normal in S_f; default from ``[mesh] source``.
-    simple_mesh : use the earlier simple model's normal (0, 0, ∓1) at the same point.
-    scaled : return the paper's R-scaled coordinates (eq. 19) instead of physical ones.
-    gear_frame_option : S_2 axes, "a" (default) or "b" (docs/conventions.md).
+    design : GearSetDesign
+        The validated design (SI).
+    mesh_point : MeshPoint, optional
+        Effective mesh point [m] and unit normal in S_f; default from ``[mesh] source``.
+    simple_mesh : bool
+        Use the earlier simple model's normal (0, 0, ∓1) at the same point.
+    scaled : bool
+        Return the paper's R-scaled coordinates (eq. 19) instead of physical ones.
+    gear_frame_option : str
+        S_2 axes, "a" (default) or "b" (docs/conventions.md).
+
+    Returns
+    -------
+    LinearSystem
+        M [kg, kg m²], K [N/m, N m/rad], C [N s/m, ...] and the mesh vector v.
     """
     if mesh_point is None:
         mesh_point = resolve_mesh_point(design, simple=simple_mesh)

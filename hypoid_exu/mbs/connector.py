@@ -77,7 +77,20 @@ class MeshConnectorHandles:
 
 
 def resolve_connector_kind(kind: str, excitation: TEExcitation) -> str:
-    """Return "symbolic" or "python"; "auto" picks symbolic when ε(t) can be recorded."""
+    """The user-function form to build: "auto" picks symbolic when ε(t) can be recorded.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`CONNECTOR_KINDS`.
+    excitation : TEExcitation
+        The TE ε(t) [m].
+
+    Returns
+    -------
+    str
+        "symbolic" or "python".
+    """
     if kind not in CONNECTOR_KINDS:
         raise DesignError(f"mesh connector: kind={kind!r}, expected one of"
                           f" {', '.join(CONNECTOR_KINDS)}")
@@ -121,14 +134,26 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
 
     Parameters
     ----------
-    mbs : exudyn MainSystem.
-    pinion_node, gear_node : node indices of the two 6-coordinate rigid-body nodes.
-    mesh_vector : b (12,) with δ = b·[q_pinion, q_gear] on the node coordinates
-        ([-] for displacements, [m] for angles); see
-        :func:`hypoid_exu.mbs.frames.mesh_vector_model`.
-    force_law : the mesh force law (tangent stiffness/damping + residual).
-    excitation : the TE ε(t).
-    kind : "symbolic" (C++), "python" or "auto".
+    mbs : exudyn.MainSystem
+        The system to add to.
+    pinion_node, gear_node : exudyn.NodeIndex
+        The two 6-coordinate rigid-body nodes (Rxyz).
+    mesh_vector : array_like
+        b (12,) with δ = b·[q_pinion, q_gear] on the node coordinates ([-] for
+        displacements, [m] for angles); see :func:`hypoid_exu.mbs.frames.mesh_vector_model`.
+    force_law : LinearMeshForceLaw
+        The mesh force law: tangent K_m [N/m], C_m [N s/m] and residual [N].
+    excitation : TEExcitation
+        The TE ε(t) [m].
+    kind : str
+        "symbolic" (C++), "python" or "auto".
+    name : str
+        Object name.
+
+    Returns
+    -------
+    MeshConnectorHandles
+        The object index, the user-function form and the objects to keep alive.
     """
     b = np.asarray(mesh_vector, dtype=float).ravel()
     if b.shape != (12,) or not np.all(np.isfinite(b)):
@@ -172,26 +197,39 @@ def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: A
                          name: str = "hypoidMesh") -> MeshConnectorHandles:
     """Exudyn-style builder of the hypoid mesh connector (also ``mbs.CreateHypoidGearMesh``).
 
-    Args:
-        mbs: the MainSystem where the connector is created.
-        pinionNode: node index of the pinion (6-coordinate rigid-body node, Rxyz).
-        gearNode: node index of the gear.
-        meshVector: 12 values b with δ = b·[q_pinion, q_gear] (node coordinates).
-        stiffness: mesh stiffness K_m [N/m].
-        damping: mesh damping C_m [N s/m].
-        excitation: TE ε(t) (``hypoid_exu.mesh.excitation.HarmonicTE`` ...); None: ε = 0.
-        userFunction: "symbolic" (C++), "python" or "auto".
-        name: object name.
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system where the connector is created.
+    pinionNode : exudyn.NodeIndex
+        The pinion's 6-coordinate rigid-body node (Rxyz).
+    gearNode : exudyn.NodeIndex
+        The gear's node.
+    meshVector : array_like
+        12 values b with δ = b·[q_pinion, q_gear] on the node coordinates [-, m].
+    stiffness : float
+        Mesh stiffness K_m [N/m].
+    damping : float
+        Mesh damping C_m [N s/m].
+    excitation : TEExcitation, optional
+        TE ε(t) [m] (``hypoid_exu.mesh.excitation.HarmonicTE`` ...); None: ε = 0.
+    userFunction : str
+        "symbolic" (C++), "python" or "auto".
+    name : str
+        Object name.
 
-    Returns:
-        MeshConnectorHandles with the object index, the UF kind and the live UF objects.
+    Returns
+    -------
+    MeshConnectorHandles
+        The object index, the user-function form and the live user-function objects.
 
-    Example:
-        >>> import hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
-        >>> h = mbs.CreateHypoidGearMesh(pinionNode=nP, gearNode=nG, meshVector=b,
-        ...                             stiffness=6e8, damping=2.7e3,
-        ...                             excitation=HarmonicTE(frequencies_hz=(800.,),
-        ...                                                   amplitudes_m=(1e-6,)))
+    Examples
+    --------
+    >>> import hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
+    >>> h = mbs.CreateHypoidGearMesh(pinionNode=nP, gearNode=nG, meshVector=b,
+    ...                             stiffness=6e8, damping=2.7e3,
+    ...                             excitation=HarmonicTE(frequencies_hz=(800.,),
+    ...                                                   amplitudes_m=(1e-6,)))
     """
     if excitation is None:
         from ..mesh.excitation import UserTE

@@ -65,12 +65,34 @@ def _rz(a: float) -> NDArray[np.float64]:
 
 
 def body_rotation_matrix(paper_frame: NDArray[np.float64]) -> NDArray[np.float64]:
-    """A_l = Q Λ_l P: Exudyn local axes of a body in Exudyn global components."""
+    """A_l = Q Λ_l P: Exudyn local axes of a body in Exudyn global components.
+
+    Parameters
+    ----------
+    paper_frame : numpy.ndarray
+        Λ_l, 3×3: the body's paper frame S_l in S_f [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        A_l, 3×3 [-].
+    """
     return GLOBAL_FROM_SF @ paper_frame @ LOCAL_FROM_PAPER
 
 
 def rxyz_angles(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Tait–Bryan angles ψ with A = R_x(ψ0) R_y(ψ1) R_z(ψ2) [rad]."""
+    """Tait–Bryan angles ψ with A = R_x(ψ0) R_y(ψ1) R_z(ψ2).
+
+    Parameters
+    ----------
+    rotation : numpy.ndarray
+        A, 3×3 rotation matrix [-], not gimbal-locked.
+
+    Returns
+    -------
+    numpy.ndarray
+        ψ (3,) [rad].
+    """
     a = np.asarray(rotation, float)
     psi1 = np.arcsin(np.clip(a[0, 2], -1.0, 1.0))
     psi0 = np.arctan2(-a[1, 2], a[2, 2])
@@ -82,13 +104,35 @@ def rxyz_angles(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def rxyz_rate_matrix(psi: NDArray[np.float64]) -> NDArray[np.float64]:
-    """G(ψ) with global ω = G ψ̇ for A = R_x R_y R_z (independent of ψ2)."""
+    """G(ψ) with global ω = G ψ̇ for A = R_x R_y R_z (independent of ψ2).
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Tait–Bryan angles ψ (3,) [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        G, 3×3 [-].
+    """
     rx, ry = _rx(psi[0]), _ry(psi[1])
     return np.column_stack([[1.0, 0.0, 0.0], rx @ [0.0, 1.0, 0.0], rx @ ry @ [0.0, 0.0, 1.0]])
 
 
 def node_to_paper_block(paper_frame: NDArray[np.float64]) -> NDArray[np.float64]:
-    """6×6 map from Rxyz node coordinates to the paper's (x, y, z, w_x, w_y, w_z) in S_l."""
+    """6×6 map from Rxyz node coordinates to the paper's (x, y, z, w_x, w_y, w_z) in S_l.
+
+    Parameters
+    ----------
+    paper_frame : numpy.ndarray
+        Λ_l, 3×3: the body's paper frame S_l in S_f [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        6×6 [-] (block-diagonal: translations, small rotations).
+    """
     a = body_rotation_matrix(paper_frame)
     g = rxyz_rate_matrix(rxyz_angles(a))
     lt = paper_frame.T @ GLOBAL_FROM_SF.T
@@ -99,7 +143,18 @@ def node_to_paper_block(paper_frame: NDArray[np.float64]) -> NDArray[np.float64]
 
 
 def paper_from_model_matrix(mv: MeshVectors) -> NDArray[np.float64]:
-    """T (14×14): q_paper = T q_model (model order :data:`MODEL_COORDINATE_LABELS`)."""
+    """T (14×14): q_paper = T q_model (model order :data:`MODEL_COORDINATE_LABELS`).
+
+    Parameters
+    ----------
+    mv : MeshVectors
+        The mesh geometry (body frames).
+
+    Returns
+    -------
+    numpy.ndarray
+        T, 14×14 [-].
+    """
     t = np.zeros((14, 14))
     t[0, 0] = 1.0  # engine rotation about the pinion axis = ψ2 direction
     t[1:7, 1:7] = node_to_paper_block(mv.pinion_frame)
@@ -109,7 +164,18 @@ def paper_from_model_matrix(mv: MeshVectors) -> NDArray[np.float64]:
 
 
 def mesh_vector_model(mv: MeshVectors) -> NDArray[np.float64]:
-    """b (12,): δ = b·[q_pinion_node, q_gear_node], i.e. Tᵀv restricted to the nodes."""
+    """b (12,): δ = b·[q_pinion_node, q_gear_node], i.e. Tᵀv restricted to the nodes.
+
+    Parameters
+    ----------
+    mv : MeshVectors
+        The mesh geometry.
+
+    Returns
+    -------
+    numpy.ndarray
+        b (12,) [-] for displacements, [m] for angles.
+    """
     t = paper_from_model_matrix(mv)
     b14 = t.T @ mv.v
     return np.concatenate((b14[1:7], b14[8:14]))

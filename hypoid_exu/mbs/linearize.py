@@ -22,17 +22,42 @@ __all__ = ["LinearizedModel", "linearize"]
 
 @dataclass(frozen=True, kw_only=True)
 class LinearizedModel:
-    """M, K, D of the Exudyn model in the paper's physical coordinates (DOF_LABELS)."""
+    """M, K, D of the Exudyn model in the paper's physical coordinates (DOF_LABELS).
+
+    Parameters
+    ----------
+    mass : numpy.ndarray
+        M (14×14) [kg, kg m²].
+    stiffness : numpy.ndarray
+        K (14×14) [N/m, N m/rad, N/rad].
+    damping : numpy.ndarray
+        D (14×14) [N s/m, ...].
+    frequencies_hz : numpy.ndarray
+        (14,) undamped eigenfrequencies from ``ComputeODE2Eigenvalues`` [Hz], ascending.
+    n_rigid : int
+        Number of rigid-body modes among them.
+    """
 
     mass: NDArray[np.float64]
     stiffness: NDArray[np.float64]
     damping: NDArray[np.float64]
-    frequencies_hz: NDArray[np.float64]  # (14,) from ComputeODE2Eigenvalues, ascending
+    frequencies_hz: NDArray[np.float64]
     n_rigid: int = 1
 
 
 def linearize(model: ExudynModel) -> LinearizedModel:
-    """Linearize ``model`` about its reference configuration (zero mean speed)."""
+    """Linearize ``model`` about its reference configuration (zero mean speed).
+
+    Parameters
+    ----------
+    model : ExudynModel
+        A built model.
+
+    Returns
+    -------
+    LinearizedModel
+        M, K, D in the paper's coordinates and the eigenfrequencies [Hz].
+    """
     mbs = model.mbs
     try:
         m, k, d = mbs.ComputeLinearizedSystem()

@@ -52,25 +52,61 @@ __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
 
 @dataclass(frozen=True, kw_only=True)
 class SensorHandles:
-    """Sensor indices (all ``storeInternal``; columns [t, values...])."""
+    """Sensor indices (all ``storeInternal``; columns [t, values...]).
 
-    pinion_coordinates: Any  # 6 node coordinates
+    Parameters
+    ----------
+    pinion_coordinates, pinion_velocities, gear_coordinates, gear_velocities
+        The 6 node coordinates [m, rad] and their rates [m/s, rad/s].
+    engine, engine_velocity, load, load_velocity
+        The Node1D rotation [rad] and rate [rad/s] of the engine and load inertias.
+    pinion_bearing_force, gear_bearing_force
+        Bearing connector ``ForceLocal`` in its joint frame x′, y′, z′ [N].
+    pinion_displacement, gear_displacement
+        Body centroid displacement, Exudyn global components [m].
+    """
+
+    pinion_coordinates: Any
     pinion_velocities: Any
     gear_coordinates: Any
     gear_velocities: Any
-    engine: Any  # Node1D coordinate and velocity
+    engine: Any
     engine_velocity: Any
     load: Any
     load_velocity: Any
-    pinion_bearing_force: Any  # connector ForceLocal (joint frame x',y',z') [N]
+    pinion_bearing_force: Any
     gear_bearing_force: Any
-    pinion_displacement: Any  # body centroid displacement, global [m]
+    pinion_displacement: Any
     gear_displacement: Any
 
 
 @dataclass(frozen=True, kw_only=True)
 class TransmissionHandles:
-    """Every index of the built transmission (nodes, objects, markers, sensors)."""
+    """Every index of the built transmission (nodes, objects, markers, sensors).
+
+    Parameters
+    ----------
+    ground, pinion_body, gear_body, engine_mass, load_mass : exudyn.ObjectIndex
+        Ground, the two rigid bodies and the engine/load ``ObjectRotationalMass1D``.
+    pinion_node, gear_node, engine_node, load_node : exudyn.NodeIndex
+        Their nodes.
+    pinion_bearing, gear_bearing, engine_shaft, load_shaft : exudyn.ObjectIndex
+        The bearing and torsional-shaft connectors.
+    markers : dict of str to exudyn.MarkerIndex
+        Every marker, by role (``"pinion_bearing_ground"``, ``"gear_spin"``, ...).
+    mesh : MeshConnectorHandles
+        The mesh connector.
+    sensors : SensorHandles or None
+        The sensors (None when built without).
+    mesh_vectors : MeshVectors
+        The mesh geometry (physical, SI).
+    paper_from_model : numpy.ndarray
+        T (14×14): q_paper = T q_model [-].
+    pinion_rotation, gear_rotation : numpy.ndarray
+        A_l (3×3): Exudyn local axes of the body in global components [-].
+    beta : float
+        Stiffness-proportional damping factor β [s].
+    """
 
     ground: Any
     pinion_body: Any
@@ -89,14 +125,25 @@ class TransmissionHandles:
     mesh: MeshConnectorHandles
     sensors: SensorHandles | None
     mesh_vectors: MeshVectors
-    paper_from_model: np.ndarray  # T (14×14): q_paper = T q_model
-    pinion_rotation: np.ndarray  # A_1 (Exudyn local -> global)
+    paper_from_model: np.ndarray
+    pinion_rotation: np.ndarray
     gear_rotation: np.ndarray
-    beta: float  # [s] stiffness-proportional damping factor
+    beta: float
 
 
 def mesh_force_law(design: GearSetDesign) -> LinearMeshForceLaw:
-    """The linear mesh law of a design: K_m and C_m = βK_m (stiffness-proportional only)."""
+    """The linear mesh law of a design: K_m and C_m = βK_m (stiffness-proportional only).
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design; ``[damping] model = "modal"`` is refused (no element form).
+
+    Returns
+    -------
+    LinearMeshForceLaw
+        K_m [N/m], C_m [N s/m].
+    """
     if design.damping.model != "stiffness_proportional":
         raise DesignError(
             f'[damping] model = "{design.damping.model}": the Exudyn model needs element'
@@ -318,16 +365,34 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
 
 @dataclass(frozen=True, kw_only=True)
 class ExudynModel:
-    """A built and assembled Exudyn model of one design (owns its SystemContainer)."""
+    """A built and assembled Exudyn model of one design (owns its SystemContainer).
 
-    system_container: Any  # exu.SystemContainer (keeps mbs alive)
-    mbs: Any  # exu.MainSystem
+    Parameters
+    ----------
+    system_container : exudyn.SystemContainer
+        Keeps ``mbs`` alive.
+    mbs : exudyn.MainSystem
+        The assembled system.
+    handles : TransmissionHandles
+        Every index of the transmission.
+    design : GearSetDesign
+        The design it was built from.
+    excitation : TEExcitation
+        The TE ε(t) [m].
+    connector : str
+        Mesh user-function form that was built.
+    graphics : bool
+        True when the bodies carry graphics.
+    """
+
+    system_container: Any
+    mbs: Any
     handles: TransmissionHandles
     design: GearSetDesign
     excitation: TEExcitation
     connector: str
     graphics: bool = False
-    _cache: dict = field(default_factory=dict, repr=False)
+    _cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def model_coordinate_indices(self) -> np.ndarray:
         """ODE2 indices of the 14 model coordinates (order of frames.MODEL_COORDINATE_LABELS)."""

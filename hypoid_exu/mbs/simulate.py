@@ -51,23 +51,52 @@ class TimeResponse:
     Arrays are (n_samples,) or (n_rows, n_samples).  ``coordinates`` rows follow
     ``hypoid_exu.linear.DOF_LABELS``.  Bearing forces are the forces of the supports on
     the body in the body frame S_l (x, y, z) [N], as ``FRFResult.bearing_force_per_te``.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Sample times [s].
+    coordinates, velocities : numpy.ndarray
+        q and q̇ (14, n) [m, rad] and [m/s, rad/s].
+    te, te_rate : numpy.ndarray
+        ε [m] and ε̇ [m/s].
+    mesh_force : numpy.ndarray
+        F_δ [N], from the mesh law at the recorded states.
+    dte : numpy.ndarray
+        δ_d = vᵀq [m].
+    pinion_bearing_force, gear_bearing_force : numpy.ndarray
+        (3, n) support forces on the body in S_1, S_2 [N].
+    pinion_displacement, gear_displacement : numpy.ndarray
+        (3, n) centroid displacements in S_1, S_2 [m].
+    step : float
+        Time step [s].
+    steps : int
+        Total steps, both phases.
+    record_from : float
+        Start of the recording [s].
+    wall_s : float
+        Solver wall time, both phases [s].
+    connector : str
+        Mesh user-function form.
+    solver : str
+        Time integrator.
     """
 
-    time: NDArray[np.float64]  # [s]
-    coordinates: NDArray[np.float64]  # q (14, n) [m, rad]
-    velocities: NDArray[np.float64]  # q̇ (14, n)
-    te: NDArray[np.float64]  # ε [m]
-    te_rate: NDArray[np.float64]  # ε̇ [m/s]
-    mesh_force: NDArray[np.float64]  # F_δ [N]
-    dte: NDArray[np.float64]  # δ_d = vᵀq [m]
-    pinion_bearing_force: NDArray[np.float64]  # (3, n) [N] in S_1
-    gear_bearing_force: NDArray[np.float64]  # (3, n) [N] in S_2
-    pinion_displacement: NDArray[np.float64]  # (3, n) [m] centroid, in S_1
-    gear_displacement: NDArray[np.float64]  # (3, n) [m] in S_2
-    step: float  # [s]
-    steps: int  # total steps, both phases
-    record_from: float  # [s]
-    wall_s: float  # [s] solver wall time, both phases
+    time: NDArray[np.float64]
+    coordinates: NDArray[np.float64]
+    velocities: NDArray[np.float64]
+    te: NDArray[np.float64]
+    te_rate: NDArray[np.float64]
+    mesh_force: NDArray[np.float64]
+    dte: NDArray[np.float64]
+    pinion_bearing_force: NDArray[np.float64]
+    gear_bearing_force: NDArray[np.float64]
+    pinion_displacement: NDArray[np.float64]
+    gear_displacement: NDArray[np.float64]
+    step: float
+    steps: int
+    record_from: float
+    wall_s: float
     connector: str
     solver: str
 
@@ -88,6 +117,16 @@ def newton_absolute_tolerance(model: ExudynModel) -> float:
     K runs over the mesh and bearing translational stiffnesses [N/m], |x_ref| over the
     body reference positions and the mesh point [m]: the residual of a force K·(x_ref + u)
     − K·x_ref cannot be evaluated better than ≈ eps·K·|x_ref|.
+
+    Parameters
+    ----------
+    model : ExudynModel
+        A built model.
+
+    Returns
+    -------
+    float
+        The tolerance [N].
     """
     d, mv = model.design, model.handles.mesh_vectors
     k_max = max(d.mesh.stiffness, d.pinion.lateral_stiffness, d.pinion.axial_stiffness,
@@ -104,8 +143,27 @@ def solver_settings(*, step: float, start: float, end: float, write_period: floa
                     verbose: bool = False) -> Any:
     """Quiet Exudyn settings: no files, no statistics, no timers; a fixed step.
 
-    ``absolute_tolerance`` is Newton's absolute residual tolerance [N] (see the module
-    docstring; :func:`simulate` passes :func:`newton_absolute_tolerance` of its model).
+    Parameters
+    ----------
+    step : float
+        Fixed time step [s].
+    start, end : float
+        Start and end time [s].
+    write_period : float
+        Sensor write period [s].
+    solver : str
+        One of :data:`SOLVERS`.
+    spectral_radius : float
+        ρ∞ of generalized-α [-] (1: the trapezoidal rule, no numerical damping).
+    absolute_tolerance : float
+        Newton's absolute residual tolerance [N] (see the module docstring;
+        :func:`simulate` passes :func:`newton_absolute_tolerance` of its model).
+    verbose : bool
+        Exudyn's own solver output.
+
+    Returns
+    -------
+    exudyn.SimulationSettings
     """
     if solver not in SOLVERS:
         raise SimulationError(f"solver={solver!r}: expected one of {', '.join(SOLVERS)}")
@@ -166,6 +224,30 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
     Sensors are recorded every ``write_every`` steps on [record_from, end_time]
     (record_from is rounded to a whole number of steps).  Exudyn's console output is off
     unless ``verbose``.
+
+    Parameters
+    ----------
+    model : ExudynModel
+        A model built with sensors.
+    step : float
+        Fixed time step [s].
+    end_time : float
+        End of the run [s].
+    record_from : float
+        Start of the recording [s].
+    solver : str
+        One of :data:`SOLVERS`.
+    spectral_radius : float
+        ρ∞ of generalized-α [-].
+    write_every : int
+        Record every ``write_every``-th step.
+    verbose : bool
+        Exudyn's own solver output.
+
+    Returns
+    -------
+    TimeResponse
+        The recorded histories in the paper's coordinates (SI).
     """
     if not (isinstance(write_every, int) and write_every >= 1):
         raise SimulationError(f"simulate: {write_every=}, expected a whole number >= 1")

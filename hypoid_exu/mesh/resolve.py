@@ -16,6 +16,18 @@ def resolve_mesh_point(design: GearSetDesign, *, simple: bool = False) -> MeshPo
     analysis on the machine settings (mean contact point and normal); ``"pitch_cone"`` the
     pitch-cone synthesis from the blank data.  With ``simple=True`` the normal is replaced
     by the earlier simple model's (0, 0, ∓1) (drive/coast), at the same point.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    simple : bool
+        Replace the normal by the simple model's.
+
+    Returns
+    -------
+    MeshPoint
+        Position [m] and unit normal in S_f.
     """
     source = design.mesh.source
     if source == "explicit":

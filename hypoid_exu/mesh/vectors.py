@@ -66,7 +66,18 @@ class MeshPoint:
 
 
 def gear_frame(option: str = "a") -> NDArray[np.float64]:
-    """Rotation matrix Λ_2 (columns = S_2 axes in S_f) for S_2 option "a" or "b"."""
+    """Rotation matrix Λ_2 (columns = S_2 axes in S_f) for S_2 option "a" or "b".
+
+    Parameters
+    ----------
+    option : str
+        "a" (default) or "b" (docs/conventions.md).
+
+    Returns
+    -------
+    numpy.ndarray
+        Λ_2, 3×3 [-] (a copy).
+    """
     if option not in GEAR_FRAMES:
         raise DesignError(f"gear_frame: option={option!r}, expected 'a' or 'b'")
     return GEAR_FRAMES[option].copy()
@@ -77,30 +88,60 @@ class MeshVectors:
     """Mesh geometry seen from the two bodies (physical coordinates, SI).
 
     Body index l = 1 pinion, 2 gear.  Vectors in body frames S_l unless named ``_f``.
+
+    Parameters
+    ----------
+    mesh_point : MeshPoint
+        P [m] and n in S_f.
+    offset : float
+        Hypoid offset E [m].
+    pinion_centroid_f, gear_centroid_f : numpy.ndarray
+        C_1, C_2 in S_f [m].
+    pinion_frame, gear_frame : numpy.ndarray
+        Λ_1, Λ_2: columns = S_l axes in S_f [-].
+    r1, r2 : numpy.ndarray
+        R⁽ˡ⁾ = Λ_lᵀ(P − C_l) [m].
+    n1, n2 : numpy.ndarray
+        n in S_1, S_2 [-].
+    h1, h2 : numpy.ndarray
+        (n_l, R⁽ˡ⁾ × n_l) [-, m], eq. 13 physical form.
+    radii1, radii2 : numpy.ndarray
+        Rotational radii (R_x, R_y, R_z) of R⁽ˡ⁾ [m] (eq. 19 scaling).
     """
 
-    mesh_point: MeshPoint  # P, n in S_f
-    offset: float  # E [m]
-    pinion_centroid_f: NDArray[np.float64]  # C_1 in S_f [m]
-    gear_centroid_f: NDArray[np.float64]  # C_2 in S_f [m]
-    pinion_frame: NDArray[np.float64]  # Λ_1, columns = S_1 axes in S_f
-    gear_frame: NDArray[np.float64]  # Λ_2
-    r1: NDArray[np.float64]  # R^(1) = Λ_1ᵀ(P − C_1) [m]
-    r2: NDArray[np.float64]  # R^(2) [m]
-    n1: NDArray[np.float64]  # n in S_1 [-]
-    n2: NDArray[np.float64]  # n in S_2 [-]
-    h1: NDArray[np.float64]  # (n1, R1 × n1), [-, m], eq. 13 physical form
-    h2: NDArray[np.float64]  # (n2, R2 × n2)
-    radii1: NDArray[np.float64]  # rotational radii (R_x, R_y, R_z) of body 1 [m]
-    radii2: NDArray[np.float64]  # rotational radii of body 2 [m]
+    mesh_point: MeshPoint
+    offset: float
+    pinion_centroid_f: NDArray[np.float64]
+    gear_centroid_f: NDArray[np.float64]
+    pinion_frame: NDArray[np.float64]
+    gear_frame: NDArray[np.float64]
+    r1: NDArray[np.float64]
+    r2: NDArray[np.float64]
+    n1: NDArray[np.float64]
+    n2: NDArray[np.float64]
+    h1: NDArray[np.float64]
+    h2: NDArray[np.float64]
+    radii1: NDArray[np.float64]
+    radii2: NDArray[np.float64]
 
     @property
     def v(self) -> NDArray[np.float64]:
-        """14-vector with δ = vᵀq: {0, −h1, 0, h2} (eq. 14; physical coordinates)."""
+        """14-vector with δ = vᵀq: {0, −h1, 0, h2} (eq. 14; physical coordinates) [-, m]."""
         return np.concatenate(([0.0], -self.h1, [0.0], self.h2))
 
     def h_scaled(self, body: int) -> NDArray[np.float64]:
-        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, (R × n)_j / R_j)."""
+        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, (R × n)_j / R_j) [-].
+
+        Parameters
+        ----------
+        body : int
+            1 pinion, 2 gear.
+
+        Returns
+        -------
+        numpy.ndarray
+            (6,) [-].
+        """
         h, radii = (self.h1, self.radii1) if body == 1 else (self.h2, self.radii2)
         return np.concatenate((h[:3], h[3:] / radii))
 
@@ -127,7 +168,18 @@ class MeshVectors:
 
 
 def simple_mesh_normal(side: str) -> NDArray[np.float64]:
-    """The earlier simple model's line of action: (0, 0, −1) drive, (0, 0, +1) coast."""
+    """The earlier simple model's line of action: (0, 0, −1) drive, (0, 0, +1) coast.
+
+    Parameters
+    ----------
+    side : str
+        "drive" or "coast".
+
+    Returns
+    -------
+    numpy.ndarray
+        Unit normal in S_f [-].
+    """
     if side not in ("drive", "coast"):
         raise DesignError(f"simple_mesh_normal: side={side!r}, expected 'drive' or 'coast'")
     return np.array([0.0, 0.0, -1.0 if side == "drive" else 1.0])
@@ -142,7 +194,21 @@ def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64
     bodies at P.  The result is signed like every normal of the package — outward from
     the pinion flank in contact (here the convex flank), so its circumferential part is
     opposite to the drive normal's, as in the simple model's (0, 0, ∓1); the mirrored
-    vector itself, −n_c, is the same line of action.  [m], [-] -> [-]
+    vector itself, −n_c, is the same line of action.
+
+    Parameters
+    ----------
+    point : numpy.ndarray
+        Mesh point P in S_f [m], off both axes.
+    normal : numpy.ndarray
+        Drive normal n in S_f [-], unit.
+    offset : float
+        Hypoid offset E [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        Coast normal in S_f [-], unit.
     """
     p = np.asarray(point, float)
     n = np.asarray(normal, float)
@@ -176,8 +242,20 @@ def mesh_vectors(
 ) -> MeshVectors:
     """Mesh vectors h1, h2 (eq. 13) of a design.
 
-    ``mesh_point`` overrides the design's explicit point and normal (used for the TCA and
-    pitch-cone sources and for the simple-model switch).
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (centroid offsets, offset E).
+    mesh_point : MeshPoint, optional
+        Overrides the design's explicit point [m] and normal (used for the TCA and
+        pitch-cone sources and for the simple-model switch).
+    gear_frame_option : str
+        S_2 axes, "a" or "b" (:func:`gear_frame`).
+
+    Returns
+    -------
+    MeshVectors
+        Centroids, frames, R⁽ˡ⁾ [m], h_l [-, m] and rotational radii [m].
     """
     if mesh_point is None:
         if design.mesh.point is None or design.mesh.normal is None:

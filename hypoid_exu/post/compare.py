@@ -28,16 +28,37 @@ OUTPUTS: dict[str, str] = {
 
 @dataclass(frozen=True, kw_only=True)
 class OutputComparison:
+    """One output at one line: time domain against the linear FRF.
+
+    Parameters
+    ----------
+    name : str
+        Output name (:data:`OUTPUTS`).
+    unit : str
+        Its unit ("N" or "m").
+    amplitude : float
+        Amplitude in the time domain [unit].
+    amplitude_frf : float
+        Linear FRF × |ε| [unit].
+    relative_error : float
+        |A_td|/|A_frf| − 1 [-].
+    phase_error_deg : float
+        arg(H_td / H_frf) [deg], in (−180, 180].
+    transfer, transfer_frf : complex
+        H_td = X/ε from the time data and the FRF's value [unit/m].
+    """
+
     name: str
     unit: str
-    amplitude: float  # time domain [unit]
-    amplitude_frf: float  # linear FRF × |ε| [unit]
-    relative_error: float  # |A_td|/|A_frf| − 1 [-]
-    phase_error_deg: float  # arg(H_td / H_frf) [deg], wrapped to (−180, 180]
-    transfer: complex  # H_td = X/ε [unit/m]
+    amplitude: float
+    amplitude_frf: float
+    relative_error: float
+    phase_error_deg: float
+    transfer: complex
     transfer_frf: complex
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON form: name, unit, amplitudes and errors."""
         return {"name": self.name, "unit": self.unit, "amplitude": self.amplitude,
                 "amplitude_frf": self.amplitude_frf, "relative_error": self.relative_error,
                 "phase_error_deg": self.phase_error_deg}
@@ -45,21 +66,40 @@ class OutputComparison:
 
 @dataclass(frozen=True, kw_only=True)
 class HarmonicComparison:
-    """All compared outputs at one excitation line."""
+    """All compared outputs at one excitation line.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Excitation frequency [Hz].
+    te_amplitude : float
+        |ε| from the window [m].
+    outputs : dict of str to OutputComparison
+        Per output of :data:`OUTPUTS`.
+    steady_residual : float
+        Of F_δ, :func:`~hypoid_exu.post.spectrum.steady_residual` [-].
+    window_s : float
+        Length of the analysis window [s].
+    extra : dict
+        Further JSON entries.
+    """
 
     freq_hz: float
-    te_amplitude: float  # |ε| [m]
+    te_amplitude: float
     outputs: dict[str, OutputComparison]
-    steady_residual: float  # of F_δ, see spectrum.steady_residual [-]
+    steady_residual: float
     window_s: float
     extra: dict[str, Any] = field(default_factory=dict)
 
     @property
     def mesh_force(self) -> OutputComparison:
+        """The F_δ comparison."""
         return self.outputs["mesh_force"]
 
     def passes(self, *, amplitude_tol: float = 0.01, phase_tol_deg: float = 2.0,
                names: tuple[str, ...] = ("mesh_force",)) -> bool:
+        """True when every output in ``names`` is within ``amplitude_tol`` [-] and
+        ``phase_tol_deg`` [deg] of the FRF."""
         return all(abs(self.outputs[n].relative_error) <= amplitude_tol
                    and abs(self.outputs[n].phase_error_deg) <= phase_tol_deg for n in names)
 
@@ -85,7 +125,24 @@ def compare_harmonic(*, time: NDArray[np.float64], te: NDArray[np.float64],
                      freq_hz: float, frf_index: int = 0) -> HarmonicComparison:
     """Compare ``signals`` (names of :data:`OUTPUTS`) with ``frf`` at ``freq_hz``.
 
-    ``time`` must span a whole number of periods (coherent window).
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Sample times [s], spanning a whole number of periods (coherent window).
+    te : numpy.ndarray
+        ε at those times [m].
+    signals : dict of str to numpy.ndarray
+        Outputs by name of :data:`OUTPUTS` [N or m].
+    frf : FRFResult
+        The linear FRF per unit TE.
+    freq_hz : float
+        Excitation frequency [Hz].
+    frf_index : int
+        Index of ``freq_hz`` in ``frf.freq_hz``.
+
+    Returns
+    -------
+    HarmonicComparison
     """
     e = harmonic_phasor(time, te, freq_hz)
     ref = {

@@ -21,15 +21,30 @@ __all__ = ["FRFEstimate", "estimate_frf", "peak_comparison"]
 
 @dataclass(frozen=True, kw_only=True)
 class FRFEstimate:
-    """H1 estimate of y/x at the excitation lines."""
+    """H1 estimate of y/x at the excitation lines.
 
-    freq_hz: NDArray[np.float64]  # [Hz]
-    h1: NDArray[np.complex128]  # [unit of y / unit of x]
-    coherence: NDArray[np.float64]  # [-]
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    h1 : numpy.ndarray
+        H1 = P_yx/P_xx [unit of y / unit of x].
+    coherence : numpy.ndarray
+        Ordinary coherence [-].
+    n_segments : int
+        Number of averaged segments.
+    segment_s : float
+        Segment length [s].
+    """
+
+    freq_hz: NDArray[np.float64]
+    h1: NDArray[np.complex128]
+    coherence: NDArray[np.float64]
     n_segments: int
     segment_s: float
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON form: frequencies, |H1|, coherence, segments."""
         return {"freq_hz": self.freq_hz.tolist(), "h1_abs": np.abs(self.h1).tolist(),
                 "coherence": self.coherence.tolist(), "n_segments": self.n_segments}
 
@@ -39,7 +54,22 @@ def estimate_frf(time: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[n
                  window: str = "boxcar") -> FRFEstimate:
     """H1 = P_yx/P_xx with ``scipy.signal.csd``/``welch`` on segments of ``segment_s`` [s].
 
-    ``lines_hz``: return the estimate only at these frequencies (nearest bins).
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Uniform sample times [s].
+    x, y : numpy.ndarray
+        Input and output samples [any units].
+    segment_s : float
+        Segment length [s], a whole number of samples.
+    lines_hz : numpy.ndarray, optional
+        Return the estimate only at these frequencies [Hz] (nearest bins).
+    window : str
+        scipy window of the segments.
+
+    Returns
+    -------
+    FRFEstimate
     """
     from scipy import signal  # type: ignore[import-untyped]  # scipy ships no stubs
 
@@ -72,7 +102,23 @@ def estimate_frf(time: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[n
 
 def peak_comparison(estimate: FRFEstimate, reference: NDArray[np.complex128],
                     peaks_hz: NDArray[np.float64]) -> list[dict[str, float]]:
-    """|H1| vs |reference| (same frequencies as ``estimate``) at the lines nearest the peaks."""
+    """|H1| vs |reference| (same frequencies as ``estimate``) at the lines nearest the peaks.
+
+    Parameters
+    ----------
+    estimate : FRFEstimate
+        The estimate.
+    reference : numpy.ndarray
+        Reference FRF at ``estimate.freq_hz`` [same unit as H1].
+    peaks_hz : numpy.ndarray
+        Peak frequencies [Hz].
+
+    Returns
+    -------
+    list of dict
+        Per peak: ``peak_hz``, ``line_hz`` [Hz], ``estimate_abs``, ``reference_abs``,
+        ``relative_error`` [-], ``phase_error_deg`` [deg], ``coherence`` [-].
+    """
     out = []
     for fp in np.atleast_1d(peaks_hz):
         i = int(np.argmin(np.abs(estimate.freq_hz - fp)))

@@ -73,7 +73,22 @@ def _outputs(system: LinearSystem, freq: NDArray[np.float64],
 
 def output_log_slope(system: LinearSystem, freq_hz: float, *,
                      modal: ModalResult | None = None) -> float:
-    """max over the compared outputs of |d ln H / d ln ω| at ``freq_hz`` [-]."""
+    """Largest log-slope |d ln H / d ln ω| of the compared outputs at ``freq_hz``.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The design's linear system.
+    freq_hz : float
+        Frequency [Hz].
+    modal : ModalResult, optional
+        Modes of ``system``, if already computed.
+
+    Returns
+    -------
+    float
+        The slope [-] (≈ 1/ξ_r next to a resonance).
+    """
     modal = modal or modal_analysis(system)
     eps = 1e-5
     f = np.array([freq_hz * (1 - eps), freq_hz * (1 + eps)])
@@ -106,7 +121,17 @@ def discrete_decay_rate(modal: ModalResult, step: float | None) -> NDArray[np.fl
 
     GA with ρ∞ = 1 is the trapezoidal rule: a modal pole s_r = ω_r(−ξ_r ± √(ξ_r² − 1))
     becomes z_r = (1 + s_r h/2)/(1 − s_r h/2); the slower of the two roots is kept.
-    ``step=None`` gives the continuous rate ξ_r ω_r.  Shape (n_modes − n_rigid,).
+    Parameters
+    ----------
+    modal : ModalResult
+        Modes and damping ratios.
+    step : float or None
+        Time step h [s]; None gives the continuous rate ξ_r ω_r.
+
+    Returns
+    -------
+    numpy.ndarray
+        σ̃_r [1/s], shape (n_modes − n_rigid,).
     """
     r0 = modal.n_rigid
     w, z = modal.omega[r0:], modal.damping_ratio[r0:]
@@ -125,8 +150,26 @@ def settling_time(system: LinearSystem, freq_hz: float, *, step: float | None = 
                   modal: ModalResult | None = None) -> float:
     """Time [s] after which the free transient from rest is below ``transient_tol``.
 
-    With ``step`` [s] the modes decay at the trapezoidal rule's rate
+    With ``step`` the modes decay at the trapezoidal rule's rate
     (:func:`discrete_decay_rate`); without it at the continuous ξ_r ω_r.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The design's linear system.
+    freq_hz : float
+        Excitation frequency [Hz].
+    step : float, optional
+        Time step [s].
+    transient_tol : float
+        Residual transient over the steady amplitude of each compared output [-].
+    modal : ModalResult, optional
+        Modes of ``system``, if already computed.
+
+    Returns
+    -------
+    float
+        Settling time [s].
     """
     modal = modal or modal_analysis(system)
     bound, _, _ = _modal_transient_bound(system, modal, freq_hz)
@@ -154,7 +197,20 @@ def decay_settling_time(modal: ModalResult, *, step: float | None = None,
                         transient_tol: float = DEFAULT_TRANSIENT_TOL) -> float:
     """ln(1/tol)/min_r σ̃_r [s]: every elastic mode decays by ``transient_tol``.
 
-    σ̃_r is the trapezoidal rule's decay rate at ``step`` [s], or ξ_r ω_r without it.
+    Parameters
+    ----------
+    modal : ModalResult
+        Modes and damping ratios.
+    step : float, optional
+        Time step [s]; σ̃_r is the trapezoidal rule's decay rate at it, or ξ_r ω_r
+        without it.
+    transient_tol : float
+        Decay factor [-].
+
+    Returns
+    -------
+    float
+        Settling time [s].
     """
     sigma = discrete_decay_rate(modal, step)
     if np.any(sigma <= 0):
@@ -180,7 +236,19 @@ def _check_max_steps(max_steps: int) -> None:
 
 def check_run_length(steps: float, *, what: str, max_steps: int = DEFAULT_MAX_STEPS,
                      hint: str = "") -> None:
-    """Raise a one-line SimulationError when a planned run exceeds ``max_steps``."""
+    """Raise a one-line SimulationError when a planned run exceeds ``max_steps``.
+
+    Parameters
+    ----------
+    steps : float
+        Planned number of steps.
+    what : str
+        The run, for the message.
+    max_steps : int
+        Largest admissible number of steps.
+    hint : str
+        What to change, appended to the message (parameter names, e.g. ``step=``).
+    """
     _check_max_steps(max_steps)
     if steps > max_steps:
         raise SimulationError(
@@ -191,25 +259,51 @@ def check_run_length(steps: float, *, what: str, max_steps: int = DEFAULT_MAX_ST
 
 @dataclass(frozen=True, kw_only=True)
 class HarmonicPlan:
-    """Step, settling time and coherent analysis window of one harmonic run."""
+    """Step, settling time and coherent analysis window of one harmonic run.
 
-    freq_hz: float  # [Hz]
-    step: float  # [s], 1/(freq·steps_per_period)
+    Parameters
+    ----------
+    freq_hz : float
+        Excitation frequency [Hz].
+    step : float
+        Time step [s], 1/(freq·steps_per_period).
+    steps_per_period : int
+        Steps per excitation period.
+    settle_s : float
+        Start of the analysis window [s] (whole periods).
+    window_periods : int
+        Periods in the analysis window.
+    window_s : float
+        Length of the window [s].
+    duration_s : float
+        Settling plus window [s].
+    log_slope : float
+        |d ln H/d ln ω| used for the step [-].
+    step_tol, transient_tol : float
+        The planning tolerances [-].
+    notes : tuple of str
+        What the planner changed or warns about.
+    """
+
+    freq_hz: float
+    step: float
     steps_per_period: int
-    settle_s: float  # [s], start of the analysis window (whole periods)
+    settle_s: float
     window_periods: int
-    window_s: float  # [s]
-    duration_s: float  # settle + window [s]
-    log_slope: float  # |d ln H/d ln ω| used for the step [-]
+    window_s: float
+    duration_s: float
+    log_slope: float
     step_tol: float
     transient_tol: float
     notes: tuple[str, ...] = ()
 
     @property
     def steps(self) -> int:
+        """Total number of steps of the run."""
         return int(round(self.duration_s / self.step))
 
     def to_dict(self) -> dict[str, Any]:
+        """Every field and the step count (SI, units in the names)."""
         return {k: getattr(self, k) for k in (
             "freq_hz", "step", "steps_per_period", "settle_s", "window_periods", "window_s",
             "duration_s", "log_slope", "step_tol", "transient_tol")} | {
@@ -398,25 +492,51 @@ def plan_harmonic(system: LinearSystem, freq_hz: float, *, step: float | None = 
 
 @dataclass(frozen=True, kw_only=True)
 class BroadbandPlan:
-    """Step, settling and recording of one periodic multi-sine run (before any signal)."""
+    """Step, settling and recording of one periodic multi-sine run (before any signal).
 
-    band_hz: tuple[float, float]  # requested band [Hz]
-    resolution_hz: float  # line spacing [Hz] = 1/period
+    Parameters
+    ----------
+    band_hz : tuple of float
+        Requested band [Hz].
+    resolution_hz : float
+        Line spacing [Hz] = 1/period.
+    n_lines : int
+        Number of lines in the band.
+    top_line_hz : float
+        Highest line [Hz].
+    step : float
+        Time step [s], period/steps_per_period.
+    steps_per_period : int
+        Steps per period of the signal.
+    write_every : int
+        Record every ``write_every``-th step.
+    settle_s : float
+        Settling time [s], whole periods.
+    periods : int
+        Recorded periods.
+    transient_tol : float
+        Decay factor of every elastic mode before the recording [-].
+    """
+
+    band_hz: tuple[float, float]
+    resolution_hz: float
     n_lines: int
-    top_line_hz: float  # highest line [Hz]
-    step: float  # [s], period/steps_per_period
+    top_line_hz: float
+    step: float
     steps_per_period: int
-    write_every: int  # record every write_every-th step
-    settle_s: float  # [s], whole periods
-    periods: int  # recorded periods
+    write_every: int
+    settle_s: float
+    periods: int
     transient_tol: float
 
     @property
     def period_s(self) -> float:
+        """Period of the multi-sine [s]."""
         return 1.0 / self.resolution_hz
 
     @property
     def steps(self) -> int:
+        """Total number of steps (settling and recording)."""
         return int(round(self.settle_s * self.resolution_hz)) * self.steps_per_period \
             + self.periods * self.steps_per_period
 
@@ -431,6 +551,27 @@ def plan_broadband(modal: ModalResult, band_hz: tuple[float, float], *,
     steps per period of the top line.  Settling: every elastic mode decays by
     ``transient_tol`` at the trapezoidal rule's rate for that step, rounded up to whole
     periods.  A run above ``max_steps`` is refused here, before the signal is built.
+
+    Parameters
+    ----------
+    modal : ModalResult
+        Modes and damping ratios of the design.
+    band_hz : tuple of float
+        (f_min, f_max) [Hz].
+    resolution_hz : float
+        Line spacing [Hz].
+    periods : int
+        Periods to record.
+    step : float, optional
+        Time step [s]; default the automatic choice.
+    transient_tol : float
+        Decay factor of every elastic mode before the recording [-].
+    max_steps : int
+        Largest admissible number of steps.
+
+    Returns
+    -------
+    BroadbandPlan
     """
     lo, hi = (float(x) for x in band_hz)
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):

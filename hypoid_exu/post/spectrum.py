@@ -23,17 +23,29 @@ __all__ = ["Spectrum", "amplitude_spectrum", "harmonic_phasor", "steady_residual
 
 @dataclass(frozen=True, kw_only=True)
 class Spectrum:
-    """Single-sided amplitude spectrum: x(t) ≈ Σ |X_k| cos(2π f_k t + arg X_k)."""
+    """Single-sided amplitude spectrum: x(t) ≈ Σ |X_k| cos(2π f_k t + arg X_k).
 
-    freq_hz: NDArray[np.float64]  # [Hz]
-    phasor: NDArray[np.complex128]  # complex amplitude, (n_freq,) or (n_sig, n_freq)
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    phasor : numpy.ndarray
+        Complex amplitudes X_k, (n_freq,) or (n_sig, n_freq) [unit of x].
+    window : str
+        "rect" or "hann".
+    """
+
+    freq_hz: NDArray[np.float64]
+    phasor: NDArray[np.complex128]
     window: str
 
     @property
     def amplitude(self) -> NDArray[np.float64]:
+        """|X_k| [unit of x]."""
         return np.abs(self.phasor)
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON form: frequencies, amplitudes, window."""
         return {"freq_hz": self.freq_hz.tolist(), "amplitude": self.amplitude.tolist(),
                 "window": self.window}
 
@@ -53,8 +65,22 @@ def harmonic_phasor(t: NDArray[np.float64], x: NDArray[np.float64], freq_hz: flo
                     coherence_tol: float = 1e-6) -> NDArray[np.complex128]:
     """Complex amplitude X of x(t) at ``freq_hz`` (x ≈ Re(X e^{iωt}), t absolute).
 
-    ``t`` must span a whole number of periods (N samples, N·h·f integer within
-    ``coherence_tol``); x may be (n,) or (n_sig, n).
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform sample times [s] spanning a whole number of periods (N samples, N·h·f
+        integer within ``coherence_tol``).
+    x : numpy.ndarray
+        Samples, (n,) or (n_sig, n) [any unit].
+    freq_hz : float
+        Line frequency [Hz].
+    coherence_tol : float
+        Relative tolerance on the whole number of periods [-].
+
+    Returns
+    -------
+    complex or numpy.ndarray
+        X [unit of x], one per signal.
     """
     h = _uniform(t)
     n = len(t)
@@ -73,6 +99,20 @@ def steady_residual(t: NDArray[np.float64], x: NDArray[np.float64],
     """RMS of x minus its mean and its ``freq_hz`` line, over the line amplitude [-].
 
     0 for a pure steady sinusoid; transients, drift and harmonics raise it.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform sample times [s], a whole number of periods.
+    x : numpy.ndarray
+        Samples (n,) [any unit].
+    freq_hz : float
+        Line frequency [Hz].
+
+    Returns
+    -------
+    float
+        The residual [-] (inf for a zero line).
     """
     ph = harmonic_phasor(t, x, freq_hz)
     fit = np.real(ph * np.exp(2j * math.pi * freq_hz * np.asarray(t)))
@@ -83,7 +123,22 @@ def steady_residual(t: NDArray[np.float64], x: NDArray[np.float64],
 
 def amplitude_spectrum(t: NDArray[np.float64], x: NDArray[np.float64], *,
                        window: str = "rect") -> Spectrum:
-    """Single-sided spectrum of x over the record ("rect" or amplitude-corrected "hann")."""
+    """Single-sided spectrum of x over the record ("rect" or amplitude-corrected "hann").
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform sample times [s].
+    x : numpy.ndarray
+        Samples, (n,) or (n_sig, n) [any unit].
+    window : str
+        "rect" or "hann".
+
+    Returns
+    -------
+    Spectrum
+        Phases relative to absolute time.
+    """
     h = _uniform(t)
     x = np.asarray(x, float)
     n = x.shape[-1]

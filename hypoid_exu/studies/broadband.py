@@ -36,8 +36,30 @@ CRITICAL_MODES = (2, 4, 8, 12, 14)
 
 @dataclass(frozen=True, kw_only=True)
 class BroadbandRun:
-    estimate: FRFEstimate  # H1 of F_δ/ε [N/m]
-    reference: np.ndarray  # modal FRF F_δ/ε at estimate.freq_hz [N/m]
+    """One broadband run and its FRF estimate.
+
+    Parameters
+    ----------
+    estimate : FRFEstimate
+        H1 of F_δ/ε at the lines [N/m].
+    reference : numpy.ndarray
+        Modal FRF F_δ/ε at ``estimate.freq_hz`` [N/m].
+    peaks : list of dict
+        :func:`~hypoid_exu.post.frf_estimate.peak_comparison` at the critical modes.
+    response : TimeResponse
+        The recorded time histories.
+    band_hz : tuple of float
+        Excited band [Hz].
+    resolution_hz : float
+        Line spacing [Hz].
+    rms_m : float
+        RMS of ε [m].
+    settle_s : float
+        Settling time before the recording [s].
+    """
+
+    estimate: FRFEstimate
+    reference: np.ndarray
     peaks: list[dict[str, float]]
     response: TimeResponse
     band_hz: tuple[float, float]
@@ -46,9 +68,11 @@ class BroadbandRun:
     settle_s: float
 
     def max_peak_error(self) -> float:
+        """Largest |relative error| of |H1| at the peaks [-]."""
         return max(abs(p["relative_error"]) for p in self.peaks)
 
     def to_dict(self) -> dict[str, Any]:
+        """The broadband ``simulate --json`` object (RMS in µm, as the command takes it)."""
         return {"band_hz": list(self.band_hz), "resolution_hz": self.resolution_hz,
                 "te_rms_um": self.rms_m * 1e6, "settle_s": self.settle_s,
                 "segments": self.estimate.n_segments, "peaks": self.peaks,
@@ -67,6 +91,33 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
 
     The run is planned by :func:`hypoid_exu.post.planning.plan_broadband` (which refuses
     runs above ``max_steps`` steps) before the signal is built or anything integrated.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+    band_hz : tuple of float
+        (f_min, f_max) [Hz].
+    rms : float
+        RMS of ε [m].
+    resolution_hz : float
+        Line spacing [Hz] (period 1/resolution).
+    periods : int
+        Recorded periods.
+    connector : str
+        Mesh user-function form ("auto" gives the Python table look-up).
+    step : float, optional
+        Time step [s]; default from the plan.
+    transient_tol : float
+        Decay of every elastic mode before the recording [-].
+    max_steps : int
+        Largest admissible number of steps.
+    verbose : bool
+        Exudyn's own solver output.
+
+    Returns
+    -------
+    BroadbandRun
     """
     if not (math.isfinite(rms) and rms > 0):
         raise DesignError(f"TE RMS = {rms!r}: expected a finite number > 0 [m]")
