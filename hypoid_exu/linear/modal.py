@@ -86,6 +86,21 @@ class ModalResult:
         }
 
 
+def _strain_energy_fractions(system: LinearSystem, phi: NDArray[np.float64],
+                             omega: NDArray[np.float64],
+                             rigid: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Fractions φ_rᵀ K_g φ_r / ω_r² of the energy groups per mode (0 for rigid modes)."""
+    elastic = ~rigid
+    energy = np.zeros((len(omega), len(system.energy_group_matrices)))
+    for g, kg in enumerate(system.energy_group_matrices):
+        energy[:, g] = np.einsum("ir,ij,jr->r", phi, kg, phi)
+    energy[elastic] /= (omega[elastic] ** 2)[:, None]
+    energy[rigid] = 0.0
+    energy = np.clip(energy, 0.0, None)  # K_g are PSD: negatives are round-off
+    sums = energy.sum(axis=1, keepdims=True)
+    return np.divide(energy, sums, out=np.zeros_like(energy), where=sums > 0)
+
+
 def modal_analysis(system: LinearSystem) -> ModalResult:
     """Solve K φ = ω² M φ (symmetric generalised problem) and the modal quantities.
 
@@ -134,15 +149,7 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
     t_max = t_tilde[elastic].max() if elastic.any() else 1.0
     modal_index = t_tilde / t_max if t_max > 0 else np.zeros_like(t_tilde)
 
-    energy = np.zeros((len(omega), len(system.energy_group_matrices)))
-    for g, kg in enumerate(system.energy_group_matrices):
-        energy[:, g] = np.einsum("ir,ij,jr->r", phi, kg, phi)
-    energy[elastic] /= (omega[elastic] ** 2)[:, None]
-    energy[rigid] = 0.0
-    energy = np.clip(energy, 0.0, None)  # K_g are PSD: negatives are round-off
-    sums = energy.sum(axis=1, keepdims=True)
-    energy = np.divide(energy, sums, out=np.zeros_like(energy), where=sums > 0)
-
+    energy = _strain_energy_fractions(system, phi, omega, rigid)
     kin = (phi**2 * np.diag(m)[:, None]).T  # (n_modes, n_dof); columns mass-normalised
     kin /= kin.sum(axis=1, keepdims=True)
 

@@ -257,11 +257,7 @@ class SampledTE(TEExcitation):
         if not (math.isfinite(self.max_frequency_hz) and self.max_frequency_hz >= 0.0):
             raise DesignError(f"SampledTE: max_frequency_hz={self.max_frequency_hz!r},"
                               " expected >= 0 [Hz] (0: the Nyquist frequency of the grid)")
-        r = None
-        if self.rates is not None:
-            r = np.asarray(self.rates, dtype=float).ravel()
-            if r.shape != v.shape or not np.all(np.isfinite(r)):
-                raise DesignError("SampledTE: rates must be finite, one per value [m/s]")
+        r = self._checked_rates(v)
         if self.periodic:  # close the period for interpolation
             table_v = np.append(v, v[0])
             table_r = None if r is None else np.append(r, r[0])
@@ -276,6 +272,14 @@ class SampledTE(TEExcitation):
         object.__setattr__(self, "_table_rates", table_r)
         object.__setattr__(self, "_table_times",
                            self.start + self.time_step * np.arange(table_v.size))
+
+    def _checked_rates(self, values: NDArray[np.float64]) -> NDArray[np.float64] | None:
+        if self.rates is None:
+            return None
+        r = np.asarray(self.rates, dtype=float).ravel()
+        if r.shape != values.shape or not np.all(np.isfinite(r)):
+            raise DesignError("SampledTE: rates must be finite, one per value [m/s]")
+        return r
 
     def _local(self, t: Any) -> Any:
         if not self.periodic:

@@ -573,35 +573,14 @@ def plan_broadband(modal: ModalResult, band_hz: tuple[float, float], *,
     -------
     BroadbandPlan
     """
-    lo, hi = (float(x) for x in band_hz)
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz, expected 0 < FMIN < FMAX")
-    if not (isinstance(resolution_hz, (int, float)) and math.isfinite(resolution_hz)
-            and resolution_hz > 0):
-        raise DesignError(f"broadband run: {resolution_hz=}, expected a finite number > 0"
-                          " [Hz]")
-    if not (isinstance(periods, int) and periods >= 1):
-        raise DesignError(f"broadband run: {periods=}, expected a whole number >= 1")
-    _check_max_steps(max_steps)
+    lo, hi = _check_broadband_inputs(band_hz, resolution_hz, periods, max_steps)
     lines = multisine_lines(lo, hi, resolution_hz)  # the excitation's own line grid
     n_lines = int(lines.size)
     if n_lines < 2:
         raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz holds < 2 lines at"
                           f" {resolution_hz:g} Hz")
     f_top = float(lines[-1])
-    h_max = 1.0 / (_MIN_STEPS_PER_PERIOD * f_top)
-    r0 = modal.n_rigid
-    w_r, z_r = modal.omega[r0:], modal.damping_ratio[r0:]
-    inside = w_r <= 2 * math.pi * hi * 1.05
-    h_auto = float(np.min(np.sqrt(12 * _PEAK_STEP_TOL * z_r[inside]) / w_r[inside])) \
-        if inside.any() else h_max
-    h_auto = min(h_auto, h_max)
-    if step is not None and not (math.isfinite(step) and step > 0):
-        raise DesignError(f"broadband run: {step=}, expected a finite number > 0 [s]")
-    h_try = h_auto if step is None else step
-    if h_try > h_max:
-        raise SimulationError(f"step {h_try:.3g} s cannot resolve the {f_top:g} Hz line (need"
-                              f" <= {h_max:.3g} s)")
+    h_try = _broadband_step(modal, hi, f_top, step)
     period = 1.0 / resolution_hz
     what = f"broadband {lo:g}-{hi:g} Hz at {resolution_hz:g} Hz resolution"
     hint = ("use a coarser resolution_hz= (the period is 1/resolution), a narrower band"
@@ -620,3 +599,38 @@ def plan_broadband(modal: ModalResult, band_hz: tuple[float, float], *,
                          transient_tol=transient_tol)
     check_run_length(plan.steps, what=what, max_steps=max_steps, hint=hint)
     return plan
+
+
+def _check_broadband_inputs(band_hz: tuple[float, float], resolution_hz: float,
+                            periods: int, max_steps: int) -> tuple[float, float]:
+    lo, hi = (float(x) for x in band_hz)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise DesignError(f"broadband run: band {lo:g}:{hi:g} Hz, expected 0 < FMIN < FMAX")
+    if not (isinstance(resolution_hz, (int, float)) and math.isfinite(resolution_hz)
+            and resolution_hz > 0):
+        raise DesignError(f"broadband run: {resolution_hz=}, expected a finite number > 0"
+                          " [Hz]")
+    if not (isinstance(periods, int) and periods >= 1):
+        raise DesignError(f"broadband run: {periods=}, expected a whole number >= 1")
+    _check_max_steps(max_steps)
+    return lo, hi
+
+
+def _broadband_step(modal: ModalResult, f_max: float, f_top: float,
+                    step: float | None) -> float:
+    """The given step, or the one keeping the warp below _PEAK_STEP_TOL·ξ_r at each mode
+    up to the band's end; either must resolve the top line with >= 20 steps [s]."""
+    h_max = 1.0 / (_MIN_STEPS_PER_PERIOD * f_top)
+    r0 = modal.n_rigid
+    w_r, z_r = modal.omega[r0:], modal.damping_ratio[r0:]
+    inside = w_r <= 2 * math.pi * f_max * 1.05
+    h_auto = float(np.min(np.sqrt(12 * _PEAK_STEP_TOL * z_r[inside]) / w_r[inside])) \
+        if inside.any() else h_max
+    h_auto = min(h_auto, h_max)
+    if step is not None and not (math.isfinite(step) and step > 0):
+        raise DesignError(f"broadband run: {step=}, expected a finite number > 0 [s]")
+    h_try = h_auto if step is None else step
+    if h_try > h_max:
+        raise SimulationError(f"step {h_try:.3g} s cannot resolve the {f_top:g} Hz line (need"
+                              f" <= {h_max:.3g} s)")
+    return h_try
