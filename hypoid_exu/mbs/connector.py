@@ -52,7 +52,8 @@ class MeshConnectorHandles:
     node_numbers : tuple
         Pinion and gear node indices.
     kind : str
-        User-function form: "symbolic" or "python".
+        User-function form: "symbolic" or "python" (a custom ``MeshBuilder`` of
+        :mod:`hypoid_exu.mbs.model` names its own).
     mesh_vector : numpy.ndarray
         b (12,) on the node coordinates, δ = b·q ([-] for displacements, [m] for angles).
     force_law : LinearMeshForceLaw
