@@ -33,9 +33,11 @@ STAGE_RANK: dict[str, int] = {
 #: stage -> earlier stages it must not import either: post analyses time data and the
 #: linear module with numpy/scipy and is used without exudyn
 FORBIDDEN: dict[str, set[str]] = {"post": {"mbs"}}
-#: (module, imported module) pairs that break the order today and are being removed:
-#: MeshPoint, made by geometry and tca, moves from mesh/vectors.py into geometry.  An
-#: entry that no longer occurs fails test_known_exceptions_still_occur: delete it then.
+#: (module, imported module) pairs that break the order today: MeshPoint, made by
+#: geometry and tca, is defined in mesh/vectors.py (it is moving into geometry), and
+#: tca.api's tca_mesh_vectors calls mesh_vectors at run time (that one stays after the
+#: move).  An entry that no longer occurs fails test_known_exceptions_still_occur:
+#: delete it then.
 KNOWN_EXCEPTIONS: set[tuple[str, str]] = {
     ("hypoid_exu.geometry.pitch_cone", "hypoid_exu.mesh.vectors"),
     ("hypoid_exu.tca.api", "hypoid_exu.mesh.vectors"),
