@@ -6,9 +6,9 @@ linearize it (``ComputeLinearizedSystem``, ``ComputeODE2Eigenvalues``) and compa
 numpy linear module.
 Expected outcome: the 13 elastic frequencies agree to < 1e-6 relative (measured 3e-14);
 the rigid driveline mode is ~1e-4 Hz.
-Reference: hypoid_exu.linear (independent numpy model of dynamics.md).
+Reference: hypoid_exu.linear (the independent numpy model of docs/linear.md).
 
-Run: /work/venv/bin/python scenarios/free_vibration.py [--connector symbolic|python|builtin]
+Run: python scenarios/free_vibration.py [--connector symbolic|python]
 Exit code 0 if the self-check passes, 1 otherwise.
 """
 
@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-TOLERANCE = 1e-6  # issue 3: relative, 13 elastic modes
+TOLERANCE = 1e-6  # relative, 13 elastic modes: far above round-off, below any model error
 
 
 def run(params: dict) -> dict:
@@ -28,12 +28,13 @@ def run(params: dict) -> dict:
     from hypoid_exu.design import load_preset
     from hypoid_exu.linear import build_linear_system, modal_analysis
     from hypoid_exu.mbs import build_model, linearize
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies=(100.0,), amplitudes=(1e-6,)),
+    te = HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,))
+    model = build_model(design, excitation=te,
                         connector=params.get("connector", "symbolic"), sensors=False)
     lin = linearize(model)
     rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)
@@ -53,7 +54,7 @@ def run(params: dict) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Exudyn eigenfrequencies vs linear module")
     ap.add_argument("--preset", default="cheng-lim-2001")
-    ap.add_argument("--connector", default="symbolic", choices=("symbolic", "python", "builtin"))
+    ap.add_argument("--connector", default="symbolic", choices=("symbolic", "python"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     res = run({"preset": args.preset, "connector": args.connector})

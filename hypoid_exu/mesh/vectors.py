@@ -44,7 +44,18 @@ GEAR_FRAMES: dict[str, NDArray[np.float64]] = {
 
 
 def gear_frame(option: str = "a") -> NDArray[np.float64]:
-    """Rotation matrix Λ_2 (columns = S_2 axes in S_f) for S_2 option "a" or "b"."""
+    """Rotation matrix Λ_2 (columns = S_2 axes in S_f) for S_2 option "a" or "b".
+
+    Parameters
+    ----------
+    option : str
+        "a" (default) or "b" (docs/conventions.md).
+
+    Returns
+    -------
+    numpy.ndarray
+        Λ_2, 3×3 [-] (a copy).
+    """
     if option not in GEAR_FRAMES:
         raise DesignError(f"gear_frame: option={option!r}, expected 'a' or 'b'")
     return GEAR_FRAMES[option].copy()
@@ -55,46 +66,98 @@ class MeshVectors:
     """Mesh geometry seen from the two bodies (physical coordinates, SI).
 
     Body index l = 1 pinion, 2 gear.  Vectors in body frames S_l unless named ``_f``.
+
+    Parameters
+    ----------
+    mesh_point : MeshPoint
+        P [m] and n in S_f.
+    offset : float
+        Hypoid offset E [m].
+    pinion_centroid_f, gear_centroid_f : numpy.ndarray
+        C_1, C_2 in S_f [m].
+    pinion_frame, gear_frame : numpy.ndarray
+        Λ_1, Λ_2: columns = S_l axes in S_f [-].
+    r1, r2 : numpy.ndarray
+        R⁽ˡ⁾ = Λ_lᵀ(P − C_l) [m].
+    n1, n2 : numpy.ndarray
+        n in S_1, S_2 [-].
+    h1, h2 : numpy.ndarray
+        (n_l, R⁽ˡ⁾ × n_l) [-, m], eq. 13 physical form.
+    radii1, radii2 : numpy.ndarray
+        Rotational radii (R_x, R_y, R_z) of R⁽ˡ⁾ [m] (eq. 19 scaling).
     """
 
-    mesh_point: MeshPoint  # P, n in S_f
-    offset: float  # E [m]
-    pinion_centroid_f: NDArray[np.float64]  # C_1 in S_f [m]
-    gear_centroid_f: NDArray[np.float64]  # C_2 in S_f [m]
-    pinion_frame: NDArray[np.float64]  # Λ_1, columns = S_1 axes in S_f
-    gear_frame: NDArray[np.float64]  # Λ_2
-    r1: NDArray[np.float64]  # R^(1) = Λ_1ᵀ(P − C_1) [m]
-    r2: NDArray[np.float64]  # R^(2) [m]
-    n1: NDArray[np.float64]  # n in S_1 [-]
-    n2: NDArray[np.float64]  # n in S_2 [-]
-    h1: NDArray[np.float64]  # (n1, R1 × n1), [-, m], eq. 13 physical form
-    h2: NDArray[np.float64]  # (n2, R2 × n2)
-    radii1: NDArray[np.float64]  # rotational radii (R_x, R_y, R_z) of body 1 [m]
-    radii2: NDArray[np.float64]  # rotational radii of body 2 [m]
+    mesh_point: MeshPoint
+    offset: float
+    pinion_centroid_f: NDArray[np.float64]
+    gear_centroid_f: NDArray[np.float64]
+    pinion_frame: NDArray[np.float64]
+    gear_frame: NDArray[np.float64]
+    r1: NDArray[np.float64]
+    r2: NDArray[np.float64]
+    n1: NDArray[np.float64]
+    n2: NDArray[np.float64]
+    h1: NDArray[np.float64]
+    h2: NDArray[np.float64]
+    radii1: NDArray[np.float64]
+    radii2: NDArray[np.float64]
 
     @property
     def v(self) -> NDArray[np.float64]:
-        """14-vector with δ = vᵀq: {0, −h1, 0, h2} (eq. 14; physical coordinates)."""
+        """14-vector with δ = vᵀq: {0, −h1, 0, h2} (eq. 14; physical coordinates) [-, m]."""
         return np.concatenate(([0.0], -self.h1, [0.0], self.h2))
 
     def h_scaled(self, body: int) -> NDArray[np.float64]:
-        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, λ_j / R_j)."""
+        """h of eq. 13b for the R-scaled coordinates R_j·w_j: (n, (R × n)_j / R_j) [-].
+
+        Parameters
+        ----------
+        body : int
+            1 pinion, 2 gear.
+
+        Returns
+        -------
+        numpy.ndarray
+            (6,) [-].
+        """
         h, radii = (self.h1, self.radii1) if body == 1 else (self.h2, self.radii2)
         return np.concatenate((h[:3], h[3:] / radii))
 
-    def meshing_ratio(self) -> float:
-        """λ_y of the pinion about its axis over λ of the gear about its axis [-].
-
-        For a kinematically consistent mesh point this is close to N1/N2 (dynamics.md §3.2).
-        """
+    @property
+    def lever_arm1(self) -> float:
+        """λ₁: lever arm of n about the pinion spin axis y_f, (P × n)·y_f [m]."""
         p, n = self.mesh_point.position, self.mesh_point.normal
-        lam1 = np.cross(p, n)[1]
-        lam2 = np.cross(p - np.array([0.0, 0.0, self.offset]), n)[0]
-        return float(lam1 / lam2)
+        return float(np.cross(p, n)[1])
+
+    @property
+    def lever_arm2(self) -> float:
+        """λ₂: lever arm of n about the gear spin axis (∥ x_f through (0, 0, E)) [m]."""
+        p, n = self.mesh_point.position, self.mesh_point.normal
+        return float(np.cross(p - np.array([0.0, 0.0, self.offset]), n)[0])
+
+    def meshing_ratio(self) -> float:
+        """λ₁/λ₂: the pinion's lever arm over the gear's [-].
+
+        The common normal velocity at P is ω₁λ₁ = ω₂λ₂ for a conjugate contact, so a
+        mesh point that is kinematically consistent gives λ₁/λ₂ = ω₂/ω₁ ≈ N₁/N₂
+        (docs/conventions.md, frame S_f).
+        """
+        return self.lever_arm1 / self.lever_arm2
 
 
 def simple_mesh_normal(side: str) -> NDArray[np.float64]:
-    """The earlier simple model's line of action: (0, 0, −1) drive, (0, 0, +1) coast."""
+    """The earlier simple model's line of action: (0, 0, −1) drive, (0, 0, +1) coast.
+
+    Parameters
+    ----------
+    side : str
+        "drive" or "coast".
+
+    Returns
+    -------
+    numpy.ndarray
+        Unit normal in S_f [-].
+    """
     if side not in ("drive", "coast"):
         raise DesignError(f"simple_mesh_normal: side={side!r}, expected 'drive' or 'coast'")
     return np.array([0.0, 0.0, -1.0 if side == "drive" else 1.0])
@@ -109,7 +172,21 @@ def mirrored_coast_normal(point: NDArray[np.float64], normal: NDArray[np.float64
     bodies at P.  The result is signed like every normal of the package — outward from
     the pinion flank in contact (here the convex flank), so its circumferential part is
     opposite to the drive normal's, as in the simple model's (0, 0, ∓1); the mirrored
-    vector itself, −n_c, is the same line of action.  [m], [-] -> [-]
+    vector itself, −n_c, is the same line of action.
+
+    Parameters
+    ----------
+    point : numpy.ndarray
+        Mesh point P in S_f [m], off both axes.
+    normal : numpy.ndarray
+        Drive normal n in S_f [-], unit.
+    offset : float
+        Hypoid offset E [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        Coast normal in S_f [-], unit.
     """
     p = np.asarray(point, float)
     n = np.asarray(normal, float)
@@ -143,8 +220,20 @@ def mesh_vectors(
 ) -> MeshVectors:
     """Mesh vectors h1, h2 (eq. 13) of a design.
 
-    ``mesh_point`` overrides the design's explicit point and normal (used for the TCA and
-    pitch-cone sources and for the simple-model switch).
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (centroid offsets, offset E).
+    mesh_point : MeshPoint, optional
+        Overrides the design's explicit point [m] and normal (used for the TCA and
+        pitch-cone sources and for the simple-model switch).
+    gear_frame_option : str
+        S_2 axes, "a" or "b" (:func:`gear_frame`).
+
+    Returns
+    -------
+    MeshVectors
+        Centroids, frames, R⁽ˡ⁾ [m], h_l [-, m] and rotational radii [m].
     """
     if mesh_point is None:
         if design.mesh.point is None or design.mesh.normal is None:
@@ -161,10 +250,10 @@ def mesh_vectors(
     # gear: foot of P on the gear axis (t, 0, E), shifted away from its crossing point
     sign_g = 1.0 if p[0] >= 0.0 else -1.0
     c2 = np.array([p[0] + sign_g * design.gear.centroid_axial_offset, 0.0, e])
-    lam1 = np.eye(3)
-    lam2 = gear_frame(gear_frame_option)
-    r1, r2 = lam1.T @ (p - c1), lam2.T @ (p - c2)
-    n1, n2 = lam1.T @ n, lam2.T @ n
+    frame1 = np.eye(3)  # Λ_1
+    frame2 = gear_frame(gear_frame_option)  # Λ_2
+    r1, r2 = frame1.T @ (p - c1), frame2.T @ (p - c2)
+    n1, n2 = frame1.T @ n, frame2.T @ n
     h1 = np.concatenate((n1, np.cross(r1, n1)))  # eq. 12b, 13 (physical)
     h2 = np.concatenate((n2, np.cross(r2, n2)))
     radii1, radii2 = _radii(r1), _radii(r2)
@@ -179,8 +268,8 @@ def mesh_vectors(
         offset=e,
         pinion_centroid_f=c1,
         gear_centroid_f=c2,
-        pinion_frame=lam1,
-        gear_frame=lam2,
+        pinion_frame=frame1,
+        gear_frame=frame2,
         r1=r1,
         r2=r2,
         n1=n1,

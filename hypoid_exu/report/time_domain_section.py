@@ -14,8 +14,12 @@ import numpy as np
 __all__ = ["time_domain_section", "QUICK_FREQUENCIES_HZ"]
 
 QUICK_FREQUENCIES_HZ = (799.8, 1419.7, 3120.8)
-_EIGEN_TOL = 1e-6  # issue 3 acceptance
-_AMP_TOL, _PHASE_TOL = 0.01, 2.0  # issue 3 acceptance
+#: relative eigenfrequency deviation allowed: far above round-off (measured 3e-14), far
+#: below any modelling difference (a wrong coordinate map shows at 1e-3 or more)
+_EIGEN_TOL = 1e-6
+#: harmonic check: |F_δ| within 1 % and its phase within 2° of the linear FRF, the
+#: accuracy a planned run reaches with margin (measured ≤ 0.2 %, ≤ 0.14°)
+_AMP_TOL, _PHASE_TOL = 0.01, 2.0
 
 
 def time_domain_section(out_dir: Path) -> str:
@@ -23,9 +27,9 @@ def time_domain_section(out_dir: Path) -> str:
     from ..design import DEFAULT_PRESET, load_preset
     from ..linear import build_linear_system, modal_analysis
     from ..mbs import build_model, linearize
-    from ..mbs.harmonic import run_harmonic_study
-    from ..mesh.force_law import HarmonicTE
+    from ..mesh.excitation import HarmonicTE
     from ..plotting.time_domain import plot_eigen_comparison
+    from ..studies.harmonic import run_harmonic_study
     from .time_domain_outputs import write_harmonic_outputs
 
     out_dir = Path(out_dir)
@@ -33,8 +37,8 @@ def time_domain_section(out_dir: Path) -> str:
     design = load_preset(DEFAULT_PRESET)
     system = build_linear_system(design)
     f_lin = modal_analysis(system).frequencies_hz
-    model = build_model(design, excitation=HarmonicTE(frequencies=(100.0,), amplitudes=(1e-6,)),
-                        sensors=False)
+    te = HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,))
+    model = build_model(design, excitation=te, sensors=False)
     f_exu = linearize(model).frequencies_hz
     rel = np.abs(f_exu[1:] / f_lin[1:] - 1.0)
     plot_eigen_comparison(linear_hz=f_lin, exudyn_hz=f_exu,
@@ -50,7 +54,7 @@ def time_domain_section(out_dir: Path) -> str:
         " time domain (generalized-α, ρ∞ = 1, coherent FFT) vs the linear FRF.",
         "",
         f"Eigenfrequencies: max relative error over the 13 elastic modes {rel.max():.2e}"
-        f" (acceptance {_EIGEN_TOL:g}): **{'pass' if rel.max() < _EIGEN_TOL else 'FAIL'}**."
+        f" (tolerance {_EIGEN_TOL:g}): **{'pass' if rel.max() < _EIGEN_TOL else 'FAIL'}**."
         " ![eigenfrequencies](exudyn_eigenfrequencies.png)",
         "",
         "| mode | linear [Hz] | Exudyn [Hz] | rel. error |",
@@ -68,6 +72,6 @@ def time_domain_section(out_dir: Path) -> str:
                      f" | {c.relative_error:+.2e} | {c.phase_error_deg:+.3f} |"
                      f" {r.response.steps} | {r.response.step:.3g} |"
                      f" {'pass' if ok else 'FAIL'} |")
-    lines += ["", "Acceptance: 1 % in amplitude, 2° in phase. Figures: "
+    lines += ["", "Tolerances: 1 % in amplitude, 2° in phase. Figures: "
               + ", ".join(f"![{f}]({f})" for f in files if f.endswith(".png")), ""]
     return "\n".join(lines)

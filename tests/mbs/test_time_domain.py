@@ -1,10 +1,12 @@
 """Exudyn time response -> coherent FFT = linear FRF (SDyPy-style round trip).
 
 Reference: the linear module's FRF with the same stiffness-proportional damping.
-Acceptance of issue 3: |F_δ| within 1 %, phase within 2°.
+Tolerance: |F_δ| within 1 %, phase within 2° (the planned step keeps the integrator's
+frequency warp at ≈ 0.2 % / 0.1°, docs/exudyn.md).
 """
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +30,7 @@ def test_simulate_short_run_json_and_files(tmp_path, capsys):
     for key in ("freq_hz", "mesh_force_amplitude_N", "mesh_force_amplitude_frf_N",
                 "relative_error", "phase_error_deg", "steps", "step_s", "wall_s"):
         assert key in r
-    # acceptance tolerances of the issue (measured 2.0e-3 and 0.0004°)
+    # the module tolerance (measured 2.0e-3 and 0.0004°)
     assert abs(r["relative_error"]) < 0.01 and abs(r["phase_error_deg"]) < 2.0
     # the other compared outputs obey the same tolerance
     for o in r["outputs"].values():
@@ -66,17 +68,33 @@ def test_python_connector_same_result(capsys):
     (["--te-broadband", "50:4000", "--resolution-hz", "0.001"], "more than max_steps"),
     (["--te-broadband", "50:4000", "--resolution-hz", "nan"], "expected a finite number > 0"),
     (["--te-harmonic", "800", "--max-steps", "1e3"], "more than max_steps = 1e+03"),
+    # the library's parameter names come out as the command's flags
+    (["--te-harmonic", "800", "--step", "1e-9"], "use a larger --step or omit it, or raise"
+     " --max-steps"),
+    (["--te-harmonic", "800", "--duration", "1e3"], "use a shorter --duration or omit it"),
+    (["--te-harmonic", "800", "--max-steps", "1e3"], "raise --max-steps"),
+    (["--te-broadband", "50:4000", "--resolution-hz", "0.001"], "use a coarser"
+     " --resolution-hz (the period is 1/resolution)"),
 ])
 def test_bad_input_clear_message(argv, message, capsys, monkeypatch):
-    _forbid_integration(monkeypatch)  # review 2, 3: refused before anything is computed
+    _forbid_integration(monkeypatch)  # refused before anything is computed
     assert main(["simulate", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1  # one line, no traceback
+    # no library parameter name is left untranslated
+    assert not re.search(r"(?<![\w-])(step|duration|max_steps|resolution_hz|kind)=", err)
+
+
+def test_connector_message_names_the_flag(capsys):
+    """A sampled (broadband) TE has no symbolic form: the message names --connector."""
+    assert main(["simulate", "--te-broadband", "50:4000", "--connector", "symbolic"]) == 2
+    err = capsys.readouterr().err
+    assert "use --connector 'python' (or 'auto')" in err and "kind=" not in err
 
 
 def _forbid_integration(monkeypatch):
-    import hypoid_exu.mbs.broadband as bb
-    import hypoid_exu.mbs.harmonic as hm
+    import hypoid_exu.studies.broadband as bb
+    import hypoid_exu.studies.harmonic as hm
 
     def refuse(*args, **kwargs):
         raise AssertionError("the run was started (model built / signal generated)")
@@ -87,7 +105,7 @@ def _forbid_integration(monkeypatch):
 
 
 def test_bad_out_fails_before_any_run(tmp_path, capsys, monkeypatch):
-    """Review 3: the output folder is prepared before the (minutes-long) runs."""
+    """The output folder is prepared before the (minutes-long) runs."""
     _forbid_integration(monkeypatch)
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
@@ -99,9 +117,9 @@ def test_outputs_all_or_nothing(tmp_path, monkeypatch):
     """A failure while writing (here: the second figure) leaves no partial file set."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.linear import build_linear_system
-    from hypoid_exu.mbs.harmonic import run_harmonic_study
     from hypoid_exu.plotting import time_domain
     from hypoid_exu.report.time_domain_outputs import write_harmonic_outputs
+    from hypoid_exu.studies.harmonic import run_harmonic_study
 
     design = load_preset("cheng-lim-2001")
     study = run_harmonic_study(design, [50.0, 100.0], amplitude=1e-6)
@@ -122,11 +140,11 @@ def test_outputs_all_or_nothing(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("freq", REF["low_frequencies_hz"]["values"])
 def test_low_frequency_matches_frf(freq):
-    """Review 1: below ~130 Hz every run failed (step silently shrunk by Exudyn; modes
-    unresolved by the step never settled).  |F_δ| within 1 % / 2° of the linear FRF
-    (acceptance of issue 3; measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
+    """Low frequencies, where an adaptive step was silently shrunk by Exudyn and modes
+    unresolved by the step never settled (docs/exudyn.md): |F_δ| within 1 % / 2° of the
+    linear FRF (measured ≤ 0.2 % / 0.002°), on the planned fixed step."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic
+    from hypoid_exu.studies.harmonic import run_harmonic
 
     run = run_harmonic(load_preset("cheng-lim-2001"), freq, amplitude=1e-6)
     c = run.comparison.mesh_force
@@ -142,7 +160,7 @@ def test_quasi_static_frequency():
     """0.01 Hz: the TE is taken up by the rigid driveline rotation, |F_δ| = 5.9e-8 N per
     µm; still within 1 % (measured 1.3e-5), the residual is round-off (measured 0.9 %)."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic
+    from hypoid_exu.studies.harmonic import run_harmonic
 
     c = run_harmonic(load_preset("cheng-lim-2001"), 0.01, amplitude=1e-6).comparison
     assert abs(c.mesh_force.relative_error) < 0.01 and abs(c.mesh_force.phase_error_deg) < 2
@@ -157,19 +175,19 @@ def test_fixed_step_solver_settings():
 
 
 def test_newton_failure_is_reported_with_time(monkeypatch):
-    """With Exudyn's default 1e-10 N absolute tolerance Newton stalls at 50 Hz (review:
-    relative error 1.46e-8 at the round-off floor); the fixed-step solver must then stop
+    """With Exudyn's default 1e-10 N absolute tolerance Newton stalls at 50 Hz
+    (relative error 1.46e-8 at the round-off floor); the fixed-step solver must then stop
     with a SimulationError naming the excitation and the time, not shrink the step."""
     import importlib
 
     from hypoid_exu.design import load_preset
     from hypoid_exu.errors import SimulationError
     from hypoid_exu.mbs import build_model
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
     sim = importlib.import_module("hypoid_exu.mbs.simulate")  # the module, not the function
     model = build_model(load_preset("cheng-lim-2001"),
-                        excitation=HarmonicTE(frequencies=(50.0,), amplitudes=(1e-6,)))
+                        excitation=HarmonicTE(frequencies_hz=(50.0,), amplitudes_m=(1e-6,)))
     assert sim.newton_absolute_tolerance(model) > 1e-8  # above the floor (≈1e-9 N)
     monkeypatch.setattr(sim, "newton_absolute_tolerance", lambda model: 1e-10)
     with pytest.raises(SimulationError, match=r"TE at 50 Hz: Exudyn time integration failed"
@@ -177,18 +195,18 @@ def test_newton_failure_is_reported_with_time(monkeypatch):
         sim.simulate(model, step=1.0 / (50 * 59), end_time=3.0, record_from=2.9)
 
 
-def test_builtin_connector_refused():
-    """Review 4: the speed-reference connector has no C_m ε̇ term and a preStep ε; its
-    F_δ would be misreported, so simulate refuses it."""
+def test_unknown_connector_kind_refused():
+    """Only the mesh law's own user functions are connector kinds of the package (the
+    benchmark's spring-damper speed reference lives in benchmarks/)."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.errors import SimulationError
-    from hypoid_exu.mbs import build_model, simulate
-    from hypoid_exu.mesh.force_law import HarmonicTE
+    from hypoid_exu.errors import DesignError
+    from hypoid_exu.mbs import CONNECTOR_KINDS, build_model
+    from hypoid_exu.mesh.excitation import HarmonicTE
 
-    model = build_model(load_preset("cheng-lim-2001"), connector="builtin",
-                        excitation=HarmonicTE(frequencies=(800.0,), amplitudes=(1e-6,)))
-    with pytest.raises(SimulationError, match="speed reference"):
-        simulate(model, step=1e-5, end_time=1e-3)
+    assert set(CONNECTOR_KINDS) == {"symbolic", "python", "auto"}
+    with pytest.raises(DesignError, match="expected one of symbolic, python, auto"):
+        build_model(load_preset("cheng-lim-2001"), connector="builtin",
+                    excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
 
 
 def test_modal_damping_design_refused(tmp_path, capsys):
@@ -205,16 +223,16 @@ def test_modal_damping_design_refused(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_harmonic_critical_and_between_frequencies():
-    """Issue 3 acceptance at the five critical modes and five frequencies between them."""
+    """1 % / 2° at the five critical modes and five frequencies between them."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.harmonic import run_harmonic_study
+    from hypoid_exu.studies.harmonic import run_harmonic_study
 
     freqs = REF["critical_frequencies_hz"]["values"] + REF["between_peak_frequencies_hz"]["values"]
     study = run_harmonic_study(load_preset("cheng-lim-2001"), freqs, amplitude=1e-6)
     for run in study.runs:
         c = run.comparison.mesh_force
-        assert abs(c.relative_error) < 0.01, run.comparison.freq_hz  # issue: 1 %
-        assert abs(c.phase_error_deg) < 2.0, run.comparison.freq_hz  # issue: 2°
+        assert abs(c.relative_error) < 0.01, run.comparison.freq_hz  # 1 %
+        assert abs(c.phase_error_deg) < 2.0, run.comparison.freq_hz  # 2°
     rel, ph = study.max_errors()
     # regression on this implementation's accuracy (measured 2.0e-3 / 0.14°)
     assert rel < 5e-3 and ph < 0.5
@@ -224,9 +242,10 @@ def test_harmonic_critical_and_between_frequencies():
 
 @pytest.mark.slow
 def test_broadband_estimate_at_peaks():
-    """Issue 3 acceptance: H1 within 3 % of the modal FRF at the five resonance peaks."""
+    """H1 within 3 % of the modal FRF at the five resonance peaks (leakage-free periodic
+    estimate; measured ≤ 0.3 %)."""
     from hypoid_exu.design import load_preset
-    from hypoid_exu.mbs.broadband import run_broadband
+    from hypoid_exu.studies.broadband import run_broadband
 
     res = run_broadband(load_preset("cheng-lim-2001"), (50.0, 4000.0))
     assert len(res.peaks) == 5

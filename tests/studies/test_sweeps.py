@@ -15,11 +15,12 @@ FREQ = np.linspace(20.0, 4000.0, 800)
 def test_spiral_angle_46_matches_pitch_cone_reference(baseline, linear_ref):
     r = spiral_angle_study(baseline, FREQ, angles_deg=(46.0,))
     c = r.cases[0]
-    # Table 2 row 1 (pitch cone), within the 0.05 mm of the TCA issue
+    # Table 2 row 1 (pitch cone), within 0.05 mm (the paper prints 0.01 mm; our pitch cone
+    # differs in the last digits, docs/tca.md)
     assert np.allclose(c.mesh_point.position * 1e3, [-40.31, 142.31, 2.532], atol=0.05)
-    # dynamics.md 12.3: pitch-cone P, n with I_py = 0.0094 (foot points) gives
+    # independent prototype: pitch-cone P, n with I_py = 0.0094 (foot points) gives
     # 206.6 / 352.6 / 798.7 / 1421.7 / 3123.0 Hz; ours has the +1.1 mm offset, which moves
-    # modes 12/14 by ~0.3 % (dynamics.md 3.5), so 0.5 % here
+    # modes 12/14 by ~0.3 % (docs/assumptions.md, A6), so 0.5 % here
     assert np.allclose(c.critical_freq_hz, [206.6, 352.6, 798.7, 1421.7, 3123.0], rtol=5e-3)
     assert c.critical_modes == (2, 4, 8, 12, 14)
 
@@ -36,12 +37,12 @@ def test_drive_coast_labelled_approximation(baseline, linear_ref):
     assert "APPROXIMATION" in r.note
     drive, coast = r.cases
     assert np.allclose(drive.critical_freq_hz, linear_ref["cheng-lim-2001"]["freq_hz"], atol=0.2)
-    # dynamics.md 12.7: coast modes 8/12/14 at 711.0 / 1618.0 / 2850.7 Hz (fitted optimum,
+    # independent prototype: coast modes 8/12/14 at 711.0 / 1618.0 / 2850.7 Hz (fitted optimum,
     # I_py = 0.00941); ours I_py = 0.0094: within 0.2 %
     assert np.allclose(coast.critical_freq_hz[-3:], [711.0, 1618.0, 2850.7], rtol=2e-3)
     # paper Fig. 13: drive higher at the highest resonance
     hi = FREQ > 2500
-    assert np.abs(drive.mesh_force_per_um[hi]).max() > np.abs(coast.mesh_force_per_um[hi]).max()
+    assert np.abs(drive.mesh_force_per_te[hi]).max() > np.abs(coast.mesh_force_per_te[hi]).max()
 
 
 def test_bad_angle(baseline):
@@ -103,17 +104,3 @@ def test_spiral_bevel_point_in_axis_plane_works_everywhere(tmp_path, capsys):
                  "--points", "100"]) == 0
     out = capsys.readouterr().out
     assert "coast: critical modes" in out
-
-
-def test_mirrored_normal_zero_offset_is_a_reflection():
-    from hypoid_exu.mesh import mirrored_coast_normal
-
-    p, n = np.array([-0.04, 0.14, 0.0]), np.array([-0.17, -0.74, -0.6508])
-    n = n / np.linalg.norm(n)
-    nc = mirrored_coast_normal(p, n, 0.0)
-    t = np.cross([0.0, 1.0, 0.0], p)
-    t /= np.linalg.norm(t)
-    assert np.linalg.norm(nc) == pytest.approx(1.0)
-    assert nc @ t == pytest.approx(-(n @ t))  # circumferential part reversed (outward sign)
-    g = p / np.linalg.norm(p)
-    assert nc @ g == pytest.approx(-(n @ g))  # and the part along the generatrix

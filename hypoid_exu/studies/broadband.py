@@ -4,10 +4,9 @@ The multi-sine (Schroeder phases, equal lines on a grid of ``resolution_hz``) is
 periodic with T = 1/resolution.  The run waits until every elastic mode has decayed by
 ``transient_tol`` (ln(1/tol)/min σ̃_r at the trapezoidal rule's decay rates for the
 step, rounded up to whole periods; :func:`hypoid_exu.post.planning.plan_broadband`), then
-records
-``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
+records ``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
 segments) estimates F_δ/ε, which is compared with the linear module's modal FRF at the
-lines nearest the resonance peaks.
+lines nearest the resonance peaks.  Imports exudyn (through :mod:`hypoid_exu.mbs`).
 """
 
 from __future__ import annotations
@@ -23,13 +22,13 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
-from ..mesh.force_law import multisine_te, sampled_on_grid
+from ..mbs.model import build_model, mesh_force_law
+from ..mbs.simulate import TimeResponse, simulate
+from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
 from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
-from .model import build_model, mesh_force_law
-from .simulate import TimeResponse, simulate
 
-__all__ = ["BroadbandRun", "run_broadband", "parse_band", "CRITICAL_MODES"]
+__all__ = ["BroadbandRun", "run_broadband", "CRITICAL_MODES"]
 
 #: the five critical modes of Table 4 (1-based mode numbers)
 CRITICAL_MODES = (2, 4, 8, 12, 14)
@@ -37,8 +36,30 @@ CRITICAL_MODES = (2, 4, 8, 12, 14)
 
 @dataclass(frozen=True, kw_only=True)
 class BroadbandRun:
-    estimate: FRFEstimate  # H1 of F_δ/ε [N/m]
-    reference: np.ndarray  # modal FRF F_δ/ε at estimate.freq_hz [N/m]
+    """One broadband run and its FRF estimate.
+
+    Parameters
+    ----------
+    estimate : FRFEstimate
+        H1 of F_δ/ε at the lines [N/m].
+    reference : numpy.ndarray
+        Modal FRF F_δ/ε at ``estimate.freq_hz`` [N/m].
+    peaks : list of dict
+        :func:`~hypoid_exu.post.frf_estimate.peak_comparison` at the critical modes.
+    response : TimeResponse
+        The recorded time histories.
+    band_hz : tuple of float
+        Excited band [Hz].
+    resolution_hz : float
+        Line spacing [Hz].
+    rms_m : float
+        RMS of ε [m].
+    settle_s : float
+        Settling time before the recording [s].
+    """
+
+    estimate: FRFEstimate
+    reference: np.ndarray
     peaks: list[dict[str, float]]
     response: TimeResponse
     band_hz: tuple[float, float]
@@ -47,27 +68,17 @@ class BroadbandRun:
     settle_s: float
 
     def max_peak_error(self) -> float:
+        """Largest |relative error| of |H1| at the peaks [-]."""
         return max(abs(p["relative_error"]) for p in self.peaks)
 
     def to_dict(self) -> dict[str, Any]:
+        """The broadband ``simulate --json`` object (RMS in µm, as the command takes it)."""
         return {"band_hz": list(self.band_hz), "resolution_hz": self.resolution_hz,
                 "te_rms_um": self.rms_m * 1e6, "settle_s": self.settle_s,
                 "segments": self.estimate.n_segments, "peaks": self.peaks,
                 "max_peak_relative_error": self.max_peak_error(),
                 "steps": self.response.steps, "step_s": self.response.step,
                 "wall_s": self.response.wall_s, "connector": self.response.connector}
-
-
-def parse_band(text: str) -> tuple[float, float]:
-    """``"50:4000"`` -> (50.0, 4000.0) [Hz]."""
-    try:
-        lo, hi = (float(x) for x in text.split(":"))
-    except ValueError:
-        raise DesignError(f"--te-broadband {text!r}: expected FMIN:FMAX in Hz,"
-                          " e.g. 50:4000") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise DesignError(f"--te-broadband {text!r}: expected 0 < FMIN < FMAX [Hz]")
-    return lo, hi
 
 
 def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
@@ -80,6 +91,33 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
 
     The run is planned by :func:`hypoid_exu.post.planning.plan_broadband` (which refuses
     runs above ``max_steps`` steps) before the signal is built or anything integrated.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+    band_hz : tuple of float
+        (f_min, f_max) [Hz].
+    rms : float
+        RMS of ε [m].
+    resolution_hz : float
+        Line spacing [Hz] (period 1/resolution).
+    periods : int
+        Recorded periods.
+    connector : str
+        Mesh user-function form ("auto" gives the Python table look-up).
+    step : float, optional
+        Time step [s]; default from the plan.
+    transient_tol : float
+        Decay of every elastic mode before the recording [-].
+    max_steps : int
+        Largest admissible number of steps.
+    verbose : bool
+        Exudyn's own solver output.
+
+    Returns
+    -------
+    BroadbandRun
     """
     if not (math.isfinite(rms) and rms > 0):
         raise DesignError(f"TE RMS = {rms!r}: expected a finite number > 0 [m]")
@@ -98,7 +136,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                     write_every=every, verbose=verbose)
     te = exc.value(resp.time)  # the exact multi-sine at the recorded times
     est = estimate_frf(resp.time, te, resp.mesh_force, segment_s=period,
-                       lines_hz=np.asarray(exc.frequencies))
+                       lines_hz=np.asarray(exc.frequencies_hz))
     ref = frequency_response(system, est.freq_hz, modal=modal).mesh_force_per_te
     peaks_hz = modal.frequencies_hz[np.array(CRITICAL_MODES) - 1]
     peaks_hz = peaks_hz[(peaks_hz >= band_hz[0]) & (peaks_hz <= band_hz[1])]
