@@ -35,7 +35,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import root  # type: ignore[import-untyped]
+from scipy.optimize import root
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.geometry.surfaces import tooth_surfaces

@@ -294,7 +294,7 @@ def _solve_one(target: float, x0: NDArray[np.float64], offset: float, ratio: flo
     """One 3×3 hybr solve for P [mm] at the spiral angle ``target``: (solution, max |F|)."""
     # imported here: the mesh stage imports this package for MeshPoint, and
     # ``import hypoid_exu`` stays free of scipy.optimize
-    from scipy.optimize import root  # type: ignore[import-untyped]
+    from scipy.optimize import root
 
     def fun(p: NDArray[np.float64]) -> NDArray[np.float64]:
         c = _cones(p, offset, ratio)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.linalg  # type: ignore[import-untyped]  # scipy ships no stubs
+import scipy.linalg
 from numpy.typing import NDArray
 
 from ..errors import ConvergenceError

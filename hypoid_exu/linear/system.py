@@ -201,7 +201,7 @@ def modal_damping_matrix(mass: NDArray[np.float64], stiffness: NDArray[np.float6
     numpy.ndarray
         C [N s/m, N m s/rad], symmetric.
     """
-    import scipy.linalg  # type: ignore[import-untyped]  # scipy ships no stubs
+    import scipy.linalg
 
     w2, phi = scipy.linalg.eigh(stiffness, mass)
     omega = np.sqrt(np.clip(w2, 0.0, None))

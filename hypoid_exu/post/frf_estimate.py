@@ -71,7 +71,7 @@ def estimate_frf(time: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[n
     -------
     FRFEstimate
     """
-    from scipy import signal  # type: ignore[import-untyped]  # scipy ships no stubs
+    from scipy import signal
 
     t = np.asarray(time, float)
     dt = float(np.mean(np.diff(t)))

@@ -174,7 +174,7 @@ def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
 
 
 def _local_maxima(y: NDArray[np.float64]) -> NDArray[np.intp]:
-    from scipy.signal import find_peaks  # type: ignore[import-untyped]  # scipy ships no stubs
+    from scipy.signal import find_peaks
 
     return np.asarray(find_peaks(y)[0], dtype=np.intp)
 

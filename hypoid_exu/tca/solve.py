@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import least_squares, root  # type: ignore[import-untyped]
+from scipy.optimize import least_squares, root
 
 from ..errors import ContactError, ConvergenceError
 from ..geometry.arrays import read_only
