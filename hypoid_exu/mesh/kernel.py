@@ -1,0 +1,455 @@
+"""Approach of every tooth pair and the mesh forces on the two bodies' coordinates.
+
+This is the numerical core of the mesh connector, in plain Python and numpy (no
+exudyn): the Exudyn adapter (:mod:`hypoid_exu.mbs.connector`) calls it from its user
+functions, post-processing calls it on recorded states, tests call it directly.
+
+Coordinates.  Each body is a 6-coordinate rigid-body node: displacement u (3), two tilt
+angles and the spin angle.  :class:`BodyCoordinates` says how they map to the small
+displacement and tilt in S_f and to the drive-sense roll angle (docs/nonlinear.md).
+
+Two kinematics:
+
+* :class:`SpinningMeshKernel` — the mesh follows the teeth.  With φ₁′, φ₂′ the drive-sense
+  rolls from the mean position, d = φ₂′ − (N₁/N₂)·φ₁′ the gear lead, and for pair j of a
+  flank x = φ₁′ − j·p₁ (φ₁′ reduced to one pitch), the approach is
+
+      c = λ₂(x)·(Δφ₂(x) − d) + n(x)·(u₁ − u₂) + ((r − C₁) × n)·θ₁ − ((r − C₂) × n)·θ₂ − b
+
+  exact in the spins and to first order in the small coordinates; b is the backlash on
+  the coast flank.  The generalised force is −Σ F·∂c/∂q (virtual work), the tangent
+  Σ (∂F/∂c)·∇c∇cᵀ (+ damping).  Because ∂c/∂φ₁′ is the exact derivative (it includes
+  λ₂′(Δφ₂ − d) and the variation of the small-motion terms along the path), the mesh
+  forces are the gradient of a potential: without damping the energy is conserved.
+* :class:`FixedMeshKernel` — the paper's time-invariant mesh: c = −(b·q + ε(t)) with the
+  constant mesh vector b of eq. 14 on the node coordinates (non-spinning runs).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
+
+from ..errors import DesignError
+from .laws import MeshForceLaw
+from .table import FlankTable, MeshTable
+
+__all__ = ["BodyCoordinates", "FixedMeshKernel", "MeshKernel", "MeshRows",
+           "SpinningMeshKernel"]
+
+_N_COORD = 12  # pinion node (6) + gear node (6)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BodyCoordinates:
+    """Map of one rigid-body node's 6 coordinates to small motions in S_f.
+
+    Node coordinates: (u_x, u_y, u_z, α, β, ψ) — displacement, two tilt angles and the
+    spin angle about the body axis.
+
+    Parameters
+    ----------
+    centroid : ndarray, shape (3,)
+        Node reference position C_l in S_f [m].
+    translation : ndarray, shape (3, 3)
+        S_f displacement = translation @ (u_x, u_y, u_z) [-].
+    tilt : ndarray, shape (3, 2)
+        Small rotation in S_f perpendicular to the axis = tilt @ (α, β) [-].
+    spin_mixing : ndarray, shape (2,)
+        Rotation about the body axis = ψ + spin_mixing @ (α, β) [-].
+    spin_sign : float
+        +1 or −1: the drive-sense roll is spin_sign × the rotation about the axis.
+    """
+
+    centroid: NDArray[np.float64]
+    translation: NDArray[np.float64]
+    tilt: NDArray[np.float64]
+    spin_mixing: NDArray[np.float64]
+    spin_sign: float
+
+    def __post_init__(self) -> None:
+        for name, shape in (("centroid", (3,)), ("translation", (3, 3)), ("tilt", (3, 2)),
+                            ("spin_mixing", (2,))):
+            a = np.asarray(getattr(self, name), float)
+            if a.shape != shape or not np.all(np.isfinite(a)):
+                raise DesignError(f"body coordinates: {name} has shape {a.shape}, expected"
+                                  f" {shape} finite values")
+        if self.spin_sign not in (1.0, -1.0):
+            raise DesignError(f"body coordinates: spin_sign={self.spin_sign!r}, expected ±1")
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeshRows:
+    """State of every pair and flank at one or many instants (rows × samples).
+
+    Arrays are (n_rows, n_samples); ``flank`` and ``pair`` name the rows.
+    """
+
+    flank: tuple[str, ...]
+    pair: tuple[int, ...]
+    roll: NDArray[np.float64]  # x of the pair [rad] from the mean position
+    approach: NDArray[np.float64]  # c [m], compression positive
+    approach_rate: NDArray[np.float64]  # ċ [m/s]
+    force: NDArray[np.float64]  # F [N], compression positive
+    in_range: NDArray[np.bool_]  # the pair can carry load (blank rule)
+    lever_arm2: NDArray[np.float64]  # λ₂ [m] (signed: negative on the coast flank)
+
+    @property
+    def in_contact(self) -> NDArray[np.bool_]:
+        """Rows that carry load (F > 0, or any F for a two-sided law)."""
+        return self.in_range & (self.force != 0.0)
+
+    def total_force(self) -> NDArray[np.float64]:
+        """Σ F over rows (n_samples,) [N]."""
+        return np.sum(self.force, axis=0)
+
+    def torque_on_gear(self) -> NDArray[np.float64]:
+        """Σ F·λ₂ (n_samples,) [N m]: the drive-sense torque of the mesh on the gear."""
+        return np.sum(self.force * self.lever_arm2, axis=0)
+
+
+class MeshKernel:
+    """Common interface of the mesh kernels (see the module docstring)."""
+
+    #: rows: (flank, pair) of every evaluated pair
+    rows: tuple[tuple[str, int], ...]
+
+    def generalized_force(self, q: Sequence[float], qd: Sequence[float], t: float
+                          ) -> list[float]:
+        """−Σ F·∂c/∂q on the 12 node coordinates (pinion, gear) [N, N m]."""
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    def tangent(self, q: Sequence[float], qd: Sequence[float], t: float
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(K, D): derivatives of the left-hand side −f w.r.t. q and q̇ (12 × 12)."""
+        raise NotImplementedError  # pragma: no cover - abstract
+
+    def states(self, q: NDArray[np.float64], qd: NDArray[np.float64],
+               t: NDArray[np.float64]) -> MeshRows:
+        """Row states for samples q, qd (12, n) at times t (n,)."""
+        raise NotImplementedError  # pragma: no cover - abstract
+
+
+def _te_value(excitation: Any, t: float) -> tuple[float, float]:
+    if excitation is None:
+        return 0.0, 0.0
+    return float(excitation.value(t, math)), float(excitation.rate(t, math))
+
+
+# ------------------------------------------------------------------------------------------
+# spinning kernel
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _FlankCells:
+    """Cubic coefficients per grid cell of the 12 columns [gu1(3) gt1(2) gu2(3) gt2(2) λ₂ Δφ₂]."""
+
+    flank: str
+    x0: float
+    step: float
+    inv_step: float
+    last: int
+    cells: tuple[tuple[tuple[float, float, float, float], ...], ...]
+    lo: float
+    hi: float
+    pairs: tuple[int, ...]
+    offset: float  # b: backlash subtracted from the approach [m]
+    table: FlankTable
+
+
+def _columns(ft: FlankTable, pinion: BodyCoordinates, gear: BodyCoordinates
+             ) -> NDArray[np.float64]:
+    r, n = ft.point, ft.normal
+    a1 = np.cross(r - pinion.centroid, n)
+    a2 = np.cross(r - gear.centroid, n)
+    return np.column_stack([n @ pinion.translation, a1 @ pinion.tilt, n @ gear.translation,
+                            a2 @ gear.tilt, ft.lever_arm2, ft.te])
+
+
+def _cells(ft: FlankTable, table: MeshTable, pinion: BodyCoordinates, gear: BodyCoordinates,
+           offset: float) -> _FlankCells:
+    cols = _columns(ft, pinion, gear)
+    if ft.periodic:
+        cols[-1] = cols[0]  # close the period exactly for the periodic spline
+        spline = CubicSpline(ft.roll, cols, axis=0, bc_type="periodic")
+    else:
+        spline = CubicSpline(ft.roll, cols, axis=0)
+    c = np.moveaxis(spline.c, 0, 1)  # (n_cells, 4, 12), highest power first
+    cells = tuple(tuple(tuple(float(v) for v in c[i, :, k]) for k in range(c.shape[2]))
+                  for i in range(c.shape[0]))
+    lo, hi = ft.roll_range(table.blank_rule)
+    return _FlankCells(flank=ft.flank, x0=float(ft.roll[0]), step=ft.step,
+                       inv_step=1.0 / ft.step, last=len(cells) - 1, cells=cells, lo=lo, hi=hi,
+                       pairs=table.pairs(ft), offset=offset, table=ft)
+
+
+class SpinningMeshKernel(MeshKernel):
+    """Mesh of a spinning driveline from a :class:`~hypoid_exu.mesh.table.MeshTable`.
+
+    Parameters
+    ----------
+    table : MeshTable
+        Drive (and coast) paths of tooth pair 0.
+    law : MeshForceLaw
+        Force of one pair from its approach.  A two-sided law acts on the drive flank of
+        one periodic (one-row) table only.
+    pinion, gear : BodyCoordinates
+        Coordinate maps of the two nodes.
+    backlash : float
+        Normal backlash B_n on the coast flank [m], ≥ 0.
+    excitation : object or None
+        Optional TE in time ε(t) [m] along the drive normal (``value(t, xp)``,
+        ``rate(t, xp)``), applied to every pair as a gear angle error −ε/λ₂,ref.
+    """
+
+    def __init__(self, table: MeshTable, law: MeshForceLaw, *, pinion: BodyCoordinates,
+                 gear: BodyCoordinates, backlash: float = 0.0, excitation: Any = None
+                 ) -> None:
+        if not isinstance(law, MeshForceLaw):
+            raise DesignError(f"mesh kernel: law={law!r} lacks force()/tangent()/two_sided")
+        if not (math.isfinite(backlash) and backlash >= 0.0):
+            raise DesignError(f"mesh kernel: backlash={backlash!r}, expected >= 0 [m]")
+        if law.two_sided and not table.drive.periodic:
+            raise DesignError("mesh kernel: a two-sided law (linear) acts on one effective"
+                              " mesh; use the one-row mean-point table, not a tooth-pair path")
+        self.table = table
+        self.law = law
+        self.pinion = pinion
+        self.gear = gear
+        self.backlash = float(backlash)
+        self.excitation = excitation
+        self.ratio = table.ratio
+        self.pitch = table.pitch
+        flanks = [_cells(table.drive, table, pinion, gear, 0.0)]
+        if table.coast is not None and not law.two_sided:
+            flanks.append(_cells(table.coast, table, pinion, gear, self.backlash))
+        self._flanks = tuple(flanks)
+        self.rows = tuple((f.flank, j) for f in self._flanks for j in f.pairs)
+        lam_ref = float(np.interp(0.0, table.drive.roll, table.drive.lever_arm2))
+        self.reference_lever_arm2 = lam_ref  # λ₂ at the mean position [m]
+        self._s1, self._s2 = pinion.spin_sign, gear.spin_sign
+        self._w1 = tuple(float(v) for v in pinion.spin_mixing)
+        self._w2 = tuple(float(v) for v in gear.spin_mixing)
+        self._mix = any(self._w1) or any(self._w2)
+
+    # -- kinematics -------------------------------------------------------------------
+    def rolls(self, q: Sequence[float]) -> tuple[float, float]:
+        """Drive-sense rolls (φ₁′, φ₂′) [rad] from the mean position."""
+        w1, w2 = self._w1, self._w2
+        phi1 = self._s1 * (q[5] + w1[0] * q[3] + w1[1] * q[4])
+        phi2 = self._s2 * (q[11] + w2[0] * q[9] + w2[1] * q[10])
+        return phi1, phi2
+
+    # -- the one loop over pairs ------------------------------------------------------
+    def _loop(self, q: Sequence[float], qd: Sequence[float], t: float, mode: int
+              ) -> Any:
+        """mode 0: generalised force; 1: tangent (K, D); 2: rows (x, c, ċ, F, in, λ₂)."""
+        s1, s2, rho, pitch = self._s1, self._s2, self.ratio, self.pitch
+        w1, w2 = self._w1, self._w2
+        phi1, phi2 = self.rolls(q)
+        om1 = s1 * (qd[5] + w1[0] * qd[3] + w1[1] * qd[4])
+        om2 = s2 * (qd[11] + w2[0] * qd[9] + w2[1] * qd[10])
+        d = phi2 - rho * phi1
+        dd = om2 - rho * om1
+        eps, eps_rate = _te_value(self.excitation, t)
+        lam_ref = self.reference_lever_arm2
+        te_angle, te_angle_rate = -eps / lam_ref, -eps_rate / lam_ref
+        k = math.floor(phi1 / pitch + 0.5)
+        xw = phi1 - k * pitch
+        u0, u1, u2 = q[0], q[1], q[2]
+        law = self.law
+        f = [0.0] * _N_COORD if mode == 0 else None
+        kmat = dmat = None
+        if mode == 1:
+            kmat, dmat = np.zeros((_N_COORD, _N_COORD)), np.zeros((_N_COORD, _N_COORD))
+        rows: list[tuple[float, float, float, float, bool, float]] = []
+        for fc in self._flanks:
+            for j in fc.pairs:
+                x = xw - j * pitch
+                inside = fc.lo <= x <= fc.hi
+                if not inside and mode != 2:
+                    continue
+                i = int((x - fc.x0) * fc.inv_step)
+                i = 0 if i < 0 else (fc.last if i > fc.last else i)
+                h = x - fc.x0 - i * fc.step
+                cell = fc.cells[i]
+                v = [((a * h + b) * h + c) * h + e for a, b, c, e in cell]
+                lam2, te = v[10], v[11]
+                small = (v[0] * u0 + v[1] * u1 + v[2] * u2 + v[3] * q[3] + v[4] * q[4]
+                         - v[5] * q[6] - v[6] * q[7] - v[7] * q[8] - v[8] * q[9]
+                         - v[9] * q[10])
+                c_app = lam2 * (te + te_angle - d) + small - fc.offset
+                dv = [(3.0 * a * h + 2.0 * b) * h + c for a, b, c, _ in cell]
+                dsmall = (dv[0] * u0 + dv[1] * u1 + dv[2] * u2 + dv[3] * q[3] + dv[4] * q[4]
+                          - dv[5] * q[6] - dv[6] * q[7] - dv[7] * q[8] - dv[8] * q[9]
+                          - dv[9] * q[10])
+                p1 = dv[10] * (te + te_angle - d) + lam2 * (dv[11] + rho) + dsmall
+                p2 = -lam2
+                g = [v[0], v[1], v[2], v[3], v[4], s1 * p1,
+                     -v[5], -v[6], -v[7], -v[8], -v[9], s2 * p2]
+                if self._mix:
+                    g[3] += s1 * p1 * w1[0]
+                    g[4] += s1 * p1 * w1[1]
+                    g[9] += s2 * p2 * w2[0]
+                    g[10] += s2 * p2 * w2[1]
+                c_rate = sum(gi * vi for gi, vi in zip(g, qd, strict=True)) + lam2 * te_angle_rate
+                force = law.force(c_app, c_rate, t, phi1) if inside else 0.0
+                if mode == 2:
+                    rows.append((x, c_app, c_rate, force, inside, lam2))
+                elif mode == 0:
+                    if force != 0.0:
+                        for m in range(_N_COORD):
+                            f[m] -= force * g[m]  # type: ignore[index]
+                else:
+                    kt, dt = law.tangent(c_app, c_rate, t, phi1)
+                    if kt != 0.0 or dt != 0.0:
+                        ga = np.asarray(g)
+                        gg = np.outer(ga, ga)
+                        kmat += kt * gg  # type: ignore[operator]
+                        dmat += dt * gg  # type: ignore[operator]
+        if mode == 0:
+            return f
+        if mode == 1:
+            return kmat, dmat
+        return rows
+
+    def generalized_force(self, q: Sequence[float], qd: Sequence[float], t: float
+                          ) -> list[float]:
+        return self._loop(q, qd, t, 0)  # type: ignore[no-any-return]
+
+    def tangent(self, q: Sequence[float], qd: Sequence[float], t: float
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return self._loop(q, qd, t, 1)  # type: ignore[no-any-return]
+
+    def states(self, q: NDArray[np.float64], qd: NDArray[np.float64],
+               t: NDArray[np.float64]) -> MeshRows:
+        q = np.asarray(q, float)
+        qd = np.asarray(qd, float)
+        t = np.atleast_1d(np.asarray(t, float))
+        if q.ndim == 1:
+            q, qd = q[:, None], qd[:, None]
+        n = t.size
+        out = np.zeros((6, len(self.rows), n))
+        for s in range(n):
+            rows = self._loop(q[:, s].tolist(), qd[:, s].tolist(), float(t[s]), 2)
+            out[:, :, s] = np.asarray(rows, float).T
+        return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
+                        roll=out[0], approach=out[1], approach_rate=out[2], force=out[3],
+                        in_range=out[4].astype(bool), lever_arm2=out[5])
+
+    def contact_points(self, q: Sequence[float]) -> list[tuple[str, int, NDArray[np.float64],
+                                                                NDArray[np.float64]]]:
+        """(flank, pair, r [m], n [-]) in S_f of every pair in range at the state q.
+
+        Pair j's point is pair 0's table point at x, rotated with the pinion by the roll
+        φ₁′ − x it has made since (identical teeth); used for drawing.
+        """
+        phi1, _ = self.rolls(q)
+        k = math.floor(phi1 / self.pitch + 0.5)
+        xw = phi1 - k * self.pitch
+        out = []
+        for fc in self._flanks:
+            ft = fc.table
+            for j in fc.pairs:
+                x = xw - j * self.pitch
+                if not fc.lo <= x <= fc.hi:
+                    continue
+                r = np.array([np.interp(x, ft.roll, ft.point[:, i]) for i in range(3)])
+                n = np.array([np.interp(x, ft.roll, ft.normal[:, i]) for i in range(3)])
+                out.append((fc.flank, j, r, n / np.linalg.norm(n)))
+        return out
+
+
+# ------------------------------------------------------------------------------------------
+# fixed (paper) kernel
+# ------------------------------------------------------------------------------------------
+class FixedMeshKernel(MeshKernel):
+    """The paper's time-invariant mesh with a force law: c = −(b·q + ε(t)).
+
+    Parameters
+    ----------
+    law : MeshForceLaw
+        Force of the pair from its approach.
+    drive_vector : array_like, shape (12,)
+        b with δ = b·q on the node coordinates (eq. 14 in node coordinates).
+    coast_vector : array_like, shape (12,) or None
+        The same for the coast flank (mirrored normal); None: no coast contact.
+    backlash : float
+        Normal backlash B_n [m] subtracted from the coast approach.
+    coast_te_factor : float
+        |λ₂,coast/λ₂,drive|: the TE, a gear angle error, moves the coast flank by this
+        factor times ε, in the opposite sense.
+    excitation : object or None
+        ε(t) [m] along the drive normal.
+    """
+
+    def __init__(self, law: MeshForceLaw, *, drive_vector: Any, coast_vector: Any = None,
+                 backlash: float = 0.0, coast_te_factor: float = 1.0,
+                 excitation: Any = None) -> None:
+        if not isinstance(law, MeshForceLaw):
+            raise DesignError(f"mesh kernel: law={law!r} lacks force()/tangent()/two_sided")
+        if not (math.isfinite(backlash) and backlash >= 0.0):
+            raise DesignError(f"mesh kernel: backlash={backlash!r}, expected >= 0 [m]")
+        self.law = law
+        self.excitation = excitation
+        vectors = [("drive", np.asarray(drive_vector, float), 0.0, 1.0)]
+        if coast_vector is not None and not law.two_sided:
+            vectors.append(("coast", np.asarray(coast_vector, float), float(backlash),
+                            -float(coast_te_factor)))
+        for name, b, _, _ in vectors:
+            if b.shape != (_N_COORD,) or not np.all(np.isfinite(b)):
+                raise DesignError(f"mesh kernel: {name} mesh vector has shape {b.shape},"
+                                  " expected 12 finite values")
+        self._vectors = tuple((name, tuple(float(x) for x in -b), off, te)
+                              for name, b, off, te in vectors)
+        self.rows = tuple((name, 0) for name, _, _, _ in vectors)
+
+    def _loop(self, q: Sequence[float], qd: Sequence[float], t: float, mode: int) -> Any:
+        eps, eps_rate = _te_value(self.excitation, t)
+        f = [0.0] * _N_COORD
+        kmat, dmat = np.zeros((_N_COORD, _N_COORD)), np.zeros((_N_COORD, _N_COORD))
+        rows = []
+        for _, g, off, te in self._vectors:
+            c_app = sum(gi * qi for gi, qi in zip(g, q, strict=True)) - te * eps - off
+            c_rate = sum(gi * vi for gi, vi in zip(g, qd, strict=True)) - te * eps_rate
+            if mode == 2:
+                rows.append((0.0, c_app, c_rate, self.law.force(c_app, c_rate, t, 0.0), True,
+                             0.0))
+            elif mode == 0:
+                force = self.law.force(c_app, c_rate, t, 0.0)
+                for m in range(_N_COORD):
+                    f[m] -= force * g[m]
+            else:
+                kt, dt = self.law.tangent(c_app, c_rate, t, 0.0)
+                gg = np.outer(g, g)
+                kmat += kt * gg
+                dmat += dt * gg
+        return f if mode == 0 else ((kmat, dmat) if mode == 1 else rows)
+
+    def generalized_force(self, q: Sequence[float], qd: Sequence[float], t: float
+                          ) -> list[float]:
+        return self._loop(q, qd, t, 0)  # type: ignore[no-any-return]
+
+    def tangent(self, q: Sequence[float], qd: Sequence[float], t: float
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return self._loop(q, qd, t, 1)  # type: ignore[no-any-return]
+
+    def states(self, q: NDArray[np.float64], qd: NDArray[np.float64],
+               t: NDArray[np.float64]) -> MeshRows:
+        q = np.asarray(q, float)
+        qd = np.asarray(qd, float)
+        t = np.atleast_1d(np.asarray(t, float))
+        if q.ndim == 1:
+            q, qd = q[:, None], qd[:, None]
+        out = np.zeros((6, len(self.rows), t.size))
+        for s in range(t.size):
+            out[:, :, s] = np.asarray(self._loop(q[:, s].tolist(), qd[:, s].tolist(),
+                                                 float(t[s]), 2), float).T
+        return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
+                        roll=out[0], approach=out[1], approach_rate=out[2], force=out[3],
+                        in_range=out[4].astype(bool), lever_arm2=out[5])
