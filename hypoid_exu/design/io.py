@@ -25,6 +25,7 @@ from .spec import (
     GearSetDesign,
     LoadSpec,
     MeshSpec,
+    PinionCoastMachineSettings,
     PinionMachineSettings,
     file_keys,
 )
@@ -42,6 +43,7 @@ _SECTIONS: dict[str, type[Any]] = {
     "gearset": GearSetBlank,
     "gear_machine": GearMachineSettings,
     "pinion_machine": PinionMachineSettings,
+    "pinion_machine_coast": PinionCoastMachineSettings,
 }
 _REQUIRED_SECTIONS = ("mesh", "pinion", "gear", "engine", "load")
 #: a [gearset] table of only this key makes a dynamics-only design (docs/design-file.md)

@@ -20,15 +20,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import DesignError
-from ..units import DEG, MM
+from ..units import DEG, MM, UM
 from .validators import (
     Number,
+    NumberList,
     Validator,
     Vector3,
     WholeNumber,
     angle,
     choice,
+    contact_exponent,
     finite,
+    finite_list,
     fraction,
     is_number,
     nonempty_text,
@@ -39,6 +42,7 @@ from .validators import (
     unit_vec3,
     vec3,
     whole_number,
+    whole_number_list,
 )
 
 __all__ = [
@@ -50,11 +54,16 @@ __all__ = [
     "GearSetBlank",
     "GearMachineSettings",
     "PinionMachineSettings",
+    "PinionCoastMachineSettings",
     "GearSetDesign",
     "FileKey",
     "file_keys",
     "MeshSource",
     "MeshSide",
+    "MeshLaw",
+    "BlankRule",
+    "MESH_LAWS",
+    "BLANK_RULES",
     "DampingModel",
     "PinionHand",
     "MESH_SOURCES",
@@ -68,14 +77,20 @@ MeshSource = Literal["explicit", "tca", "pitch_cone"]
 MeshSide = Literal["drive", "coast"]
 DampingModel = Literal["stiffness_proportional", "modal"]
 PinionHand = Literal["left", "right"]
+MeshLaw = Literal["linear", "contact"]
+BlankRule = Literal["strict", "extend"]
 
 MESH_SOURCES: tuple[str, ...] = get_args(MeshSource)
 MESH_SIDES: tuple[str, ...] = get_args(MeshSide)
 DAMPING_MODELS: tuple[str, ...] = get_args(DampingModel)
 PINION_HANDS: tuple[str, ...] = get_args(PinionHand)
+MESH_LAWS: tuple[str, ...] = get_args(MeshLaw)
+BLANK_RULES: tuple[str, ...] = get_args(BlankRule)
 
 #: the tables a dynamics-only design may leave out (TCA and pitch-cone inputs)
 OPTIONAL_TABLES = ("gearset", "gear_machine", "pinion_machine")
+#: optional tables that only some commands use
+_REQUIRABLE_TABLES = (*OPTIONAL_TABLES, "pinion_machine_coast")
 
 
 def _as_typed(x: float) -> float:
@@ -116,6 +131,11 @@ class FileKey:
         if (isinstance(self.check, Vector3) and isinstance(value, (list, tuple))
                 and all(is_number(v) for v in value)):
             return [float(v) * self.factor for v in value]
+        if (isinstance(self.check, NumberList) and isinstance(value, (list, tuple))
+                and all(is_number(v) for v in value)):
+            if isinstance(self.check.element, WholeNumber):
+                return tuple(value)  # orders stay whole numbers (checked by the validator)
+            return tuple(float(v) * self.factor for v in value)
         return value
 
     def in_file_units(self, value: Any) -> Any:
@@ -127,6 +147,10 @@ class FileKey:
             items = value.tolist() if isinstance(value, np.ndarray) and value.ndim == 1 else value
             if isinstance(items, (list, tuple)) and all(is_number(v) for v in items):
                 return [self._scalar_in_file_units(v) for v in items]
+        if isinstance(self.check, NumberList) and isinstance(value, (list, tuple)):
+            if isinstance(self.check.element, WholeNumber):
+                return list(value)
+            return [self._scalar_in_file_units(v) if is_number(v) else v for v in value]
         return value
 
     def _scalar_in_file_units(self, value: int | float | np.integer | np.floating) -> Any:
@@ -137,6 +161,10 @@ class FileKey:
     def to_file(self, value: Any) -> Any:
         """An SI field value as written to the file (exact division, no rounding)."""
         if isinstance(value, np.ndarray):
+            return [float(v) / self.factor for v in value]
+        if isinstance(self.check, NumberList):
+            if isinstance(self.check.element, WholeNumber):
+                return [int(v) for v in value]
             return [float(v) / self.factor for v in value]
         if isinstance(self.check, WholeNumber) and is_number(value):
             return int(value)
@@ -222,6 +250,28 @@ class MeshSpec(_Spec):
         ``source = "explicit"``.
     side : {"drive", "coast"}
         Flank pair in contact (``side``).
+    law : {"linear", "contact"}
+        Mesh force law of the time-domain model (``law``, default ``"linear"``): the
+        paper's two-sided spring on one effective mesh, or one-sided contact per tooth
+        pair and flank (docs/nonlinear.md).
+    backlash : float
+        Normal backlash B_n [m] (``backlash_um``, default 0), >= 0; contact law only.
+    pair_stiffness : float or None
+        Stiffness of one tooth pair [N/m] (``pair_stiffness_N_per_m``); None: calibrated
+        so that the cycle-mean mesh stiffness at ``[load] mean_torque_Nm`` equals
+        ``stiffness``.
+    contact_exponent : float
+        Exponent e of the contact law F = k_p c^e (``contact_exponent``, default 1), in
+        [1, 3].
+    blank_rule : {"strict", "extend"}
+        Whether a loaded pair carries load past the tooth blank (``blank_rule``, default
+        ``"strict"``: no, edge contact is not modelled; ``"extend"``: the flanks continue).
+    te_orders : tuple of int
+        Mesh orders k >= 1 of a TE given for designs without a TCA table (``te_orders``).
+    te_amplitudes : tuple of float
+        Their amplitudes along the normal [m] (``te_amplitudes_um``, in µm in the file).
+    te_phases : tuple of float
+        Their phases [rad] (``te_phases_deg``, in deg in the file; default 0).
     """
 
     _section = "mesh"
@@ -231,6 +281,22 @@ class MeshSpec(_Spec):
                                              default=None)
     normal: NDArray[np.float64] | None = _key("normal", unit_vec3, default=None)
     side: MeshSide = _key("side", choice(MESH_SIDES), default="drive")
+    law: MeshLaw = _key("law", choice(MESH_LAWS), default="linear")
+    backlash: float = _key("backlash_um", nonnegative, UM, file_unit="um", default=0.0)
+    pair_stiffness: float | None = _key("pair_stiffness_N_per_m", positive, file_unit="N/m",
+                                        default=None)
+    contact_exponent: float = _key("contact_exponent", contact_exponent, default=1.0)
+    blank_rule: BlankRule = _key("blank_rule", choice(BLANK_RULES), default="strict")
+    te_orders: tuple[int, ...] = _key("te_orders", whole_number_list, default=())
+    te_amplitudes: tuple[float, ...] = _key("te_amplitudes_um", finite_list, UM,
+                                            file_unit="um", default=())
+    te_phases: tuple[float, ...] = _key("te_phases_deg", finite_list, DEG, file_unit="deg",
+                                        default=())
+
+    #: keys of the time-domain extension, written only when they differ from the default
+    _NONLINEAR_KEYS: ClassVar[tuple[str, ...]] = (
+        "law", "backlash_um", "pair_stiffness_N_per_m", "contact_exponent", "blank_rule",
+        "te_orders", "te_amplitudes_um", "te_phases_deg")
 
     def __post_init__(self) -> None:
         if self.source == "explicit":
@@ -239,6 +305,7 @@ class MeshSpec(_Spec):
                     raise DesignError(
                         f'[mesh] {key}: missing, required when source = "explicit"')
         self._check_fields()
+        self._check_te_lists()
         # Declared fields set once, after validation: `dataclasses.replace` and direct
         # construction hand in any array-like; the frozen, hashable spec must own a
         # read-only float copy, and n is stored at unit length.
@@ -247,11 +314,37 @@ class MeshSpec(_Spec):
         if self.normal is not None:
             object.__setattr__(self, "normal", _unit(self.normal))
 
+    def _check_te_lists(self) -> None:
+        n = len(self.te_orders)
+        if len(self.te_amplitudes) != n:
+            um = [_as_typed(a / UM) for a in self.te_amplitudes]
+            raise DesignError(f"[mesh] te_amplitudes_um = {um!r}: expected one amplitude per"
+                              f" mesh order in te_orders ({n})")
+        if self.te_phases and len(self.te_phases) != n:
+            raise DesignError(f"[mesh] te_phases_deg: {len(self.te_phases)} phases, expected"
+                              f" one per mesh order in te_orders ({n}) or none")
+
+    @property
+    def te_phases_or_zero(self) -> tuple[float, ...]:
+        """The TE phases [rad], zeros when none are given."""
+        return self.te_phases if self.te_phases else (0.0,) * len(self.te_orders)
+
+    def to_dict(self) -> dict[str, Any]:
+        out = super().to_dict()
+        defaults = {key.name: key.to_file(f.default) for f, key in file_keys(self).values()
+                    if key.name in self._NONLINEAR_KEYS}
+        for name in self._NONLINEAR_KEYS:
+            if out[name] is None or out[name] == defaults[name]:
+                del out[name]
+        return out
+
     def _compared(self) -> tuple[Any, ...]:
         def vec(a: NDArray[np.float64] | None) -> tuple[float, ...] | None:
             return None if a is None else tuple(float(x) for x in a)
 
-        return (self.source, vec(self.point), vec(self.normal), self.stiffness, self.side)
+        return (self.source, vec(self.point), vec(self.normal), self.stiffness, self.side,
+                self.law, self.backlash, self.pair_stiffness, self.contact_exponent,
+                self.blank_rule, self.te_orders, self.te_amplitudes, self.te_phases)
 
     def __eq__(self, other: object) -> bool:  # arrays compare by value
         return isinstance(other, MeshSpec) and self._compared() == other._compared()
@@ -484,6 +577,17 @@ class PinionMachineSettings(_Spec):
     cutter_tilt: float = _key("cutter_tilt_rad", angle, file_unit="rad", default=0.0)
 
 
+@dataclass(frozen=True, kw_only=True)
+class PinionCoastMachineSettings(PinionMachineSettings):
+    """Settings of the pinion convex (coast) flank, table ``[pinion_machine_coast]``.
+
+    The keys of ``[pinion_machine]``; optional.  Without them the coast flank is the
+    exact conjugate of the gear's concave flank (docs/nonlinear.md).
+    """
+
+    _section = "pinion_machine_coast"
+
+
 def _listing(items: list[str]) -> str:
     """``"a"``, ``"a and b"``, ``"a, b and c"``."""
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
@@ -516,6 +620,8 @@ class GearSetDesign:
         Gear machine settings ``[gear_machine]``.
     pinion_machine : PinionMachineSettings or None
         Pinion machine settings ``[pinion_machine]``.
+    pinion_machine_coast : PinionCoastMachineSettings or None
+        Pinion convex-flank settings ``[pinion_machine_coast]`` (coast flank).
     offset : float
         Hypoid offset E [m] (``[gearset] offset_mm``); the gear axis is at (0, 0, +E) in
         S_f.  Equal to ``gearset.offset`` when a full ``[gearset]`` is given.
@@ -532,6 +638,7 @@ class GearSetDesign:
     gearset: GearSetBlank | None = None
     gear_machine: GearMachineSettings | None = None
     pinion_machine: PinionMachineSettings | None = None
+    pinion_machine_coast: PinionCoastMachineSettings | None = None
     offset: float
 
     def __post_init__(self) -> None:
@@ -580,9 +687,10 @@ class GearSetDesign:
         ValueError
             ``names`` is empty or names no optional table.
         """
-        unknown = [n for n in names if n not in OPTIONAL_TABLES]
+        unknown = [n for n in names if n not in _REQUIRABLE_TABLES]
         if not names or unknown:
-            raise ValueError(f"require_tables: {names=}, expected names out of {OPTIONAL_TABLES}")
+            raise ValueError(f"require_tables: {names=}, expected names out of"
+                             f" {_REQUIRABLE_TABLES}")
         missing = [n for n in names if getattr(self, n) is None]
         if missing:
             raise DesignError(

@@ -27,6 +27,10 @@ __all__ = [
     "Number",
     "WholeNumber",
     "Vector3",
+    "NumberList",
+    "whole_number_list",
+    "finite_list",
+    "contact_exponent",
     "Choice",
     "Text",
     "positive",
@@ -182,6 +186,24 @@ class Text(Validator):
         return None
 
 
+@dataclass(frozen=True)
+class NumberList(Validator):
+    """A list (or tuple) of numbers, each admitted by ``element``; may be empty."""
+
+    element: Validator
+
+    @property
+    def expected(self) -> str:
+        return f"a list of numbers, each {self.element.expected}"
+
+    def unmet(self, value: object) -> str | None:
+        if not isinstance(value, (list, tuple)):
+            return self.expected
+        if any(self.element.unmet(v) is not None for v in value):
+            return self.expected
+        return None
+
+
 #: a finite number > 0 (masses, inertias, stiffnesses, lengths that must be positive)
 positive = Number("a finite number > 0", lambda x: x > 0.0)
 #: a finite number >= 0 (damping factor, mean torque)
@@ -200,6 +222,13 @@ whole_number = WholeNumber(1)
 vec3 = Vector3(unit=False)
 #: 3 finite numbers of length 1 within UNIT_TOL (a direction)
 unit_vec3 = Vector3(unit=True)
+#: a list of whole numbers >= 1 (mesh orders)
+whole_number_list = NumberList(whole_number)
+#: a list of finite numbers (amplitudes, phases)
+finite_list = NumberList(finite)
+#: a contact exponent in [1, 3] (1 linear spring, 1.5 Hertz)
+contact_exponent = Number("a number in [1, 3] (1 linear spring, 1.5 Hertz)",
+                          lambda x: 1.0 <= x <= 3.0)
 #: any string
 text = Text(nonempty=False)
 #: a non-empty string
