@@ -25,7 +25,8 @@ from hypoid_exu.mbs.connector import MeshConnectorHandles
 from hypoid_exu.mbs.frames import GLOBAL_FROM_SF
 from hypoid_exu.mbs.model import BodyHandles, ExudynModel, build_model
 from hypoid_exu.mesh.excitation import TEExcitation
-from hypoid_exu.mesh.force_law import LinearMeshForceLaw
+from hypoid_exu.mesh.force_law import LinearMeshLaw
+from hypoid_exu.mesh.kernel import FixedMeshKernel
 from hypoid_exu.mesh.vectors import MeshVectors
 
 __all__ = ["KIND", "reference_mesh_connector", "build_reference_model"]
@@ -34,10 +35,12 @@ __all__ = ["KIND", "reference_mesh_connector", "build_reference_model"]
 KIND = "builtin"
 
 
-def reference_mesh_connector(mbs: Any, bodies: BodyHandles, mv: MeshVectors,
-                             force_law: LinearMeshForceLaw,
-                             excitation: TEExcitation) -> MeshConnectorHandles:
+def reference_mesh_connector(mbs: Any, bodies: BodyHandles, kernel: FixedMeshKernel,
+                             mv: MeshVectors,
+                             excitation: TEExcitation | None) -> MeshConnectorHandles:
     """Add the spring-damper emulation of the mesh (a ``MeshBuilder`` of hypoid_exu.mbs)."""
+    force_law = kernel.law
+    assert isinstance(force_law, LinearMeshLaw)
     pos = GLOBAL_FROM_SF @ mv.mesh_point.position
     n = GLOBAL_FROM_SF @ mv.mesh_point.normal
     n = n / np.linalg.norm(n)
@@ -54,22 +57,22 @@ def reference_mesh_connector(mbs: Any, bodies: BodyHandles, mv: MeshVectors,
         markers.append(mbs.AddMarker(MarkerBodyRigid(bodyNumber=body, localHT=exu.HT(
             rotation=rotation.T @ joint, translation=contact_local))))
     k6 = np.zeros((6, 6))
-    k6[0, 0] = force_law.tangent_stiffness
+    k6[0, 0] = force_law.stiffness
     d6 = np.zeros((6, 6))
-    d6[0, 0] = force_law.tangent_damping
+    d6[0, 0] = force_law.damping
     obj = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
         markerNumbers=markers, stiffness=k6, damping=d6, useIntrinsicFormulation=False))
 
     def pre_step(mbs_: Any, t: float) -> bool:
-        mbs_.SetObjectParameter(obj, "offset", [-float(excitation.value(t)), 0.0, 0.0, 0.0,
-                                                 0.0, 0.0])
+        eps = 0.0 if excitation is None else float(excitation.value(t))
+        mbs_.SetObjectParameter(obj, "offset", [-eps, 0.0, 0.0, 0.0, 0.0, 0.0])
         return True
 
     mbs.SetPreStepUserFunction(pre_step)
     return MeshConnectorHandles(object_number=obj,
                                 node_numbers=(bodies.pinion_node, bodies.gear_node),
-                                kind=KIND, mesh_vector=np.zeros(12), force_law=force_law,
-                                excitation=excitation, keep_alive=[pre_step],
+                                kind=KIND, kernel=kernel, excitation=excitation,
+                                keep_alive=[pre_step],
                                 marker_numbers=tuple(markers))
 
 

@@ -12,9 +12,13 @@ import exudyn
 
 from .connector import (
     CONNECTOR_KINDS,
+    KINEMATICS,
     CreateHypoidGearMesh,
     MeshConnectorHandles,
     create_hypoid_gear_mesh,
+    fixed_kernel,
+    fixed_law,
+    node_body_coordinates,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
 from .linearize import LinearizedModel, linearize
@@ -24,15 +28,18 @@ from .model import (
     MeshBuilder,
     SensorHandles,
     TransmissionHandles,
+    OperatingPoint,
     build_model,
     create_hypoid_transmission,
-    mesh_force_law,
+    quasi_static_state,
 )
 from .simulate import TimeResponse, simulate
 
 __all__ = [
     "BodyHandles",
     "CONNECTOR_KINDS",
+    "KINEMATICS",
+    "OperatingPoint",
     "CreateHypoidGearMesh",
     "ExudynModel",
     "LinearizedModel",
@@ -45,8 +52,11 @@ __all__ = [
     "build_model",
     "create_hypoid_gear_mesh",
     "create_hypoid_transmission",
+    "fixed_kernel",
+    "fixed_law",
     "linearize",
-    "mesh_force_law",
+    "node_body_coordinates",
+    "quasi_static_state",
     "mesh_vector_model",
     "paper_from_model_matrix",
     "simulate",

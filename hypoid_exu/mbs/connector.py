@@ -1,44 +1,82 @@
-"""The hypoid mesh connector: K_m b bᵀ, C_m b bᵀ and the TE excitation ε(t) in Exudyn.
+"""The hypoid mesh connector in Exudyn: the mesh kernel on the two bodies' node coordinates.
 
-The connector is an ``ObjectGenericODE2`` on the node coordinates of the pinion and gear
-Rxyz nodes (docs/exudyn.md, model and coordinate mapping). Its constant stiffness and
-damping matrices are the tangent of the mesh force law (:mod:`hypoid_exu.mesh.force_law`),
-so the solver's Jacobian and Exudyn's linearization see them exactly; its
-``forceUserFunction`` adds the rest of the law, −r(δ, δ̇, ε, ε̇) b, with
-r = ``law.residual_force`` (K_m ε + C_m ε̇ for the linear law).  The user function exists
-in two forms:
+The connector is an ``ObjectGenericODE2`` on the pinion and gear ``RotationRxyz`` nodes
+(12 coordinates, spin = third angle of each node; docs/exudyn.md).  The physics is the
+mesh kernel of :mod:`hypoid_exu.mesh.kernel` (plain Python, tested without Exudyn); this
+module adapts it:
 
-* ``"symbolic"`` — recorded once with ``exudyn.symbolic`` and evaluated in C++;
-* ``"python"`` — a plain Python function (for users' own force laws).
+* the geometric (spinning) mesh, or any nonlinear force law: a Python
+  ``forceUserFunction`` returning the kernel's generalised forces and a
+  ``jacobianUserFunction`` returning its tangent (contact state of the current iterate),
+  so that Newton and Exudyn's linearization see the mesh;
+* the paper's linear fixed mesh (the exact linear special case, F = K_m(−b·q − ε)): the
+  constant matrices K_m bbᵀ, C_m bbᵀ in the object and the TE ε(t) as coordinate loads,
+  either recorded as ``exudyn.symbolic`` expressions (C++, ``kind="symbolic"``) or as one
+  Python user function (``kind="python"``).
+
+Why the geometric mesh has no symbolic form: in exudyn 1.13.6 a symbolic user function
+of an ``ObjectGenericODE2`` receives its coordinates in a symbolic vector whose storage
+holds 7 numbers; the connector's 12 coordinates overrun it (reproduced: invalid writes
+under valgrind, aborts when the vector is read).  The TE loads of the linear mesh read no
+coordinates and are safe (docs/exudyn.md, pitfalls).
 
 :func:`CreateHypoidGearMesh` is also bound as ``mbs.CreateHypoidGearMesh`` through
-Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn ≥ 1.13).
+Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn >= 1.13).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
+import exudyn as exu
 import numpy as np
 from exudyn import symbolic as esym
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
-from exudyn.itemInterface import ObjectGenericODE2
+from exudyn.itemInterface import (
+    LoadCoordinate,
+    MarkerNodeCoordinate,
+    ObjectGenericODE2,
+    SensorNode,
+    SensorUserFunction,
+    VObjectGenericODE2,
+)
+from numpy.typing import NDArray
 
+from ..design.spec import GearSetDesign
 from ..errors import DesignError, SimulationError
 from ..mesh.excitation import TEExcitation
-from ..mesh.force_law import LinearMeshForceLaw
+from ..mesh.force_law import LinearMeshLaw, MeshForceLaw
+from ..mesh.kernel import (
+    BodyCoordinates,
+    FixedMeshKernel,
+    MeshKernel,
+    SpinningMeshKernel,
+    fixed_mesh_vector,
+)
+from ..mesh.table import MeshTable, drive_axes
+from .frames import GLOBAL_FROM_SF, rxyz_rate_matrix
 
 __all__ = [
     "CONNECTOR_KINDS",
-    "MeshConnectorHandles",
+    "KINEMATICS",
     "CreateHypoidGearMesh",
+    "MeshConnectorHandles",
     "create_hypoid_gear_mesh",
+    "fixed_kernel",
+    "fixed_law",
+    "node_body_coordinates",
     "resolve_connector_kind",
 ]
 
-#: user-function forms of the mesh connector ("auto": symbolic when ε(t) allows it)
+#: user-function forms: "symbolic" only for the linear fixed mesh, "python" always
 CONNECTOR_KINDS = ("symbolic", "python", "auto")
+#: "spinning": the mesh follows the teeth; "fixed": the paper's time-invariant mesh
+KINEMATICS = ("spinning", "fixed")
+Kinematics = Literal["spinning", "fixed"]
+
+_AXIS_TOL = 1e-9  # |local z × body axis| admitted for "spins about local z"
+_ON_AXIS_TOL = 1e-9  # [m] distance of a node from its body axis
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,43 +86,57 @@ class MeshConnectorHandles:
     Parameters
     ----------
     object_number : exudyn.ObjectIndex
-        The connector object (an ``ObjectGenericODE2``).
+        The ``ObjectGenericODE2``.
     node_numbers : tuple
         Pinion and gear node indices.
     kind : str
-        User-function form: "symbolic" or "python" (a custom ``MeshBuilder`` of
-        :mod:`hypoid_exu.mbs.model` names its own).
-    mesh_vector : numpy.ndarray
-        b (12,) on the node coordinates, δ = b·q ([-] for displacements, [m] for angles).
-    force_law : LinearMeshForceLaw
-        The mesh force law (K_m [N/m], C_m [N s/m]).
-    excitation : TEExcitation
-        The TE ε(t) [m].
+        "symbolic" or "python" (a custom ``MeshBuilder`` may name its own).
+    kernel : MeshKernel
+        The mesh physics (approach of every pair, forces, tangent).
+    excitation : TEExcitation or None
+        TE ε(t) [m] of the fixed mesh (None: none, or the TE is in the mesh table).
+    mesh_vector : numpy.ndarray or None
+        b (12,) of the linear fixed mesh, δ = b·q; None otherwise.
+    load_numbers : tuple
+        TE coordinate loads of the linear fixed mesh.
+    sensor_number : exudyn.SensorIndex or None
+        Mesh-state sensor: [total force [N], pairs in contact, coast pairs in contact,
+        largest approach [m]] per step.
     keep_alive : list
-        Symbolic user-function objects and Python closures that Exudyn references but
-        does not own: they must live as long as ``mbs`` (docs/exudyn.md, pitfalls).
+        Python closures and symbolic user functions Exudyn references but does not own:
+        they must live as long as ``mbs``.
     marker_numbers : tuple
-        Markers the connector added (none for the ``ObjectGenericODE2`` on nodes).
+        Markers the connector added.
     """
 
     object_number: Any
     node_numbers: tuple[Any, Any]
     kind: str
-    mesh_vector: np.ndarray
-    force_law: LinearMeshForceLaw
-    excitation: TEExcitation
+    kernel: MeshKernel
+    excitation: TEExcitation | None = None
+    mesh_vector: NDArray[np.float64] | None = None
+    load_numbers: tuple[Any, ...] = ()
+    sensor_number: Any = None
     keep_alive: list[Any] = field(default_factory=list, repr=False)
     marker_numbers: tuple[Any, ...] = ()
 
+    @property
+    def kinematics(self) -> str:
+        """"spinning" or "fixed"."""
+        return "spinning" if isinstance(self.kernel, SpinningMeshKernel) else "fixed"
 
-def resolve_connector_kind(kind: str, excitation: TEExcitation) -> str:
-    """The user-function form to build: "auto" picks symbolic when ε(t) can be recorded.
+
+def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitation | None
+                           ) -> str:
+    """The form to build: "symbolic" only for the linear fixed mesh with a recordable TE.
 
     Parameters
     ----------
     kind : str
         One of :data:`CONNECTOR_KINDS`.
-    excitation : TEExcitation
+    kernel : MeshKernel
+        The mesh physics.
+    excitation : TEExcitation or None
         The TE ε(t) [m].
 
     Returns
@@ -95,149 +147,489 @@ def resolve_connector_kind(kind: str, excitation: TEExcitation) -> str:
     if kind not in CONNECTOR_KINDS:
         raise DesignError(f"mesh connector: kind={kind!r}, expected one of"
                           f" {', '.join(CONNECTOR_KINDS)}")
+    linear_fixed = _is_linear_fixed(kernel)
+    recordable = excitation is None or excitation.symbolic
     if kind == "auto":
-        return "symbolic" if excitation.symbolic else "python"
-    if kind == "symbolic" and not excitation.symbolic:
+        return "symbolic" if linear_fixed and recordable else "python"
+    if kind == "symbolic" and not linear_fixed:
+        raise DesignError(
+            "mesh connector: kind='symbolic' exists for the paper's linear fixed mesh only;"
+            " the geometric and contact meshes read all 12 node coordinates, which exudyn"
+            " 1.13.6's symbolic user functions cannot hold (docs/exudyn.md); use"
+            " kind='python' or 'auto'")
+    if kind == "symbolic" and not recordable:
         raise DesignError(f"mesh connector: {type(excitation).__name__} has no symbolic form;"
                           " use kind='python' (or 'auto')")
     return kind
 
 
-def _force_function(b: np.ndarray, law: LinearMeshForceLaw, excitation: TEExcitation,
-                    xp: Any):
-    """forceUserFunction(mbs, t, itemNumber, q, q_t) -> 12 generalised forces.
+def _is_linear_fixed(kernel: MeshKernel) -> bool:
+    return (isinstance(kernel, FixedMeshKernel) and isinstance(kernel.law, LinearMeshLaw)
+            and len(kernel.rows) == 1)
 
-    Written once for both forms: ``xp`` is numpy (Python UF) or exudyn.symbolic (recorded).
+
+# ------------------------------------------------------------------------------------------
+# node checks and coordinate maps
+# ------------------------------------------------------------------------------------------
+def _rxyz(psi: NDArray[np.float64]) -> NDArray[np.float64]:
+    from ..geometry.frames import rot_x, rot_y, rot_z
+
+    return rot_x(psi[0]) @ rot_y(psi[1]) @ rot_z(psi[2])
+
+
+def node_body_coordinates(mbs: Any, node: Any, *, body: str, offset: float,
+                          global_from_sf: NDArray[np.float64] = GLOBAL_FROM_SF,
+                          origin: NDArray[np.float64] | None = None) -> BodyCoordinates:
+    """Coordinate map of a ``RotationRxyz`` node that spins about its local z axis.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system holding the node.
+    node : exudyn.NodeIndex
+        The node.
+    body : {"pinion", "gear"}
+        Which gear body it carries: its local z must lie along that body's axis (pinion:
+        y_f, gear: the line (t, 0, E) ∥ x_f) and the node on that axis.
+    offset : float
+        Hypoid offset E [m].
+    global_from_sf : ndarray, shape (3, 3)
+        Rotation from S_f to Exudyn global components (default: the package's Q).
+    origin : ndarray, shape (3,), optional
+        Position of the S_f origin in Exudyn global coordinates [m] (default 0).
+
+    Returns
+    -------
+    BodyCoordinates
     """
-    nb = [-float(x) for x in b]
-    if xp is np:
-        nb_arr = np.asarray(nb)
+    try:
+        data = mbs.GetNode(node)
+    except (exu.ExudynError, RuntimeError, IndexError, TypeError) as exc:
+        raise DesignError(f"hypoid mesh: {body} node {node!r} does not exist ({exc})") from None
+    if data.get("nodeType") != "RigidBodyRxyz":
+        raise DesignError(
+            f"hypoid mesh: {body} node {int(node)} is a {data.get('nodeType')!r} node, expected"
+            " a rigid-body node with Tait-Bryan rotations (exudyn NodeType.RotationRxyz,"
+            " e.g. mbs.CreateRigidBody(..., nodeType=exu.NodeType.RotationRxyz)) spinning"
+            " about its local z axis")
+    q_mat = np.asarray(global_from_sf, float)
+    o = np.zeros(3) if origin is None else np.asarray(origin, float)
+    ref = np.asarray(data["referenceCoordinates"], float)
+    a = _rxyz(ref[3:6])
+    axis_f = q_mat.T @ a[:, 2]
+    a1, a2 = drive_axes()
+    drive = a1 if body == "pinion" else a2
+    if np.linalg.norm(np.cross(axis_f, drive)) > _AXIS_TOL:
+        raise DesignError(
+            f"hypoid mesh: {body} node {int(node)} has its local z axis along"
+            f" {np.round(axis_f, 6).tolist()} in S_f, expected the {body} axis"
+            f" {np.abs(drive).tolist()} (the spin is the node's third rotation angle)")
+    centroid = q_mat.T @ (ref[:3] - o)
+    foot = np.zeros(3) if body == "pinion" else np.array([0.0, 0.0, offset])
+    rel = centroid - foot
+    dist = float(np.linalg.norm(rel - (rel @ drive) * drive))
+    if dist > _ON_AXIS_TOL:
+        raise DesignError(f"hypoid mesh: {body} node {int(node)} lies {dist * 1e3:.4g} mm off"
+                          f" the {body} axis; expected the node on its spin axis")
+    g = rxyz_rate_matrix(ref[3:6])
+    tilt_g = g[:, :2]
+    tilt = (np.eye(3) - np.outer(axis_f, axis_f)) @ q_mat.T @ tilt_g
+    return BodyCoordinates(centroid=centroid, translation=q_mat.T.copy(), tilt=tilt,
+                           spin_mixing=a[:, 2] @ tilt_g,
+                           spin_sign=float(np.sign(axis_f @ drive)))
 
-        def uf_mesh_python(mbs, t, itemNumber, q, q_t):  # noqa: N803 (Exudyn signature)
-            return nb_arr * law.excitation_residual(excitation, t, np)
 
-        return uf_mesh_python
+# ------------------------------------------------------------------------------------------
+# the connector
+# ------------------------------------------------------------------------------------------
+def _te_load_function(excitation: TEExcitation, c_value: float, c_rate: float) -> Any:
+    """loadUserFunction(mbs, t, load) = c_value·ε(t) + c_rate·ε̇(t), one sine per TE line,
+    written with exudyn.symbolic (for recording)."""
 
-    def uf_mesh_symbolic(mbs, t, itemNumber, q, q_t):  # noqa: N803
-        # one expression per component with b_i folded into the law's coefficients, so
-        # each component is a single sine per harmonic.  (esym.Vector * Real would
-        # share one expression but crashes exudyn 1.13.6 for vectors longer than 7.)
-        return [law.excitation_residual(excitation, t, xp, scale=bi) for bi in nb]
+    def load_uf(mbs: Any, t: Any, load: Any) -> Any:
+        return excitation.linear_combination(t, esym, c_value, c_rate)
 
-    return uf_mesh_symbolic
+    return load_uf
+
+
+def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, kind: str,
+                         excitation: TEExcitation | None, name: str, keep: list[Any]
+                         ) -> tuple[Any, tuple[Any, ...], tuple[Any, ...], NDArray]:
+    """K_m bbᵀ, C_m bbᵀ in the object; ε(t) as loads (symbolic) or one Python UF."""
+    law = kernel.law
+    assert isinstance(law, LinearMeshLaw)
+    b = -np.asarray(kernel.gradients[0], float)  # c = −(b·q + ε): ∇c = −b
+    bb = np.outer(b, b)
+    uf: Any = 0
+    if excitation is not None and kind == "python":
+        nb = -b
+
+        def uf_mesh_te(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> Any:
+            return nb * excitation.linear_combination(t, np, law.stiffness, law.damping)
+
+        uf = uf_mesh_te
+        keep.append(uf)
+    obj = mbs.AddObject(ObjectGenericODE2(
+        name=name, nodeNumbers=nodes, massMatrix=np.zeros((12, 12)),
+        stiffnessMatrix=law.stiffness * bb, dampingMatrix=law.damping * bb,
+        forceVector=np.zeros(12), forceUserFunction=uf))
+    markers: list[Any] = []
+    loads: list[Any] = []
+    if excitation is not None and kind == "symbolic":
+        for i, bi in enumerate(b):
+            if bi == 0.0:
+                continue
+            node, coordinate = nodes[i // 6], i % 6
+            m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+
+            load_uf = _te_load_function(excitation, -float(bi) * law.stiffness,
+                                        -float(bi) * law.damping)
+            try:
+                sym = CreateSymbolicUserFunction(mbs, load_uf, "loadUserFunction",
+                                                 itemTypeName="LoadCoordinate")
+            except (TypeError, ValueError, RuntimeError) as exc:
+                raise SimulationError(f"mesh connector: recording the symbolic TE failed ({exc});"
+                                      " use kind='python'") from None
+            keep.extend([load_uf, sym])
+            markers.append(m)
+            loads.append(mbs.AddLoad(LoadCoordinate(markerNumber=m, load=0.0,
+                                                    loadUserFunction=sym)))
+    return obj, tuple(markers), tuple(loads), b
+
+
+def _kernel_object(mbs: Any, nodes: list[Any], kernel: MeshKernel, name: str,
+                   keep: list[Any], visualization: dict[str, Any] | None) -> Any:
+    """Python force and Jacobian user functions around the kernel."""
+    force = kernel.generalized_force
+    tangent = kernel.tangent
+
+    def uf_mesh(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> list[float]:
+        return force(q, q_t, t)
+
+    def uf_mesh_jacobian(mbs_: Any, t: float, item: int, q: Any, q_t: Any, f_q: float,
+                         f_qt: float) -> NDArray[np.float64]:
+        k, d = tangent(q, q_t, t)
+        return f_q * k + f_qt * d
+
+    keep.extend([uf_mesh, uf_mesh_jacobian])
+    zeros = np.zeros((12, 12))
+    kwargs: dict[str, Any] = {}
+    if visualization is not None:
+        kwargs["visualization"] = visualization
+    return mbs.AddObject(ObjectGenericODE2(
+        name=name, nodeNumbers=nodes, massMatrix=zeros, stiffnessMatrix=zeros,
+        dampingMatrix=zeros, forceVector=np.zeros(12), forceUserFunction=uf_mesh,
+        jacobianUserFunction=uf_mesh_jacobian, **kwargs))
+
+
+def _state_sensor(mbs: Any, nodes: list[Any], kernel: MeshKernel, keep: list[Any]) -> Any:
+    """SensorUserFunction: [ΣF [N], pairs in contact, coast pairs in contact, max c [m]]."""
+    ovt = exu.OutputVariableType
+    inputs = [mbs.AddSensor(SensorNode(nodeNumber=n, outputVariableType=v, writeToFile=False))
+              for n in nodes for v in (ovt.Coordinates, ovt.Coordinates_t)]
+    coast = np.array([r[0] == "coast" for r in kernel.rows])
+
+    def uf_sensor(mbs_: Any, t: float, sensors: Any, factors: Any, configuration: Any
+                  ) -> list[float]:
+        vals = [mbs_.GetSensorValues(s, configuration=configuration) for s in sensors]
+        q = np.concatenate([vals[0], vals[2]])
+        qd = np.concatenate([vals[1], vals[3]])
+        rows = kernel.states(q, qd, np.array([t]))
+        on = rows.in_contact[:, 0]
+        return [float(rows.force[:, 0].sum()), float(on.sum()), float((on & coast).sum()),
+                float(rows.approach[:, 0].max())]
+
+    keep.append(uf_sensor)
+    return mbs.AddSensor(SensorUserFunction(sensorNumbers=inputs, factors=[],
+                                            sensorUserFunction=uf_sensor, storeInternal=True,
+                                            writeToFile=False))
+
+
+def _drawing(kernel: MeshKernel, nodes: list[Any], global_from_sf: NDArray[np.float64],
+             origin: NDArray[np.float64], keep: list[Any]) -> dict[str, Any] | None:
+    """Visualization of the contact points (spheres) and the force of each pair (arrows)."""
+    if not isinstance(kernel, SpinningMeshKernel):
+        return None
+    import exudyn.graphics as graphics
+
+    ovt, visual = exu.OutputVariableType, exu.ConfigurationType.Visualization
+    ref_force = 1e4  # [N] per 10 mm of arrow
+
+    def uf_graphics(mbs_: Any, item: int) -> list[Any]:
+        q = np.concatenate([mbs_.GetNodeOutput(n, ovt.Coordinates, configuration=visual)
+                            for n in nodes])
+        qd = np.concatenate([mbs_.GetNodeOutput(n, ovt.Coordinates_t, configuration=visual)
+                             for n in nodes])
+        rows = kernel.states(q, qd, np.array([0.0]))
+        force = dict(zip(kernel.rows, rows.force[:, 0], strict=True))
+        out = []
+        for flank, pair, r, n in kernel.contact_points(q.tolist()):
+            p = origin + global_from_sf @ r
+            f = force[(flank, pair)]
+            color = graphics.color.red if flank == "drive" else graphics.color.blue
+            out.append(graphics.Sphere(point=p.tolist(), radius=0.0015, color=color, nTiles=8))
+            if f > 0.0:
+                arrow = global_from_sf @ n * (0.01 * f / ref_force)
+                out.append(graphics.Arrow(pAxis=p.tolist(), vAxis=arrow.tolist(),
+                                          radius=0.0008, color=color))
+        return out
+
+    keep.append(uf_graphics)
+    return dict(VObjectGenericODE2(show=True, graphicsDataUserFunction=uf_graphics))
 
 
 def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
-                            mesh_vector: Any, force_law: LinearMeshForceLaw,
-                            excitation: TEExcitation, kind: str = "auto",
-                            name: str = "hypoidMesh") -> MeshConnectorHandles:
-    """Add the mesh connector between two Rxyz rigid-body nodes.
+                            kernel: MeshKernel, excitation: TEExcitation | None = None,
+                            kind: str = "auto", name: str = "hypoidMesh",
+                            sensor: bool = False, drawing: bool = False,
+                            global_from_sf: NDArray[np.float64] = GLOBAL_FROM_SF,
+                            origin: NDArray[np.float64] | None = None
+                            ) -> MeshConnectorHandles:
+    """Add the mesh connector of ``kernel`` between two Rxyz rigid-body nodes.
 
     Parameters
     ----------
     mbs : exudyn.MainSystem
         The system to add to.
     pinion_node, gear_node : exudyn.NodeIndex
-        The two 6-coordinate rigid-body nodes (Rxyz).
-    mesh_vector : array_like
-        b (12,) with δ = b·[q_pinion, q_gear] on the node coordinates ([-] for
-        displacements, [m] for angles); see :func:`hypoid_exu.mbs.frames.mesh_vector_model`.
-    force_law : LinearMeshForceLaw
-        The mesh force law: tangent K_m [N/m], C_m [N s/m] and residual [N].
-    excitation : TEExcitation
-        The TE ε(t) [m].
+        The two 6-coordinate rigid-body nodes (Rxyz), in the kernel's coordinate maps.
+    kernel : MeshKernel
+        The mesh physics (:class:`~hypoid_exu.mesh.kernel.SpinningMeshKernel` or
+        :class:`~hypoid_exu.mesh.kernel.FixedMeshKernel`).
+    excitation : TEExcitation, optional
+        TE ε(t) [m]; must be the kernel's own excitation (it is passed to the kernel).
     kind : str
-        "symbolic" (C++), "python" or "auto".
+        "symbolic", "python" or "auto" (:func:`resolve_connector_kind`).
     name : str
         Object name.
+    sensor : bool
+        Add the mesh-state sensor (``MeshConnectorHandles.sensor_number``).
+    drawing : bool
+        Draw the contact points and forces (spinning mesh).
+    global_from_sf, origin : ndarray, optional
+        Placement of S_f in Exudyn global coordinates (for drawing).
 
     Returns
     -------
     MeshConnectorHandles
-        The object index, the user-function form and the objects to keep alive.
     """
-    b = np.asarray(mesh_vector, dtype=float).ravel()
-    if b.shape != (12,) or not np.all(np.isfinite(b)):
-        raise DesignError(f"mesh connector: mesh_vector has shape {b.shape}, expected 12 finite"
-                          " values")
-    kind = resolve_connector_kind(kind, excitation)
-    bb = np.outer(b, b)
+    if pinion_node == gear_node:
+        raise DesignError(f"hypoid mesh: pinion and gear are the same node ({int(pinion_node)});"
+                          " expected two different rigid-body nodes")
+    if excitation is not None and getattr(kernel, "excitation", None) is not excitation:
+        raise DesignError("hypoid mesh: the excitation must be the kernel's own (give it to"
+                          " the kernel)")
+    form = resolve_connector_kind(kind, kernel, excitation)
+    nodes = [pinion_node, gear_node]
     keep: list[Any] = []
-    if kind == "python":
-        uf = _force_function(b, force_law, excitation, np)
+    b: NDArray[np.float64] | None = None
+    markers: tuple[Any, ...] = ()
+    loads: tuple[Any, ...] = ()
+    if _is_linear_fixed(kernel):
+        assert isinstance(kernel, FixedMeshKernel)
+        obj, markers, loads, b = _linear_fixed_object(mbs, nodes, kernel, form, excitation,
+                                                      name, keep)
     else:
-        py_function = _force_function(b, force_law, excitation, esym)
-        # the recorded expression references the constant esym.Vector held by the closure:
-        # keep the closure (and so the vector) alive with the handles, or Exudyn crashes
-        keep.append(py_function)
-        try:
-            uf = CreateSymbolicUserFunction(mbs, py_function, "forceUserFunction",
-                                            itemTypeName="ObjectGenericODE2")
-        except (TypeError, ValueError, RuntimeError) as exc:
-            raise SimulationError(f"mesh connector: recording the symbolic user function failed"
-                                  f" ({exc}); use kind='python'") from None
-    keep.append(uf)
-    obj = mbs.AddObject(ObjectGenericODE2(
-        name=name,
-        nodeNumbers=[pinion_node, gear_node],
-        massMatrix=np.zeros((12, 12)),
-        stiffnessMatrix=force_law.tangent_stiffness * bb,
-        dampingMatrix=force_law.tangent_damping * bb,
-        forceVector=np.zeros(12),
-        forceUserFunction=uf,
-    ))
+        o = np.zeros(3) if origin is None else np.asarray(origin, float)
+        vis = _drawing(kernel, nodes, np.asarray(global_from_sf, float), o, keep) \
+            if drawing else None
+        obj = _kernel_object(mbs, nodes, kernel, name, keep, vis)
+    sensor_number = _state_sensor(mbs, nodes, kernel, keep) if sensor else None
     return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
-                                kind=kind, mesh_vector=b, force_law=force_law,
-                                excitation=excitation, keep_alive=keep)
+                                kind=form, kernel=kernel, excitation=excitation,
+                                mesh_vector=b, load_numbers=loads, sensor_number=sensor_number,
+                                keep_alive=keep, marker_numbers=markers)
 
 
-def CreateHypoidGearMesh(mbs: Any, pinionNode: Any, gearNode: Any, meshVector: Any,  # noqa: N802,N803
-                         stiffness: float, damping: float = 0.0,
-                         excitation: TEExcitation | None = None,
-                         userFunction: str = "auto",  # noqa: N803
-                         name: str = "hypoidMesh") -> MeshConnectorHandles:
-    """Exudyn-style builder of the hypoid mesh connector (also ``mbs.CreateHypoidGearMesh``).
+def fixed_kernel(*, point: NDArray[np.float64], normal: NDArray[np.float64],
+                 pinion: BodyCoordinates, gear: BodyCoordinates, offset: float,
+                 law: MeshForceLaw, backlash: float = 0.0,
+                 excitation: TEExcitation | None = None) -> FixedMeshKernel:
+    """The paper's fixed mesh at a mean point, with the mirrored coast flank for a
+    one-sided law (docs/nonlinear.md).
 
     Parameters
     ----------
-    mbs : exudyn.MainSystem
-        The system where the connector is created.
-    pinionNode : exudyn.NodeIndex
-        The pinion's 6-coordinate rigid-body node (Rxyz).
-    gearNode : exudyn.NodeIndex
-        The gear's node.
-    meshVector : array_like
-        12 values b with δ = b·[q_pinion, q_gear] on the node coordinates [-, m].
-    stiffness : float
-        Mesh stiffness K_m [N/m].
-    damping : float
-        Mesh damping C_m [N s/m].
+    point, normal : ndarray, shape (3,)
+        Mean point [m] and drive normal [-] in S_f.
+    pinion, gear : BodyCoordinates
+        Node coordinate maps.
+    offset : float
+        Hypoid offset E [m].
+    law : MeshForceLaw
+        Force of the pair.
+    backlash : float
+        Normal backlash [m] on the coast flank.
     excitation : TEExcitation, optional
-        TE ε(t) [m] (``hypoid_exu.mesh.excitation.HarmonicTE`` ...); None: ε = 0.
-    userFunction : str
-        "symbolic" (C++), "python" or "auto".
-    name : str
-        Object name.
+        TE ε(t) [m].
 
     Returns
     -------
-    MeshConnectorHandles
-        The object index, the user-function form and the live user-function objects.
-
-    Examples
-    --------
-    >>> import hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
-    >>> h = mbs.CreateHypoidGearMesh(pinionNode=nP, gearNode=nG, meshVector=b,
-    ...                             stiffness=6e8, damping=2.7e3,
-    ...                             excitation=HarmonicTE(frequencies_hz=(800.,),
-    ...                                                   amplitudes_m=(1e-6,)))
+    FixedMeshKernel
     """
-    if excitation is None:
-        from ..mesh.excitation import UserTE
+    from ..mesh.table import lever_arms
+    from ..mesh.vectors import mirrored_coast_normal
 
-        excitation = UserTE(function=lambda t, xp: 0.0 * t, max_frequency_hz=1.0,
-                            rate_function=lambda t, xp: 0.0 * t, symbolic=True)
-    return create_hypoid_gear_mesh(
-        mbs, pinion_node=pinionNode, gear_node=gearNode, mesh_vector=meshVector,
-        force_law=LinearMeshForceLaw(stiffness=float(stiffness), damping=float(damping)),
-        excitation=excitation, kind=userFunction, name=name)
+    b_drive = fixed_mesh_vector(point, normal, pinion=pinion, gear=gear, offset=offset)
+    coast_vector = None
+    factor = 1.0
+    if not law.two_sided:
+        nc = mirrored_coast_normal(point, normal, offset)
+        coast_vector = fixed_mesh_vector(point, nc, pinion=pinion, gear=gear, offset=offset)
+        factor = abs(float(lever_arms(point, nc, offset)[1])
+                     / float(lever_arms(point, normal, offset)[1]))
+    return FixedMeshKernel(law, drive_vector=b_drive, coast_vector=coast_vector,
+                           backlash=backlash, coast_te_factor=factor, excitation=excitation)
+
+
+def fixed_law(design: GearSetDesign) -> MeshForceLaw:
+    """Force law of the paper's fixed mesh (one pair): K_m two-sided for ``law = "linear"``,
+    one-sided with the pair stiffness (default K_m) for ``law = "contact"``.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+
+    Returns
+    -------
+    MeshForceLaw
+    """
+    from ..mesh.design_mesh import mesh_damping_factor
+    from ..mesh.force_law import ContactLaw
+
+    beta = mesh_damping_factor(design)
+    m = design.mesh
+    if m.law == "linear":
+        return LinearMeshLaw(stiffness=m.stiffness, damping=beta * m.stiffness)
+    k = m.stiffness if m.pair_stiffness is None else m.pair_stiffness
+    return ContactLaw(pair_stiffness=k, pair_damping=beta * k, exponent=m.contact_exponent)
+
+
+def _nodes_of(mbs: Any, body_numbers: Any, node_numbers: Any) -> tuple[Any, Any]:
+    if (body_numbers is None) == (node_numbers is None):
+        raise DesignError("CreateHypoidGearMesh: give bodyNumbers=[pinion, gear] or"
+                          " nodeNumbers=[pinion, gear], one of them")
+    items = body_numbers if body_numbers is not None else node_numbers
+    if not isinstance(items, (list, tuple)) or len(items) != 2:
+        raise DesignError(f"CreateHypoidGearMesh: {items!r}, expected [pinion, gear]")
+    if node_numbers is not None:
+        return items[0], items[1]
+    nodes = []
+    for role, body in zip(("pinion", "gear"), items, strict=True):
+        try:
+            obj = mbs.GetObject(body)
+        except (exu.ExudynError, RuntimeError, IndexError, TypeError) as exc:
+            raise DesignError(f"CreateHypoidGearMesh: {role} body {body!r} does not exist"
+                              f" ({exc})") from None
+        if "nodeNumber" not in obj:
+            raise DesignError(f"CreateHypoidGearMesh: {role} body {int(body)} is a"
+                              f" {obj.get('objectType')!r} with no single node; expected a"
+                              " rigid body")
+        nodes.append(obj["nodeNumber"])
+    return nodes[0], nodes[1]
+
+
+def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
+        mbs: Any, bodyNumbers: Any = None, nodeNumbers: Any = None, *,  # noqa: N803
+        design: GearSetDesign | None = None, meshTable: MeshTable | None = None,  # noqa: N803
+        law: MeshForceLaw | None = None, backlash: float | None = None,
+        excitation: TEExcitation | None = None, kinematics: str = "spinning",
+        userFunction: str = "auto", globalFromSf: Any = None,  # noqa: N803
+        originSf: Any = None, sensor: bool = True, drawing: bool = False,  # noqa: N803
+        name: str = "hypoidMesh", returnDict: bool = False) -> Any:  # noqa: N803
+    """Exudyn-style builder of the hypoid mesh (also ``mbs.CreateHypoidGearMesh``).
+
+    The mesh acts between a pinion and a gear rigid body whose nodes are ``RotationRxyz``
+    nodes spinning about their local z axis (create them with
+    ``mbs.CreateRigidBody(..., nodeType=exu.NodeType.RotationRxyz)``), placed on the body
+    axes of the design's frame S_f (pinion axis y_f, gear axis ∥ x_f at z = E).
+
+    Args:
+        mbs: the MainSystem.
+        bodyNumbers: [pinion, gear] rigid bodies (or give nodeNumbers).
+        nodeNumbers: [pinion, gear] Rxyz nodes.
+        design: a GearSetDesign; its mesh table, force law and backlash are used unless
+            meshTable / law / backlash are given (``hypoid_exu.mesh.design_mesh``).
+        meshTable: the tooth-pair paths (``hypoid_exu.mesh.table.MeshTable``).
+        law: force of one pair (``LinearMeshLaw``, ``ContactLaw`` or your own object with
+            ``force``, ``tangent`` and ``two_sided``).
+        backlash: normal backlash [m] (coast flank).
+        excitation: TE ε(t) [m] in time (``hypoid_exu.mesh.excitation.HarmonicTE`` ...).
+        kinematics: "spinning" (the mesh follows the teeth, any speed) or "fixed" (the
+            paper's time-invariant mesh at the mean point, small motions only).
+        userFunction: "auto", "python" or "symbolic" (linear fixed mesh only).
+        globalFromSf: 3×3 rotation from S_f to global (default: the package's frame, pinion
+            axis global y, gear axis global z).
+        originSf: global position of the S_f origin [m] (default 0).
+        sensor: add the mesh-state sensor [ΣF, pairs in contact, coast pairs, max approach].
+        drawing: draw the contact points and force arrows.
+        name: object name.
+        returnDict: return the MeshConnectorHandles instead of the object index.
+
+    Returns:
+        The ObjectIndex of the mesh (``returnDict=True``: the MeshConnectorHandles with the
+        kernel, sensor, loads and the live user functions).
+
+    Example:
+        >>> import hypoid_exu as hx, hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
+        >>> design = hx.load_preset("cheng-lim-2001-tca")
+        >>> oMesh = mbs.CreateHypoidGearMesh(bodyNumbers=[bPinion, bGear], design=design)
+    """
+    if kinematics not in KINEMATICS:
+        raise DesignError(f"CreateHypoidGearMesh: kinematics={kinematics!r}, expected one of"
+                          f" {', '.join(KINEMATICS)}")
+    pinion_node, gear_node = _nodes_of(mbs, bodyNumbers, nodeNumbers)
+    if pinion_node == gear_node:
+        raise DesignError(f"CreateHypoidGearMesh: pinion and gear are the same node"
+                          f" ({int(pinion_node)}); expected two different rigid-body nodes")
+    if design is None and meshTable is None:
+        raise DesignError("CreateHypoidGearMesh: give design= or meshTable= (with law=)")
+    q_mat = GLOBAL_FROM_SF if globalFromSf is None else np.asarray(globalFromSf, float)
+    origin = None if originSf is None else np.asarray(originSf, float)
+    offset = _offset_of(design, meshTable)
+    bodies = {role: node_body_coordinates(mbs, n, body=role, offset=offset,
+                                          global_from_sf=q_mat, origin=origin)
+              for role, n in (("pinion", pinion_node), ("gear", gear_node))}
+    kernel = _kernel_for(design=design, table=meshTable, law=law, backlash=backlash,
+                         excitation=excitation, kinematics=kinematics, offset=offset,
+                         pinion=bodies["pinion"], gear=bodies["gear"])
+    handles = create_hypoid_gear_mesh(mbs, pinion_node=pinion_node, gear_node=gear_node,
+                                      kernel=kernel, excitation=excitation, kind=userFunction,
+                                      name=name, sensor=sensor, drawing=drawing,
+                                      global_from_sf=q_mat, origin=origin)
+    return handles if returnDict else handles.object_number
+
+
+def _offset_of(design: GearSetDesign | None, table: MeshTable | None) -> float:
+    if design is not None:
+        return design.offset
+    assert table is not None
+    return table.drive.offset
+
+
+def _kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
+                law: MeshForceLaw | None, backlash: float | None,
+                excitation: TEExcitation | None, kinematics: str, offset: float,
+                pinion: BodyCoordinates, gear: BodyCoordinates) -> MeshKernel:
+    """The kernel of a design or of an explicit table and law."""
+    if design is not None and kinematics == "fixed" and law is None:
+        law = fixed_law(design)
+    if design is not None and (table is None or law is None):
+        from ..mesh.design_mesh import design_mesh
+
+        dm = design_mesh(design)
+        table = dm.table if table is None else table
+        law = dm.law if law is None else law
+        backlash = dm.backlash if backlash is None else backlash
+    if table is None or law is None:
+        raise DesignError("CreateHypoidGearMesh: a meshTable needs a law")
+    b = 0.0 if backlash is None else float(backlash)
+    if kinematics == "spinning":
+        return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=b,
+                                  excitation=excitation)
+    i0 = int(np.argmin(np.abs(table.drive.roll)))
+    return fixed_kernel(point=table.drive.point[i0], normal=table.drive.normal[i0],
+                        pinion=pinion, gear=gear, offset=offset, law=law, backlash=b,
+                        excitation=excitation)
+

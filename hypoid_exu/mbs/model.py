@@ -6,20 +6,27 @@
   z' along the shaft, stiffness diag(lateral, lateral, axial, bending, bending, 0);
 * engine and load: ``Node1D`` + ``ObjectRotationalMass1D`` joined to the spin
   coordinate ψ2 by ``ObjectConnectorCoordinateSpringDamper`` torsional shafts;
-* the hypoid mesh connector of :mod:`.connector`;
+* the hypoid mesh connector of :mod:`.connector`: the paper's fixed mesh
+  (``kinematics="fixed"``, small motions about a standing driveline) or the spinning mesh
+  that follows the teeth (``kinematics="spinning"``);
+* an operating point (:class:`OperatingPoint`): the load torque on the load, the torque
+  that balances it on the engine (constant loads), every body started at its spin speed
+  from the quasi-static loaded state (:func:`quasi_static_state`);
 * damping: C = βK element by element (``stiffness_proportional``).  The linear module's
   ``modal`` damping has no element form and is refused with a DesignError.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (
+    LoadCoordinate,
     MarkerBodyRigid,
     MarkerNodeCoordinate,
     Node1D,
@@ -31,23 +38,61 @@ from exudyn.itemInterface import (
     SensorObject,
 )
 from exudyn.rigidBodyUtilities import RigidBodyInertia
+from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
-from ..errors import DesignError
+from ..errors import ConvergenceError, DesignError
+from ..mesh.design_mesh import DesignMesh, design_mesh, mesh_damping_factor
 from ..mesh.excitation import TEExcitation
-from ..mesh.force_law import LinearMeshForceLaw
+from ..mesh.kernel import FixedMeshKernel, MeshKernel, SpinningMeshKernel
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
-from .connector import MeshConnectorHandles, create_hypoid_gear_mesh
+from .connector import (
+    MeshConnectorHandles,
+    create_hypoid_gear_mesh,
+    fixed_kernel,
+    fixed_law,
+    node_body_coordinates,
+)
 from .frames import (
     GLOBAL_FROM_SF,
     body_rotation_matrix,
-    mesh_vector_model,
     paper_from_model_matrix,
 )
 
 __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
-           "MeshBuilder", "create_hypoid_transmission", "build_model", "mesh_force_law"]
+           "MeshBuilder", "OperatingPoint", "create_hypoid_transmission", "build_model",
+           "quasi_static_state"]
+
+Kinematics = Literal["fixed", "spinning"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class OperatingPoint:
+    """Where the driveline runs: pinion speed and load torque.
+
+    Parameters
+    ----------
+    pinion_speed : float
+        Pinion speed Ω₁ in its drive sense [rad/s], >= 0 (0: a standing driveline, e.g. a
+        preloaded harmonic TE run).
+    load_torque : float
+        Load torque T_L [N m] resisting the motion on the load inertia (> 0 loads the drive
+        flanks, < 0 the coast flanks); the engine carries the torque that balances it
+        through the mesh kinematics, so the rigid mode carries no net torque.
+    """
+
+    pinion_speed: float = 0.0
+    load_torque: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.pinion_speed, (int, float)) and math.isfinite(self.pinion_speed)
+                and self.pinion_speed >= 0.0):
+            raise DesignError(f"operating point: pinion_speed={self.pinion_speed!r}, expected a"
+                              " finite number >= 0 [rad/s]")
+        if not (isinstance(self.load_torque, (int, float)) and math.isfinite(self.load_torque)):
+            raise DesignError(f"operating point: load_torque={self.load_torque!r}, expected a"
+                              " finite number [N m]")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -106,6 +151,15 @@ class TransmissionHandles:
         A_l (3×3): Exudyn local axes of the body in global components [-].
     beta : float
         Stiffness-proportional damping factor β [s].
+    torque_loads : tuple
+        The engine and load ``LoadCoordinate`` of the operating torques.
+    model_torques : tuple of float
+        Their values on the engine and load coordinates [N m].
+    operating : OperatingPoint
+        Pinion speed and load torque.
+    body_coordinates : dict
+        ``"pinion"``/``"gear"`` -> :class:`~hypoid_exu.mesh.kernel.BodyCoordinates` of
+        the nodes (spin signs, maps to S_f).
     """
 
     ground: Any
@@ -129,28 +183,10 @@ class TransmissionHandles:
     pinion_rotation: np.ndarray
     gear_rotation: np.ndarray
     beta: float
-
-
-def mesh_force_law(design: GearSetDesign) -> LinearMeshForceLaw:
-    """The linear mesh law of a design: K_m and C_m = βK_m (stiffness-proportional only).
-
-    Parameters
-    ----------
-    design : GearSetDesign
-        The design; ``[damping] model = "modal"`` is refused (no element form).
-
-    Returns
-    -------
-    LinearMeshForceLaw
-        K_m [N/m], C_m [N s/m].
-    """
-    if design.damping.model != "stiffness_proportional":
-        raise DesignError(
-            f'[damping] model = "{design.damping.model}": the Exudyn model needs element'
-            ' damping; use model = "stiffness_proportional" with beta_s (modal damping is'
-            " linear-module only)")
-    return LinearMeshForceLaw(stiffness=design.mesh.stiffness,
-                              damping=design.damping.beta * design.mesh.stiffness)
+    torque_loads: tuple[Any, Any] = ()  # type: ignore[assignment]
+    model_torques: tuple[float, float] = (0.0, 0.0)
+    operating: OperatingPoint = field(default_factory=OperatingPoint)
+    body_coordinates: dict[str, Any] = field(default_factory=dict)
 
 
 def _cone(radius: float, length: float, color: list[float]) -> list:
@@ -188,9 +224,10 @@ class BodyHandles:
     gear_position: np.ndarray
 
 
-#: a custom mesh connector: ``builder(mbs, bodies, mesh_vectors, force_law, excitation)``
-#: adds the connector between the bodies and returns its handles
-MeshBuilder = Callable[[Any, BodyHandles, MeshVectors, LinearMeshForceLaw, TEExcitation],
+#: a custom mesh connector: ``builder(mbs, bodies, kernel, mesh_vectors, excitation)`` adds
+#: a connector for the fixed linear mesh ``kernel`` between the bodies and returns its
+#: handles (used by the benchmark's built-in reference)
+MeshBuilder = Callable[[Any, BodyHandles, FixedMeshKernel, MeshVectors, TEExcitation | None],
                        MeshConnectorHandles]
 
 
@@ -293,18 +330,69 @@ def _add_sensors(mbs: Any, bodies: BodyHandles, rot: dict[str, tuple[Any, Any, A
     )
 
 
+def _add_torques(mbs: Any, rot: dict[str, tuple[Any, Any, Any]],
+                 markers: dict[str, Any], torques: tuple[float, float]) -> tuple[Any, Any]:
+    """Constant torques on the engine and load coordinates (model-coordinate signs)."""
+    loads = []
+    for key, value in zip(("engine", "load"), torques, strict=True):
+        loads.append(mbs.AddLoad(LoadCoordinate(name=f"{key}Torque",
+                                                markerNumber=markers[f"{key}_coordinate"],
+                                                load=float(value))))
+    return loads[0], loads[1]
+
+
+def _mesh_kernel(mbs: Any, design: GearSetDesign, bodies: BodyHandles, mv: MeshVectors, *,
+                 kinematics: str, excitation: TEExcitation | None, mesh: DesignMesh | None,
+                 operating: OperatingPoint) -> tuple[MeshKernel, dict[str, Any]]:
+    """The kernel of the design's mesh on the two nodes just created, and the nodes'
+    coordinate maps."""
+    coords = {role: node_body_coordinates(mbs, node, body=role, offset=design.offset)
+              for role, node in (("pinion", bodies.pinion_node), ("gear", bodies.gear_node))}
+    if kinematics == "fixed":
+        law = fixed_law(design)
+        backlash = design.mesh.backlash if not law.two_sided else 0.0
+        return fixed_kernel(point=mv.mesh_point.position, normal=mv.mesh_point.normal,
+                            pinion=coords["pinion"], gear=coords["gear"], offset=design.offset,
+                            law=law, backlash=backlash, excitation=excitation), coords
+    dm = mesh if mesh is not None else design_mesh(design, load_torque=operating.load_torque)
+    return SpinningMeshKernel(dm.table, dm.law, pinion=coords["pinion"], gear=coords["gear"],
+                              backlash=dm.backlash, excitation=excitation), coords
+
+
+def _balancing_torques(kernel: MeshKernel, mv: MeshVectors, load_torque: float,
+                       bodies: dict[str, Any]) -> tuple[float, float]:
+    """(engine, load) loads on the model coordinates for a load torque T_L.
+
+    The load resists the motion (drive-sense torque −T_L); the engine carries T_L times
+    the ratio of the rigid mode (N₁/N₂ when spinning, λ₁/λ₂ of the mean point for the
+    fixed mesh), so the external loads do no work on the rigid mode.
+    """
+    if isinstance(kernel, SpinningMeshKernel):
+        ratio = kernel.ratio
+    else:
+        from ..mesh.table import lever_arms
+
+        lam1, lam2 = lever_arms(mv.mesh_point.position, mv.mesh_point.normal, mv.offset)
+        ratio = float(lam1 / lam2)
+    s1, s2 = bodies["pinion"].spin_sign, bodies["gear"].spin_sign
+    return s1 * load_torque * ratio, -s2 * load_torque
+
+
 def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
-                               excitation: TEExcitation,
+                               excitation: TEExcitation | None = None,
+                               kinematics: str = "fixed",
+                               operating: OperatingPoint | None = None,
                                connector: str = "auto",
                                mesh_point: MeshPoint | None = None,
+                               mesh: DesignMesh | None = None,
                                sensors: bool = True,
                                graphics: bool = False,
                                mesh_builder: MeshBuilder | None = None,
                                ) -> TransmissionHandles:
     """Add the hypoid transmission of ``design`` to ``mbs``; return all indices.
 
-    Steps: the two bodies, their bearings, the engine/load shafts, the mesh connector
-    and (optionally) the sensors.
+    Steps: the two bodies, their bearings, the engine/load shafts, the mesh connector,
+    the operating torques and (optionally) the sensors.
 
     Parameters
     ----------
@@ -312,27 +400,39 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         The system to add to.
     design : GearSetDesign
         The design (stiffness-proportional damping).
-    excitation : TEExcitation
-        The TE ε(t) [m].
+    excitation : TEExcitation, optional
+        A TE ε(t) [m] in time (the spinning mesh takes its TE from the mesh table).
+    kinematics : {"fixed", "spinning"}
+        The paper's time-invariant mesh at the mean point, or the mesh that follows the
+        teeth (:mod:`hypoid_exu.mesh.kernel`).
+    operating : OperatingPoint, optional
+        Pinion speed and load torque (default: standing, unloaded).
     connector : str
-        Mesh user-function form: "symbolic", "python" or "auto".
+        User-function form: "symbolic", "python" or "auto" (symbolic only for the fixed
+        linear mesh).
     mesh_point : MeshPoint, optional
         Mesh point [m] and normal in S_f; default from the design's ``[mesh] source``.
+    mesh : DesignMesh, optional
+        Mesh table and law of the spinning mesh; default
+        :func:`~hypoid_exu.mesh.design_mesh.design_mesh` at the operating load.
     sensors : bool
         Add the sensors that :func:`~hypoid_exu.mbs.simulate.simulate` reads.
     graphics : bool
-        Attach cone graphics to the bodies.
+        Attach cone graphics to the bodies and draw the contacts.
     mesh_builder : callable, optional
-        A custom mesh connector (:data:`MeshBuilder`) instead of
-        :func:`~hypoid_exu.mbs.connector.create_hypoid_gear_mesh`; ``connector`` is then
-        not used.
+        A custom connector for the fixed linear mesh (:data:`MeshBuilder`).
 
     Returns
     -------
     TransmissionHandles
     """
-    law = mesh_force_law(design)
-    beta = design.damping.beta
+    if kinematics not in ("fixed", "spinning"):
+        raise DesignError(f"kinematics={kinematics!r}: expected 'fixed' or 'spinning'")
+    operating = OperatingPoint() if operating is None else operating
+    if kinematics == "fixed" and operating.pinion_speed != 0.0:
+        raise DesignError("kinematics='fixed' is the paper's mesh about a standing driveline;"
+                          " a spinning driveline needs kinematics='spinning'")
+    beta = mesh_damping_factor(design)
     if mesh_point is None:
         mesh_point = resolve_mesh_point(design)
     mv = mesh_vectors(design, mesh_point)
@@ -341,13 +441,20 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
     markers: dict[str, Any] = {}
     bearings = _add_bearings(mbs, design, ground, bodies, beta, markers)
     rot = _add_shafts(mbs, design, bodies, beta, markers)
+    kernel, coords = _mesh_kernel(mbs, design, bodies, mv, kinematics=kinematics,
+                          excitation=excitation, mesh=mesh, operating=operating)
     if mesh_builder is not None:
-        mesh = mesh_builder(mbs, bodies, mv, law, excitation)
+        if not isinstance(kernel, FixedMeshKernel):
+            raise DesignError("mesh_builder: a custom connector replaces the fixed linear mesh"
+                              " only")
+        mesh_handles = mesh_builder(mbs, bodies, kernel, mv, excitation)
     else:
-        mesh = create_hypoid_gear_mesh(mbs, pinion_node=bodies.pinion_node,
-                                       gear_node=bodies.gear_node,
-                                       mesh_vector=mesh_vector_model(mv), force_law=law,
-                                       excitation=excitation, kind=connector)
+        mesh_handles = create_hypoid_gear_mesh(mbs, pinion_node=bodies.pinion_node,
+                                               gear_node=bodies.gear_node, kernel=kernel,
+                                               excitation=excitation, kind=connector,
+                                               drawing=graphics)
+    torques = _balancing_torques(kernel, mv, operating.load_torque, coords)
+    loads = _add_torques(mbs, rot, markers, torques)
     sensor_handles = _add_sensors(mbs, bodies, rot, bearings) if sensors else None
     return TransmissionHandles(
         ground=ground, pinion_body=bodies.pinion_body, pinion_node=bodies.pinion_node,
@@ -356,10 +463,11 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         load_node=rot["load"][0], load_mass=rot["load"][1],
         pinion_bearing=bearings["pinion"], gear_bearing=bearings["gear"],
         engine_shaft=rot["engine"][2], load_shaft=rot["load"][2], markers=markers,
-        mesh=mesh, sensors=sensor_handles, mesh_vectors=mv,
+        mesh=mesh_handles, sensors=sensor_handles, mesh_vectors=mv,
         paper_from_model=paper_from_model_matrix(mv),
         pinion_rotation=bodies.pinion_rotation, gear_rotation=bodies.gear_rotation,
-        beta=beta,
+        beta=beta, torque_loads=loads, model_torques=torques, operating=operating,
+        body_coordinates=coords,
     )
 
 
@@ -377,22 +485,38 @@ class ExudynModel:
         Every index of the transmission.
     design : GearSetDesign
         The design it was built from.
-    excitation : TEExcitation
-        The TE ε(t) [m].
+    excitation : TEExcitation or None
+        The TE ε(t) [m] in time.
     connector : str
         Mesh user-function form that was built.
     graphics : bool
         True when the bodies carry graphics.
+    initial_state : tuple of ndarray
+        (q₀, q̇₀) of the 14 model coordinates (order of
+        :data:`~hypoid_exu.mbs.frames.MODEL_COORDINATE_LABELS`): the quasi-static loaded
+        state with every body at its spin speed [m, rad], [m/s, rad/s].
     """
 
     system_container: Any
     mbs: Any
     handles: TransmissionHandles
     design: GearSetDesign
-    excitation: TEExcitation
+    excitation: TEExcitation | None
     connector: str
     graphics: bool = False
+    initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] = field(
+        default_factory=lambda: (np.zeros(14), np.zeros(14)))
     _cache: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def kernel(self) -> MeshKernel:
+        """The mesh physics of the connector."""
+        return self.handles.mesh.kernel
+
+    @property
+    def kinematics(self) -> str:
+        """"fixed" or "spinning"."""
+        return self.handles.mesh.kinematics
 
     def model_coordinate_indices(self) -> np.ndarray:
         """ODE2 indices of the 14 model coordinates (order of frames.MODEL_COORDINATE_LABELS)."""
@@ -407,11 +531,126 @@ class ExudynModel:
         return self._cache["idx"]
 
 
-def build_model(design: GearSetDesign, *, excitation: TEExcitation, connector: str = "auto",
-                mesh_point: MeshPoint | None = None, sensors: bool = True,
+#: model coordinates of the two nodes in the 14-vector (the mesh acts on these 12)
+_NODE_COORDINATES = np.r_[1:7, 8:14]
+_PINION_SPIN = 6  # model index of the pinion node's spin angle (fixed in the static solve)
+_STATIC_TOL = 1e-10  # residual / external force scale at convergence
+_STATIC_MAX_ITER = 60
+
+
+def _support_stiffness(mbs: Any, idx: NDArray[np.int_], kernel: MeshKernel) -> NDArray:
+    """K of bearings and shafts on the 14 model coordinates: Exudyn's linearization at
+    the reference state minus the mesh's own tangent there."""
+    _, k_all, _ = mbs.ComputeLinearizedSystem()
+    k = np.asarray(k_all)[np.ix_(idx, idx)]
+    k_mesh, _ = kernel.tangent([0.0] * 12, [0.0] * 12, 0.0)
+    k[np.ix_(_NODE_COORDINATES, _NODE_COORDINATES)] -= k_mesh
+    return k
+
+
+def quasi_static_state(model: ExudynModel, *, pinion_speed: float | None = None
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The loaded equilibrium at the mean position and the rigid spin at the pinion speed.
+
+    Solves K_s q − f_mesh(q) = f_ext on the 14 model coordinates by Newton's method with
+    the pinion spin held at the mean position (the rigid mode is free), starting from the
+    linear solution with K_m along the mean-point mesh vector; then sets every spin
+    coordinate to its rigid speed (N₁/N₂ for the gear side).
+
+    Parameters
+    ----------
+    model : ExudynModel
+        An assembled model; its operating torques are the external load.
+    pinion_speed : float, optional
+        Ω₁ [rad/s]; default the model's operating point.
+
+    Returns
+    -------
+    (q0, qd0) : tuple of ndarray, shape (14,)
+        Model coordinates [m, rad] and rates [m/s, rad/s].
+    """
+    h = model.handles
+    kernel = model.kernel
+    idx = model.model_coordinate_indices()
+    f_ext = np.zeros(14)
+    f_ext[0], f_ext[7] = h.model_torques
+    omega = h.operating.pinion_speed if pinion_speed is None else pinion_speed
+    q = np.zeros(14)
+    if np.any(f_ext != 0.0):
+        q = _static_solve(model, kernel, _support_stiffness(model.mbs, idx, kernel), f_ext)
+    qd = np.zeros(14)
+    if omega > 0.0:
+        s1, s2 = h.body_coordinates["pinion"].spin_sign, h.body_coordinates["gear"].spin_sign
+        ratio = kernel.ratio if isinstance(kernel, SpinningMeshKernel) else 0.0
+        qd[[0, _PINION_SPIN]] = s1 * omega
+        qd[[7, 13]] = s2 * omega * ratio
+    return q, qd
+
+
+def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
+                  f_ext: NDArray) -> NDArray[np.float64]:
+    free = np.array([i for i in range(14) if i != _PINION_SPIN])
+    zeros12 = [0.0] * 12
+    b = -np.asarray(fixed_kernel(point=model.handles.mesh_vectors.mesh_point.position,
+                                 normal=model.handles.mesh_vectors.mesh_point.normal,
+                                 pinion=model.handles.body_coordinates["pinion"],
+                                 gear=model.handles.body_coordinates["gear"],
+                                 offset=model.design.offset,
+                                 law=fixed_law_linear(model.design)).gradients[0])
+    b14 = np.zeros(14)
+    b14[_NODE_COORDINATES] = b
+    k_lin = k_support + model.design.mesh.stiffness * np.outer(b14, b14)
+    q = np.zeros(14)
+    q[free] = np.linalg.solve(k_lin[np.ix_(free, free)], f_ext[free])
+    scale = float(np.max(np.abs(f_ext)))
+
+    def residual(qq: NDArray) -> NDArray:
+        f = np.zeros(14)
+        f[_NODE_COORDINATES] = kernel.generalized_force(qq[_NODE_COORDINATES].tolist(),
+                                                        zeros12, 0.0)
+        return k_support @ qq - f - f_ext
+
+    r = residual(q)
+    for _ in range(_STATIC_MAX_ITER):
+        if np.max(np.abs(r[free])) <= _STATIC_TOL * scale:
+            return q
+        k_mesh, _ = kernel.tangent(q[_NODE_COORDINATES].tolist(), zeros12, 0.0)
+        jac = k_support.copy()
+        jac[np.ix_(_NODE_COORDINATES, _NODE_COORDINATES)] += k_mesh
+        try:
+            dq = np.linalg.solve(jac[np.ix_(free, free)], -r[free])
+        except np.linalg.LinAlgError:
+            break
+        step = 1.0
+        for _ in range(30):  # backtracking: contact-set changes make the residual kinked
+            trial = q.copy()
+            trial[free] += step * dq
+            r_trial = residual(trial)
+            if np.linalg.norm(r_trial[free]) < np.linalg.norm(r[free]):
+                break
+            step *= 0.5
+        q, r = trial, r_trial
+    raise ConvergenceError(
+        f"quasi-static loaded state: Newton did not converge (residual"
+        f" {np.max(np.abs(r[free])):.3g} N against loads of {scale:.3g} N m); the mesh may"
+        " not carry the load torque (no pair in contact at the mean position?)")
+
+
+def fixed_law_linear(design: GearSetDesign) -> Any:
+    """The two-sided K_m law used for the linear first guess of the static solve."""
+    from ..mesh.force_law import LinearMeshLaw
+
+    return LinearMeshLaw(stiffness=design.mesh.stiffness)
+
+
+def build_model(design: GearSetDesign, *, excitation: TEExcitation | None = None,
+                kinematics: str = "fixed", operating: OperatingPoint | None = None,
+                connector: str = "auto", mesh_point: MeshPoint | None = None,
+                mesh: DesignMesh | None = None, sensors: bool = True,
                 graphics: bool = False,
                 mesh_builder: MeshBuilder | None = None) -> ExudynModel:
-    """New SystemContainer + MainSystem with the transmission of ``design``, assembled.
+    """New SystemContainer + MainSystem with the transmission of ``design``, assembled,
+    with its initial state (:func:`quasi_static_state`) computed.
 
     Parameters are those of :func:`create_hypoid_transmission`.
 
@@ -422,9 +661,14 @@ def build_model(design: GearSetDesign, *, excitation: TEExcitation, connector: s
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     handles = create_hypoid_transmission(mbs, design, excitation=excitation,
+                                         kinematics=kinematics, operating=operating,
                                          connector=connector, mesh_point=mesh_point,
-                                         sensors=sensors, graphics=graphics,
+                                         mesh=mesh, sensors=sensors, graphics=graphics,
                                          mesh_builder=mesh_builder)
     mbs.Assemble()
+    model = ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
+                        excitation=excitation, connector=handles.mesh.kind, graphics=graphics)
+    state = quasi_static_state(model)
     return ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
-                       excitation=excitation, connector=handles.mesh.kind, graphics=graphics)
+                       excitation=excitation, connector=handles.mesh.kind, graphics=graphics,
+                       initial_state=state)

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
+from ..mesh.kernel import MeshRows
 from .frames import LOCAL_FROM_PAPER
 from .model import ExudynModel, SensorHandles
 
@@ -59,11 +60,13 @@ class TimeResponse:
     coordinates, velocities : numpy.ndarray
         q and q̇ (14, n) [m, rad] and [m/s, rad/s].
     te, te_rate : numpy.ndarray
-        ε [m] and ε̇ [m/s].
+        ε [m] and ε̇ [m/s] of the TE in time (zeros without one).
     mesh_force : numpy.ndarray
-        F_δ [N], from the mesh law at the recorded states.
+        Total normal tooth force Σ F over pairs and flanks [N], compression positive, from
+        the mesh kernel at the recorded states (the paper's F_δ is −mesh_force:
+        :attr:`dynamic_mesh_force`).
     dte : numpy.ndarray
-        δ_d = vᵀq [m].
+        δ_d = vᵀq [m] (the paper's mesh deflection at the mean point).
     pinion_bearing_force, gear_bearing_force : numpy.ndarray
         (3, n) support forces on the body in S_1, S_2 [N].
     pinion_displacement, gear_displacement : numpy.ndarray
@@ -80,6 +83,17 @@ class TimeResponse:
         Mesh user-function form.
     solver : str
         Time integrator.
+    mesh_rows : MeshRows
+        Approach, force and contact state of every pair and flank (rows × samples).
+    pinion_roll, gear_roll : numpy.ndarray
+        Drive-sense rolls φ₁′, φ₂′ from the mean position [rad] (unwrapped).
+    kinematics : str
+        "fixed" or "spinning".
+    model_coordinates : numpy.ndarray
+        The 14 model coordinates (14, n) as Exudyn integrates them [m, rad].
+    ratio : float
+        dφ₂′/dφ₁′ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean point for
+        the fixed mesh [-].
     """
 
     time: NDArray[np.float64]
@@ -99,6 +113,24 @@ class TimeResponse:
     wall_s: float
     connector: str
     solver: str
+    mesh_rows: MeshRows
+    pinion_roll: NDArray[np.float64]
+    gear_roll: NDArray[np.float64]
+    kinematics: str
+    model_coordinates: NDArray[np.float64]
+
+    @property
+    def dynamic_mesh_force(self) -> NDArray[np.float64]:
+        """F_δ of eq. 31 (tension positive, the linear module's sign) = −mesh_force [N]."""
+        return -self.mesh_force
+
+    ratio: float = 0.0
+
+    @property
+    def gear_lead(self) -> NDArray[np.float64]:
+        """d = φ₂′ − ratio·φ₁′ [rad]: the gear ahead of its kinematic position (negative
+        when it lags under a drive load); its variation is the loaded TE."""
+        return self.gear_roll - self.ratio * self.pinion_roll
 
     def to_columns(self) -> dict[str, NDArray[np.float64]]:
         """Named columns for CSV output (SI units in the names)."""
@@ -189,6 +221,12 @@ def solver_settings(*, step: float, start: float, end: float, write_period: floa
 
 
 def _describe(model: ExudynModel) -> str:
+    op = model.handles.operating
+    if model.kinematics == "spinning":
+        return (f"spinning run at {op.pinion_speed * 30.0 / math.pi:g} rpm,"
+                f" {op.load_torque:g} N m")
+    if model.excitation is None:
+        return "run without TE"
     freqs = model.excitation.frequencies_hz
     if not freqs:
         return f"{type(model.excitation).__name__} excitation"
@@ -219,9 +257,10 @@ def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,
              solver: str = "generalized_alpha", spectral_radius: float = 1.0,
              write_every: int = 1, verbose: bool = False) -> TimeResponse:
-    """Integrate ``model`` from rest over [0, end_time] with fixed ``step`` [s].
+    """Integrate ``model`` over [0, end_time] with fixed ``step`` [s].
 
-    Sensors are recorded every ``write_every`` steps on [record_from, end_time]
+    The run starts from the model's initial state (the quasi-static loaded state with every
+    body at its spin speed, :func:`~hypoid_exu.mbs.model.quasi_static_state`).  Sensors are recorded every ``write_every`` steps on [record_from, end_time]
     (record_from is rounded to a whole number of steps).  Exudyn's console output is off
     unless ``verbose``.
 
@@ -265,6 +304,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         raise SimulationError(f"simulate: recording window [{t_rec}, {end_time}] s holds < 2"
                               " steps")
     mbs = model.mbs
+    _set_initial_state(model)
     previous = exu.config.printToConsole
     exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (docs/exudyn.md)
     wall = 0.0
@@ -301,6 +341,18 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
                     write_period=write_every * step)
 
 
+def _set_initial_state(model: ExudynModel) -> None:
+    sd = model.mbs.systemData
+    ini = exu.ConfigurationType.Initial
+    q0, v0 = model.initial_state
+    idx = model.model_coordinate_indices()
+    q = np.asarray(sd.GetODE2Coordinates(configuration=ini), float).copy()
+    v = np.asarray(sd.GetODE2Coordinates_t(configuration=ini), float).copy()
+    q[idx], v[idx] = q0, v0
+    sd.SetODE2Coordinates(q, configuration=ini)
+    sd.SetODE2Coordinates_t(v, configuration=ini)
+
+
 def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
              record_from: float, wall: float, solver: str,
              write_period: float) -> TimeResponse:
@@ -326,15 +378,28 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
     q_model = stack(sh.engine, sh.pinion_coordinates, sh.load, sh.gear_coordinates)
     v_model = stack(sh.engine_velocity, sh.pinion_velocities, sh.load_velocity,
                     sh.gear_velocities)
+    if not (np.all(np.isfinite(q_model)) and np.all(np.isfinite(v_model))):
+        bad = int(np.argmax(~np.all(np.isfinite(q_model) & np.isfinite(v_model), axis=0)))
+        raise SimulationError(f"{_describe(model)}: the time integration diverged at"
+                              f" t = {t[bad]:.6g} s (non-finite coordinates)")
     tm = h.paper_from_model
     q, qd = tm @ q_model, tm @ v_model
     mv = h.mesh_vectors
-    law = h.mesh.force_law
     exc = h.mesh.excitation
-    te = np.asarray(exc.value(t, np), float) * np.ones_like(t)
-    te_rate = np.asarray(exc.rate(t, np), float) * np.ones_like(t)
+    if exc is None:
+        te = te_rate = np.zeros_like(t)
+    else:
+        te = np.asarray(exc.value(t, np), float) * np.ones_like(t)
+        te_rate = np.asarray(exc.rate(t, np), float) * np.ones_like(t)
     dte = mv.v @ q
-    force = law.force(dte, mv.v @ qd, te, te_rate)
+    kernel = model.kernel
+    nodes = np.r_[1:7, 8:14]
+    rows = kernel.states(q_model[nodes], v_model[nodes], t)
+    force = rows.total_force()
+    bc = h.body_coordinates
+    phi1 = bc["pinion"].spin_sign * (q_model[6] + bc["pinion"].spin_mixing @ q_model[4:6])
+    phi2 = bc["gear"].spin_sign * (q_model[13] + bc["gear"].spin_mixing @ q_model[11:13])
+    ratio = kernel.ratio if model.kinematics == "spinning" else mv.lever_arm1 / mv.lever_arm2
 
     def bearing(sensor, frame):
         # ForceLocal of the RBSD (joint axes x', y', z' = Z_l, X_l, Y_l) is the force the
@@ -359,5 +424,7 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         pinion_displacement=disp(sh.pinion_displacement, mv.pinion_frame),
         gear_displacement=disp(sh.gear_displacement, mv.gear_frame),
         step=step, steps=steps, record_from=record_from, wall_s=wall,
-        connector=model.connector, solver=solver,
+        connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
+        gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
+        ratio=float(ratio),
     )

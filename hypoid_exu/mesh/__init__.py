@@ -1,6 +1,8 @@
 """Stage 3: mesh coupling — mesh vectors h (eqs 12-14), the effective mesh point, the
-mesh force law and the transmission-error excitation."""
+tooth-pair path tables, the mesh force laws, the mesh kernel (approach of every pair and
+the forces on the bodies) and the transmission-error excitation."""
 
+from .design_mesh import DesignMesh, design_mesh
 from .excitation import (
     HarmonicTE,
     SampledTE,
@@ -10,8 +12,11 @@ from .excitation import (
     multisine_te,
     sampled_on_grid,
 )
-from .force_law import LinearMeshForceLaw
+from .force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
+from .kernel import BodyCoordinates, FixedMeshKernel, MeshRows, SpinningMeshKernel
+from .loaded import LoadedMeshCycle, calibrate_pair_stiffness, loaded_mesh_cycle
 from .resolve import resolve_mesh_point
+from .table import FlankTable, MeshTable, flank_table_from_tca, mean_point_table
 from .vectors import (
     GEAR_FRAMES,
     MeshPoint,
@@ -25,7 +30,22 @@ from .vectors import (
 __all__ = [
     "GEAR_FRAMES",
     "HarmonicTE",
-    "LinearMeshForceLaw",
+    "BodyCoordinates",
+    "ContactLaw",
+    "DesignMesh",
+    "FixedMeshKernel",
+    "FlankTable",
+    "LinearMeshLaw",
+    "LoadedMeshCycle",
+    "MeshForceLaw",
+    "MeshRows",
+    "MeshTable",
+    "SpinningMeshKernel",
+    "calibrate_pair_stiffness",
+    "design_mesh",
+    "flank_table_from_tca",
+    "loaded_mesh_cycle",
+    "mean_point_table",
     "SampledTE",
     "TEExcitation",
     "UserTE",

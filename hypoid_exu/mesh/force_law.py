@@ -1,95 +1,178 @@
-"""The mesh force law, pure numpy.
+"""Mesh force laws: the normal force of one tooth pair from its approach.
 
-The law is written once and evaluated three ways: with numpy arrays (post-processing,
-tests), inside a Python user function of the Exudyn connector, and recorded as a symbolic
-expression that Exudyn evaluates in C++ (``xp = exudyn.symbolic``), so it uses only
-arithmetic — no Python ``if`` on values (it would be frozen when a symbolic function is
-recorded).  The excitation ε(t) lives in :mod:`hypoid_exu.mesh.excitation`.
+The approach c of a pair is its compression along the normal [m], positive when the
+teeth press into each other; ċ is its rate [m/s].  A law turns (c, ċ) into the normal
+force F ≥ 0 of that pair (compression positive) and gives the tangent (∂F/∂c, ∂F/∂ċ)
+that the implicit solver's Jacobian uses.  The connector sums the forces of all pairs and
+both flanks and applies each at its contact point (docs/nonlinear.md).
 
-Convention (docs/conventions.md, as :mod:`hypoid_exu.linear.frf`): the mesh stores the
-energy ½K_m(δ + ε)² with δ = vᵀq, so
-
-    F_δ = K_m (δ + ε) + C_m (δ̇ + ε̇)                      [N]
-
-and the generalised mesh force on the coordinates is −F_δ v.  A connector splits the law
-into its tangent part (constant matrices K_m v vᵀ, C_m v vᵀ, which the solver's Jacobian
-and Exudyn's linearization see) and the remainder :meth:`LinearMeshForceLaw.residual_force`
-(here K_m ε + C_m ε̇) that its user function applies.  A nonlinear law (backlash,
-time-varying stiffness) keeps this interface: tangent matrices at the operating point
-and a residual that depends on δ, δ̇, ε, ε̇ and t.
+Laws are called with plain floats, once per pair and flank, inside the time integration:
+keep them to arithmetic.  Any object with the methods of :class:`MeshForceLaw` is a law
+(structural typing); :class:`LinearMeshLaw` and :class:`ContactLaw` are the two shipped.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
-
-import numpy as np
+from typing import Protocol, runtime_checkable
 
 from ..errors import DesignError
-from .excitation import TEExcitation
 
-__all__ = ["LinearMeshForceLaw"]
+__all__ = ["DEFAULT_SMOOTHING", "ContactLaw", "LinearMeshLaw", "MeshForceLaw"]
+
+
+@runtime_checkable
+class MeshForceLaw(Protocol):
+    """What the mesh connector needs from a force law.
+
+    ``two_sided`` True means the law also pulls (negative F): it then acts on one
+    effective pair only and never separates, as the paper's mesh spring.
+    """
+
+    two_sided: bool
+
+    def force(self, approach: float, approach_rate: float, time: float,
+              pinion_roll: float) -> float:
+        """Normal force F [N] of one pair from its approach c [m] and rate ċ [m/s].
+
+        ``time`` [s] and ``pinion_roll`` φ₁ [rad] allow laws that vary in time or with
+        the mesh position.
+        """
+        ...
+
+    def tangent(self, approach: float, approach_rate: float, time: float,
+                pinion_roll: float) -> tuple[float, float]:
+        """(∂F/∂c [N/m], ∂F/∂ċ [N s/m]) at the same arguments."""
+        ...
+
+
+def _check_positive(where: str, name: str, value: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and value > 0.0):
+        raise DesignError(f"{where}: {name}={value!r}, expected a finite number > 0")
+    return float(value)
+
+
+def _check_nonnegative(where: str, name: str, value: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and value >= 0.0):
+        raise DesignError(f"{where}: {name}={value!r}, expected a finite number >= 0")
+    return float(value)
 
 
 @dataclass(frozen=True, kw_only=True)
-class LinearMeshForceLaw:
-    """F_δ = K_m(δ + ε) + C_m(δ̇ + ε̇): the linear, time-invariant mesh spring of eq. 30.
+class LinearMeshLaw:
+    """F = K_m·c + C_m·ċ: the paper's two-sided mesh spring (eq. 30), never separating.
 
     Parameters
     ----------
     stiffness : float
-        Mesh stiffness K_m [N/m], > 0.
+        Mesh stiffness K_m [N/m].
     damping : float
-        Mesh damping C_m [N s/m], >= 0.
+        Mesh damping C_m [N s/m].
     """
 
     stiffness: float
     damping: float = 0.0
+    two_sided: bool = True
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.stiffness) and self.stiffness > 0.0):
-            raise DesignError(f"mesh force law: stiffness={self.stiffness!r}, expected > 0 [N/m]")
-        if not (math.isfinite(self.damping) and self.damping >= 0.0):
-            raise DesignError(f"mesh force law: damping={self.damping!r}, expected >= 0 [N s/m]")
+        _check_positive("linear mesh law", "stiffness", self.stiffness)
+        _check_nonnegative("linear mesh law", "damping", self.damping)
 
-    @property
-    def tangent_stiffness(self) -> float:
-        """∂F/∂δ [N/m] (constant for this law)."""
-        return self.stiffness
+    def force(self, approach: float, approach_rate: float, time: float,
+              pinion_roll: float) -> float:
+        return self.stiffness * approach + self.damping * approach_rate
 
-    @property
-    def tangent_damping(self) -> float:
-        """∂F/∂δ̇ [N s/m]."""
-        return self.damping
+    def tangent(self, approach: float, approach_rate: float, time: float,
+                pinion_roll: float) -> tuple[float, float]:
+        return self.stiffness, self.damping
 
-    def force(self, delta: Any, delta_rate: Any, te: Any, te_rate: Any) -> Any:
-        """Mesh force F_δ [N] along n.
 
-        Parameters
-        ----------
-        delta, delta_rate : float, array or symbol
-            Dynamic transmission error δ [m] and its rate δ̇ [m/s].
-        te, te_rate : float, array or symbol
-            Transmission error ε [m] and its rate ε̇ [m/s].
+def _smooth_max0(x: float, width: float) -> tuple[float, float]:
+    """(max(0, x) smoothed over ``width``, its derivative): ½(x + √(x² + w²))."""
+    if width == 0.0:
+        return (x, 1.0) if x > 0.0 else (0.0, 0.0)
+    root = math.sqrt(x * x + width * width)
+    return 0.5 * (x + root), 0.5 * (1.0 + x / root)
 
-        Returns
-        -------
-        F_δ [N], of the inputs' kind.
-        """
-        return self.stiffness * (delta + te) + self.damping * (delta_rate + te_rate)
 
-    def residual_force(self, delta: Any, delta_rate: Any, te: Any, te_rate: Any) -> Any:
-        """F_δ − K_t δ − C_t δ̇ [N]: the part a connector with tangent matrices must add."""
-        return self.stiffness * te + self.damping * te_rate
+#: default smoothing width of the contact law's kinks [m]: 0.01 µm, a thousandth of a
+#: typical tooth approach, enough for Newton not to cycle between contact states
+DEFAULT_SMOOTHING = 1e-8
 
-    def excitation_residual(self, excitation: TEExcitation, t: Any, xp: Any = np, *,
-                            scale: float = 1.0) -> Any:
-        """scale·residual_force at ε(t), ε̇(t), for a law whose residual is linear in ε.
 
-        Evaluated through :meth:`TEExcitation.linear_combination`, i.e. one sine per
-        harmonic (the form the connector's user functions use) [N].
-        """
-        return excitation.linear_combination(t, xp, scale * self.stiffness,
-                                             scale * self.damping)
+@dataclass(frozen=True, kw_only=True)
+class ContactLaw:
+    """One-sided pair contact: F = max(0, k_p·c^e + c_p·ċ) while c > 0, else 0.
+
+    Rigid teeth joined by a pair spring: load sharing between pairs and the variation of
+    the mesh stiffness over the cycle follow from the gaps between pairs, not from inputs.
+    The damping acts only in contact and the force never pulls.
+
+    The two kinks (touching at c = 0, the force reaching zero while the teeth separate
+    fast) are rounded over ``smoothing`` s: with c⁺ = ½(c + √(c² + s²)), H = dc⁺/dc and
+    f = k_p (c⁺)^e + c_p ċ, the force is F = H·½(f + √(f² + (k_p s)²)).  Away from the
+    kinks the law is exact to (s/c)² (a separated pair at 1 µm carries ~1e-4·k_p·s);
+    an implicit integrator's Newton iteration then converges instead of cycling between
+    "in contact" and "separated" near a kink.  s = 0 gives the sharp law.
+
+    Parameters
+    ----------
+    pair_stiffness : float
+        k_p [N/m^e] (for e = 1: [N/m]).
+    pair_damping : float
+        c_p [N s/m] (the paper's convention: c_p = β·k_p).
+    exponent : float
+        e ≥ 1: 1 a linear spring, 1.5 Hertzian point contact.
+    smoothing : float
+        s [m] >= 0, default :data:`DEFAULT_SMOOTHING`.
+    """
+
+    pair_stiffness: float
+    pair_damping: float = 0.0
+    exponent: float = 1.0
+    smoothing: float = DEFAULT_SMOOTHING
+    two_sided: bool = False
+
+    def __post_init__(self) -> None:
+        _check_positive("contact law", "pair_stiffness", self.pair_stiffness)
+        _check_nonnegative("contact law", "pair_damping", self.pair_damping)
+        _check_nonnegative("contact law", "smoothing", self.smoothing)
+        e = _check_positive("contact law", "exponent", self.exponent)
+        if e < 1.0 or e > 3.0:
+            raise DesignError(f"contact law: exponent={self.exponent!r}, expected a number in"
+                              " [1, 3] (1 linear, 1.5 Hertz)")
+
+    def _parts(self, c: float, cd: float) -> tuple[float, float, float]:
+        """(F, dF/dc, dF/dċ) with the smoothing of the class docstring."""
+        s = self.smoothing
+        k, e = self.pair_stiffness, self.exponent
+        if s == 0.0:
+            if c <= 0.0:
+                return 0.0, 0.0, 0.0
+            spring = k * c if e == 1.0 else k * c ** e
+            dspring = k if e == 1.0 else e * k * c ** (e - 1.0)
+            f = spring + self.pair_damping * cd
+            return (f, dspring, self.pair_damping) if f > 0.0 else (0.0, 0.0, 0.0)
+        root = math.sqrt(c * c + s * s)
+        c_plus, h = 0.5 * (c + root), 0.5 * (1.0 + c / root)
+        dh = 0.5 * s * s / root ** 3
+        if e == 1.0:
+            spring, dspring = k * c_plus, k * h
+        else:
+            spring = k * c_plus ** e
+            dspring = e * k * c_plus ** (e - 1.0) * h
+        f = spring + self.pair_damping * cd
+        f_plus, g = _smooth_max0(f, k * s)
+        return h * f_plus, dh * f_plus + h * g * dspring, h * g * self.pair_damping
+
+    def force(self, approach: float, approach_rate: float, time: float,
+              pinion_roll: float) -> float:
+        return self._parts(approach, approach_rate)[0]
+
+    def tangent(self, approach: float, approach_rate: float, time: float,
+                pinion_roll: float) -> tuple[float, float]:
+        _, k, d = self._parts(approach, approach_rate)
+        return k, d

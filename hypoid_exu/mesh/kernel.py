@@ -37,13 +37,21 @@ from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
 from ..errors import DesignError
-from .laws import MeshForceLaw
+from .force_law import MeshForceLaw
 from .table import FlankTable, MeshTable
 
 __all__ = ["BodyCoordinates", "FixedMeshKernel", "MeshKernel", "MeshRows",
-           "SpinningMeshKernel"]
+           "SpinningMeshKernel", "fixed_mesh_vector"]
 
 _N_COORD = 12  # pinion node (6) + gear node (6)
+#: past the end of a pair's roll range (the blank edge under the "strict" rule, the end of
+#: the table under "extend") the flank recedes like a steep tip relief: r = κ·u², u the
+#: roll past the edge; 100 µm at 0.5° of roll, so a loaded pair unloads within a fraction
+#: of a degree and the force stays a smooth gradient (edge contact is not modelled)
+_RELIEF_RATE = 100e-6 / math.radians(0.5) ** 2  # κ [m/rad^2]
+_RELIEF_MAX = 1e-3  # [m] relief beyond which a pair is not evaluated
+#: a one-sided pair further than this many smoothing widths from contact is skipped
+_SKIP_FACTOR = 50.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -97,13 +105,19 @@ class MeshRows:
     approach: NDArray[np.float64]  # c [m], compression positive
     approach_rate: NDArray[np.float64]  # ċ [m/s]
     force: NDArray[np.float64]  # F [N], compression positive
-    in_range: NDArray[np.bool_]  # the pair can carry load (blank rule)
+    in_range: NDArray[np.bool_]  # the contact lies on the tooth (blank rule)
     lever_arm2: NDArray[np.float64]  # λ₂ [m] (signed: negative on the coast flank)
+    edge: NDArray[np.bool_]  # the pair is past its edge, in the relief zone
 
     @property
     def in_contact(self) -> NDArray[np.bool_]:
-        """Rows that carry load (F > 0, or any F for a two-sided law)."""
-        return self.in_range & (self.force != 0.0)
+        """Rows whose teeth touch on the tooth: in range and approach c > 0."""
+        return self.in_range & (self.approach > 0.0)
+
+    @property
+    def edge_loaded(self) -> NDArray[np.bool_]:
+        """Rows compressed past their edge (edge-contact risk, not modelled)."""
+        return self.edge & (self.approach > 0.0)
 
     def total_force(self) -> NDArray[np.float64]:
         """Σ F over rows (n_samples,) [N]."""
@@ -252,10 +266,7 @@ class SpinningMeshKernel(MeshKernel):
         s1, s2, rho, pitch = self._s1, self._s2, self.ratio, self.pitch
         w1, w2 = self._w1, self._w2
         phi1, phi2 = self.rolls(q)
-        om1 = s1 * (qd[5] + w1[0] * qd[3] + w1[1] * qd[4])
-        om2 = s2 * (qd[11] + w2[0] * qd[9] + w2[1] * qd[10])
         d = phi2 - rho * phi1
-        dd = om2 - rho * om1
         eps, eps_rate = _te_value(self.excitation, t)
         lam_ref = self.reference_lever_arm2
         te_angle, te_angle_rate = -eps / lam_ref, -eps_rate / lam_ref
@@ -263,6 +274,8 @@ class SpinningMeshKernel(MeshKernel):
         xw = phi1 - k * pitch
         u0, u1, u2 = q[0], q[1], q[2]
         law = self.law
+        one_sided = not law.two_sided
+        skip_below = -_SKIP_FACTOR * float(getattr(law, "smoothing", 0.0))
         f = [0.0] * _N_COORD if mode == 0 else None
         kmat = dmat = None
         if mode == 1:
@@ -271,8 +284,17 @@ class SpinningMeshKernel(MeshKernel):
         for fc in self._flanks:
             for j in fc.pairs:
                 x = xw - j * pitch
-                inside = fc.lo <= x <= fc.hi
-                if not inside and mode != 2:
+                if x < fc.lo:
+                    u = fc.lo - x
+                    zone, relief, drelief = 2.0, _RELIEF_RATE * u * u, -2.0 * _RELIEF_RATE * u
+                elif x > fc.hi:
+                    u = x - fc.hi
+                    zone, relief, drelief = 2.0, _RELIEF_RATE * u * u, 2.0 * _RELIEF_RATE * u
+                else:
+                    zone, relief, drelief = 1.0, 0.0, 0.0
+                if relief > _RELIEF_MAX:
+                    if mode == 2:
+                        rows.append((x, -relief, 0.0, 0.0, 0.0, 0.0))
                     continue
                 i = int((x - fc.x0) * fc.inv_step)
                 i = 0 if i < 0 else (fc.last if i > fc.last else i)
@@ -283,12 +305,14 @@ class SpinningMeshKernel(MeshKernel):
                 small = (v[0] * u0 + v[1] * u1 + v[2] * u2 + v[3] * q[3] + v[4] * q[4]
                          - v[5] * q[6] - v[6] * q[7] - v[7] * q[8] - v[8] * q[9]
                          - v[9] * q[10])
-                c_app = lam2 * (te + te_angle - d) + small - fc.offset
+                c_app = lam2 * (te + te_angle - d) + small - fc.offset - relief
+                if one_sided and c_app < skip_below and mode != 2:
+                    continue  # far from contact: the law's force is zero to round-off
                 dv = [(3.0 * a * h + 2.0 * b) * h + c for a, b, c, _ in cell]
                 dsmall = (dv[0] * u0 + dv[1] * u1 + dv[2] * u2 + dv[3] * q[3] + dv[4] * q[4]
                           - dv[5] * q[6] - dv[6] * q[7] - dv[7] * q[8] - dv[8] * q[9]
                           - dv[9] * q[10])
-                p1 = dv[10] * (te + te_angle - d) + lam2 * (dv[11] + rho) + dsmall
+                p1 = dv[10] * (te + te_angle - d) + lam2 * (dv[11] + rho) + dsmall - drelief
                 p2 = -lam2
                 g = [v[0], v[1], v[2], v[3], v[4], s1 * p1,
                      -v[5], -v[6], -v[7], -v[8], -v[9], s2 * p2]
@@ -298,9 +322,9 @@ class SpinningMeshKernel(MeshKernel):
                     g[9] += s2 * p2 * w2[0]
                     g[10] += s2 * p2 * w2[1]
                 c_rate = sum(gi * vi for gi, vi in zip(g, qd, strict=True)) + lam2 * te_angle_rate
-                force = law.force(c_app, c_rate, t, phi1) if inside else 0.0
+                force = law.force(c_app, c_rate, t, phi1)
                 if mode == 2:
-                    rows.append((x, c_app, c_rate, force, inside, lam2))
+                    rows.append((x, c_app, c_rate, force, zone, lam2))
                 elif mode == 0:
                     if force != 0.0:
                         for m in range(_N_COORD):
@@ -340,7 +364,7 @@ class SpinningMeshKernel(MeshKernel):
             out[:, :, s] = np.asarray(rows, float).T
         return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
                         roll=out[0], approach=out[1], approach_rate=out[2], force=out[3],
-                        in_range=out[4].astype(bool), lever_arm2=out[5])
+                        in_range=out[4] == 1.0, lever_arm2=out[5], edge=out[4] == 2.0)
 
     def contact_points(self, q: Sequence[float]) -> list[tuple[str, int, NDArray[np.float64],
                                                                 NDArray[np.float64]]]:
@@ -409,6 +433,11 @@ class FixedMeshKernel(MeshKernel):
                               for name, b, off, te in vectors)
         self.rows = tuple((name, 0) for name, _, _, _ in vectors)
 
+    @property
+    def gradients(self) -> tuple[NDArray[np.float64], ...]:
+        """∇c (12,) of each row: −b of its flank [-, m]."""
+        return tuple(np.array(g) for _, g, _, _ in self._vectors)
+
     def _loop(self, q: Sequence[float], qd: Sequence[float], t: float, mode: int) -> Any:
         eps, eps_rate = _te_value(self.excitation, t)
         f = [0.0] * _N_COORD
@@ -446,10 +475,60 @@ class FixedMeshKernel(MeshKernel):
         t = np.atleast_1d(np.asarray(t, float))
         if q.ndim == 1:
             q, qd = q[:, None], qd[:, None]
-        out = np.zeros((6, len(self.rows), t.size))
-        for s in range(t.size):
-            out[:, :, s] = np.asarray(self._loop(q[:, s].tolist(), qd[:, s].tolist(),
-                                                 float(t[s]), 2), float).T
+        if self.excitation is None:
+            eps = eps_rate = np.zeros(t.size)
+        else:
+            eps = np.asarray(self.excitation.value(t, np), float) * np.ones(t.size)
+            eps_rate = np.asarray(self.excitation.rate(t, np), float) * np.ones(t.size)
+        n_rows = len(self.rows)
+        c = np.zeros((n_rows, t.size))
+        cd = np.zeros((n_rows, t.size))
+        for i, (_, g, off, te) in enumerate(self._vectors):
+            ga = np.asarray(g)
+            c[i] = ga @ q - te * eps - off
+            cd[i] = ga @ qd - te * eps_rate
+        force = np.vectorize(lambda a, b, tt: self.law.force(a, b, tt, 0.0),
+                             otypes=[float])(c, cd, t[None, :]) if c.size else c
         return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
-                        roll=out[0], approach=out[1], approach_rate=out[2], force=out[3],
-                        in_range=out[4].astype(bool), lever_arm2=out[5])
+                        roll=np.zeros_like(c), approach=c, approach_rate=cd, force=force,
+                        in_range=np.ones_like(c, bool), lever_arm2=np.zeros_like(c),
+                        edge=np.zeros_like(c, bool))
+
+
+def fixed_mesh_vector(point: NDArray[np.float64], normal: NDArray[np.float64], *,
+                      pinion: BodyCoordinates, gear: BodyCoordinates,
+                      offset: float) -> NDArray[np.float64]:
+    """b (12,) with the paper's δ = b·q on the node coordinates (eq. 14), for any node frames.
+
+    The mesh deflection δ is the separation of the gear's flank point from the pinion's
+    along n (docs/conventions.md); each body's spin enters through its own lever arm
+    (λ₁ for the pinion, as the paper; not the tooth ratio).
+
+    Parameters
+    ----------
+    point, normal : ndarray, shape (3,)
+        Mesh point P [m] and normal n [-] in S_f.
+    pinion, gear : BodyCoordinates
+        Coordinate maps of the two nodes.
+    offset : float
+        Hypoid offset E [m].
+
+    Returns
+    -------
+    ndarray, shape (12,)
+        b [-] for displacements, [m] for angles.
+    """
+    from .table import lever_arms
+
+    p = np.asarray(point, float)
+    n = np.asarray(normal, float)
+    lam1, lam2 = (float(v) for v in lever_arms(p, n, offset))
+    a1 = np.cross(p - pinion.centroid, n)
+    a2 = np.cross(p - gear.centroid, n)
+    g = np.concatenate([n @ pinion.translation,
+                        a1 @ pinion.tilt + pinion.spin_sign * lam1 * pinion.spin_mixing,
+                        [pinion.spin_sign * lam1],
+                        -(n @ gear.translation),
+                        -(a2 @ gear.tilt) - gear.spin_sign * lam2 * gear.spin_mixing,
+                        [-gear.spin_sign * lam2]])
+    return -g

@@ -25,7 +25,7 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from ..errors import ConvergenceError, DesignError
-from .laws import ContactLaw
+from .force_law import ContactLaw
 from .table import FlankTable, MeshTable
 
 __all__ = ["LoadedMeshCycle", "calibrate_pair_stiffness", "loaded_mesh_cycle"]
@@ -101,7 +101,7 @@ def loaded_mesh_cycle(table: MeshTable, law: Any, load_torque: float, *,
     table : MeshTable
         Flank paths.
     law : MeshForceLaw
-        One-sided pair law (e.g. :class:`~hypoid_exu.mesh.laws.ContactLaw`); damping plays
+        One-sided pair law (e.g. :class:`~hypoid_exu.mesh.force_law.ContactLaw`); damping plays
         no part (static).
     load_torque : float
         Drive-sense torque the mesh transmits to the gear [N m]: > 0 loads the drive flank,
@@ -138,7 +138,7 @@ def loaded_mesh_cycle(table: MeshTable, law: Any, load_torque: float, *,
                               " the mesh cycle)")
         lam, te = fs.lam2(xs), fs.te(xs)
 
-        def torque(d: float, lam=lam, te=te, inside=inside) -> float:
+        def torque(d: float, lam=lam, te=te, inside=inside, phi=phi) -> float:
             c = lam * (te - d)
             f = np.array([law.force(float(ci), 0.0, 0.0, phi) if ok else 0.0
                           for ci, ok in zip(c, inside, strict=True)])

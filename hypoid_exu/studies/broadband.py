@@ -22,7 +22,8 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
-from ..mbs.model import build_model, mesh_force_law
+from ..mbs.connector import fixed_law
+from ..mbs.model import build_model
 from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
@@ -121,7 +122,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     """
     if not (math.isfinite(rms) and rms > 0):
         raise DesignError(f"TE RMS = {rms!r}: expected a finite number > 0 [m]")
-    mesh_force_law(design)
+    fixed_law(design)
     system = build_linear_system(design)
     modal = modal_analysis(system)
     plan = plan_broadband(modal, band_hz, resolution_hz=resolution_hz, periods=periods,
@@ -135,7 +136,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     resp = simulate(model, step=h, end_time=settle + periods * period, record_from=settle,
                     write_every=every, verbose=verbose)
     te = exc.value(resp.time)  # the exact multi-sine at the recorded times
-    est = estimate_frf(resp.time, te, resp.mesh_force, segment_s=period,
+    est = estimate_frf(resp.time, te, resp.dynamic_mesh_force, segment_s=period,
                        lines_hz=np.asarray(exc.frequencies_hz))
     ref = frequency_response(system, est.freq_hz, modal=modal).mesh_force_per_te
     peaks_hz = modal.frequencies_hz[np.array(CRITICAL_MODES) - 1]

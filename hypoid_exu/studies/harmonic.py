@@ -20,7 +20,8 @@ from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
-from ..mbs.model import build_model, mesh_force_law
+from ..mbs.connector import fixed_law
+from ..mbs.model import build_model
 from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
@@ -112,7 +113,8 @@ def _check_amplitude(amplitude: float) -> None:
 def _window_signals(resp: TimeResponse, n: int) -> tuple[slice, dict[str, NDArray]]:
     """The last ``n`` samples (the analysis window) of every compared output."""
     sl = slice(len(resp.time) - n, None)
-    signals = {"mesh_force": resp.mesh_force[sl], "dte": resp.dte[sl]}
+    # compared with the FRF of F_δ (eq. 31, tension positive): −(normal tooth force)
+    signals = {"mesh_force": resp.dynamic_mesh_force[sl], "dte": resp.dte[sl]}
     for i, c in enumerate("xyz"):
         signals[f"pinion_bearing_{c}"] = resp.pinion_bearing_force[i, sl]
     return sl, signals
@@ -193,7 +195,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     HarmonicRun
     """
     _check_amplitude(amplitude)
-    mesh_force_law(design)  # refuses modal damping with a clear message
+    fixed_law(design)  # refuses modal damping with a clear message
     if system is None:
         system = build_linear_system(design)
     modal = modal_analysis(system)
@@ -233,7 +235,7 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise DesignError(f"TE harmonic frequencies = {freqs_hz!r}: expected numbers > 0 [Hz]")
-    mesh_force_law(design)
+    fixed_law(design)
     system = build_linear_system(design)
     modal = modal_analysis(system)
     # every plan first: a bad step/duration/length is reported before any time is spent

@@ -9,6 +9,7 @@ from .analysis import (
     run_tca_surfaces,
 )
 from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
+from .coast import CoastPath, conjugate_coast_path
 from .conjugate import ConjugateCheck, conjugate_self_test
 from .solve import (
     FTOL,
@@ -27,6 +28,7 @@ __all__ = [
     "RESIDUAL_TOL",
     "STEPS_PER_PITCH",
     "XTOL",
+    "CoastPath",
     "ConjugateCheck",
     "ContactPoint",
     "ContactSolver",
@@ -38,6 +40,7 @@ __all__ = [
     "SolvedContact",
     "TCAMeshVectors",
     "TCAResult",
+    "conjugate_coast_path",
     "conjugate_self_test",
     "march_contact",
     "run_tca",

@@ -1,0 +1,217 @@
+"""The time-domain mesh of a design: its mesh table and force law from the design file.
+
+* ``[mesh] law = "linear"`` — the paper's model: one effective mesh at the mean point
+  (explicit, TCA or pitch cone), two-sided, stiffness K_m; the TE is the design's
+  mesh-order TE (``te_orders``) or, for ``source = "tca"``, the TCA's unloaded TE.
+* ``[mesh] law = "contact"`` — one-sided contact per tooth pair and flank.  With
+  ``source = "tca"`` the tooth pairs follow the TCA path of the drive flank over its whole
+  on-tooth range; the coast flank is the TCA of ``[pinion_machine_coast]`` when given,
+  else the exact conjugate of the gear's concave flank.  Explicit and pitch-cone designs
+  get one pair at the mean point, the coast flank with the mirrored normal.  The pair
+  stiffness is ``pair_stiffness_N_per_m`` or calibrated so that the cycle-mean mesh
+  stiffness at ``[load] mean_torque_Nm`` equals K_m.
+
+See docs/nonlinear.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+from .force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
+from .loaded import calibrate_pair_stiffness
+from .resolve import resolve_mesh_point
+from .table import FlankTable, MeshTable, flank_table_from_tca, mean_point_table
+from .vectors import mirrored_coast_normal
+
+__all__ = ["DesignMesh", "design_mesh", "mesh_damping_factor", "tooth_numbers"]
+
+_TE_SAMPLES_PER_PITCH = 720  # the TCA's unloaded TE resampled for the one-row table
+
+
+@dataclass(frozen=True, kw_only=True)
+class DesignMesh:
+    """Mesh table and force law of a design, with what was assumed to get them.
+
+    Attributes
+    ----------
+    table : MeshTable
+        Flank paths.
+    law : MeshForceLaw
+        Force of one pair.
+    backlash : float
+        Normal backlash B_n [m].
+    pair_stiffness_calibrated : bool
+        The contact law's pair stiffness was calibrated to K_m (not given).
+    notes : tuple of str
+        Approximations, in words (reported with the results).
+    """
+
+    table: MeshTable
+    law: MeshForceLaw
+    backlash: float
+    pair_stiffness_calibrated: bool
+    notes: tuple[str, ...]
+
+    @property
+    def pair_stiffness(self) -> float | None:
+        """k_p of the contact law [N/m], None for the linear law."""
+        return self.law.pair_stiffness if isinstance(self.law, ContactLaw) else None
+
+
+def tooth_numbers(design: GearSetDesign, pinion_teeth: int | None = None,
+                  gear_teeth: int | None = None) -> tuple[int, int]:
+    """(N₁, N₂) from ``[gearset]`` or the arguments (dynamics-only designs).
+
+    Raises
+    ------
+    DesignError
+        Neither is available: a spinning model needs the tooth numbers for its kinematics.
+    """
+    if design.gearset is not None:
+        return design.gearset.pinion_teeth, design.gearset.gear_teeth
+    if pinion_teeth is None or gear_teeth is None:
+        raise DesignError("[gearset] pinion_teeth, gear_teeth: missing; a spinning model turns"
+                          " at the tooth ratio N2/N1 (give the tooth numbers)")
+    for name, v in (("pinion_teeth", pinion_teeth), ("gear_teeth", gear_teeth)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise DesignError(f"{name}={v!r}: expected a whole number >= 1")
+    return pinion_teeth, gear_teeth
+
+
+def mesh_damping_factor(design: GearSetDesign) -> float:
+    """β [s] of the design's stiffness-proportional damping (refuses modal damping)."""
+    if design.damping.model != "stiffness_proportional":
+        raise DesignError(
+            f'[damping] model = "{design.damping.model}": the time-domain model needs element'
+            ' damping; use model = "stiffness_proportional" with beta_s (modal damping is'
+            " linear-module only)")
+    return design.damping.beta
+
+
+def _tca_envelope_te(result, pitch: float) -> tuple[np.ndarray, np.ndarray]:
+    """The TCA's unloaded TE over one pitch around the mean position, uniform grid."""
+    x = np.linspace(-0.5 * pitch, 0.5 * pitch, _TE_SAMPLES_PER_PITCH + 1)
+    te = np.interp(x, result.te_roll, result.te)
+    te[-1] = te[0]
+    return x, te
+
+
+def _mean_point_table(design: GearSetDesign, n1: int, n2: int, *, with_coast: bool,
+                      te_from_tca: bool) -> tuple[MeshTable, list[str]]:
+    mp = resolve_mesh_point(design)
+    m = design.mesh
+    notes = []
+    coast = (mirrored_coast_normal(mp.position, mp.normal, design.offset)
+             if with_coast else None)
+    if coast is not None:
+        notes.append("coast flank: the drive normal mirrored about the pitch plane at the"
+                     " mean point (same pressure angle on both flanks)")
+    table = mean_point_table(point=mp.position, normal=mp.normal, coast_normal=coast,
+                             offset=design.offset, pinion_teeth=n1, gear_teeth=n2,
+                             te_orders=m.te_orders, te_amplitudes=m.te_amplitudes,
+                             te_phases=m.te_phases_or_zero,
+                             coast_model=notes[0] if notes else "")
+    if te_from_tca and not m.te_orders:
+        from ..tca import run_tca  # the TCA's unloaded TE as the kinematic excitation
+
+        x, te = _tca_envelope_te(run_tca(design), table.pitch)
+        d = table.drive
+        n = x.size
+        drive = FlankTable(flank="drive", roll=x, point=np.tile(d.point[0], (n, 1)),
+                           normal=np.tile(d.normal[0], (n, 1)), te=te,
+                           on_tooth=np.ones(n, bool), offset=design.offset, periodic=True)
+        table = MeshTable(pinion_teeth=n1, gear_teeth=n2, drive=drive, coast=None,
+                          blank_rule="extend", source="mean_point")
+        notes.append("TE: the TCA's unloaded transmission error of the flanks, at the mean"
+                     " point")
+    return table, notes
+
+
+def _tca_table(design: GearSetDesign, n1: int, n2: int) -> tuple[MeshTable, list[str]]:
+    from ..tca import conjugate_coast_path, run_tca
+
+    drive_result = run_tca(design)
+    drive = flank_table_from_tca(drive_result, offset=design.offset)
+    notes: list[str] = []
+    if design.pinion_machine_coast is not None:
+        coast_result = run_tca(design, side="coast",
+                               pinion_settings=design.pinion_machine_coast)
+        coast = flank_table_from_tca(coast_result, offset=design.offset)
+        coast_model = "coast flank: TCA of the [pinion_machine_coast] settings"
+    else:
+        path = conjugate_coast_path(design, drive_result)
+        coast = FlankTable(flank="coast", roll=path.roll, point=path.point,
+                           normal=path.normal, te=np.zeros(path.roll.size),
+                           on_tooth=path.on_tooth, offset=design.offset)
+        coast_model = ("coast flank: APPROXIMATION - the pinion convex flank is the exact"
+                       " conjugate of the gear concave flank (no coast machine settings);"
+                       " zero TE, contact at mid-face")
+    notes.append(coast_model)
+    table = MeshTable(pinion_teeth=n1, gear_teeth=n2, drive=drive, coast=coast,
+                      blank_rule=design.mesh.blank_rule, source="tca",
+                      coast_model=coast_model)
+    return table, notes
+
+
+def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
+                gear_teeth: int | None = None, load_torque: float | None = None
+                ) -> DesignMesh:
+    """The time-domain mesh of ``design`` (see the module docstring).
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (stiffness-proportional damping).
+    pinion_teeth, gear_teeth : int, optional
+        N₁, N₂ for designs without ``[gearset]``.
+    load_torque : float, optional
+        Torque at which a calibrated pair stiffness gives the mean stiffness K_m [N m];
+        default ``[load] mean_torque_Nm``.
+
+    Returns
+    -------
+    DesignMesh
+    """
+    beta = mesh_damping_factor(design)
+    n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
+    m = design.mesh
+    if m.side != "drive" and m.law == "contact":
+        raise DesignError('[mesh] side = "coast" with law = "contact": the contact law models'
+                          " both flanks; keep side = \"drive\" and reverse the load torque"
+                          " for coast operation")
+    if m.law == "linear":
+        table, notes = _mean_point_table(design, n1, n2, with_coast=False,
+                                         te_from_tca=m.source == "tca")
+        law: MeshForceLaw = LinearMeshLaw(stiffness=m.stiffness, damping=beta * m.stiffness)
+        return DesignMesh(table=table, law=law, backlash=0.0,
+                          pair_stiffness_calibrated=False, notes=tuple(notes))
+    if m.source == "tca":
+        if m.te_orders:
+            raise DesignError('[mesh] te_orders: the TE of a source = "tca" design comes from'
+                              " the tooth contact analysis; remove te_orders")
+        table, notes = _tca_table(design, n1, n2)
+    else:
+        table, notes = _mean_point_table(design, n1, n2, with_coast=True, te_from_tca=False)
+    torque = design.load.mean_torque if load_torque is None else load_torque
+    if not math.isfinite(torque):
+        raise DesignError(f"load torque = {torque!r}: expected a finite number [N m]")
+    calibrated = m.pair_stiffness is None
+    if calibrated:
+        law = calibrate_pair_stiffness(table, mesh_stiffness=m.stiffness,
+                                       load_torque=abs(torque),
+                                       exponent=m.contact_exponent, damping_factor=beta)
+        notes.append(f"pair stiffness {law.pair_stiffness:.4g} N/m: calibrated so that the"
+                     f" cycle-mean mesh stiffness at {abs(torque):g} N m equals K_m ="
+                     f" {m.stiffness:.4g} N/m")
+    else:
+        assert m.pair_stiffness is not None
+        law = ContactLaw(pair_stiffness=m.pair_stiffness, pair_damping=beta * m.pair_stiffness,
+                         exponent=m.contact_exponent)
+    return DesignMesh(table=table, law=law, backlash=m.backlash,
+                      pair_stiffness_calibrated=calibrated, notes=tuple(notes))
