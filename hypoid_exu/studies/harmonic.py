@@ -1,9 +1,16 @@
 """Harmonic TE runs in the time domain compared with the linear FRF (one run per line).
 
-Each frequency is its own run from rest: the step, settling time and coherent window
+Each frequency is its own run from the static (preloaded) state: the step, settling
+time and coherent window
 come from :func:`hypoid_exu.post.planning.plan_harmonic` (modal damping based), the
 steady state is analysed by :func:`hypoid_exu.post.compare.compare_harmonic`.  Imports
 exudyn (through :mod:`hypoid_exu.mbs`).
+
+A load torque preloads the mesh (the engine carries the balancing torque, so the rigid
+mode is unloaded) and the run starts from the static solution.  With ``[mesh] law =
+"contact"`` the teeth may separate: each result then also gives the mean and AC RMS of
+the normal tooth force, the fraction of the window without contact and the amplitudes of
+its first three harmonics of the excitation frequency.
 """
 
 from __future__ import annotations
@@ -21,10 +28,11 @@ from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..mbs.connector import fixed_law
-from ..mbs.model import build_model
+from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
+from ..post.spectrum import harmonic_phasor
 from ..post.planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_STEP_TOL,
@@ -33,8 +41,8 @@ from ..post.planning import (
     plan_harmonic,
 )
 
-__all__ = ["HarmonicRun", "HarmonicStudy", "run_harmonic", "run_harmonic_study",
-           "STEADY_TOL"]
+__all__ = ["ContactSummary", "HarmonicRun", "HarmonicStudy", "contact_summary",
+           "run_harmonic", "run_harmonic_study", "STEADY_TOL"]
 
 STEADY_TOL = 0.01  # RMS residual of F_δ beyond its line / amplitude: above = not steady
 
@@ -56,12 +64,72 @@ class HarmonicRun:
     plan: HarmonicPlan
     comparison: HarmonicComparison
     response: TimeResponse
+    contact: ContactSummary | None = None
+    load_torque: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """The ``results[]`` entry of ``simulate --json`` (SI values, units in the keys)."""
-        return {**self.comparison.to_dict(), "steps": self.response.steps,
-                "step_s": self.response.step, "wall_s": self.response.wall_s,
-                "settle_s": self.plan.settle_s, "notes": list(self.plan.notes)}
+        out = {**self.comparison.to_dict(), "steps": self.response.steps,
+               "step_s": self.response.step, "wall_s": self.response.wall_s,
+               "settle_s": self.plan.settle_s, "notes": list(self.plan.notes),
+               "load_torque_Nm": self.load_torque}
+        if self.contact is not None:
+            out.update(self.contact.to_dict())
+        return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContactSummary:
+    """Normal tooth force of a contact-law run over the analysis window.
+
+    Parameters
+    ----------
+    mean, rms_ac : float
+        Mean and AC RMS of the total normal force [N].
+    harmonics : tuple of float
+        Amplitudes at 1, 2, 3 times the excitation frequency [N].
+    contact_loss_fraction, coast_contact_fraction : float
+        Fractions of the window with no flank / a coast flank in contact [-].
+    """
+
+    mean: float
+    rms_ac: float
+    harmonics: tuple[float, float, float]
+    contact_loss_fraction: float
+    coast_contact_fraction: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"mesh_force_mean_N": self.mean, "mesh_force_rms_ac_N": self.rms_ac,
+                "contact_loss_fraction": self.contact_loss_fraction,
+                "coast_contact_fraction": self.coast_contact_fraction,
+                "harmonics_N": list(self.harmonics)}
+
+
+def contact_summary(resp: TimeResponse, sl: slice, freq_hz: float) -> ContactSummary:
+    """:class:`ContactSummary` of the window ``sl`` of a run at ``freq_hz``.
+
+    Parameters
+    ----------
+    resp : TimeResponse
+        The run.
+    sl : slice
+        The analysis window: a whole number of periods.
+    freq_hz : float
+        Excitation frequency [Hz].
+
+    Returns
+    -------
+    ContactSummary
+    """
+    t, force = resp.time[sl], resp.mesh_force[sl]
+    rows = resp.mesh_rows
+    on = rows.in_contact[:, sl]
+    coast = np.array([f == "coast" for f in rows.flank])[:, None]
+    harm = tuple(float(abs(harmonic_phasor(t, force, k * freq_hz))) for k in (1, 2, 3))
+    return ContactSummary(mean=float(force.mean()), rms_ac=float(force.std()),
+                          harmonics=(harm[0], harm[1], harm[2]),
+                          contact_loss_fraction=float(np.mean(~on.any(axis=0))),
+                          coast_contact_fraction=float(np.mean((on & coast).any(axis=0))))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -84,6 +152,8 @@ class HarmonicStudy:
     amplitude_m: float
     connector: str
     runs: tuple[HarmonicRun, ...]
+    load_torque: float = 0.0
+    law: str = "linear"
 
     def max_errors(self, name: str = "mesh_force") -> tuple[float, float]:
         """(max |relative error| [-], max |phase error| [deg]) of one output over the runs."""
@@ -97,11 +167,22 @@ class HarmonicStudy:
             "design": self.design_name,
             "te_amplitude_um": self.amplitude_m * 1e6,
             "connector": self.connector,
+            "mode": "harmonic",
+            "law": self.law,
+            "load_torque_Nm": self.load_torque,
+            "formulation": ("fixed mesh: the paper's mesh vector v at the mean point,"
+                            " c = -(v.q + eps)"),
             "solver": "generalized_alpha (rho_inf = 1)",
             "results": [r.to_dict() for r in self.runs],
             "steps": int(sum(r.response.steps for r in self.runs)),
             "wall_s": float(sum(r.response.wall_s for r in self.runs)),
         }
+
+
+def _check_torque(load_torque: float) -> None:
+    if isinstance(load_torque, bool) or not isinstance(load_torque, (int, float)) or not (
+            math.isfinite(load_torque)):
+        raise DesignError(f"load torque = {load_torque!r}: expected a finite number [N m]")
 
 
 def _check_amplitude(amplitude: float) -> None:
@@ -131,11 +212,13 @@ def _not_steady_reason(comp: HarmonicComparison, resolution: float) -> str:
 
 def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
                  plan: HarmonicPlan, *, amplitude: float, connector: str,
-                 check_steady: bool, verbose: bool) -> HarmonicRun:
+                 check_steady: bool, verbose: bool, load_torque: float = 0.0
+                 ) -> HarmonicRun:
     """Integrate one planned run and compare its steady window with the FRF."""
     freq_hz = plan.freq_hz
     exc = HarmonicTE(frequencies_hz=(freq_hz,), amplitudes_m=(amplitude,))
-    model = build_model(design, excitation=exc, connector=connector)
+    model = build_model(design, excitation=exc, connector=connector,
+                        operating=OperatingPoint(load_torque=load_torque))
     resp = simulate(model, step=plan.step, end_time=plan.duration_s,
                     record_from=plan.settle_s, verbose=verbose)
     n = plan.window_periods * plan.steps_per_period
@@ -146,13 +229,19 @@ def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult
     frf = frequency_response(system, [freq_hz], modal=modal)
     comp = compare_harmonic(time=resp.time[sl], te=resp.te[sl], signals=signals, frf=frf,
                             freq_hz=freq_hz)
+    contact = None
+    if design.mesh.law == "contact":
+        # harmonics of a separating mesh are physics, not an unsettled transient
+        contact = contact_summary(resp, sl, freq_hz)
+        check_steady = False
     if check_steady and comp.steady_residual > STEADY_TOL:
         resolution = newton_absolute_tolerance(model) / 100.0  # ≈ eps·K·|x_ref| [N]
         raise SimulationError(
             f"{freq_hz:g} Hz: the response is not steady in the analysis window (residual"
             f" {comp.steady_residual:.3g} > {STEADY_TOL})"
             f"{_not_steady_reason(comp, resolution)}")
-    return HarmonicRun(plan=plan, comparison=comp, response=resp)
+    return HarmonicRun(plan=plan, comparison=comp, response=resp, contact=contact,
+                       load_torque=float(load_torque))
 
 
 def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
@@ -161,7 +250,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                  transient_tol: float = DEFAULT_TRANSIENT_TOL,
                  max_steps: int = DEFAULT_MAX_STEPS,
                  system: LinearSystem | None = None, check_steady: bool = True,
-                 verbose: bool = False) -> HarmonicRun:
+                 load_torque: float = 0.0, verbose: bool = False) -> HarmonicRun:
     """One harmonic TE run ε = amplitude·sin(2πft) and its FRF comparison.
 
     The plan (:func:`hypoid_exu.post.planning.plan_harmonic`) refuses runs longer than
@@ -186,7 +275,9 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     system : LinearSystem, optional
         The design's linear system (physical coordinates), if already built.
     check_steady : bool
-        Raise :class:`SimulationError` if the window is not steady.
+        Raise :class:`SimulationError` if the window is not steady (linear law).
+    load_torque : float
+        Static preload: torque on the load [N m] (> 0 compresses the drive flanks).
     verbose : bool
         Exudyn's own solver output.
 
@@ -195,6 +286,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     HarmonicRun
     """
     _check_amplitude(amplitude)
+    _check_torque(load_torque)
     fixed_law(design)  # refuses modal damping with a clear message
     if system is None:
         system = build_linear_system(design)
@@ -202,14 +294,15 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     plan = plan_harmonic(system, freq_hz, step=step, duration=duration, step_tol=step_tol,
                          transient_tol=transient_tol, max_steps=max_steps, modal=modal)
     return _run_planned(design, system, modal, plan, amplitude=amplitude,
-                        connector=connector, check_steady=check_steady, verbose=verbose)
+                        connector=connector, check_steady=check_steady, verbose=verbose,
+                        load_torque=load_torque)
 
 
 def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float,
                        connector: str = "auto", step: float | None = None,
                        duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                        transient_tol: float = DEFAULT_TRANSIENT_TOL,
-                       max_steps: int = DEFAULT_MAX_STEPS,
+                       max_steps: int = DEFAULT_MAX_STEPS, load_torque: float = 0.0,
                        verbose: bool = False) -> HarmonicStudy:
     """:func:`run_harmonic` for each frequency, every run planned before the first starts.
 
@@ -226,12 +319,15 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     max_steps : int
         Largest admissible number of steps of each run (a plan above it is refused
         before any run).
+    load_torque : float
+        Static preload of every run [N m].
 
     Returns
     -------
     HarmonicStudy
     """
     _check_amplitude(amplitude)
+    _check_torque(load_torque)
     f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise DesignError(f"TE harmonic frequencies = {freqs_hz!r}: expected numbers > 0 [Hz]")
@@ -243,7 +339,9 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
                            step_tol=step_tol, transient_tol=transient_tol,
                            max_steps=max_steps, modal=modal) for fi in f]
     runs = tuple(_run_planned(design, system, modal, plan, amplitude=amplitude,
-                              connector=connector, check_steady=True, verbose=verbose)
+                              connector=connector, check_steady=True, verbose=verbose,
+                              load_torque=load_torque)
                  for plan in plans)
     return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
-                         connector=runs[0].response.connector, runs=runs)
+                         connector=runs[0].response.connector, runs=runs,
+                         load_torque=float(load_torque), law=design.mesh.law)

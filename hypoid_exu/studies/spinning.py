@@ -1,0 +1,286 @@
+"""Operating runs: the driveline spinning at a pinion speed under a load torque.
+
+The Exudyn model with the spinning mesh (:mod:`hypoid_exu.mesh.kernel`) starts from the
+quasi-static loaded state with every body at its spin speed, settles, and is recorded over
+a whole number of mesh periods.  The outputs (:class:`SpinningRun`, docs/nonlinear.md):
+
+* mean speed ratio Ω₁/Ω₂ and the drift of the gear against its kinematic position, from
+  least-squares slopes of the rolls over the window (robust to the mesh-frequency
+  vibration, which the end points would see);
+* mean and AC RMS of the total mesh force, its amplitudes at mesh orders 1–3 (coherent
+  DFT over the window);
+* the loaded TE: the gear lead d = φ₂′ − (N₁/N₂)φ₁′ about its mean, peak-to-peak [arcsec]
+  and along the mean point's normal [µm];
+* contact-loss fraction (no flank in contact), coast-contact fraction, mean number of
+  pairs in contact, the fraction of the window with a pair loaded past its blank edge;
+* the torque balance: mean Σ F·λ₂ over the load torque.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+from ..linear.modal import modal_analysis
+from ..linear.system import build_linear_system
+from ..mbs.model import OperatingPoint, build_model
+from ..mbs.simulate import TimeResponse, simulate
+from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
+from ..post.planning import DEFAULT_MAX_STEPS, check_run_length, decay_settling_time
+from ..units import ARCSEC, UM
+
+__all__ = ["SpinningRun", "run_spinning", "DEFAULT_CYCLES", "MAX_STEP"]
+
+DEFAULT_CYCLES = 100  # mesh periods in the analysis window (ratio to 1e-6, drift)
+MAX_STEP = 1e-5  # [s]: resolves the highest elastic mode (3.1 kHz, ω·h = 0.2) and order 3
+_SETTLE_TOL = 0.02  # free transients decayed to this fraction before the window
+_MIN_SETTLE_CYCLES = 20
+ORDERS = (1, 2, 3)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpinningRun:
+    """Results of one operating run (SI inside; ``to_dict`` gives the JSON keys).
+
+    Attributes
+    ----------
+    design_name : str
+        The design.
+    pinion_speed : float
+        Ω₁ [rad/s].
+    load_torque : float
+        T_L [N m].
+    mesh_frequency_hz : float
+        f_m = N₁·Ω₁/2π [Hz].
+    mean_speed_ratio : float
+        Ω₁/Ω₂ over the window [-] (N₂/N₁ for a driveline that does not slip a tooth).
+    tooth_drift_pitches : float
+        Change of the gear lead over the window in gear pitches [-].
+    mesh_force_mean, mesh_force_rms_ac : float
+        Mean and AC RMS of the total normal tooth force [N].
+    mesh_force_order_amplitudes : tuple of float
+        Amplitudes at mesh orders 1, 2, 3 [N].
+    loaded_te_pp : float
+        Peak-to-peak of the gear lead over the window [rad].
+    loaded_te_pp_normal : float
+        The same along the mean point's normal, × |λ₂| [m].
+    contact_loss_fraction, coast_contact_fraction : float
+        Fractions of the window with no flank in contact / a coast flank in contact [-].
+    pairs_in_contact_mean : float
+        Mean number of pairs in contact [-].
+    edge_loaded_fraction : float
+        Fraction of the window with a pair compressed past its blank edge [-].
+    torque_balance : float
+        Mean Σ F·λ₂ over T_L [-] (1 in steady state); NaN at zero load.
+    pair_stiffness : float or None
+        k_p of the contact law [N/m].
+    law : str
+        Force law of the design.
+    mesh : DesignMesh
+        Table and law used.
+    step, settle_s, window_s, wall_s : float
+        Time step, settling and window lengths, solver wall time [s].
+    steps : int
+        Steps integrated.
+    response : TimeResponse
+        The recorded window.
+    """
+
+    design_name: str
+    pinion_speed: float
+    load_torque: float
+    mesh_frequency_hz: float
+    mean_speed_ratio: float
+    tooth_drift_pitches: float
+    mesh_force_mean: float
+    mesh_force_rms_ac: float
+    mesh_force_order_amplitudes: tuple[float, ...]
+    loaded_te_pp: float
+    loaded_te_pp_normal: float
+    contact_loss_fraction: float
+    coast_contact_fraction: float
+    pairs_in_contact_mean: float
+    edge_loaded_fraction: float
+    torque_balance: float
+    pair_stiffness: float | None
+    law: str
+    mesh: DesignMesh = field(repr=False)
+    step: float
+    steps: int
+    settle_s: float
+    window_s: float
+    wall_s: float
+    response: TimeResponse = field(repr=False)
+
+    @property
+    def pinion_speed_rpm(self) -> float:
+        """Ω₁ [rpm]."""
+        return self.pinion_speed * 30.0 / math.pi
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``simulate --speed-rpm --json`` object (docs/design-file.md)."""
+        t = self.mesh.table
+        return {
+            "mode": "spinning",
+            "design": self.design_name,
+            "pinion_speed_rpm": self.pinion_speed_rpm,
+            "load_torque_Nm": self.load_torque,
+            "mesh_frequency_hz": self.mesh_frequency_hz,
+            "kinematic_ratio": t.gear_teeth / t.pinion_teeth,
+            "mean_speed_ratio": self.mean_speed_ratio,
+            "tooth_drift_pitches": self.tooth_drift_pitches,
+            "mesh_force_mean_N": self.mesh_force_mean,
+            "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
+            "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
+            "loaded_te_pp_arcsec": self.loaded_te_pp / ARCSEC,
+            "loaded_te_pp_um": self.loaded_te_pp_normal / UM,
+            "contact_loss_fraction": self.contact_loss_fraction,
+            "coast_contact_fraction": self.coast_contact_fraction,
+            "pairs_in_contact_mean": self.pairs_in_contact_mean,
+            "edge_loaded_fraction": self.edge_loaded_fraction,
+            "torque_balance": None if math.isnan(self.torque_balance) else self.torque_balance,
+            "pair_stiffness_N_per_m": self.pair_stiffness,
+            "law": self.law,
+            "mesh_table": t.to_dict(),
+            "formulation": ("spinning mesh: tooth-pair paths from the mesh table, spins exact,"
+                            " translations and tilts to first order"),
+            "notes": list(self.mesh.notes),
+            "step_s": self.step,
+            "steps": self.steps,
+            "settle_s": self.settle_s,
+            "window_s": self.window_s,
+            "wall_s": self.wall_s,
+        }
+
+
+def _slope(t: NDArray[np.float64], y: NDArray[np.float64]) -> float:
+    tc = t - t.mean()
+    return float(tc @ (y - y.mean()) / (tc @ tc))
+
+
+def _check_speed(speed_rpm: float) -> float:
+    if not (isinstance(speed_rpm, (int, float)) and not isinstance(speed_rpm, bool)
+            and math.isfinite(speed_rpm) and speed_rpm > 0.0):
+        raise DesignError(f"pinion speed = {speed_rpm!r} rpm: expected a finite number > 0")
+    return float(speed_rpm) * math.pi / 30.0
+
+
+def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
+          settle_s: float | None, cycles: int, max_steps: int) -> tuple[float, int, int]:
+    """(step, settle steps, window steps), whole steps per mesh period."""
+    if not (isinstance(cycles, int) and not isinstance(cycles, bool) and cycles >= 2):
+        raise DesignError(f"cycles={cycles!r}: expected a whole number >= 2 [mesh periods]")
+    period = 2.0 * math.pi / (n1 * omega)
+    h_max = MAX_STEP if step is None else step
+    if not (math.isfinite(h_max) and h_max > 0.0):
+        raise DesignError(f"step={step!r}: expected a finite number > 0 [s]")
+    per_period = max(1, math.ceil(period / h_max))
+    h = period / per_period
+    if settle_s is None:
+        modal = modal_analysis(build_linear_system(design))
+        settle_s = max(decay_settling_time(modal, step=h, transient_tol=_SETTLE_TOL),
+                       _MIN_SETTLE_CYCLES * period)
+    elif not (math.isfinite(settle_s) and settle_s >= 0.0):
+        raise DesignError(f"settle_s={settle_s!r}: expected a finite number >= 0 [s]")
+    n_settle = per_period * math.ceil(settle_s / period)
+    n_window = per_period * cycles
+    check_run_length(n_settle + n_window, what="spinning run", max_steps=max_steps,
+                     hint="shorten settle_s or cycles, or raise max_steps")
+    return h, n_settle, n_window
+
+
+def run_spinning(design: GearSetDesign, *, speed_rpm: float,
+                 load_torque: float | None = None, cycles: int = DEFAULT_CYCLES,
+                 settle_s: float | None = None, step: float | None = None,
+                 max_steps: int = DEFAULT_MAX_STEPS, mesh: DesignMesh | None = None,
+                 pinion_teeth: int | None = None, gear_teeth: int | None = None,
+                 verbose: bool = False) -> SpinningRun:
+    """Spin the driveline of ``design`` at ``speed_rpm`` under ``load_torque``.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (``[mesh] law`` and its keys choose the force law).
+    speed_rpm : float
+        Pinion speed [rpm] > 0.
+    load_torque : float, optional
+        Load torque [N m] (default ``[load] mean_torque_Nm``); negative loads the coast
+        flanks.
+    cycles : int
+        Mesh periods in the analysis window.
+    settle_s : float, optional
+        Settling time before the window [s]; default: the free transients of every
+        elastic mode decay to 2 % (modal damping of the linear model), at least 20 mesh
+        periods.
+    step : float, optional
+        Largest time step [s] (default 1e-5); rounded down to a whole number of steps
+        per mesh period.
+    max_steps : int
+        Refuse runs longer than this before they start.
+    mesh : DesignMesh, optional
+        Mesh table and law (default :func:`~hypoid_exu.mesh.design_mesh.design_mesh`).
+    pinion_teeth, gear_teeth : int, optional
+        Tooth numbers of a design without ``[gearset]``.
+    verbose : bool
+        Exudyn's solver output.
+
+    Returns
+    -------
+    SpinningRun
+    """
+    omega = _check_speed(speed_rpm)
+    torque = design.load.mean_torque if load_torque is None else load_torque
+    if isinstance(torque, bool) or not isinstance(torque, (int, float)) or not math.isfinite(
+            torque):
+        raise DesignError(f"load torque = {torque!r}: expected a finite number [N m]")
+    n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
+    h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
+                                  cycles=cycles, max_steps=max_steps)
+    dm = mesh if mesh is not None else design_mesh(design, pinion_teeth=n1, gear_teeth=n2,
+                                                  load_torque=torque)
+    model = build_model(design, kinematics="spinning", mesh=dm,
+                        operating=OperatingPoint(pinion_speed=omega, load_torque=torque))
+    resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
+                    record_from=n_settle * h, verbose=verbose)
+    return _analyse(design, dm, resp, omega=omega, torque=torque, n1=n1, n2=n2,
+                    window=n_window, cycles=cycles, lever_arm=model.kernel.reference_lever_arm2,
+                    settle_s=n_settle * h)
+
+
+def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega: float,
+             torque: float, n1: int, n2: int, window: int, cycles: int, lever_arm: float,
+             settle_s: float) -> SpinningRun:
+    sl = slice(len(resp.time) - window, None)
+    t = resp.time[sl]
+    phi1, phi2 = resp.pinion_roll[sl], resp.gear_roll[sl]
+    om1, om2 = _slope(t, phi1), _slope(t, phi2)
+    lead = phi2 - (n1 / n2) * phi1
+    span = float(t[-1] - t[0])
+    force = resp.mesh_force[sl]
+    spec = np.fft.rfft(force) * (2.0 / force.size)
+    orders = tuple(float(abs(spec[k * cycles])) for k in ORDERS)
+    rows = resp.mesh_rows
+    on = rows.in_contact[:, sl]
+    coast = np.array([f == "coast" for f in rows.flank])[:, None]
+    torque_gear = rows.torque_on_gear()[sl]
+    return SpinningRun(
+        design_name=design.name, pinion_speed=omega, load_torque=float(torque),
+        mesh_frequency_hz=n1 * omega / (2.0 * math.pi), mean_speed_ratio=om1 / om2,
+        tooth_drift_pitches=_slope(t, lead) * span / (2.0 * math.pi / n2),
+        mesh_force_mean=float(force.mean()), mesh_force_rms_ac=float(force.std()),
+        mesh_force_order_amplitudes=orders,
+        loaded_te_pp=float(np.ptp(lead)), loaded_te_pp_normal=float(np.ptp(lead)) * abs(lever_arm),
+        contact_loss_fraction=float(np.mean(~on.any(axis=0))),
+        coast_contact_fraction=float(np.mean((on & coast).any(axis=0))),
+        pairs_in_contact_mean=float(on.sum(axis=0).mean()),
+        edge_loaded_fraction=float(np.mean(rows.edge_loaded[:, sl].any(axis=0))),
+        torque_balance=float(torque_gear.mean() / torque) if torque != 0.0 else math.nan,
+        pair_stiffness=dm.pair_stiffness, law=design.mesh.law, mesh=dm, step=resp.step,
+        steps=resp.steps, settle_s=settle_s, window_s=span + resp.step, wall_s=resp.wall_s,
+        response=resp)
