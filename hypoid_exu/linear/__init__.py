@@ -1,7 +1,13 @@
 """Stage 4a: the linear 14-DOF modal module (system matrices, modes, FRFs)."""
 
 from .modal import ModalResult, critical_modes, modal_analysis
-from .system import DOF_LABELS, ENERGY_GROUPS, LinearSystem, build_linear_system
+from .system import (
+    DOF_LABELS,
+    ENERGY_GROUPS,
+    LinearSystem,
+    build_linear_system,
+    gyroscopic_matrix,
+)
 
 __all__ = [
     "DOF_LABELS",
@@ -10,6 +16,7 @@ __all__ = [
     "ModalResult",
     "build_linear_system",
     "critical_modes",
+    "gyroscopic_matrix",
     "modal_analysis",
 ]
 
@@ -23,3 +30,7 @@ from .frf import (  # noqa: E402
 
 __all__ += ["FRFResult", "TransferMatrices", "dynamic_compliance", "frequency_response",
             "transfer_matrices"]
+
+from .speed import SpeedModalResult, modal_analysis_at_speed  # noqa: E402
+
+__all__ += ["SpeedModalResult", "modal_analysis_at_speed"]

@@ -9,6 +9,11 @@ Sign conventions (docs/conventions.md): the TE excitation enters as F_int = −D
 (from the mesh energy ½K_m(δ + ε)²); the mesh force on body 1 is +F_δ h̄1, on body 2
 −F_δ h̄2; the bearing force is the force of the supports (and shafts) on the body,
 −D_b q.
+
+At a pinion speed Ω₁ (``pinion_speed``, rad/s) the gyroscopic matrix G of
+:func:`~hypoid_exu.linear.system.gyroscopic_matrix` enters the dynamic stiffness
+Z = K − ω²M + iω(C + G); Z is then not symmetric and the modal sum of eq. 26 does not
+apply, so the compliance comes from the direct solve.
 """
 
 from __future__ import annotations
@@ -21,7 +26,7 @@ from numpy.typing import NDArray
 
 from ..errors import DesignError
 from .modal import ModalResult, modal_analysis
-from .system import LinearSystem
+from .system import LinearSystem, gyroscopic_matrix
 
 __all__ = [
     "kinematic_te_motion",
@@ -33,6 +38,23 @@ __all__ = [
 ]
 
 _METHODS = ("modal", "direct")
+
+
+def _check_method(method: str | None, pinion_speed: float) -> str:
+    """The compliance method: the modal sum at rest, the direct solve at speed."""
+    if not np.isfinite(pinion_speed):
+        raise DesignError(f"{pinion_speed=}: expected a finite pinion speed [rad/s]")
+    if method is None:
+        return "modal" if pinion_speed == 0.0 else "direct"
+    if method not in _METHODS:
+        raise DesignError(f"method = {method!r}: expected one of {', '.join(_METHODS)}")
+    if method == "modal" and pinion_speed != 0.0:
+        raise DesignError(
+            f"method = 'modal' with {pinion_speed=} rad/s: the modal sum (eq. 26) assumes"
+            " symmetric matrices and the gyroscopic matrix is skew; use method='direct'"
+            " (the default at speed)"
+        )
+    return method
 
 
 def _check_freq(freq_hz: Any) -> NDArray[np.float64]:
@@ -53,13 +75,16 @@ def _element_dynamic_stiffness(system: LinearSystem, omega: NDArray[np.float64],
     return matrix[:, :, None] * factor[None, None, :]
 
 
-def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "modal",
-                       modal: ModalResult | None = None) -> NDArray[np.complex128]:
+def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str | None = None,
+                       modal: ModalResult | None = None,
+                       pinion_speed: float = 0.0) -> NDArray[np.complex128]:
     """H(ω) of the elastic modes, (n_dof, n_dof, n_freq) [m/N ...].
 
     ``modal``: Σ_{elastic r} φ_r φ_rᵀ / (ω_r² − ω² + 2iξ_r ω ω_r) (eq. 26), valid for
-    proportional damping.  ``direct``: Pᵀ (K − ω²M + iωC)⁻¹ P with P = I − M Φ_0 Φ_0ᵀ
+    proportional damping.  ``direct``: Pᵀ (K − ω²M + iω(C + G))⁻¹ P with P = I − M Φ_0 Φ_0ᵀ
     removing the rigid-body modes Φ_0 — the same quantity without the modal assumption.
+    At speed (G ≠ 0) only ``direct`` applies; H is then not symmetric but
+    H(Ω₁)ᵀ = H(−Ω₁), since G(−Ω₁) = G(Ω₁)ᵀ.
 
     Parameters
     ----------
@@ -67,18 +92,21 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
         The system (physical or R-scaled coordinates).
     freq_hz : array_like
         Frequencies [Hz], finite and > 0.
-    method : str
-        "modal" (eq. 26) or "direct".
+    method : str, optional
+        "modal" (eq. 26) or "direct"; default "modal" at zero speed, "direct" at speed
+        ("modal" at speed is refused).
     modal : ModalResult, optional
-        Modes of ``system``, if already computed.
+        Modes of ``system`` (at rest), if already computed.
+    pinion_speed : float
+        Pinion speed Ω₁ [rad/s] in its drive sense (about −y_f); 0 for the paper's
+        non-spinning model.  Needs the system's tooth numbers when not 0.
 
     Returns
     -------
     numpy.ndarray
         H, (n_dof, n_dof, n_freq) complex [m/N, rad/(N m), ...].
     """
-    if method not in _METHODS:
-        raise DesignError(f"method = {method!r}: expected one of {', '.join(_METHODS)}")
+    method = _check_method(method, pinion_speed)
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f
     modal = modal if modal is not None else modal_analysis(system)
@@ -93,6 +121,8 @@ def dynamic_compliance(system: LinearSystem, freq_hz: Any, *, method: str = "mod
         hf = ((1.0 / den) @ outer).reshape(len(f), n, n)  # one BLAS call over frequency
         return np.moveaxis(hf.astype(np.complex128, copy=False), 0, -1)
     m, k, c = system.mass, system.stiffness, system.damping
+    if pinion_speed != 0.0:
+        c = c + gyroscopic_matrix(system, pinion_speed)  # rigid modes: G Φ_0 = 0, Φ_0ᵀG = 0
     z = (k[None] - omega[:, None, None] ** 2 * m[None] + 1j * omega[:, None, None] * c[None])
     inv = np.linalg.inv(z)  # batched over frequency
     phi0 = modal.modes[:, :r0]
@@ -153,8 +183,11 @@ class TransferMatrices:
 
 def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
                       h: NDArray[np.complex128] | None = None,
-                      modal: ModalResult | None = None) -> TransferMatrices:
+                      modal: ModalResult | None = None,
+                      pinion_speed: float = 0.0) -> TransferMatrices:
     """G⁽ˡ⁾, R⁽ˡᵏ⁾, G_b⁽ˡ⁾, R_b⁽ˡᵏ⁾ for l, k = 1, 2 (eqs 28-29 as corrected, C13-C19).
+
+    The products use H as it is (no symmetry assumed), so they hold at speed too.
 
     Parameters
     ----------
@@ -163,9 +196,13 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
     freq_hz : array_like
         Frequencies [Hz], finite and > 0.
     h : numpy.ndarray, optional
-        H of :func:`dynamic_compliance` at ``freq_hz``, if already computed.
+        H of :func:`dynamic_compliance` at ``freq_hz`` (and at ``pinion_speed``), if
+        already computed.
     modal : ModalResult, optional
-        Modes of ``system``, if already computed.
+        Modes of ``system`` (at rest), if already computed.
+    pinion_speed : float
+        Pinion speed Ω₁ [rad/s] in its drive sense, used when H is computed here (direct
+        solve at speed).
 
     Returns
     -------
@@ -175,7 +212,7 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f
     if h is None:
-        h = dynamic_compliance(system, f, modal=modal)
+        h = dynamic_compliance(system, f, modal=modal, pinion_speed=pinion_speed)
     # The mesh is the single spring K_e = K_m v vᵀ (eq. 30), so with D = (1 + iωβ) K the
     # products of eqs 28-29 collapse to outer products with w = vᵀH (docs/linear.md):
     #   D_l1 H1k + D_l2 H2k = D_m v_l w_kᵀ,  G(l) = (F_δ/ε) v_l v_1ᵀ,
@@ -185,16 +222,16 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
     fac = 1.0 + 1j * omega * system.beta
     d_m = km * fac  # D_m with C_m = β K_m (zero element damping for the modal model)
     hv = np.tensordot(hf, v, axes=([2], [0]))  # H v, (n_freq, 14)
-    w = hv  # vᵀH = (H v)ᵀ: H is symmetric (M, K, C are; reciprocity is tested)
+    w = v @ hf  # vᵀH, (n_freq, 14); equal to H v only at rest (H symmetric)
     fd = d_m * (1.0 - d_m * np.einsum("fi,i->f", w, v))  # F_δ/ε, eq. 31
     kb = system.support_stiffness_matrix
     b = system.body_slices()
     back = lambda x: np.moveaxis(x, 0, -1)  # noqa: E731  (n_freq, 7, 7) -> (7, 7, n_freq)
     outer = lambda a, c: a[:, :, None] * c[:, None, :]  # noqa: E731  per-frequency a cᵀ
-    # K_b H per frequency as (H K_b)ᵀ: H is symmetric (M, K, C are; reciprocity is tested),
-    # and H K_b is a single BLAS call on the contiguous stack
-    nf, n = hf.shape[0], hf.shape[1]
-    kbh = (np.ascontiguousarray(hf).reshape(nf * n, n) @ kb).reshape(nf, n, n).transpose(0, 2, 1)
+    # K_b H per frequency, no symmetry of H assumed (G makes it non-symmetric at speed):
+    # the real K_b acts on the real and imaginary parts at once through a float view
+    hc = np.ascontiguousarray(hf)
+    kbh = np.matmul(kb, hc.view(np.float64)).view(np.complex128)
     g, r, gb, rb = [], [], [], []
     v1 = v[b[0]]
     for l_ in range(2):
@@ -235,6 +272,9 @@ class FRFResult:
         True in R-scaled coordinates.
     mesh_stiffness : float
         K_m [N/m].
+    pinion_speed : float
+        Pinion speed Ω₁ [rad/s] in its drive sense the response was computed at (0: at
+        rest, the paper's model).
     """
 
     freq_hz: NDArray[np.float64]
@@ -246,10 +286,12 @@ class FRFResult:
     dof_labels: tuple[str, ...]
     is_scaled: bool
     mesh_stiffness: float
+    pinion_speed: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form; |F_δ| per µm TE [N/µm], as the paper plots it."""
+        """JSON form; |F_δ| per µm TE [N/µm], as the paper plots it; speed [rad/s]."""
         return {
+            "pinion_speed_rad_s": self.pinion_speed,
             "freq_hz": self.freq_hz.tolist(),
             "mesh_force_per_um_te_N_abs": (np.abs(self.mesh_force_per_te) * 1e-6).tolist(),
             "mesh_force_per_te_phase_deg": np.degrees(np.angle(self.mesh_force_per_te)).tolist(),
@@ -284,8 +326,9 @@ def kinematic_te_motion(system: LinearSystem) -> NDArray[np.float64]:
     return -e / (system.v @ e)
 
 
-def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "modal",
-                       modal: ModalResult | None = None) -> FRFResult:
+def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str | None = None,
+                       modal: ModalResult | None = None,
+                       pinion_speed: float = 0.0) -> FRFResult:
     """F_δ/ε, δ_d/ε, the response and the bearing forces per unit TE (eq. 31).
 
     The TE is a kinematic offset: with q_k the strain-free motion that takes it up
@@ -296,16 +339,24 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     With modal damping (C_m = 0) it keeps F_δ → 0 as ω² for ω → 0, instead of the O(ω)
     floor that −K_m ε v alone leaves when C is not proportional to the mesh stiffness.
 
+    At a pinion speed Ω₁ the dynamic stiffness is Z = K − ω²M + iω(C + G) and H comes
+    from the direct solve (:func:`dynamic_compliance`).  The excitation is unchanged:
+    q_k is a pure spin motion, on which G has no term.
+
     Parameters
     ----------
     system : LinearSystem
         The system (physical or R-scaled coordinates).
     freq_hz : array_like
         Frequencies [Hz], finite and > 0.
-    method : str
-        Compliance method of :func:`dynamic_compliance`, "modal" or "direct".
+    method : str, optional
+        Compliance method of :func:`dynamic_compliance`, "modal" or "direct"; default
+        "modal" at zero speed, "direct" at speed.
     modal : ModalResult, optional
-        Modes of ``system``, if already computed.
+        Modes of ``system`` (at rest), if already computed.
+    pinion_speed : float
+        Pinion speed Ω₁ [rad/s] in its drive sense (about −y_f); 0 (default) for the
+        paper's non-spinning model.  Needs the system's tooth numbers when not 0.
 
     Returns
     -------
@@ -314,7 +365,7 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
     """
     f = _check_freq(freq_hz)
     omega = 2.0 * np.pi * f
-    h = dynamic_compliance(system, f, method=method, modal=modal)
+    h = dynamic_compliance(system, f, method=method, modal=modal, pinion_speed=pinion_speed)
     v = system.v
     d_m = system.mesh_stiffness + 1j * omega * system.mesh_damping
     qk = kinematic_te_motion(system)
@@ -333,4 +384,5 @@ def frequency_response(system: LinearSystem, freq_hz: Any, *, method: str = "mod
         dof_labels=system.dof_labels,
         is_scaled=system.is_scaled,
         mesh_stiffness=system.mesh_stiffness,
+        pinion_speed=float(pinion_speed),
     )

@@ -8,6 +8,9 @@ translations [m] and rotations [rad] of each body in its own frame S_l; w_E and 
 the engine and load rotations about the pinion and gear axes.  The paper's R-scaled
 coordinates (eq. 19) multiply each rotation by its rotational radius; they are obtained
 with :meth:`LinearSystem.scaled` as an explicit change of coordinates q_s = S q.
+
+At a pinion speed Ω₁ the spinning bodies add the gyroscopic matrix G of
+:func:`gyroscopic_matrix`: M q'' + (C + G) q' + K q = f (docs/linear.md, "At speed").
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ __all__ = [
     "ENERGY_GROUPS",
     "LinearSystem",
     "build_linear_system",
+    "gyroscopic_matrix",
     "modal_damping_matrix",
 ]
 
@@ -44,6 +48,11 @@ ENERGY_GROUPS: tuple[str, ...] = (
 _BODY = (slice(0, 7), slice(7, 14))
 # body 1 with w_E, body 2 with w_o
 _MIN_RADIUS = 1e-6  # [m] a rotational radius below this cannot be used for R-scaling
+# drive senses in S_f (docs/tca.md, "Frames"): the pinion turns about −y_f, the gear about −x_f
+_PINION_DRIVE_AXIS_F = np.array([0.0, -1.0, 0.0])
+_GEAR_DRIVE_AXIS_F = np.array([-1.0, 0.0, 0.0])
+# per body: (tilt about X_l, spin about Y_l, tilt about Z_l) indices in the 14-vector
+_TILT_SPIN_TILT = ((4, 5, 6), (11, 12, 13))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,6 +99,14 @@ class LinearSystem:
         Names of the 14 coordinates (:data:`DOF_LABELS`).
     design_name : str
         Name of the design.
+    tooth_numbers : tuple of int or None
+        (N₁, N₂) [-], from the design's ``[gearset]`` or given to
+        :func:`build_linear_system`; None for a dynamics-only design without them (then
+        the system has no speed: :meth:`gyroscopic` refuses).
+    spin_consistent : bool
+        True when the pinion-spin entry of h⁽¹⁾ was set to (N₁/N₂)·λ₂ (kinematically
+        consistent mean point, :func:`build_linear_system`); ``mesh.h1`` and ``v`` carry
+        it, ``mesh.lever_arm1`` keeps the mean point's geometric λ₁.
     """
 
     mass: NDArray[np.float64]
@@ -109,6 +126,8 @@ class LinearSystem:
     is_scaled: bool = False
     dof_labels: tuple[str, ...] = field(default=DOF_LABELS)
     design_name: str = ""
+    tooth_numbers: tuple[int, int] | None = None
+    spin_consistent: bool = False
 
     @property
     def n_dof(self) -> int:
@@ -118,6 +137,56 @@ class LinearSystem:
     def body_slices(self) -> tuple[slice, slice]:
         """Index ranges of the two 7-DOF blocks (pinion with w_E, gear with w_o)."""
         return _BODY
+
+    def spin_rates(self, pinion_speed: float) -> tuple[float, float]:
+        """Spin rates of the pinion and the gear about their own +Y_1, +Y_2 [rad/s].
+
+        Parameters
+        ----------
+        pinion_speed : float
+            Pinion speed Ω₁ [rad/s] in the pinion's drive sense (about −y_f); negative
+            for the reverse sense.
+
+        Returns
+        -------
+        tuple of float
+            (ω₁, ω₂) [rad/s]: ω₁ = (Y_1·d_1) Ω₁ and ω₂ = (Y_2·d_2) Ω₁ N₁/N₂, with the drive
+            axes d_1 = −y_f, d_2 = −x_f (−Ω₁ and −Ω₁N₁/N₂ for S_2 option "a").
+
+        Raises
+        ------
+        DesignError
+            ``pinion_speed`` not finite, or the system has no tooth numbers.
+        """
+        omega1 = float(pinion_speed)
+        if not np.isfinite(omega1):
+            raise DesignError(f"{pinion_speed=}: expected a finite pinion speed [rad/s]")
+        if self.tooth_numbers is None:
+            raise DesignError(
+                f"pinion speed of {self.design_name!r}: the gear speed Ω₁·N₁/N₂ needs the"
+                " tooth numbers and the design has no [gearset] table; build the system"
+                " with build_linear_system(design, tooth_numbers=(N1, N2))"
+            )
+        n1, n2 = self.tooth_numbers
+        c1, c2 = _drive_cosines(self.mesh)
+        return c1 * omega1, c2 * omega1 * n1 / n2
+
+    def gyroscopic(self, pinion_speed: float) -> NDArray[np.float64]:
+        """Gyroscopic matrix G at a pinion speed, in this system's coordinates.
+
+        Same as :func:`gyroscopic_matrix` (``gyroscopic_matrix(self, pinion_speed)``).
+
+        Parameters
+        ----------
+        pinion_speed : float
+            Pinion speed Ω₁ [rad/s] in its drive sense (about −y_f).
+
+        Returns
+        -------
+        numpy.ndarray
+            G, 14×14, skew-symmetric [N m s/rad; N s/m for R-scaled rotations].
+        """
+        return gyroscopic_matrix(self, pinion_speed)
 
     @property
     def can_scale(self) -> bool:
@@ -161,6 +230,97 @@ class LinearSystem:
             v=d * self.v,
             is_scaled=is_scaled,
         )
+
+
+def _drive_cosines(mesh: MeshVectors) -> tuple[float, float]:
+    """(Y_1·d_1, Y_2·d_2): ±1, the sign of each body's drive sense about its own +Y_l."""
+    c1 = float(mesh.pinion_frame[:, 1] @ _PINION_DRIVE_AXIS_F)
+    c2 = float(mesh.gear_frame[:, 1] @ _GEAR_DRIVE_AXIS_F)
+    if not (np.isclose(abs(c1), 1.0) and np.isclose(abs(c2), 1.0)):
+        raise DesignError(f"body frames: Y_1·(−y_f) = {c1:.4f}, Y_2·(−x_f) = {c2:.4f};"
+                          " expected ±1 (each body's Y along its own axis)")
+    return float(np.sign(c1)), float(np.sign(c2))
+
+
+def gyroscopic_matrix(system: LinearSystem, pinion_speed: float) -> NDArray[np.float64]:
+    """Gyroscopic matrix G of the two spinning bodies: M q'' + (C + G) q' + K q = f.
+
+    A body spinning at ω_l about its own +Y_l with polar inertia J_p couples its tilts
+    (w_x, w_z) through J_p ω_l [[0, −1], [1, 0]] (from dH/dt, H = J_p ω_l a + J_t ω_⊥
+    with a the tilted spin axis; docs/linear.md, "At speed").  The pinion spins at Ω₁ in
+    its drive sense (about −y_f), the gear at Ω₁·N₁/N₂ in its (about −x_f); the signs
+    about +Y_l follow from the body frames (:meth:`LinearSystem.spin_rates`).  The engine
+    and load coordinates, the translations and the spins themselves carry no term.  In
+    R-scaled coordinates G transforms like C: G_s = S⁻¹ G S⁻¹.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (physical or R-scaled coordinates), with tooth numbers.
+    pinion_speed : float
+        Pinion speed Ω₁ [rad/s] in its drive sense; negative for the reverse sense.
+
+    Returns
+    -------
+    numpy.ndarray
+        G, 14×14, skew-symmetric, zero at zero speed [N m s/rad on the tilts of the
+        physical coordinates; N s/m for R-scaled rotations].
+
+    Raises
+    ------
+    DesignError
+        ``pinion_speed`` not finite, or the system has no tooth numbers (a dynamics-only
+        design built without ``tooth_numbers``).
+    """
+    rates = system.spin_rates(pinion_speed)
+    polar = np.diag(system.mass).copy()
+    if system.is_scaled:
+        polar *= system.scaling**2  # back to the physical inertias
+    g = np.zeros((system.n_dof, system.n_dof))
+    for (ix, iy, iz), rate in zip(_TILT_SPIN_TILT, rates, strict=True):
+        jw = polar[iy] * rate  # J_p ω_l [N m s/rad]
+        if system.is_scaled:
+            jw /= system.scaling[ix] * system.scaling[iz]  # G_s = S⁻¹ G S⁻¹, like C
+        g[ix, iz] = -jw
+        g[iz, ix] = jw
+    return g
+
+
+def _resolve_tooth_numbers(design: GearSetDesign,
+                           tooth_numbers: tuple[int, int] | None) -> tuple[int, int] | None:
+    """(N₁, N₂) from the argument or the design's [gearset]; None if neither has them."""
+    from_design = (None if design.gearset is None
+                   else (design.gearset.pinion_teeth, design.gearset.gear_teeth))
+    if tooth_numbers is None:
+        return from_design
+    try:
+        n1, n2 = tooth_numbers
+        ok = all(not isinstance(n, bool) and int(n) == n and n >= 1 for n in (n1, n2))
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise DesignError(f"build_linear_system: {tooth_numbers=}, expected (N1, N2),"
+                          " two whole numbers >= 1")
+    given = (int(n1), int(n2))
+    if from_design is not None and given != from_design:
+        raise DesignError(
+            f"build_linear_system: {tooth_numbers=} differs from the design's [gearset]"
+            f" pinion_teeth, gear_teeth = {from_design}; the tooth numbers are given once"
+        )
+    return given
+
+
+def _spin_consistent_mesh(mesh: MeshVectors, tooth_numbers: tuple[int, int]) -> MeshVectors:
+    """h⁽¹⁾ with its pinion-spin entry set so that the rigid spin φ₂ = (N₁/N₂)φ₁ gives δ = 0.
+
+    With w_y1 = c₁φ₁, w_y2 = c₂φ₂ (c_l = Y_l·d_l, drive senses) and δ = h⁽²⁾q₂ − h⁽¹⁾q₁:
+    h⁽¹⁾_wy = (c₂/c₁)(N₁/N₂) h⁽²⁾_wy, i.e. λ₁ = (N₁/N₂)λ₂ about the drive axes.
+    """
+    n1, n2 = tooth_numbers
+    c1, c2 = _drive_cosines(mesh)
+    h1 = mesh.h1.copy()
+    h1[4] = (c2 / c1) * (n1 / n2) * mesh.h2[4]
+    return replace(mesh, h1=h1)
 
 
 def _support_blocks(design: GearSetDesign) -> list[NDArray[np.float64]]:
@@ -216,6 +376,8 @@ def build_linear_system(
     simple_mesh: bool = False,
     scaled: bool = False,
     gear_frame_option: str = "a",
+    spin_consistent: bool = False,
+    tooth_numbers: tuple[int, int] | None = None,
 ) -> LinearSystem:
     """Assemble M, K, C of the 14-DOF model of a design.
 
@@ -231,12 +393,29 @@ def build_linear_system(
         Return the paper's R-scaled coordinates (eq. 19) instead of physical ones.
     gear_frame_option : str
         S_2 axes, "a" (default) or "b" (docs/conventions.md).
+    spin_consistent : bool
+        Replace the pinion-spin entry of h⁽¹⁾ (the component of R⁽¹⁾ × n⁽¹⁾ along Y_1,
+        i.e. the lever arm λ₁) by the kinematically consistent (N₁/N₂)·λ₂, λ₂ the gear's
+        lever arm about its axis, same sign conventions: the rigid mode becomes exactly
+        φ₂/φ₁ = N₁/N₂, as in a spinning model with φ₂ = (N₁/N₂)φ₁.  Default False: the
+        paper's model with the mean point's own λ₁ (λ₁/λ₂ = 0.2358 for the explicit
+        baseline vs N₁/N₂ = 10/43).  Needs the tooth numbers.
+    tooth_numbers : tuple of int, optional
+        (N₁, N₂) [-] for a dynamics-only design without ``[gearset]`` (needed for
+        ``spin_consistent`` and for any speed); if the design has them, they must agree.
 
     Returns
     -------
     LinearSystem
         M [kg, kg m²], K [N/m, N m/rad], C [N s/m, ...] and the mesh vector v.
+
+    Raises
+    ------
+    DesignError
+        Invalid ``tooth_numbers`` or ones that contradict ``[gearset]``; or
+        ``spin_consistent`` without tooth numbers.
     """
+    teeth = _resolve_tooth_numbers(design, tooth_numbers)
     if mesh_point is None:
         mesh_point = resolve_mesh_point(design, simple=simple_mesh)
     elif simple_mesh:
@@ -245,6 +424,14 @@ def build_linear_system(
         mesh_point = MeshPoint.from_values(mesh_point.position,
                                            simple_mesh_normal(design.mesh.side))
     mv = mesh_vectors(design, mesh_point, gear_frame_option=gear_frame_option)
+    if spin_consistent:
+        if teeth is None:
+            raise DesignError(
+                f"build_linear_system: spin_consistent=True needs the tooth numbers N1, N2;"
+                f" design {design.name!r} has no [gearset] table — pass"
+                " tooth_numbers=(N1, N2)"
+            )
+        mv = _spin_consistent_mesh(mv, teeth)
     p, g = design.pinion, design.gear
     mass = np.diag([
         design.engine.inertia, p.mass, p.mass, p.mass,
@@ -287,5 +474,7 @@ def build_linear_system(
         mesh=mv,
         scaling=scaling,
         design_name=design.name,
+        tooth_numbers=teeth,
+        spin_consistent=spin_consistent,
     )
     return system.scaled() if scaled else system

@@ -180,10 +180,11 @@ def test_component_lookup(baseline):
         tm.component("g", 1, "q", "wy")
 
 
-def _generic_eqs_28_29(system, f):
+def _generic_eqs_28_29(system, f, pinion_speed=0.0):
     """Eqs 28-29 (as corrected) term by term at one frequency, with full D blocks."""
     w = 2 * np.pi * f
-    z = system.stiffness - w**2 * system.mass + 1j * w * system.damping
+    c = system.damping + system.gyroscopic(pinion_speed)
+    z = system.stiffness - w**2 * system.mass + 1j * w * c
     modal = modal_analysis(system)
     phi0 = modal.modes[:, : modal.n_rigid]
     proj = np.eye(14) - system.mass @ phi0 @ phi0.T
@@ -216,3 +217,98 @@ def test_vectorised_transfer_matrices_equal_generic_equations(system, f):
         for k in range(2):
             assert _rel(tm.r[l_][k][:, :, 0], ref[("r", l_, k)]) < 1e-9
             assert _rel(tm.rb[l_][k][:, :, 0], ref[("rb", l_, k)]) < 1e-9
+
+
+# --- at a pinion speed: Z = K − ω²M + iω(C + G), direct solve ------------------------------
+
+SPEED = 200.0  # [rad/s] pinion speed of the checks at speed
+
+
+def test_frf_at_zero_speed_is_the_paper_model(system, baseline):
+    """pinion_speed=0 keeps today's FRF (modal sum, no G); the speed path itself (direct
+    solve with C + G) joins it continuously as Ω₁ → 0."""
+    rest = frequency_response(system, FREQ)
+    zero = frequency_response(system, FREQ, pinion_speed=0.0)
+    for name in ("mesh_force_per_te", "dte_per_te", "response_per_te", "bearing_force_per_te",
+                 "compliance"):
+        assert np.array_equal(getattr(zero, name), getattr(rest, name)), name
+    assert zero.pinion_speed == 0.0
+    # the speed path at a vanishing speed: only the modal-vs-direct round-off remains
+    # (5e-13 measured, 1e-11 leaves room for other BLAS; F_δ is even in Ω₁, so the
+    # physics differ by O(Ω₁²) ~ 1e-19)
+    tiny = frequency_response(system, FREQ, pinion_speed=1e-6)
+    assert _rel(tiny.mesh_force_per_te, rest.mesh_force_per_te) < 1e-11
+    assert _rel(tiny.dte_per_te, rest.dte_per_te) < 1e-11
+    # a dynamics-only design has no tooth numbers, which the model at rest never needs
+    s = build_linear_system(replace(baseline, gearset=None, gear_machine=None,
+                                    pinion_machine=None))
+    assert np.array_equal(frequency_response(s, FREQ[:5]).mesh_force_per_te,
+                          frequency_response(build_linear_system(baseline),
+                                             FREQ[:5]).mesh_force_per_te)
+
+
+def test_modal_sum_refused_at_speed(system):
+    with pytest.raises(DesignError, match="method = 'modal' with pinion_speed"):
+        dynamic_compliance(system, FREQ[:3], method="modal", pinion_speed=SPEED)
+    with pytest.raises(DesignError, match="pinion_speed"):
+        frequency_response(system, FREQ[:3], pinion_speed=np.nan)
+
+
+def test_reciprocity_broken_by_gyroscopics(system):
+    """H(Ω₁)ᵀ = H(−Ω₁) (G(−Ω₁) = G(Ω₁)ᵀ), while H(Ω₁) itself is no longer symmetric."""
+    hp = dynamic_compliance(system, FREQ, pinion_speed=SPEED)
+    hn = dynamic_compliance(system, FREQ, pinion_speed=-SPEED)
+    scale = np.abs(hp).max()
+    # 1e-12: round-off of the batched inverse (the zero-speed reciprocity test's bound)
+    assert np.allclose(np.transpose(hp, (1, 0, 2)), hn, rtol=0, atol=1e-12 * scale)
+    asym = np.abs(hp - np.transpose(hp, (1, 0, 2))).max()
+    assert asym > 3e-5 * scale  # measured 3e-4 / 8e-4 (physical / scaled): G is skew
+
+
+def test_frf_at_speed_matches_an_independent_solve(baseline):
+    """Per-frequency numpy solve of (K − ω²M + iω(C + G)) Q = −D_m v with G written out
+    here from J_p, the drive senses and N1/N2 (C = βK makes −D_m v the exact excitation)."""
+    s = build_linear_system(baseline)
+    g = np.zeros((14, 14))
+    for ix, iz, jp, rate in ((4, 6, baseline.pinion.polar_inertia, -SPEED),
+                             (11, 13, baseline.gear.polar_inertia, -SPEED * 10 / 43)):
+        g[ix, iz], g[iz, ix] = -jp * rate, jp * rate
+    f = np.array([206.52, 880.0, 900.0, 1419.34, 3121.12])
+    frf = frequency_response(s, f, pinion_speed=SPEED)
+    assert frf.pinion_speed == SPEED and frf.to_dict()["pinion_speed_rad_s"] == SPEED
+    for i, fi in enumerate(f):
+        w = 2 * np.pi * fi
+        z = s.stiffness - w**2 * s.mass + 1j * w * (s.damping + g)
+        dm = s.mesh_stiffness + 1j * w * s.mesh_damping
+        q = np.linalg.solve(z, -dm * s.v)  # includes the rigid mode, which v does not see
+        # 1e-9: conditioning of Z near the resonances (as the zero-speed direct test)
+        assert dm * (1 + s.v @ q) == pytest.approx(frf.mesh_force_per_te[i], rel=1e-9)
+
+
+def test_gyroscopic_effect_on_the_baseline_mesh_force(baseline):
+    """At 900 Hz and Ω₁ = 200 rad/s the gyroscopic terms change |F_δ/ε| by -0.54 %."""
+    s = build_linear_system(baseline)
+    rest = frequency_response(s, [900.0]).mesh_force_per_te[0]
+    spin = frequency_response(s, [900.0], pinion_speed=SPEED).mesh_force_per_te[0]
+    change = abs(spin) / abs(rest) - 1
+    # measured with this module: 40.594 -> 40.375 N/µm, -0.537 %; 0.005 % is the
+    # printed precision.  |F_δ| is even in Ω₁ for proportional damping (excitation ∝ v)
+    assert change == pytest.approx(-5.37e-3, abs=5e-5)
+    back = frequency_response(s, [900.0], pinion_speed=-SPEED).mesh_force_per_te[0]
+    assert back == pytest.approx(spin, rel=1e-10)
+
+
+@pytest.mark.parametrize("f", [352.31, 880.0, 1419.34])
+def test_transfer_matrices_at_speed_equal_generic_equations(system, f):
+    """At speed H is not symmetric; the fast path must still equal eqs 28-29."""
+    tm = transfer_matrices(system, [f], pinion_speed=SPEED)
+    ref = _generic_eqs_28_29(system, f, pinion_speed=SPEED)
+    rest = transfer_matrices(system, [f])
+    for l_ in range(2):
+        assert _rel(tm.g[l_][:, :, 0], ref[("g", l_)]) < 1e-9
+        assert _rel(tm.gb[l_][:, :, 0], ref[("gb", l_)]) < 1e-9
+        for k in range(2):
+            assert _rel(tm.r[l_][k][:, :, 0], ref[("r", l_, k)]) < 1e-9
+            assert _rel(tm.rb[l_][k][:, :, 0], ref[("rb", l_, k)]) < 1e-9
+    # and the speed is seen: R_b of the gear moves by 1.5e-4 ... 2 (measured) here
+    assert _rel(tm.rb[1][1], rest.rb[1][1]) > 1e-5

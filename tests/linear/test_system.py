@@ -144,3 +144,182 @@ def test_point_on_an_axis_rejected(baseline):
     mp = MeshPoint(position=np.array([0.0, 0.14, 0.0]), normal=baseline.mesh.normal)
     with pytest.raises(DesignError, match="lies on the pinion axis"):
         build_linear_system(baseline, mesh_point=mp)
+
+
+# --- tooth numbers, spin-consistent mesh vector, gyroscopic matrix -----------------------
+
+N1, N2 = 10, 43  # Table 1
+
+
+def _dynamics_only(baseline):
+    return replace(baseline, gearset=None, gear_machine=None, pinion_machine=None)
+
+
+@pytest.mark.parametrize("bad", [(0, 43), (10.5, 43), ("10", 43), (10,), 10,
+                                 (True, 43)])
+def test_invalid_tooth_numbers_rejected(baseline, bad):
+    with pytest.raises(DesignError, match="tooth_numbers"):
+        build_linear_system(_dynamics_only(baseline), tooth_numbers=bad)
+
+
+def test_tooth_numbers_from_gearset_or_argument(baseline):
+    assert build_linear_system(baseline).tooth_numbers == (N1, N2)
+    assert build_linear_system(_dynamics_only(baseline)).tooth_numbers is None
+    s = build_linear_system(_dynamics_only(baseline), tooth_numbers=(np.int64(N1), N2))
+    assert s.tooth_numbers == (N1, N2)
+    assert build_linear_system(baseline, tooth_numbers=(N1, N2)).tooth_numbers == (N1, N2)
+    with pytest.raises(DesignError, match=r"differs from the design's \[gearset\]"):
+        build_linear_system(baseline, tooth_numbers=(11, 43))
+
+
+def test_speed_needs_tooth_numbers(baseline):
+    s = build_linear_system(_dynamics_only(baseline))
+    with pytest.raises(DesignError, match=r"tooth_numbers=\(N1, N2\)"):
+        s.gyroscopic(100.0)
+    with pytest.raises(DesignError, match=r"spin_consistent=True needs the tooth numbers"):
+        build_linear_system(_dynamics_only(baseline), spin_consistent=True)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_non_finite_speed_rejected(baseline, bad):
+    with pytest.raises(DesignError, match="pinion_speed"):
+        build_linear_system(baseline).gyroscopic(bad)
+
+
+@pytest.mark.parametrize("option", ["a", "b"])
+@pytest.mark.parametrize("scaled", [False, True], ids=["physical", "scaled"])
+def test_gyroscopic_matrix_structure(baseline, option, scaled):
+    from hypoid_exu.linear import gyroscopic_matrix
+
+    s = build_linear_system(baseline, gear_frame_option=option, scaled=scaled)
+    omega = 200.0
+    g = gyroscopic_matrix(s, omega)
+    assert np.array_equal(g, s.gyroscopic(omega))
+    assert np.array_equal(g, -g.T)  # skew-symmetric, exactly (two entries per body)
+    assert not np.any(s.gyroscopic(0.0))  # zero at rest
+    assert np.allclose(s.gyroscopic(-omega), -g, rtol=0, atol=0)  # odd in the speed
+    # only the tilt pairs (wx, wz) of each body; the spins, w_E, w_o, translations: none
+    assert set(zip(*np.nonzero(g), strict=True)) == {(4, 6), (6, 4), (11, 13), (13, 11)}
+    # physical values: J_p ω_l [[0, -1], [1, 0]] with ω about +Y_l from the drive senses
+    # (pinion about −y_f, Y_1 = +y_f; gear about −x_f, Y_2 = ±x_f for option a/b)
+    w1 = -omega
+    w2 = (-1.0 if option == "a" else 1.0) * omega * N1 / N2
+    gp = build_linear_system(baseline, gear_frame_option=option).gyroscopic(omega)
+    assert gp[4, 6] == pytest.approx(-baseline.pinion.polar_inertia * w1, rel=1e-15)
+    assert gp[11, 13] == pytest.approx(-baseline.gear.polar_inertia * w2, rel=1e-15)
+    if scaled:  # transforms like C: G_s = S⁻¹ G_p S⁻¹ (round-off only)
+        sc = s.scaling
+        assert np.allclose(g, gp / sc[:, None] / sc[None, :], rtol=1e-14, atol=0)
+
+
+def _left_jacobian(psi):
+    """SO(3) left Jacobian: the angular velocity of exp([ψ]×) is J_l(ψ) ψ̇."""
+    a = np.linalg.norm(psi)
+    k = np.array([[0, -psi[2], psi[1]], [psi[2], 0, -psi[0]], [-psi[1], psi[0], 0]])
+    if a < 1e-12:
+        return np.eye(3) + 0.5 * k
+    return np.eye(3) + (1 - np.cos(a)) / a**2 * k + (a - np.sin(a)) / a**3 * k @ k
+
+
+@pytest.mark.parametrize("option", ["a", "b"])
+def test_gyroscopic_matrix_from_rigid_body_mechanics(baseline, option):
+    """dH/dt of a rigid axisymmetric body spinning at Ω_l about its drive axis (−y_f,
+    −x_f) while its axis tilts by small ψ(t) = Λ_l (θ_x, 0, θ_z): the moment about X_l, Z_l
+    is J_t θ̈ + G θ̇ to first order in θ, with G the assembled block — independent of the
+    docs' derivation (exact kinematics, finite differences only on the smooth H(t))."""
+    from scipy.linalg import expm
+
+    s = build_linear_system(baseline, gear_frame_option=option)
+    pinion_speed = 3.0  # [rad/s], of the order of the tilt rates so both terms matter
+    g = s.gyroscopic(pinion_speed)
+    eps = 1e-5  # tilt amplitude [rad]: the linearisation error is O(eps)
+    for body, ix, iy, iz, axis, rate in (
+        ("pinion", 4, 5, 6, np.array([0.0, -1.0, 0.0]), pinion_speed),
+        ("gear", 11, 12, 13, np.array([-1.0, 0.0, 0.0]), pinion_speed * N1 / N2),
+    ):
+        frame = s.mesh.pinion_frame if body == "pinion" else s.mesh.gear_frame
+        jt, jp = s.mass[ix, ix], s.mass[iy, iy]
+        inertia0 = frame @ np.diag([jt, jp, jt]) @ frame.T  # in S_f, axisymmetric about axis
+
+        def theta(t):
+            return eps * np.array([np.sin(1.3 * t), 0.0, np.cos(0.7 * t) - 0.4])
+
+        def theta_dot(t):
+            return eps * np.array([1.3 * np.cos(1.3 * t), 0.0, -0.7 * np.sin(0.7 * t)])
+
+        def theta_ddot(t):
+            return eps * np.array([-1.69 * np.sin(1.3 * t), 0.0, -0.49 * np.cos(0.7 * t)])
+
+        def momentum(t, frame=frame, inertia0=inertia0, axis=axis, rate=rate):
+            psi = frame @ theta(t)
+            a = expm(np.array([[0, -psi[2], psi[1]], [psi[2], 0, -psi[0]],
+                               [-psi[1], psi[0], 0]]))
+            # R = exp([ψ]×) exp([axis]× rate t): ω = J_l(ψ) ψ̇ + A·axis·rate
+            w = _left_jacobian(psi) @ (frame @ theta_dot(t)) + a @ axis * rate
+            return a @ inertia0 @ a.T @ w  # the spin does not move the axisymmetric inertia
+
+        t, h = 0.4, 1e-3
+        moment = (-momentum(t + h) + 8 * momentum(t + h / 2) - 8 * momentum(t - h / 2)
+                  + momentum(t - h)) / (6 * h)  # 4th-order central difference of H
+        m_body = frame.T @ moment
+        idx = [ix, iz]
+        linear = jt * theta_ddot(t)[[0, 2]] + g[np.ix_(idx, idx)] @ theta_dot(t)[[0, 2]]
+        # 1e-3: the O(eps) linearisation error; a wrong sign of G would be an O(1) error
+        assert np.allclose(m_body[[0, 2]], linear, rtol=0, atol=1e-3 * np.abs(linear).max()), body
+        gyro = g[np.ix_(idx, idx)] @ theta_dot(t)[[0, 2]]
+        assert np.abs(gyro).max() > 0.3 * np.abs(linear).max()  # the check sees G
+
+
+def test_spin_consistent_changes_nothing_for_the_tca_mean_point():
+    """The TCA mean point is the TE apex: λ₁/λ₂ = N₁/N₂ already (to ~1e-10)."""
+    from hypoid_exu.design import load_preset
+
+    d = load_preset("cheng-lim-2001-tca")
+    a, b = build_linear_system(d), build_linear_system(d, spin_consistent=True)
+    assert b.spin_consistent and not a.spin_consistent
+    assert a.mesh.meshing_ratio() == pytest.approx(N1 / N2, rel=1e-9)
+    # 1e-9: the TE apex is consistent to ~1e-10 (the TCA tolerance), nothing else changes
+    assert np.allclose(b.v, a.v, rtol=0, atol=1e-9 * np.abs(a.v).max())
+    assert np.allclose(b.stiffness, a.stiffness, rtol=0, atol=1e-9 * np.abs(a.stiffness).max())
+    fa, fb = modal_analysis(a).frequencies_hz, modal_analysis(b).frequencies_hz
+    assert np.allclose(fb[1:], fa[1:], rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("option", ["a", "b"])
+def test_spin_consistent_rigid_mode_follows_the_tooth_ratio(baseline, option):
+    a = build_linear_system(baseline, gear_frame_option=option)
+    s = build_linear_system(baseline, gear_frame_option=option, spin_consistent=True)
+    assert a.mesh.meshing_ratio() == pytest.approx(0.2358, abs=1e-4)  # paper model: not 10/43
+    # only the pinion-spin entry of h1 changes, to (N1/N2) λ2 (both about the +y_f, +x_f
+    # axes: λ = (P × n)·axis); the geometric λ1 of the mean point stays as it was
+    assert np.array_equal(np.delete(s.mesh.h1, 4), np.delete(a.mesh.h1, 4))
+    assert np.array_equal(s.mesh.h2, a.mesh.h2)
+    assert s.mesh.h1[4] == pytest.approx(N1 / N2 * a.mesh.lever_arm2, rel=1e-14)
+    assert s.mesh.lever_arm1 == a.mesh.lever_arm1
+    # the drive-sense spin φ2 = (N1/N2) φ1 (w_y = −φ about Y_1 = y_f; Y_2 = ±x_f) is
+    # strain-free: δ = vᵀq = 0 (independent of the eigensolver)
+    phi1 = 1.0
+    q = np.zeros(14)
+    q[[0, 5]] = -phi1
+    q[[7, 12]] = (-1.0 if option == "a" else 1.0) * N1 / N2 * phi1
+    assert abs(s.v @ q) < 1e-15 * np.abs(s.v).max()
+    assert abs(a.v @ q) > 1e-4 * np.abs(a.v).max()  # the paper model strains it
+    rigid = modal_analysis(s).modes[:, 0]
+    c2 = -1.0 if option == "a" else 1.0
+    ratio = (rigid[12] / c2) / (rigid[5] / -1.0)  # φ2/φ1 in the drive senses
+    assert ratio == pytest.approx(N1 / N2, rel=1e-12)  # eigh round-off, ~1e-15 measured
+    assert rigid[0] == pytest.approx(rigid[5], rel=1e-12) and rigid[7] == pytest.approx(
+        rigid[12], rel=1e-12)
+
+
+def test_spin_consistent_moves_the_elastic_frequencies_slightly(baseline):
+    a = modal_analysis(build_linear_system(baseline)).frequencies_hz
+    b = modal_analysis(build_linear_system(baseline, spin_consistent=True)).frequencies_hz
+    crit = np.array([2, 4, 8, 12, 14]) - 1
+    # measured (this module): 206.348 / 351.083 / 798.968 / 1415.416 / 3118.415 Hz, i.e.
+    # -0.08 / -0.35 / -0.15 / -0.28 / -0.09 % from λ1 changing by -1.39 %; 0.005 Hz is
+    # the printed precision
+    assert np.allclose(b[crit], [206.348, 351.083, 798.968, 1415.416, 3118.415], atol=5e-3,
+                       rtol=0)
+    shift = np.abs(b[1:] / a[1:] - 1)
+    assert shift.max() < 5e-3 and shift.max() > 1e-3  # small, but not nothing
