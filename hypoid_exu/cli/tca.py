@@ -39,7 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--spiral-angle-deg", type=float, default=None, metavar="DEG",
                    help="override [gearset] pinion_mean_spiral_angle_deg (pitch cone)")
     p.add_argument("--side", choices=("drive", "coast"), default=None,
-                   help="flank pair (default: [mesh] side); TCA supports drive only")
+                   help="flank pair (default: [mesh] side); the coast TCA needs settings"
+                   " for the pinion convex flank")
     p.add_argument("--strict-blank", action="store_true",
                    help="fail if the contact leaves the tooth inside the working cycle")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -153,16 +154,25 @@ def _print_tca(design: GearSetDesign, side: str, res: TCAResult, pc: PitchCone) 
     print("  method              point [mm]                          normal")
     print(_row("ours TCA", res.mean.point / MM, res.mean.normal))
     print(_row("ours pitch cone", pc.point / MM, pc.normal(side)))
-    _print_table2()
-    p_tca, n_tca = TABLE2["tca"]
-    dist = float(np.linalg.norm(res.mean.point / MM - np.array(p_tca)))
-    print(f"  TCA vs paper TCA row: |dr| = {dist:.3f} mm, normal angle"
-          f" {_angle(res.mean.normal, n_tca):.3f} deg")
+    if side == "drive":  # Table 2 is the drive side
+        _print_table2()
+        p_tca, n_tca = TABLE2["tca"]
+        dist = float(np.linalg.norm(res.mean.point / MM - np.array(p_tca)))
+        print(f"  TCA vs paper TCA row: |dr| = {dist:.3f} mm, normal angle"
+              f" {_angle(res.mean.normal, n_tca):.3f} deg")
     a, b = res.transfer_rolls
     print(f"  ratio over one mesh cycle {res.ratio:.6f} (N2/N1 = {res.gear_teeth}/"
           f"{res.pinion_teeth}, by the transfer-point construction); TE peak-to-peak"
           f" {res.te_peak_to_peak / ARCSEC:.2f} arcsec;"
           f" transfer at {a / DEG:+.2f} / {b / DEG:+.2f} deg")
+    spans = ", ".join(f"{lo / DEG:+.2f} to {hi / DEG:+.2f}" for lo, hi in res.on_tooth_intervals)
+    if res.te_peak_to_peak_strict is None:
+        gaps = ", ".join(f"{lo / DEG:+.2f} to {hi / DEG:+.2f}" for lo, hi in res.strict_gaps)
+        strict = f"undefined: no pair on the tooth at {gaps} deg (a gap in contact)"
+    else:
+        strict = f"{res.te_peak_to_peak_strict / ARCSEC:.2f} arcsec"
+    print(f"  pair on the tooth at {spans or 'no roll'} deg; TE peak-to-peak with pairs"
+          f" touching on the tooth only: {strict}")
     if res.off_tooth:
         first = res.off_tooth[0]
         print(f"  note: {len(res.off_tooth)} working-cycle point(s) off the tooth, first at"

@@ -147,6 +147,30 @@ class GearBlank:
                                   " + clearance")
         return BlankCheck(cone_distance=a, height=h, off_tooth=off)
 
+    def margin(self, point: NDArray[np.float64]) -> float:
+        """Signed distance [m] of a point in S_f to the nearest tooth limit.
+
+        The smallest of A − (A_m2 − F/2), (A_m2 + F/2) − A, h_face(A) − h and
+        h − h_low(A) in the axial section: >= 0 exactly when :meth:`check` finds the
+        point inside, and continuous along a path, so its zero is where a path of
+        contact enters or leaves the tooth.
+
+        Parameters
+        ----------
+        point : ndarray, shape (3,)
+            Point in S_f [m].
+
+        Returns
+        -------
+        float
+            The margin [m], negative outside the tooth.
+        """
+        a, h = self.section(point)
+        lo, hi = self.limits(a)
+        a_lo = self.mean_cone_distance - 0.5 * self.face_width
+        a_hi = self.mean_cone_distance + 0.5 * self.face_width
+        return min(a - a_lo, a_hi - a, hi - h, h - lo)
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (mm, rad)."""
         return {

@@ -21,10 +21,13 @@ __all__ = ["plot_te", "plot_contact_path", "save_tca_figures"]
 def plot_te(result: TCAResult, ax: Any = None) -> Any:
     """TE envelope (eq. 11) and each pair's curve, in degrees over pinion roll (Fig. 2).
 
+    The strict envelope (pairs touching on the tooth only) is drawn dashed where it
+    differs from the extended one.
+
     Parameters
     ----------
     result : TCAResult
-        The TCA (TE [rad], roll [rad]).
+        The TCA (TE [rad], roll [rad]); drive or coast.
     ax : matplotlib Axes, optional
         Where to draw; default a new figure.
 
@@ -42,12 +45,19 @@ def plot_te(result: TCAResult, ax: Any = None) -> Any:
         if np.any(ok):
             ax.plot(roll[ok], curve[ok] / DEG, color="0.7", lw=0.8)
     ax.plot(roll, result.te / DEG, color="C0", lw=1.8, label="unloaded TE (envelope)")
+    strict = result.te_peak_to_peak_strict
+    if strict is None or strict != result.te_peak_to_peak:
+        ax.plot(result.te_strict_roll / DEG, result.te_strict / DEG, color="C3", lw=1.2,
+                ls="--", label="pairs on the tooth only (blank rule)")
     pp = result.te_peak_to_peak / ARCSEC
     ax.set_xlabel("pinion roll angle from the mean position [deg]")
     ax.set_ylabel("transmission error [deg]")
-    ax.set_title(f"Kinematic transmission error, three mesh cycles (p-p {pp:.2f} arcsec)")
-    lo = float(np.min(result.te)) / DEG
-    ax.set_ylim(lo * 1.6, -lo * 0.4)
+    ax.set_title(f"Kinematic transmission error ({result.side}), three mesh cycles"
+                 f" (p-p {pp:.2f} arcsec)", fontsize=10)
+    values = np.concatenate([result.te, result.te_strict[np.isfinite(result.te_strict)]])
+    lo, hi = float(np.min(values)) / DEG, float(np.max(values)) / DEG
+    span = hi - lo if hi > lo else 1.0 / 3600.0
+    ax.set_ylim(lo - 0.6 * span, hi + 0.4 * span)
     ax.grid(True, lw=0.3)
     ax.legend(loc="lower center", fontsize=8)
     return ax
@@ -97,7 +107,8 @@ def plot_contact_path(result: TCAResult, blank: GearBlank | None = None, ax: Any
                     label="mean contact")
         ax.set_xlabel("gear cone distance A [mm]")
         ax.set_ylabel("height above the pitch cone h [mm]")
-    ax.set_title("Path of contact on the gear convex flank")
+    flank = "convex" if result.side == "drive" else "concave"
+    ax.set_title(f"Path of contact on the gear {flank} flank ({result.side})")
     ax.grid(True, lw=0.3)
     ax.legend(loc="best", fontsize=7)
     return ax

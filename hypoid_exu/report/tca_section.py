@@ -99,6 +99,15 @@ def _fig2_lines(res: TCAResult, figs: dict[str, Path], conj: ConjugateCheck) -> 
         " m/rad; conjugate self-test max |TE| ="
         f" {conj.max_abs_te / ARCSEC:.2e} arcsec.",
     ]
+    spans = ", ".join(f"{lo / DEG:+.2f}° to {hi / DEG:+.2f}°" for lo, hi in res.on_tooth_intervals)
+    if res.te_peak_to_peak_strict is None:
+        strict = "undefined: some rolls have no pair on the tooth (a gap in contact)"
+    else:
+        strict = f"**{res.te_peak_to_peak_strict / ARCSEC:.2f} arcsec**"
+    lines.append(
+        f"* With the blank rule (a pair touches only where its contact is on the tooth,"
+        f" here {spans} of pinion roll from the mean position) the unloaded TE"
+        f" peak-to-peak is {strict}; the figure draws it dashed.")
     if res.off_tooth:
         rolls = [o.roll for o in res.off_tooth]
         lines.append(

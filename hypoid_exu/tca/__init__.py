@@ -10,6 +10,7 @@ from .analysis import (
 )
 from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
 from .conjugate import ConjugateCheck, conjugate_self_test
+from .on_tooth import OnToothBoundary, OnToothRange, on_tooth_intervals
 from .solve import (
     FTOL,
     RESIDUAL_TOL,
@@ -20,11 +21,19 @@ from .solve import (
     SolvedContact,
 )
 from .system import ContactSystem
-from .transmission_error import SinglePairTE, te_envelope, transfer_point
+from .transmission_error import (
+    SIDE_SENSE,
+    SinglePairTE,
+    StrictEnvelope,
+    strict_envelope,
+    te_envelope,
+    transfer_point,
+)
 
 __all__ = [
     "FTOL",
     "RESIDUAL_TOL",
+    "SIDE_SENSE",
     "STEPS_PER_PITCH",
     "XTOL",
     "ConjugateCheck",
@@ -34,14 +43,19 @@ __all__ = [
     "CorrectorResult",
     "March",
     "OffToothPoint",
+    "OnToothBoundary",
+    "OnToothRange",
     "SinglePairTE",
     "SolvedContact",
+    "StrictEnvelope",
     "TCAMeshVectors",
     "TCAResult",
     "conjugate_self_test",
     "march_contact",
+    "on_tooth_intervals",
     "run_tca",
     "run_tca_surfaces",
+    "strict_envelope",
     "tca_mesh_point",
     "tca_mesh_vectors",
     "te_envelope",

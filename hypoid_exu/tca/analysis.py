@@ -11,7 +11,13 @@
    0.5° by default) with predictor–corrector continuation, at least half a pitch plus
    a margin each way and on while the contact stays on the tooth (:func:`march_contact`);
 4. the single-pair TE, its transfer points, the unloaded TE envelope over three mesh
-   cycles (Fig. 2), the working-cycle path of contact and the mesh vectors h(φ) along it.
+   cycles (Fig. 2), the working-cycle path of contact and the mesh vectors h(φ) along it;
+5. the rolls where the pair's contact enters and leaves the tooth, and the unloaded TE
+   under the blank rule (a pair touches only while on the tooth: the strict envelope).
+
+Either side: drive (pinion concave / gear convex) or coast (pinion convex / gear
+concave), with the same roll senses, TE and normal conventions; only the envelope sense
+differs (max over the pairs for drive, min for coast, :mod:`.transmission_error`).
 
 Contact that leaves the tooth (blank check, blade tips) inside the working cycle is
 reported in ``off_tooth``; with ``strict_blank=True`` it raises ContactError instead.
@@ -21,19 +27,27 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ContactError, ConvergenceError
 from ..geometry.arrays import read_only
-from ..geometry.blank import OffTooth
 from ..geometry.surfaces import ToothSurfaces
-from ..units import ARCSEC, DEG, MM
-from .solve import ContactPoint, ContactSolver, CorrectorResult, SolvedContact, hermite_predict
+from ..units import DEG
+from .on_tooth import OnToothRange, on_tooth_intervals
+from .result import OffToothPoint, TCAResult
+from .solve import ContactSolver, CorrectorResult, SolvedContact, hermite_predict
 from .system import ContactSystem
-from .transmission_error import SinglePairTE, te_envelope, transfer_point
+from .transmission_error import (
+    SIDE_SENSE,
+    SinglePairTE,
+    StrictEnvelope,
+    strict_envelope,
+    te_envelope,
+    transfer_point,
+)
 
 __all__ = ["STEPS_PER_PITCH", "March", "OffToothPoint", "TCAResult", "march_contact",
            "run_tca_surfaces"]
@@ -43,157 +57,6 @@ STEPS_PER_PITCH = 72
 _APEX_TOL = 1e-11  # [rad] secant stop on φ1*
 _MAX_APEX_ITER = 30
 _ROLL_TOL = 1e-12  # [rad] two roll angles closer than this are the same node
-
-
-@dataclass(frozen=True, kw_only=True)
-class OffToothPoint(OffTooth):
-    """A working-cycle contact off the tooth: ``roll`` [rad] from φ1*, reason, detail."""
-
-    roll: float
-
-
-@dataclass(frozen=True, kw_only=True)
-class TCAResult:
-    """Result of a TCA (SI; rolls relative to the mean position unless named otherwise).
-
-    The arrays are read-only: results are cached and shared (:func:`run_tca`).
-
-    Attributes
-    ----------
-    side : str
-        "drive" or "coast".
-    pinion_teeth, gear_teeth : int
-        N1, N2 [-].
-    mean : ContactPoint
-        Contact at the mean position (the TE apex).
-    mean_pinion_roll, mean_gear_roll : float
-        φ1*, φ2* [rad].
-    ratio : float
-        (φ1′(b) − φ1′(a)) / (φ2′(b) − φ2′(a)) over one mesh cycle [-].
-    ratio_at_mean : float
-        Instantaneous dφ1′/dφ2′ at φ1* [-].
-    transfer_rolls : tuple of float
-        Transfer points a, b [rad] from φ1*.
-    path : tuple of ContactPoint
-        The working cycle a..b of one pair.
-    path_roll, path_te : ndarray
-        Roll [rad] from φ1* and single-pair TE e_0 [rad] along the path.
-    path_on_tooth : ndarray of bool
-        Whether each path contact lies on the tooth.
-    marched : tuple of ContactPoint
-        Every solved contact of the pair, in roll order.
-    marched_roll, marched_te : ndarray
-        Their roll [rad] from φ1* and TE [rad].
-    te_roll, te : ndarray
-        Three mesh cycles of roll [rad] from φ1* and the unloaded TE envelope [rad].
-    te_pairs : ndarray, shape (7, n)
-        Per-pair TE curves [rad], −inf where a pair has no contact.
-    te_peak_to_peak : float
-        Apex TE − TE at the transfer points [rad].
-    transfer_te : float
-        Single-pair TE e_0 at the transfer points (= the envelope minimum) [rad].
-    off_tooth : tuple of OffToothPoint
-        Working-cycle contacts off the tooth: roll [rad] from φ1*, reason, detail.
-    n_solves, n_evaluations : int
-        Contact solves, and residual evaluations of the march and apex solves.
-    max_residual : float
-        Max |F| over the path [mm, rad].
-    max_normal_relative_velocity : float
-        Max |n·v12| over the path [m/rad].
-    pitch_cone_point, pitch_cone_normal : ndarray
-        The pitch-cone mesh point [m] and normal [-] of the side.
-    """
-
-    side: str
-    pinion_teeth: int
-    gear_teeth: int
-    mean: ContactPoint
-    mean_pinion_roll: float
-    mean_gear_roll: float
-    ratio: float
-    ratio_at_mean: float
-    transfer_rolls: tuple[float, float]
-    path: tuple[ContactPoint, ...]
-    path_roll: NDArray[np.float64]
-    path_te: NDArray[np.float64]
-    path_on_tooth: NDArray[np.bool_]
-    marched: tuple[ContactPoint, ...]
-    marched_roll: NDArray[np.float64]
-    marched_te: NDArray[np.float64]
-    te_roll: NDArray[np.float64]
-    te: NDArray[np.float64]
-    te_pairs: NDArray[np.float64]
-    te_peak_to_peak: float
-    transfer_te: float
-    off_tooth: tuple[OffToothPoint, ...]
-    n_solves: int
-    n_evaluations: int
-    max_residual: float
-    max_normal_relative_velocity: float
-    pitch_cone_point: NDArray[np.float64]
-    pitch_cone_normal: NDArray[np.float64]
-
-    @property
-    def pitch(self) -> float:
-        """Pinion angular pitch 2π/N1 [rad]."""
-        return 2.0 * math.pi / self.pinion_teeth
-
-    @property
-    def warnings(self) -> tuple[str, ...]:
-        """Plain-text warnings about the result (empty if the whole cycle is on the tooth).
-
-        Working-cycle points off the tooth are kept in the path and the TE (computed on
-        the extended flanks, as the paper's TCA, which has no blank limits) but left out
-        of the mean mesh vectors of :func:`tca_mesh_vectors`.
-        """
-        if not self.off_tooth:
-            return ()
-        rolls = [o.roll for o in self.off_tooth]
-        reasons = sorted({o.reason.value for o in self.off_tooth})
-        return (
-            f"{len(self.off_tooth)} of {len(self.path)} working-cycle path points (pinion roll"
-            f" {min(rolls) / DEG:+.2f} to {max(rolls) / DEG:+.2f} deg from the mean position)"
-            f" are off the tooth ({'; '.join(reasons)}): they stay in the path and the TE"
-            " (extended flanks, no edge contact) and are flagged in path_on_tooth; the mean"
-            " mesh vectors (mesh_h1_mean, mesh_h2_mean) leave them out",
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (the keys of docs/design-file.md; mm, deg, arcsec)."""
-        return {
-            "side": self.side,
-            "mean_point_mm": [float(v) / MM for v in self.mean.point],
-            "mean_normal": [float(v) for v in self.mean.normal],
-            "mean_pinion_roll_deg": self.mean_pinion_roll / DEG,
-            "mean_gear_roll_deg": self.mean_gear_roll / DEG,
-            "pitch_cone_point_mm": [float(v) / MM for v in self.pitch_cone_point],
-            "pitch_cone_normal": [float(v) for v in self.pitch_cone_normal],
-            "ratio": self.ratio,
-            "ratio_at_mean": self.ratio_at_mean,
-            "nominal_ratio": self.gear_teeth / self.pinion_teeth,
-            "transfer_rolls_deg": [t / DEG for t in self.transfer_rolls],
-            "te_peak_to_peak_arcsec": self.te_peak_to_peak / ARCSEC,
-            "transfer_te_arcsec": self.transfer_te / ARCSEC,
-            "te_pinion_roll_deg": [float(v) / DEG for v in self.te_roll],
-            "te_arcsec": [float(v) / ARCSEC for v in self.te],
-            "path_pinion_roll_deg": [float(v) / DEG for v in self.path_roll],
-            "path_point_mm": [[float(c) / MM for c in p.point] for p in self.path],
-            "path_normal": [[float(c) for c in p.normal] for p in self.path],
-            "path_te_arcsec": [float(v) / ARCSEC for v in self.path_te],
-            "path_on_tooth": [bool(v) for v in self.path_on_tooth],
-            "path_gear_cone_distance_mm": [
-                None if p.blank is None else p.blank.cone_distance / MM for p in self.path],
-            "path_gear_height_mm": [
-                None if p.blank is None else p.blank.height / MM for p in self.path],
-            "off_tooth": [{"pinion_roll_deg": o.roll / DEG, "reason": o.message}
-                          for o in self.off_tooth],
-            "warnings": list(self.warnings),
-            "mean_contact": self.mean.to_dict(),
-            "n_solves": self.n_solves,
-            "n_evaluations": self.n_evaluations,
-            "max_residual": self.max_residual,
-            "max_normal_relative_velocity_m_per_rad": self.max_normal_relative_velocity,
-        }
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -440,22 +303,28 @@ def _te_grid(pitch: float, steps_per_pitch: int, transfer: tuple[float, float]
 
 
 def _envelope(e0: SinglePairTE, pitch: float, steps_per_pitch: int,
-              transfer: tuple[float, float]) -> _Envelope:
+              transfer: tuple[float, float], side: str) -> _Envelope:
     roll = _te_grid(pitch, steps_per_pitch, transfer)
-    te, curves = te_envelope(e0, pitch, roll)
+    te, curves = te_envelope(e0, pitch, roll, side=side)
     if not np.all(np.isfinite(te)):
         raise ContactError("TCA: non-finite transmission error")
-    # p-p = apex − transfer value: e_0 is concave on the cycle, so its maximum is the apex
-    # (e_0(0) = 0, on the grid) and the envelope minimum is at the transfer points
+    # p-p = |apex − transfer value|: on the drive side e_0 is concave on the cycle, so its
+    # maximum is the apex (e_0(0) = 0, on the grid) and the envelope minimum is at the
+    # transfer points; on the coast side (min envelope) it is the other way round
     spline = e0.spline
     a, b = transfer
-    transfer_te = float(min(spline(a), spline(b)))
-    pp = float(max(float(te.max()), float(spline(0.0))) - min(transfer_te, float(te.min())))
+    apex = float(spline(0.0))
+    if SIDE_SENSE[side] > 0:
+        transfer_te = float(min(spline(a), spline(b)))
+        pp = float(max(float(te.max()), apex) - min(transfer_te, float(te.min())))
+    else:
+        transfer_te = float(max(spline(a), spline(b)))
+        pp = float(max(float(te.max()), transfer_te) - min(apex, float(te.min())))
     return _Envelope(roll=roll, te=te, pairs=curves, transfer_te=transfer_te, peak_to_peak=pp)
 
 
-def _result(surfaces: ToothSurfaces, pair: _Pair, cycle: _Cycle, envelope: _Envelope
-            ) -> TCAResult:
+def _result(surfaces: ToothSurfaces, pair: _Pair, cycle: _Cycle, envelope: _Envelope,
+            on_tooth: OnToothRange, strict: StrictEnvelope) -> TCAResult:
     """Assemble the TCAResult; its arrays read-only (it is cached and shared)."""
     mean = pair.mean
     a, b = cycle.transfer
@@ -479,11 +348,18 @@ def _result(surfaces: ToothSurfaces, pair: _Pair, cycle: _Cycle, envelope: _Enve
         marched=tuple(p.contact for p in pair.contacts),
         marched_roll=read_only(pair.te.roll.copy()),
         marched_te=read_only(pair.te.te.copy()),
+        marched_on_tooth=read_only(np.array([p.contact.on_tooth for p in pair.contacts])),
+        on_tooth_intervals=on_tooth.intervals,
+        on_tooth_boundaries=on_tooth.boundaries,
         te_roll=read_only(envelope.roll),
         te=read_only(envelope.te),
         te_pairs=read_only(envelope.pairs),
         te_peak_to_peak=envelope.peak_to_peak,
         transfer_te=envelope.transfer_te,
+        te_strict_roll=read_only(strict.roll),
+        te_strict=read_only(strict.te),
+        te_peak_to_peak_strict=strict.peak_to_peak,
+        strict_gaps=strict.gaps,
         off_tooth=cycle.off_tooth,
         n_solves=pair.n_solves + len(cycle.ends),
         n_evaluations=pair.n_evaluations,
@@ -532,5 +408,8 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
     cycle = _working_cycle(solver, pair, pitch, ratio)
     if strict_blank:
         _raise_if_off_tooth(cycle, pair.mean.roll)
-    envelope = _envelope(pair.te, pitch, steps_per_pitch, cycle.transfer)
-    return _result(surfaces, pair, cycle, envelope)
+    envelope = _envelope(pair.te, pitch, steps_per_pitch, cycle.transfer, surfaces.side)
+    on_tooth = on_tooth_intervals(solver, pair.contacts, pair.mean.roll)
+    strict = strict_envelope(pair.te, pitch, on_tooth.intervals, envelope.roll,
+                             side=surfaces.side)
+    return _result(surfaces, pair, cycle, envelope, on_tooth, strict)

@@ -3,6 +3,9 @@
 ``run_tca(design)`` is cached per (blank data, machine settings, side, options): the
 dynamics commands (modal, frf, simulate) may ask for the mesh point many times.  The
 cached TCAResult is shared by every caller; its arrays are read-only.
+
+Drive reads the pinion settings from ``[pinion_machine]``; coast needs the settings of
+the pinion convex flank as ``pinion_settings`` (the design has no table for them).
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from numpy.typing import NDArray
 from ..design.spec import GearMachineSettings, GearSetBlank, GearSetDesign, PinionMachineSettings
 from ..errors import DesignError
 from ..geometry.mesh_point import MeshPoint
-from ..geometry.surfaces import TCA_TABLES, tooth_surfaces_from_tables
+from ..geometry.surfaces import TCA_TABLES, pinion_settings_of_side, tooth_surfaces_from_tables
 from ..geometry.tables import _require_tables
 from ..units import DEG
 from .analysis import STEPS_PER_PITCH, TCAResult, run_tca_surfaces
@@ -36,19 +39,26 @@ def _run_cached(gearset: GearSetBlank, gear_machine: GearMachineSettings,
     return run_tca_surfaces(surfaces, steps_per_pitch=steps_per_pitch, strict_blank=strict_blank)
 
 
-def run_tca(design: GearSetDesign, *, side: str | None = None, cutter_tilt: float | None = None,
-            steps_per_pitch: int = STEPS_PER_PITCH, strict_blank: bool = False) -> TCAResult:
+def run_tca(design: GearSetDesign, *, side: str | None = None,
+            pinion_settings: PinionMachineSettings | None = None,
+            cutter_tilt: float | None = None, steps_per_pitch: int = STEPS_PER_PITCH,
+            strict_blank: bool = False) -> TCAResult:
     """Tooth contact analysis of a design from its machine settings (cached).
 
     Parameters
     ----------
     design : GearSetDesign
-        Needs ``[gearset]``, ``[gear_machine]`` and ``[pinion_machine]``.
-    side : {"drive"}, optional
-        Flank pair, default ``[mesh] side``; "coast" raises DesignError (Table 1 has no
-        settings for the pinion convex flank).
+        Needs ``[gearset]``, ``[gear_machine]`` and, for drive without
+        ``pinion_settings``, ``[pinion_machine]``.
+    side : {"drive", "coast"}, optional
+        Flank pair, default ``[mesh] side``: drive = pinion concave / gear convex flank,
+        coast = pinion convex / gear concave flank (the same gear slot).
+    pinion_settings : PinionMachineSettings, optional
+        The machine settings of the pinion flank of ``side`` (lengths [m], angles
+        [rad]).  Coast needs them (the convex flank, inside blade); for drive they
+        replace ``[pinion_machine]``.
     cutter_tilt : float, optional
-        Overrides ``[pinion_machine] cutter_tilt_rad`` [rad].
+        Overrides the cutter tilt of the pinion settings [rad].
     steps_per_pitch : int
         March steps per pinion pitch (>= 8).
     strict_blank : bool
@@ -63,15 +73,16 @@ def run_tca(design: GearSetDesign, *, side: str | None = None, cutter_tilt: floa
     Raises
     ------
     DesignError
-        If a table is missing or the side is not supported.
+        If a table is missing, the side is unknown, or coast has no pinion settings.
     ConvergenceError, ContactError
         If the contact cannot be solved or lies off the tooth (see run_tca_surfaces).
     """
-    _require_tables(design, TCA_TABLES, user="TCA")
-    gearset, gear_machine, pinion_machine = (design.gearset, design.gear_machine,
-                                             design.pinion_machine)
-    assert gearset is not None and gear_machine is not None and pinion_machine is not None
     side = design.mesh.side if side is None else side
+    # coast reads its pinion settings from the caller, drive from [pinion_machine]
+    _require_tables(design, TCA_TABLES if side == "drive" else TCA_TABLES[:2], user="TCA")
+    gearset, gear_machine = design.gearset, design.gear_machine
+    assert gearset is not None and gear_machine is not None
+    pinion_machine = pinion_settings_of_side(design, side, pinion_settings)
     tilt = None if cutter_tilt is None else float(cutter_tilt)
     return _run_cached(gearset, gear_machine, pinion_machine, side, tilt, int(steps_per_pitch),
                        bool(strict_blank))
@@ -88,7 +99,7 @@ def tca_mesh_point(design: GearSetDesign) -> MeshPoint:
     ----------
     design : GearSetDesign
         As for :func:`run_tca`; ``[mesh] side`` picks the flanks (coast raises
-        DesignError: the convex-pinion settings are not in Table 1).
+        DesignError: the design has no settings for the pinion convex flank).
 
     Returns
     -------

@@ -24,10 +24,10 @@ from scipy.optimize import least_squares, root
 
 from ..errors import ContactError, ConvergenceError
 from ..geometry.arrays import read_only
-from ..geometry.blank import BlankCheck, OffTooth, OffToothReason
+from ..geometry.blank import BlankCheck, GearBlank, OffTooth, OffToothReason
 from ..geometry.frames import P_AT, gear_to_fixed, pinion_to_fixed
 from ..units import DEG, MM
-from .system import ContactSystem
+from .system import MESHING_SCALE, ContactSystem
 
 __all__ = ["ContactPoint", "ContactSolver", "CorrectorResult", "SolvedContact", "XTOL", "FTOL",
            "RESIDUAL_TOL", "hermite_predict"]
@@ -38,6 +38,9 @@ XTOL = 1e-12
 FTOL = 1e-12
 #: gear roll offsets [rad] tried by the cold start around the pitch-point gear angle
 _COLD_GEAR_OFFSETS = tuple(d * DEG for d in (0.0, -2.0, 2.0, -4.0, 4.0, -6.0, 6.0))
+#: cradle angles [rad] from which the cold start looks for the generated flank at the
+#: pitch point when the cutter at the basic position does not reach it
+_COLD_CRADLE_STARTS = tuple(d * DEG for d in (0.0, -10.0, 10.0, -20.0, 20.0, -30.0, 30.0))
 #: chord-Newton steps tried before falling back to hybr
 _CHORD_STEPS = 6
 #: a solve is accepted if max |F| (mm, rad) is below this: 1e-9 mm = 1 pm in position
@@ -83,6 +86,32 @@ class ContactPoint:
             return OffTooth(reason=OffToothReason.GEAR_ROOT,
                             detail=f"beyond the gear cutter tip, u2 = {u2 / MM:.3f} mm < 0")
         return None if self.blank is None else self.blank.off_tooth
+
+    @property
+    def on_tooth(self) -> bool:
+        """True if the contact lies on both flanks: u1 >= 0, u2 >= 0 and the blank."""
+        return self.off_tooth is None
+
+    def on_tooth_margin(self, blank: GearBlank | None) -> float:
+        """Signed distance [m] to the nearest limit of the flanks, >= 0 on the tooth.
+
+        The smallest of the blade parameters u1, u2 and the blank margin
+        (:meth:`GearBlank.margin`, left out if ``blank`` is None); its sign agrees with
+        :attr:`on_tooth`, and it varies continuously along a path of contact.
+
+        Parameters
+        ----------
+        blank : GearBlank or None
+            The blank the contact was checked against.
+
+        Returns
+        -------
+        float
+            The margin [m].
+        """
+        u1, u2 = float(self.parameters[0]), float(self.parameters[3])
+        margin = min(u1, u2)
+        return margin if blank is None else min(margin, blank.margin(self.point))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (mm, deg)."""
@@ -428,8 +457,8 @@ class ContactSolver:
         """
         pm = self.system.surfaces.pitch_cone.point / MM
         u2, th2, phi2 = self._gear_point_at(pm)
-        u1, th1, phi1 = self._pinion_point_at(pm)
-        return self._tangency_near(np.array([u1, th1, 0.0, u2, th2]), phi1, phi2)
+        u1, th1, phic, phi1 = self._pinion_point_at(pm)
+        return self._tangency_near(np.array([u1, th1, phic, u2, th2]), phi1, phi2)
 
     def _gear_point_at(self, pm: NDArray[np.float64]) -> tuple[float, float, float]:
         """(u2 [mm], θ2, φ2′) of the gear flank point at the pitch point pm [mm]."""
@@ -453,8 +482,15 @@ class ContactSolver:
         u2, th2, phi2 = g.x
         return u2, th2, phi2
 
-    def _pinion_point_at(self, pm: NDArray[np.float64]) -> tuple[float, float, float]:
-        """(u1 [mm], θ1, φ1′) of the pinion point at pm [mm] at the basic cradle position."""
+    def _pinion_point_at(self, pm: NDArray[np.float64]) -> tuple[float, float, float, float]:
+        """(u1 [mm], θ1, φc, φ1′) of a pinion point at pm [mm], near the envelope.
+
+        First the cutter point at pm at the basic cradle position (φc = 0).  If the
+        cutter cone at φc = 0 does not reach the circle of pm about the pinion axis
+        (as for a flank generated far from the basic position, e.g. a convex flank cut
+        with the concave flank's cradle), the point of the generated flank itself: pm
+        on the cutter at the cradle angle where the generation meshing equation holds.
+        """
         cs = self.system
         pin = cs.surfaces.pinion
         # map P back through the chain with φc = 0, φ1′ = 0
@@ -468,8 +504,39 @@ class ContactSolver:
             return cs.pinion(y[0], y[1], 0.0, y[2], False)[0] - pm
 
         pp = root(pinion_eq, [u1, th1, 0.0], method="hybr")
-        u1, th1, phi1 = pp.x if pp.success else (u1, th1, 0.0)
-        return u1, th1, phi1
+        if pp.success:
+            u1, th1, phi1 = pp.x
+            return u1, th1, 0.0, phi1
+        envelope = self._envelope_point_at(pm, u1, th1)
+        return envelope if envelope is not None else (u1, th1, 0.0, 0.0)
+
+    def _envelope_point_at(self, pm: NDArray[np.float64], u1: float, th1: float
+                           ) -> tuple[float, float, float, float] | None:
+        """(u1 [mm], θ1, φc, φ1′) of the generated flank at pm [mm], or None.
+
+        Solves r_f1 = pm and f = 0 (4×4) from cradle angles within ±30° of the basic
+        position, keeping the solution nearest to it.
+        """
+        cs = self.system
+
+        def eq(y: NDArray[np.float64]) -> NDArray[np.float64]:
+            out = np.empty(4)
+            out[0:3] = cs.pinion(y[0], y[1], y[2], y[3], False)[0] - pm
+            out[3] = MESHING_SCALE * cs.meshing_only(y[0], y[1], y[2])
+            return out
+
+        best: tuple[float, float, float, float] | None = None
+        for phic in _COLD_CRADLE_STARTS:
+            with np.errstate(all="raise"):
+                try:
+                    sol = root(eq, [u1, th1, phic, cs.ratio_of_roll * phic], method="hybr",
+                               options={"xtol": XTOL})
+                    ok = sol.success and _max_abs(eq(sol.x)) <= RESIDUAL_TOL
+                except _NUMERIC_ERRORS:
+                    continue
+            if ok and (best is None or abs(sol.x[2]) < abs(best[2])):
+                best = (float(sol.x[0]), float(sol.x[1]), float(sol.x[2]), float(sol.x[3]))
+        return best
 
     def _tangency_near(self, start: NDArray[np.float64], phi1: float, phi2: float
                        ) -> tuple[float, NDArray[np.float64]]:

@@ -53,7 +53,8 @@ class ContactSystem:
     __slots__ = (
         "cutter_rotation", "cutter_translation_mm", "machine_rotation",
         "machine_translation_mm", "ratio_of_roll", "pinion_point_radius_mm",
-        "pinion_blade_sin", "pinion_blade_cos", "pinion_apex_y_mm", "gear_rotation",
+        "pinion_blade_sin", "pinion_blade_cos", "pinion_blade_sign", "pinion_apex_y_mm",
+        "gear_rotation",
         "gear_translation_mm", "gear_point_radius_mm", "gear_blade_sin", "gear_blade_cos",
         "gear_blade_sign", "offset_mm", "surfaces",
     )
@@ -69,6 +70,7 @@ class ContactSystem:
         self.pinion_point_radius_mm = p.point_radius / MM
         self.pinion_blade_sin = math.sin(p.blade_angle)
         self.pinion_blade_cos = math.cos(p.blade_angle)
+        self.pinion_blade_sign = p.blade_sign  # outside (+1) / inside (−1) blade
         self.pinion_apex_y_mm = p.apex_y / MM
         self.gear_rotation = np.array(g.rotation)
         self.gear_translation_mm = np.array(g.translation) / MM
@@ -82,10 +84,12 @@ class ContactSystem:
     def pinion(self, u1: float, th1: float, phic: float, phi1: float, jac: bool):
         """Pinion point/normal in S_f [mm]; with ``jac`` also their derivatives and f."""
         c, s = math.cos(th1), math.sin(th1)
-        sa, ca = self.pinion_blade_sin, self.pinion_blade_cos
-        rho = self.pinion_point_radius_mm + u1 * sa
-        v = np.array([[rho * c, sa * c, -rho * s, ca * c, -ca * s],
-                      [rho * s, sa * s, rho * c, ca * s, ca * c],
+        sa, ca, k = self.pinion_blade_sin, self.pinion_blade_cos, self.pinion_blade_sign
+        # blade cone and its normal into the pinion (k = ±1: multiplying by it is exact,
+        # so the outside blade's numbers do not change)
+        rho = self.pinion_point_radius_mm + k * u1 * sa
+        v = np.array([[rho * c, k * sa * c, -rho * s, k * ca * c, -k * ca * s],
+                      [rho * s, k * sa * s, rho * c, k * ca * s, k * ca * c],
                       [-u1 * ca, -ca, 0.0, sa, 0.0]])
         cm = self.cutter_rotation @ v
         cm[:, 0] += self.cutter_translation_mm
@@ -139,9 +143,9 @@ class ContactSystem:
     def meshing_only(self, u1: float, th1: float, phic: float) -> float:
         """f(u1, θ1, φc) [mm] (the generation meshing function n_1·∂r_1/∂φc)."""
         c, s = math.cos(th1), math.sin(th1)
-        sa, ca = self.pinion_blade_sin, self.pinion_blade_cos
-        rho = self.pinion_point_radius_mm + u1 * sa
-        v = np.array([[rho * c, ca * c], [rho * s, ca * s], [-u1 * ca, sa]])
+        sa, ca, k = self.pinion_blade_sin, self.pinion_blade_cos, self.pinion_blade_sign
+        rho = self.pinion_point_radius_mm + k * u1 * sa
+        v = np.array([[rho * c, k * ca * c], [rho * s, k * ca * s], [-u1 * ca, sa]])
         cm = self.cutter_rotation @ v
         cm[:, 0] += self.cutter_translation_mm
         cz, sz = math.cos(phic), math.sin(phic)

@@ -54,3 +54,25 @@ def test_pitch_cone_coast(capsys):
     assert main(["tca", "--method", "pitch-cone", "--side", "coast", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["pitch_cone_normal"][2] > 0.0
+
+
+def test_tca_json_strict_blank_rule(capsys):
+    """The unloaded TE with pairs touching on the tooth only, and the on-tooth data."""
+    assert main(["tca", "--preset", "cheng-lim-2001-tca", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    # 16.28 arcsec (tests/tca/test_analysis.py checks it against a brute force)
+    assert d["te_peak_to_peak_strict_arcsec"] == pytest.approx(16.28, abs=0.005)
+    assert d["strict_gaps_deg"] == []
+    assert d["on_tooth_intervals_deg"] == [pytest.approx([-15.54, 25.07], abs=0.005)]
+    assert [b["entering"] for b in d["on_tooth_boundaries"]] == [True, False]
+    n = len(d["marched_pinion_roll_deg"])
+    assert n == len(d["marched_te_arcsec"]) == len(d["marched_on_tooth"]) > 80
+    assert len(d["te_strict_arcsec"]) == len(d["te_strict_pinion_roll_deg"])
+    assert max(d["te_strict_arcsec"]) - min(d["te_strict_arcsec"]) == pytest.approx(
+        d["te_peak_to_peak_strict_arcsec"], abs=1e-9)
+
+
+def test_tca_table_strict_line(capsys):
+    assert main(["tca", "--preset", "cheng-lim-2001-tca"]) == 0
+    out = capsys.readouterr().out
+    assert "on the tooth only: 16.28 arcsec" in out and "-15.54 to +25.07 deg" in out

@@ -7,7 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from hypoid_exu.design import load_preset
 from hypoid_exu.errors import ContactError, ConvergenceError, DesignError
+from hypoid_exu.geometry.mesh_point import MeshPoint
 from hypoid_exu.mesh import mesh_vectors, resolve_mesh_point
 from hypoid_exu.tca import run_tca, tca_mesh_point, tca_mesh_vectors
 from hypoid_exu.units import DEG
@@ -99,3 +101,32 @@ def test_mesh_point_is_a_writable_copy(design, result):
     assert mp.position is not result.mean.point and mp.position.flags.writeable
     mp.position[0] = 99.0  # changes the copy only
     assert tca_mesh_point(design).position[0] == result.mean.point[0] != 99.0
+
+
+# -- coast ----------------------------------------------------------------------------------
+def test_coast_needs_pinion_settings(design):
+    with pytest.raises(DesignError, match="pinion convex flank.*pinion_settings"):
+        run_tca(design, side="coast")
+    with pytest.raises(DesignError, match="side = 'both'"):
+        run_tca(design, side="both")
+
+
+def test_coast_tca_from_settings(design, coast, coast_settings):
+    """run_tca(side="coast", pinion_settings=...) is cached like drive; the design needs
+    no [pinion_machine] for it; the drive result does not change."""
+    assert run_tca(design, side="coast", pinion_settings=coast_settings) is coast
+    explicit = replace(load_preset("cheng-lim-2001"), pinion_machine=None)
+    assert explicit.gearset == design.gearset and explicit.gear_machine == design.gear_machine
+    assert run_tca(explicit, side="coast", pinion_settings=coast_settings) is coast
+    assert run_tca(design, pinion_settings=design.pinion_machine) is run_tca(design)
+    d = replace(design, mesh=replace(design.mesh, side="coast"))
+    assert run_tca(d, pinion_settings=coast_settings) is coast
+
+
+def test_coast_mesh_vectors(design, coast):
+    """The dynamics' inputs from a coast TCA: finite, the meshing ratio λ1/λ2 = N1/N2 at
+    the apex contact (1e-9: apex search), n·(a × r) < 0 about the drive axes."""
+    hv = tca_mesh_vectors(design, coast)
+    assert np.all(np.isfinite(hv.h1)) and np.all(np.isfinite(hv.h2))
+    mv = mesh_vectors(design, MeshPoint.from_values(coast.mean.point, coast.mean.normal))
+    assert mv.meshing_ratio() == pytest.approx(10 / 43, abs=1e-9)

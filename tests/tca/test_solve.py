@@ -7,7 +7,7 @@ import pytest
 
 from hypoid_exu.errors import ContactError, ConvergenceError
 from hypoid_exu.geometry.blank import OffToothReason
-from hypoid_exu.geometry.surfaces import tooth_surfaces
+from hypoid_exu.geometry.surfaces import conjugate_tooth_surfaces, tooth_surfaces
 from hypoid_exu.tca import ContactSolver, ContactSystem
 from hypoid_exu.units import DEG, MM
 
@@ -83,3 +83,19 @@ def test_off_tooth_reason_is_data(result):
     assert off.message == f"beyond the gear tip ({off.detail})"
     assert off.detail.startswith("height ") and off.detail.endswith(" mm")
     assert result.mean.off_tooth is None
+
+
+def test_cold_start_of_a_flank_generated_away_from_the_basic_position(design):
+    """The ideal convex mate of the concave gear flank generates the pitch point at a
+    cradle angle of about 13.5°: its cutter at the basic position does not reach the
+    pitch point.  The cold start then starts from the generated flank itself (f = 0)
+    and finds the tangency near the pitch point, not a far point of the contact line
+    (within 1 mm: the tangency of line contact is anywhere along the line; measured
+    0.1 mm)."""
+    surf = conjugate_tooth_surfaces(design, side="coast", blade_shift=15.0 * MM)
+    solver = ContactSolver(ContactSystem(surf))
+    phi1, x = solver.cold_start()
+    assert 5.0 < x[3] < 13.0  # u2 [mm] on the gear flank
+    point, *_ = solver.system.pinion(x[0], x[1], x[2], phi1, False)
+    assert np.linalg.norm(point - surf.pitch_cone.point / MM) < 1.0
+    assert abs(x[2]) > 10.0 * DEG  # generated away from the basic cradle position

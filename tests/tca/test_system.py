@@ -54,3 +54,46 @@ def test_jacobian_matches_central_differences(system, result):
     np.testing.assert_allclose(jm, fd, rtol=0, atol=1e-6 * np.max(np.abs(jm)))
     fd_phi = (system.residual(x, phi + h) - system.residual(x, phi - h)) / (2 * h)
     np.testing.assert_allclose(dphi, fd_phi, rtol=0, atol=1e-6 * np.max(np.abs(dphi)))
+
+
+# -- coast: the convex pinion flank against the concave gear flank ---------------------------
+@pytest.fixture(scope="module")
+def coast_system(design, coast_settings):
+    return ContactSystem(tooth_surfaces(design, side="coast", pinion_settings=coast_settings))
+
+
+@pytest.mark.parametrize("u1, th1, phic, phi1", [(5.0, 57.0, -2.0, -10.0), (2.0, 60.0, 3.0, 4.0)])
+def test_coast_pinion_chain_matches_the_geometry_stage(coast_system, u1, th1, phic, phi1):
+    """The inside blade in the solver's chain is the geometry stage's convex flank
+    (1e-12 mm / 1e-14, round-off of ~150 mm, as for drive)."""
+    pin = coast_system.surfaces.pinion
+    assert pin.flank == "convex" and coast_system.pinion_blade_sign == -1.0
+    r_si, n_si = pin.point_fixed(u1 * MM, th1 * DEG, phic * DEG, phi1 * DEG)
+    r, n, _ = coast_system.pinion(u1, th1 * DEG, phic * DEG, phi1 * DEG, False)
+    np.testing.assert_allclose(r, r_si / MM, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(n, n_si, rtol=0, atol=1e-14)
+    f = coast_system.meshing_only(u1, th1 * DEG, phic * DEG)
+    assert f == pytest.approx(pin.meshing(u1 * MM, th1 * DEG, phic * DEG) / MM, abs=1e-11)
+
+
+def test_coast_gear_chain_matches_the_geometry_stage(coast_system):
+    r_si, n_si = coast_system.surfaces.gear.point_fixed(10.0 * MM, -57.0 * DEG, 13.0 * DEG)
+    r, n, _ = coast_system.gear(10.0, -57.0 * DEG, 13.0 * DEG, False)
+    np.testing.assert_allclose(r, r_si / MM, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(n, n_si, rtol=0, atol=1e-14)
+
+
+def test_coast_jacobian_matches_central_differences(coast_system, coast):
+    """As for drive, at the coast mean contact (1e-6 of the largest entry: O(h²))."""
+    cp = coast.mean
+    x = np.array([*(cp.parameters / [MM, 1, 1, MM, 1]), cp.gear_roll])
+    phi = cp.pinion_roll
+    f, jm, dphi, *_ = coast_system.evaluate(x, phi)
+    np.testing.assert_allclose(f, coast_system.residual(x, phi), rtol=0, atol=1e-14)
+    h = 1e-5
+    fd = np.column_stack([(coast_system.residual(x + h * e, phi)
+                           - coast_system.residual(x - h * e, phi)) / (2 * h)
+                          for e in np.eye(6)])
+    np.testing.assert_allclose(jm, fd, rtol=0, atol=1e-6 * np.max(np.abs(jm)))
+    fd_phi = (coast_system.residual(x, phi + h) - coast_system.residual(x, phi - h)) / (2 * h)
+    np.testing.assert_allclose(dphi, fd_phi, rtol=0, atol=1e-6 * np.max(np.abs(dphi)))
