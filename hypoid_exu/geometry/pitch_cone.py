@@ -1,4 +1,4 @@
-"""Pitch-cone synthesis of the effective mesh point (Table 2 row 1; docs/tca.md step 9).
+"""Pitch-cone synthesis of the effective mesh point (Table 2 row 1; docs/tca.md step 10).
 
 The unknown is the pitch point P in S_f (pinion axis = y_f, gear axis parallel to x_f
 through (0, 0, +E), pinion offset below the gear axis).  Three conditions fix it:

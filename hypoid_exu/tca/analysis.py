@@ -1,4 +1,4 @@
-"""Tooth contact analysis over the mesh cycle: mean position, path, TE (docs/tca.md, steps 4–8).
+"""Tooth contact analysis over the mesh cycle: mean position, path, TE (docs/tca.md, steps 4–9).
 
 ``run_tca_surfaces`` (the orchestrator):
 

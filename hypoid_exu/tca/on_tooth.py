@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from scipy.optimize import brentq  # type: ignore[import-untyped]
+from scipy.optimize import brentq
 
 from ..geometry.blank import OffToothReason
 from .solve import ContactPoint, ContactSolver, SolvedContact, hermite_predict

@@ -19,8 +19,13 @@ from ..geometry.blank import OffTooth
 from ..units import ARCSEC, DEG, MM
 from .on_tooth import OnToothBoundary
 from .solve import ContactPoint
+from .transmission_error import SIDE_SENSE
 
 __all__ = ["OffToothPoint", "TCAResult"]
+
+#: [rad] the single-pair TE may exceed its apex value (0) by this (round-off) in the
+#: envelope's sense before the result warns that the flanks are not eased off
+_APEX_TE_TOL = 1e-12
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -154,7 +159,9 @@ class TCAResult:
         the extended flanks, as the paper's TCA, which has no blank limits) but left out
         of the mean mesh vectors of :func:`tca_mesh_vectors`; ``te_peak_to_peak_strict``
         is the TE with every pair touching on the tooth only.  A gap in contact under
-        that rule (no pair on the tooth at some roll) is a second warning.
+        that rule (no pair on the tooth at some roll) is a warning, and so is a single-pair
+        TE that bulges the wrong way for the side (drive: above its value at the mean
+        position; coast: below it), i.e. flanks that are not eased off.
         """
         out: list[str] = []
         if self.off_tooth:
@@ -167,6 +174,15 @@ class TCAResult:
                 " and the TE (extended flanks, no edge contact) and are flagged in"
                 " path_on_tooth; the mean mesh vectors (mesh_h1_mean, mesh_h2_mean) leave them"
                 " out; te_peak_to_peak_strict lets pairs touch on the tooth only"
+            )
+        sense = SIDE_SENSE.get(self.side, 1.0)
+        if self.path_te.size and float(np.max(sense * self.path_te)) > _APEX_TE_TOL:
+            extreme, env = ("minimum", "upper") if sense > 0 else ("maximum", "lower")
+            out.append(
+                f"the single-pair TE of this {self.side} pair has its {extreme} at the mean"
+                f" position: the flanks are not eased off for {self.side} (the TE has the"
+                f" shape of the other side's), so the {env} envelope and the peak-to-peak"
+                " values are not those of a localized bearing"
             )
         if self.strict_gaps:
             spans = ", ".join(f"{a / DEG:+.2f} to {b / DEG:+.2f}" for a, b in self.strict_gaps)

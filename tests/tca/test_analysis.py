@@ -318,9 +318,8 @@ def test_strict_te_of_the_preset(result):
     lo = result.on_tooth_intervals[0][0]
     # the minimum: the previous pair's TE where pair 0 comes onto the tooth
     assert np.nanmin(result.te_strict) == pytest.approx(-pp, abs=1e-15)
-    k = int(np.nanargmin(result.te_strict))
-    assert abs(result.te_strict_roll[k] - (lo - result.pitch * round(
-        (lo - result.te_strict_roll[k]) / result.pitch))) < 1e-12
+    shifts = (result.te_strict_roll[int(np.nanargmin(result.te_strict))] - lo) / result.pitch
+    assert abs(shifts - round(shifts)) < 1e-11  # at lo + k·pitch
     # the jump there: the roll twice, the TE before (low) and after (high)
     twice = np.flatnonzero(np.abs(result.te_strict_roll - lo) < 1e-12)
     assert twice.size == 2 and result.te_strict[twice[0]] < result.te_strict[twice[1]]
@@ -392,7 +391,7 @@ def test_coast_te_is_parabolic_with_its_minimum_at_the_mean(coast):
 def test_coast_mean_contact(design, coast):
     """The mean contact is the generated point of the modification (the pitch point
     moved onto the conjugate contact line: 0.1 mm); the normal points out of the pinion
-    convex flank (n_z > 0), 2.3° from the pitch-cone coast normal (blade angle 22.5°
+    convex flank (n_z > 0), 2.2° from the pitch-cone coast normal (blade angle 22.5°
     against the pitch-cone pressure angle 21.1°)."""
     from hypoid_exu.geometry import pitch_cone_from_design
 
@@ -489,3 +488,12 @@ def test_flanks_separate_around_the_mean_contact(design, result, coast, coast_se
                           pinion_settings=None if side == "drive" else coast_settings)
     gaps = _gaps_around_the_mean(surf, res)
     assert gaps.min() > 0.1e-6 and gaps.max() > 50e-6
+
+
+def test_te_of_the_wrong_sense_is_a_warning(result, coast):
+    """A coast-shaped TE (minimum at the mean) read as drive, or the reverse, means
+    flanks that are not eased off for that side: the result says so."""
+    assert not any("not eased off" in w for w in result.warnings + coast.warnings)
+    for res, other in ((coast, "drive"), (result, "coast")):
+        w = replace(res, side=other).warnings
+        assert any(f"this {other} pair" in x and "not eased off" in x for x in w)
