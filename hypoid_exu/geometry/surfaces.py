@@ -229,7 +229,8 @@ def pinion_settings_of_side(design: GearSetDesign, side: str,
     Returns
     -------
     PinionMachineSettings
-        ``pinion_settings`` if given, else ``[pinion_machine]`` for drive.
+        ``pinion_settings`` if given, else ``[pinion_machine]`` for drive and
+        ``[pinion_machine_coast]`` for coast.
 
     Raises
     ------
@@ -241,10 +242,13 @@ def pinion_settings_of_side(design: GearSetDesign, side: str,
     if pinion_settings is not None:
         return pinion_settings
     if side == "coast":
+        if design.pinion_machine_coast is not None:
+            return design.pinion_machine_coast
         raise DesignError(
             '[mesh] side = "coast": the TCA needs machine settings for the pinion convex'
-            " flank (inside blade), which Table 1 does not give: pass them as"
-            ' pinion_settings, or use source = "pitch_cone" or "explicit" for coast'
+            " flank (inside blade), which Table 1 does not give: add a"
+            " [pinion_machine_coast] table (or pass them as pinion_settings), or use"
+            ' source = "pitch_cone" or "explicit" for coast'
         )
     if design.pinion_machine is None:
         _require_tables(design, TCA_TABLES, user="TCA")

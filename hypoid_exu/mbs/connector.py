@@ -264,7 +264,8 @@ def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, ki
     if excitation is not None and kind == "python":
         nb = -b
 
-        def uf_mesh_te(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> Any:
+        def uf_mesh_te(mbs: Any, t: float, itemNumber: int, q: Any, q_t: Any  # noqa: N803
+                       ) -> Any:
             return nb * excitation.linear_combination(t, np, law.stiffness, law.damping)
 
         uf = uf_mesh_te
@@ -303,13 +304,13 @@ def _kernel_object(mbs: Any, nodes: list[Any], kernel: MeshKernel, name: str,
     force = kernel.generalized_force
     tangent = kernel.tangent
 
-    def uf_mesh(mbs_: Any, t: float, item: int, q: Any, q_t: Any) -> list[float]:
+    def uf_mesh(mbs: Any, t: float, itemNumber: int, q: Any, q_t: Any) -> Any:  # noqa: N803
         return force(q, q_t, t)
 
-    def uf_mesh_jacobian(mbs_: Any, t: float, item: int, q: Any, q_t: Any, f_q: float,
-                         f_qt: float) -> NDArray[np.float64]:
+    def uf_mesh_jacobian(mbs: Any, t: float, itemNumber: int, q: Any, q_t: Any,  # noqa: N803
+                         fODE2: float, fODE2_t: float) -> Any:  # noqa: N803
         k, d = tangent(q, q_t, t)
-        return f_q * k + f_qt * d
+        return fODE2 * k + fODE2_t * d
 
     keep.extend([uf_mesh, uf_mesh_jacobian])
     zeros = np.zeros((12, 12))
@@ -329,9 +330,9 @@ def _state_sensor(mbs: Any, nodes: list[Any], kernel: MeshKernel, keep: list[Any
               for n in nodes for v in (ovt.Coordinates, ovt.Coordinates_t)]
     coast = np.array([r[0] == "coast" for r in kernel.rows])
 
-    def uf_sensor(mbs_: Any, t: float, sensors: Any, factors: Any, configuration: Any
-                  ) -> list[float]:
-        vals = [mbs_.GetSensorValues(s, configuration=configuration) for s in sensors]
+    def uf_sensor(mbs: Any, t: float, sensorNumbers: Any, factors: Any,  # noqa: N803
+                  configuration: Any) -> Any:
+        vals = [mbs.GetSensorValues(s, configuration=configuration) for s in sensorNumbers]
         q = np.concatenate([vals[0], vals[2]])
         qd = np.concatenate([vals[1], vals[3]])
         rows = kernel.states(q, qd, np.array([t]))
@@ -355,10 +356,10 @@ def _drawing(kernel: MeshKernel, nodes: list[Any], global_from_sf: NDArray[np.fl
     ovt, visual = exu.OutputVariableType, exu.ConfigurationType.Visualization
     ref_force = 1e4  # [N] per 10 mm of arrow
 
-    def uf_graphics(mbs_: Any, item: int) -> list[Any]:
-        q = np.concatenate([mbs_.GetNodeOutput(n, ovt.Coordinates, configuration=visual)
+    def uf_graphics(mbs: Any, itemNumber: int) -> list[Any]:  # noqa: N803
+        q = np.concatenate([mbs.GetNodeOutput(n, ovt.Coordinates, configuration=visual)
                             for n in nodes])
-        qd = np.concatenate([mbs_.GetNodeOutput(n, ovt.Coordinates_t, configuration=visual)
+        qd = np.concatenate([mbs.GetNodeOutput(n, ovt.Coordinates_t, configuration=visual)
                              for n in nodes])
         rows = kernel.states(q, qd, np.array([0.0]))
         force = dict(zip(kernel.rows, rows.force[:, 0], strict=True))

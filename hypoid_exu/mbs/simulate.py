@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
-from ..mesh.kernel import MeshRows
+from ..mesh.kernel import MeshRows, SpinningMeshKernel
 from .frames import LOCAL_FROM_PAPER
 from .model import ExudynModel, SensorHandles
 
@@ -260,7 +260,8 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
     """Integrate ``model`` over [0, end_time] with fixed ``step`` [s].
 
     The run starts from the model's initial state (the quasi-static loaded state with every
-    body at its spin speed, :func:`~hypoid_exu.mbs.model.quasi_static_state`).  Sensors are recorded every ``write_every`` steps on [record_from, end_time]
+    body at its spin speed, :func:`~hypoid_exu.mbs.model.quasi_static_state`).  Sensors
+    are recorded every ``write_every`` steps on [record_from, end_time]
     (record_from is rounded to a whole number of steps).  Exudyn's console output is off
     unless ``verbose``.
 
@@ -399,7 +400,8 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
     bc = h.body_coordinates
     phi1 = bc["pinion"].spin_sign * (q_model[6] + bc["pinion"].spin_mixing @ q_model[4:6])
     phi2 = bc["gear"].spin_sign * (q_model[13] + bc["gear"].spin_mixing @ q_model[11:13])
-    ratio = kernel.ratio if model.kinematics == "spinning" else mv.lever_arm1 / mv.lever_arm2
+    ratio = (kernel.ratio if isinstance(kernel, SpinningMeshKernel)
+             else mv.lever_arm1 / mv.lever_arm2)
 
     def bearing(sensor, frame):
         # ForceLocal of the RBSD (joint axes x', y', z' = Z_l, X_l, Y_l) is the force the

@@ -140,10 +140,10 @@ def _tca_table(design: GearSetDesign, n1: int, n2: int) -> tuple[MeshTable, list
     drive = flank_table_from_tca(drive_result, offset=design.offset)
     notes: list[str] = []
     if design.pinion_machine_coast is not None:
-        coast_result = run_tca(design, side="coast",
-                               pinion_settings=design.pinion_machine_coast)
-        coast = flank_table_from_tca(coast_result, offset=design.offset)
-        coast_model = "coast flank: TCA of the [pinion_machine_coast] settings"
+        coast = _coast_from_tca(drive_result, run_tca(design, side="coast"), design.offset,
+                                design.mesh.blank_rule)
+        coast_model = ("coast flank: TCA of the [pinion_machine_coast] settings, placed so"
+                       " that at zero backlash it touches at the drive mean position")
     else:
         path = conjugate_coast_path(design, drive_result)
         coast = FlankTable(flank="coast", roll=path.roll, point=path.point,
@@ -157,6 +157,31 @@ def _tca_table(design: GearSetDesign, n1: int, n2: int) -> tuple[MeshTable, list
                       blank_rule=design.mesh.blank_rule, source="tca",
                       coast_model=coast_model)
     return table, notes
+
+
+def _coast_from_tca(drive, coast_result, offset: float, blank_rule: str) -> FlankTable:
+    """The coast TCA's path in the drive reference: rolls from the drive mean position φ₁*,
+    TE against φ₂*, shifted so that with zero backlash the coast flank touches at the drive
+    mean position (the flanks' relative placement is not in the machine settings)."""
+    rho = drive.pinion_teeth / drive.gear_teeth
+    own = flank_table_from_tca(coast_result, offset=offset)
+    dx = coast_result.mean_pinion_roll - drive.mean_pinion_roll
+    te = own.te + (coast_result.mean_gear_roll - drive.mean_gear_roll) - rho * dx
+    span = None if own.on_tooth_span is None else (own.on_tooth_span[0] + dx,
+                                                   own.on_tooth_span[1] + dx)
+    shifted = FlankTable(flank="coast", roll=own.roll + dx, point=own.point, normal=own.normal,
+                         te=te, on_tooth=own.on_tooth, offset=offset, on_tooth_span=span)
+    probe = MeshTable(pinion_teeth=drive.pinion_teeth, gear_teeth=drive.gear_teeth,
+                      drive=flank_table_from_tca(drive, offset=offset), coast=shifted,
+                      blank_rule=blank_rule)  # type: ignore[arg-type]
+    lo, hi = shifted.roll_range(probe.blank_rule)
+    xs = [-j * probe.pitch for j in probe.pairs(shifted) if lo <= -j * probe.pitch <= hi]
+    if not xs:
+        raise DesignError("coast flank: no coast pair lies on the tooth at the drive mean"
+                          " position; the coast settings do not mesh with the drive side")
+    first = min(float(np.interp(x, shifted.roll, shifted.te)) for x in xs)
+    return FlankTable(flank="coast", roll=shifted.roll, point=own.point, normal=own.normal,
+                      te=te - first, on_tooth=own.on_tooth, offset=offset, on_tooth_span=span)
 
 
 def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
@@ -202,16 +227,17 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
     if not math.isfinite(torque):
         raise DesignError(f"load torque = {torque!r}: expected a finite number [N m]")
     calibrated = m.pair_stiffness is None
+    contact: ContactLaw
     if calibrated:
-        law = calibrate_pair_stiffness(table, mesh_stiffness=m.stiffness,
+        contact = calibrate_pair_stiffness(table, mesh_stiffness=m.stiffness,
                                        load_torque=abs(torque),
                                        exponent=m.contact_exponent, damping_factor=beta)
-        notes.append(f"pair stiffness {law.pair_stiffness:.4g} N/m: calibrated so that the"
+        notes.append(f"pair stiffness {contact.pair_stiffness:.4g} N/m: calibrated so that the"
                      f" cycle-mean mesh stiffness at {abs(torque):g} N m equals K_m ="
                      f" {m.stiffness:.4g} N/m")
     else:
         assert m.pair_stiffness is not None
-        law = ContactLaw(pair_stiffness=m.pair_stiffness, pair_damping=beta * m.pair_stiffness,
-                         exponent=m.contact_exponent)
-    return DesignMesh(table=table, law=law, backlash=m.backlash,
+        contact = ContactLaw(pair_stiffness=m.pair_stiffness,
+                             pair_damping=beta * m.pair_stiffness, exponent=m.contact_exponent)
+    return DesignMesh(table=table, law=contact, backlash=m.backlash,
                       pair_stiffness_calibrated=calibrated, notes=tuple(notes))

@@ -30,7 +30,10 @@ class MeshForceLaw(Protocol):
     effective pair only and never separates, as the paper's mesh spring.
     """
 
-    two_sided: bool
+    @property
+    def two_sided(self) -> bool:
+        """True for a law that pulls as well as pushes (one effective pair)."""
+        ...
 
     def force(self, approach: float, approach_rate: float, time: float,
               pinion_roll: float) -> float:

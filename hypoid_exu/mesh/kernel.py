@@ -40,7 +40,8 @@ from ..errors import DesignError
 from .force_law import MeshForceLaw
 from .table import FlankTable, MeshTable
 
-__all__ = ["BodyCoordinates", "FixedMeshKernel", "MeshKernel", "MeshRows",
+__all__ = ["EDGE_RELIEF_MAX", "EDGE_RELIEF_RATE", "edge_relief", "BodyCoordinates",
+           "FixedMeshKernel", "MeshKernel", "MeshRows",
            "SpinningMeshKernel", "fixed_mesh_vector"]
 
 _N_COORD = 12  # pinion node (6) + gear node (6)
@@ -48,8 +49,22 @@ _N_COORD = 12  # pinion node (6) + gear node (6)
 #: the table under "extend") the flank recedes like a steep tip relief: r = κ·u², u the
 #: roll past the edge; 100 µm at 0.5° of roll, so a loaded pair unloads within a fraction
 #: of a degree and the force stays a smooth gradient (edge contact is not modelled)
-_RELIEF_RATE = 100e-6 / math.radians(0.5) ** 2  # κ [m/rad^2]
-_RELIEF_MAX = 1e-3  # [m] relief beyond which a pair is not evaluated
+EDGE_RELIEF_RATE = 100e-6 / math.radians(0.5) ** 2  # κ [m/rad^2]
+EDGE_RELIEF_MAX = 1e-3  # [m] relief beyond which a pair is not evaluated
+
+
+def edge_relief(x: float, lo: float, hi: float) -> tuple[float, float]:
+    """(r [m], dr/dx [m/rad]) of the edge relief at roll x for the roll range [lo, hi]."""
+    if x < lo:
+        u = lo - x
+        return EDGE_RELIEF_RATE * u * u, -2.0 * EDGE_RELIEF_RATE * u
+    if x > hi:
+        u = x - hi
+        return EDGE_RELIEF_RATE * u * u, 2.0 * EDGE_RELIEF_RATE * u
+    return 0.0, 0.0
+
+
+_NO_MATRIX = np.zeros((0, 0))  # placeholder of the tangent outside the tangent mode
 #: a one-sided pair further than this many smoothing widths from contact is skipped
 _SKIP_FACTOR = 50.0
 
@@ -168,7 +183,7 @@ class _FlankCells:
     step: float
     inv_step: float
     last: int
-    cells: tuple[tuple[tuple[float, float, float, float], ...], ...]
+    cells: tuple[tuple[tuple[float, ...], ...], ...]
     lo: float
     hi: float
     pairs: tuple[int, ...]
@@ -276,23 +291,17 @@ class SpinningMeshKernel(MeshKernel):
         law = self.law
         one_sided = not law.two_sided
         skip_below = -_SKIP_FACTOR * float(getattr(law, "smoothing", 0.0))
-        f = [0.0] * _N_COORD if mode == 0 else None
-        kmat = dmat = None
+        f = [0.0] * _N_COORD
+        kmat = dmat = _NO_MATRIX
         if mode == 1:
             kmat, dmat = np.zeros((_N_COORD, _N_COORD)), np.zeros((_N_COORD, _N_COORD))
-        rows: list[tuple[float, float, float, float, bool, float]] = []
+        rows: list[tuple[float, float, float, float, float, float]] = []
         for fc in self._flanks:
             for j in fc.pairs:
                 x = xw - j * pitch
-                if x < fc.lo:
-                    u = fc.lo - x
-                    zone, relief, drelief = 2.0, _RELIEF_RATE * u * u, -2.0 * _RELIEF_RATE * u
-                elif x > fc.hi:
-                    u = x - fc.hi
-                    zone, relief, drelief = 2.0, _RELIEF_RATE * u * u, 2.0 * _RELIEF_RATE * u
-                else:
-                    zone, relief, drelief = 1.0, 0.0, 0.0
-                if relief > _RELIEF_MAX:
+                relief, drelief = edge_relief(x, fc.lo, fc.hi)
+                zone = 1.0 if relief == 0.0 and fc.lo <= x <= fc.hi else 2.0
+                if relief > EDGE_RELIEF_MAX:
                     if mode == 2:
                         rows.append((x, -relief, 0.0, 0.0, 0.0, 0.0))
                     continue
@@ -328,14 +337,14 @@ class SpinningMeshKernel(MeshKernel):
                 elif mode == 0:
                     if force != 0.0:
                         for m in range(_N_COORD):
-                            f[m] -= force * g[m]  # type: ignore[index]
+                            f[m] -= force * g[m]
                 else:
                     kt, dt = law.tangent(c_app, c_rate, t, phi1)
                     if kt != 0.0 or dt != 0.0:
                         ga = np.asarray(g)
                         gg = np.outer(ga, ga)
-                        kmat += kt * gg  # type: ignore[operator]
-                        dmat += dt * gg  # type: ignore[operator]
+                        kmat += kt * gg
+                        dmat += dt * gg
         if mode == 0:
             return f
         if mode == 1:
@@ -344,11 +353,11 @@ class SpinningMeshKernel(MeshKernel):
 
     def generalized_force(self, q: Sequence[float], qd: Sequence[float], t: float
                           ) -> list[float]:
-        return self._loop(q, qd, t, 0)  # type: ignore[no-any-return]
+        return self._loop(q, qd, t, 0)
 
     def tangent(self, q: Sequence[float], qd: Sequence[float], t: float
                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return self._loop(q, qd, t, 1)  # type: ignore[no-any-return]
+        return self._loop(q, qd, t, 1)
 
     def states(self, q: NDArray[np.float64], qd: NDArray[np.float64],
                t: NDArray[np.float64]) -> MeshRows:
@@ -462,11 +471,11 @@ class FixedMeshKernel(MeshKernel):
 
     def generalized_force(self, q: Sequence[float], qd: Sequence[float], t: float
                           ) -> list[float]:
-        return self._loop(q, qd, t, 0)  # type: ignore[no-any-return]
+        return self._loop(q, qd, t, 0)
 
     def tangent(self, q: Sequence[float], qd: Sequence[float], t: float
                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return self._loop(q, qd, t, 1)  # type: ignore[no-any-return]
+        return self._loop(q, qd, t, 1)
 
     def states(self, q: NDArray[np.float64], qd: NDArray[np.float64],
                t: NDArray[np.float64]) -> MeshRows:

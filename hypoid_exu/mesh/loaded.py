@@ -26,6 +26,7 @@ from scipy.optimize import brentq
 
 from ..errors import ConvergenceError, DesignError
 from .force_law import ContactLaw
+from .kernel import EDGE_RELIEF_MAX, edge_relief
 from .table import FlankTable, MeshTable
 
 __all__ = ["LoadedMeshCycle", "calibrate_pair_stiffness", "loaded_mesh_cycle"]
@@ -136,16 +137,18 @@ def loaded_mesh_cycle(table: MeshTable, law: Any, load_torque: float, *,
             raise DesignError(f"loaded mesh: no pair can touch at pinion roll"
                               f" {math.degrees(phi):.2f} deg (the tooth paths leave a gap in"
                               " the mesh cycle)")
-        lam, te = fs.lam2(xs), fs.te(xs)
+        # past the edges the flank recedes like the kernel's tip relief
+        relief = np.array([edge_relief(float(x), fs.lo, fs.hi)[0] for x in xs])
+        active = relief < EDGE_RELIEF_MAX
+        lam, te = fs.lam2(xs), fs.te(xs) - relief / fs.lam2(xs)
 
-        def torque(d: float, lam=lam, te=te, inside=inside, phi=phi) -> float:
+        def torque(d: float, lam=lam, te=te, active=active, phi=phi) -> float:
             c = lam * (te - d)
             f = np.array([law.force(float(ci), 0.0, 0.0, phi) if ok else 0.0
-                          for ci, ok in zip(c, inside, strict=True)])
+                          for ci, ok in zip(c, active, strict=True)])
             return float(np.sum(f * lam))
 
-        # the first pair touches here (drive: the gear lagging from ahead, coast: leading)
-        d_touch = sign * float(np.max(sign * te[inside]))
+        d_touch = sign * float(np.max(sign * te[active]))
         if load_torque == 0.0:
             d = d_touch
         else:
@@ -162,12 +165,11 @@ def loaded_mesh_cycle(table: MeshTable, law: Any, load_torque: float, *,
         c = lam * (te - d)
         on = inside & (c > 0.0)
         kt = np.array([law.tangent(float(ci), 0.0, 0.0, phi)[0] if ok else 0.0
-                       for ci, ok in zip(c, on, strict=True)])
+                       for ci, ok in zip(c, active, strict=True)])
         lead[s] = d
         pairs[s] = int(on.sum()) if load_torque != 0.0 else 1
         stiff[s] = float(np.sum(kt * (lam / lam_ref) ** 2))
-        outside_table = (xs < fs.x0) | (xs > fs.x1)
-        cut[s] = bool(np.any(~inside & ~outside_table & (c > 0.0))) and load_torque != 0.0
+        cut[s] = bool(np.any(~inside & active & (c > 0.0))) and load_torque != 0.0
     return LoadedMeshCycle(roll=rolls, gear_lead=lead, pairs_in_contact=pairs,
                            stiffness=stiff, edge_cut=cut, load_torque=float(load_torque),
                            reference_lever_arm2=lam_ref)

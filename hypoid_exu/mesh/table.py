@@ -107,6 +107,9 @@ class FlankTable:
     periodic : bool
         One-row tables: the samples span exactly one pinion pitch, which repeats; one
         pair carries the whole mesh and never leaves it.
+    on_tooth_span : tuple of float, optional
+        Exact rolls [rad] where the path enters and leaves the tooth (e.g. solved by the
+        TCA); default: the span of the on-tooth samples.
     """
 
     flank: Flank
@@ -117,6 +120,7 @@ class FlankTable:
     on_tooth: NDArray[np.bool_]
     offset: float
     periodic: bool = False
+    on_tooth_span: tuple[float, float] | None = None
     lever_arm1: NDArray[np.float64] = field(init=False, repr=False)
     lever_arm2: NDArray[np.float64] = field(init=False, repr=False)
 
@@ -145,6 +149,11 @@ class FlankTable:
                               f" {np.max(np.abs(norms - 1.0)):.2e})")
         if not np.any(self.on_tooth):
             raise DesignError(f"{where}: no sample lies on the tooth; the pair never touches")
+        if self.on_tooth_span is not None:
+            lo, hi = (float(v) for v in self.on_tooth_span)
+            if not (roll[0] - 1e-9 <= lo < hi <= roll[-1] + 1e-9):
+                raise DesignError(f"{where}: on_tooth_span={self.on_tooth_span!r}, expected"
+                                  " lo < hi inside the roll grid [rad]")
         if not math.isfinite(self.offset):
             raise DesignError(f"{where}: offset={self.offset!r}, expected a finite number [m]")
         lam1, lam2 = lever_arms(self.point, self.normal, self.offset)
@@ -176,6 +185,8 @@ class FlankTable:
         """
         if self.periodic or blank_rule == "extend":
             return float(self.roll[0]), float(self.roll[-1])
+        if self.on_tooth_span is not None:
+            return float(self.on_tooth_span[0]), float(self.on_tooth_span[1])
         idx = np.flatnonzero(self.on_tooth)
         if idx[-1] - idx[0] + 1 != idx.size:
             raise DesignError(f"mesh table ({self.flank} flank): the path leaves the tooth and"
@@ -368,10 +379,14 @@ def flank_table_from_tca(result: Any, *, offset: float) -> FlankTable:
         tips).
     """
     pts = result.marched
-    on = np.array([bool(c.parameters[0] >= 0.0 and c.parameters[3] >= 0.0
-                        and (c.blank is None or c.blank.inside)) for c in pts])
+    on = np.asarray(result.marched_on_tooth, bool)
+    spans = list(result.on_tooth_intervals)
+    if len(spans) > 1:
+        raise DesignError(f"mesh table: the TCA path leaves the tooth and comes back"
+                          f" ({len(spans)} on-tooth intervals); one span is expected")
     return FlankTable(flank="drive" if result.side == "drive" else "coast",
                       roll=np.asarray(result.marched_roll, float),
                       point=np.array([c.point for c in pts]),
                       normal=np.array([c.normal for c in pts]),
-                      te=np.asarray(result.marched_te, float), on_tooth=on, offset=offset)
+                      te=np.asarray(result.marched_te, float), on_tooth=on, offset=offset,
+                      on_tooth_span=(float(spans[0][0]), float(spans[0][1])) if spans else None)

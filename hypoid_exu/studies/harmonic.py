@@ -32,7 +32,6 @@ from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
-from ..post.spectrum import harmonic_phasor
 from ..post.planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_STEP_TOL,
@@ -40,6 +39,7 @@ from ..post.planning import (
     HarmonicPlan,
     plan_harmonic,
 )
+from ..post.spectrum import harmonic_phasor
 
 __all__ = ["ContactSummary", "HarmonicRun", "HarmonicStudy", "contact_summary",
            "run_harmonic", "run_harmonic_study", "STEADY_TOL"]

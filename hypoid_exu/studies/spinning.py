@@ -32,6 +32,7 @@ from ..linear.system import build_linear_system
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
+from ..mesh.kernel import SpinningMeshKernel
 from ..post.planning import DEFAULT_MAX_STEPS, check_run_length, decay_settling_time
 from ..units import ARCSEC, UM
 
@@ -248,8 +249,10 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                         operating=OperatingPoint(pinion_speed=omega, load_torque=torque))
     resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
                     record_from=n_settle * h, verbose=verbose)
+    kernel = model.kernel
+    assert isinstance(kernel, SpinningMeshKernel)
     return _analyse(design, dm, resp, omega=omega, torque=torque, n1=n1, n2=n2,
-                    window=n_window, cycles=cycles, lever_arm=model.kernel.reference_lever_arm2,
+                    window=n_window, cycles=cycles, lever_arm=kernel.reference_lever_arm2,
                     settle_s=n_settle * h)
 
 
