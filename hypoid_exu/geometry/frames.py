@@ -20,6 +20,7 @@ __all__ = [
     "P_AT",
     "R_GEAR_0",
     "rot_x",
+    "rxyz_rate_matrix",
     "rot_y",
     "rot_z",
     "pinion_to_fixed",
@@ -82,6 +83,23 @@ def rot_z(a: float) -> NDArray[np.float64]:
     """
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rxyz_rate_matrix(psi: NDArray[np.float64]) -> NDArray[np.float64]:
+    """G(ψ) with global ω = G ψ̇ for A = R_x R_y R_z (independent of ψ2).
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Tait–Bryan angles ψ (3,) [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        G, 3×3 [-].
+    """
+    rx, ry = rot_x(psi[0]), rot_y(psi[1])
+    return np.column_stack([[1.0, 0.0, 0.0], rx @ [0.0, 1.0, 0.0], rx @ ry @ [0.0, 0.0, 1.0]])
 
 
 def pinion_to_fixed(phi1: float) -> NDArray[np.float64]:

@@ -52,10 +52,11 @@ from ..mesh.kernel import (
     FixedMeshKernel,
     MeshKernel,
     SpinningMeshKernel,
+    body_coordinates,
     fixed_mesh_vector,
 )
-from ..mesh.table import MeshTable, drive_axes
-from .frames import GLOBAL_FROM_SF, rxyz_rate_matrix
+from ..mesh.table import MeshTable
+from .frames import GLOBAL_FROM_SF
 
 __all__ = [
     "CONNECTOR_KINDS",
@@ -75,8 +76,6 @@ CONNECTOR_KINDS = ("symbolic", "python", "auto")
 KINEMATICS = ("spinning", "fixed")
 Kinematics = Literal["spinning", "fixed"]
 
-_AXIS_TOL = 1e-9  # |local z × body axis| admitted for "spins about local z"
-_ON_AXIS_TOL = 1e-9  # [m] distance of a node from its body axis
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -171,12 +170,6 @@ def _is_linear_fixed(kernel: MeshKernel) -> bool:
 # ------------------------------------------------------------------------------------------
 # node checks and coordinate maps
 # ------------------------------------------------------------------------------------------
-def _rxyz(psi: NDArray[np.float64]) -> NDArray[np.float64]:
-    from ..geometry.frames import rot_x, rot_y, rot_z
-
-    return rot_x(psi[0]) @ rot_y(psi[1]) @ rot_z(psi[2])
-
-
 def node_body_coordinates(mbs: Any, node: Any, *, body: str, offset: float,
                           global_from_sf: NDArray[np.float64] = GLOBAL_FROM_SF,
                           origin: NDArray[np.float64] | None = None) -> BodyCoordinates:
@@ -189,8 +182,7 @@ def node_body_coordinates(mbs: Any, node: Any, *, body: str, offset: float,
     node : exudyn.NodeIndex
         The node.
     body : {"pinion", "gear"}
-        Which gear body it carries: its local z must lie along that body's axis (pinion:
-        y_f, gear: the line (t, 0, E) ∥ x_f) and the node on that axis.
+        Which gear body it carries (:func:`hypoid_exu.mesh.kernel.body_coordinates`).
     offset : float
         Hypoid offset E [m].
     global_from_sf : ndarray, shape (3, 3)
@@ -212,31 +204,10 @@ def node_body_coordinates(mbs: Any, node: Any, *, body: str, offset: float,
             " a rigid-body node with Tait-Bryan rotations (exudyn NodeType.RotationRxyz,"
             " e.g. mbs.CreateRigidBody(..., nodeType=exu.NodeType.RotationRxyz)) spinning"
             " about its local z axis")
-    q_mat = np.asarray(global_from_sf, float)
-    o = np.zeros(3) if origin is None else np.asarray(origin, float)
     ref = np.asarray(data["referenceCoordinates"], float)
-    a = _rxyz(ref[3:6])
-    axis_f = q_mat.T @ a[:, 2]
-    a1, a2 = drive_axes()
-    drive = a1 if body == "pinion" else a2
-    if np.linalg.norm(np.cross(axis_f, drive)) > _AXIS_TOL:
-        raise DesignError(
-            f"hypoid mesh: {body} node {int(node)} has its local z axis along"
-            f" {np.round(axis_f, 6).tolist()} in S_f, expected the {body} axis"
-            f" {np.abs(drive).tolist()} (the spin is the node's third rotation angle)")
-    centroid = q_mat.T @ (ref[:3] - o)
-    foot = np.zeros(3) if body == "pinion" else np.array([0.0, 0.0, offset])
-    rel = centroid - foot
-    dist = float(np.linalg.norm(rel - (rel @ drive) * drive))
-    if dist > _ON_AXIS_TOL:
-        raise DesignError(f"hypoid mesh: {body} node {int(node)} lies {dist * 1e3:.4g} mm off"
-                          f" the {body} axis; expected the node on its spin axis")
-    g = rxyz_rate_matrix(ref[3:6])
-    tilt_g = g[:, :2]
-    tilt = (np.eye(3) - np.outer(axis_f, axis_f)) @ q_mat.T @ tilt_g
-    return BodyCoordinates(centroid=centroid, translation=q_mat.T.copy(), tilt=tilt,
-                           spin_mixing=a[:, 2] @ tilt_g,
-                           spin_sign=float(np.sign(axis_f @ drive)))
+    return body_coordinates(position=ref[:3], angles=ref[3:6], body=body, offset=offset,
+                            global_from_sf=global_from_sf, origin=origin,
+                            name=f"{body} node {int(node)}")
 
 
 # ------------------------------------------------------------------------------------------

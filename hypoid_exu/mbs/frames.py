@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geometry.frames import rot_x, rot_y, rot_z
+from ..geometry.frames import rot_x, rot_y, rot_z, rxyz_rate_matrix
 from ..mesh.vectors import MeshVectors
 
 __all__ = [
@@ -87,23 +87,6 @@ def rxyz_angles(rotation: NDArray[np.float64]) -> NDArray[np.float64]:
     if not np.allclose(rot_x(psi0) @ rot_y(psi1) @ rot_z(psi2), a, atol=1e-12):
         raise ValueError("rxyz_angles: matrix is not a rotation or is gimbal-locked")
     return out
-
-
-def rxyz_rate_matrix(psi: NDArray[np.float64]) -> NDArray[np.float64]:
-    """G(ψ) with global ω = G ψ̇ for A = R_x R_y R_z (independent of ψ2).
-
-    Parameters
-    ----------
-    psi : numpy.ndarray
-        Tait–Bryan angles ψ (3,) [rad].
-
-    Returns
-    -------
-    numpy.ndarray
-        G, 3×3 [-].
-    """
-    rx, ry = rot_x(psi[0]), rot_y(psi[1])
-    return np.column_stack([[1.0, 0.0, 0.0], rx @ [0.0, 1.0, 0.0], rx @ ry @ [0.0, 0.0, 1.0]])
 
 
 def node_to_paper_block(paper_frame: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -41,6 +41,7 @@ from .force_law import MeshForceLaw
 from .table import FlankTable, MeshTable
 
 __all__ = ["EDGE_RELIEF_MAX", "EDGE_RELIEF_RATE", "edge_relief", "BodyCoordinates",
+           "body_coordinates",
            "FixedMeshKernel", "MeshKernel", "MeshRows",
            "SpinningMeshKernel", "fixed_mesh_vector"]
 
@@ -163,6 +164,72 @@ class MeshKernel:
                t: NDArray[np.float64]) -> MeshRows:
         """Row states for samples q, qd (12, n) at times t (n,)."""
         raise NotImplementedError  # pragma: no cover - abstract
+
+
+_AXIS_TOL = 1e-9  # |local z × body axis| admitted for "spins about local z"
+_ON_AXIS_TOL = 1e-9  # [m] distance of a node from its body axis
+
+
+def body_coordinates(*, position: Any, angles: Any, body: str, offset: float,
+                     global_from_sf: Any, origin: Any = None,
+                     name: str = "node") -> BodyCoordinates:
+    """Coordinate map of a rigid-body node with Tait-Bryan angles A = R_x R_y R_z(ψ).
+
+    The node must spin about its local z axis (its third angle) and that axis must be
+    the body's axis: pinion y_f, gear the line (t, 0, E) ∥ x_f; the node must lie on it.
+    Small rotations θ = G(ψ)Δψ (G: :func:`hypoid_exu.geometry.frames.rxyz_rate_matrix`,
+    independent of the spin angle), so the map holds at any spin.
+
+    Parameters
+    ----------
+    position : array_like, shape (3,)
+        Node reference position in global coordinates [m].
+    angles : array_like, shape (3,)
+        Node reference angles ψ [rad].
+    body : {"pinion", "gear"}
+        Which gear body.
+    offset : float
+        Hypoid offset E [m].
+    global_from_sf : array_like, shape (3, 3)
+        Rotation from S_f to global components.
+    origin : array_like, shape (3,), optional
+        Global position of the S_f origin [m] (default 0).
+    name : str
+        The node's name in messages.
+
+    Returns
+    -------
+    BodyCoordinates
+    """
+    from ..geometry.frames import rot_x, rot_y, rot_z, rxyz_rate_matrix
+    from .table import drive_axes
+
+    if body not in ("pinion", "gear"):
+        raise DesignError(f"body coordinates: body={body!r}, expected 'pinion' or 'gear'")
+    q_mat = np.asarray(global_from_sf, float)
+    o = np.zeros(3) if origin is None else np.asarray(origin, float)
+    psi = np.asarray(angles, float)
+    a = rot_x(psi[0]) @ rot_y(psi[1]) @ rot_z(psi[2])
+    axis_f = q_mat.T @ a[:, 2]
+    a1, a2 = drive_axes()
+    drive = a1 if body == "pinion" else a2
+    if np.linalg.norm(np.cross(axis_f, drive)) > _AXIS_TOL:
+        raise DesignError(
+            f"hypoid mesh: {name} has its local z axis along {np.round(axis_f, 6).tolist()}"
+            f" in S_f, expected the {body} axis {np.abs(drive).tolist()} (the spin is the"
+            " node's third rotation angle)")
+    centroid = q_mat.T @ (np.asarray(position, float) - o)
+    foot = np.zeros(3) if body == "pinion" else np.array([0.0, 0.0, offset])
+    rel = centroid - foot
+    dist = float(np.linalg.norm(rel - (rel @ drive) * drive))
+    if dist > _ON_AXIS_TOL:
+        raise DesignError(f"hypoid mesh: {name} lies {dist * 1e3:.4g} mm off the {body} axis;"
+                          " expected the node on its spin axis")
+    tilt_g = rxyz_rate_matrix(psi)[:, :2]
+    tilt = (np.eye(3) - np.outer(axis_f, axis_f)) @ q_mat.T @ tilt_g
+    return BodyCoordinates(centroid=centroid, translation=q_mat.T.copy(), tilt=tilt,
+                           spin_mixing=a[:, 2] @ tilt_g,
+                           spin_sign=float(np.sign(axis_f @ drive)))
 
 
 def _te_value(excitation: Any, t: float) -> tuple[float, float]:

@@ -1,53 +1,86 @@
-"""The pure mesh force law (no exudyn needed): the split the connector relies on."""
+"""The pair force laws (no exudyn needed): linear spring and one-sided contact."""
+
+import math
 
 import numpy as np
 import pytest
 
 from hypoid_exu.errors import DesignError
-from hypoid_exu.mesh.excitation import HarmonicTE
-from hypoid_exu.mesh.force_law import LinearMeshForceLaw
+from hypoid_exu.mesh.force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
+
+KP, CP = 5.3e8, 2.4e3  # [N/m], [N s/m]: the order of the calibrated baseline pair
 
 
 def test_invalid_inputs():
     with pytest.raises(DesignError, match="stiffness"):
-        LinearMeshForceLaw(stiffness=0.0)
+        LinearMeshLaw(stiffness=0.0)
     with pytest.raises(DesignError, match="damping"):
-        LinearMeshForceLaw(stiffness=1.0, damping=-1.0)
+        LinearMeshLaw(stiffness=1.0, damping=-1.0)
+    with pytest.raises(DesignError, match="pair_stiffness"):
+        ContactLaw(pair_stiffness=-1.0)
+    with pytest.raises(DesignError, match="exponent"):
+        ContactLaw(pair_stiffness=1.0, exponent=0.5)
+    with pytest.raises(DesignError, match="smoothing"):
+        ContactLaw(pair_stiffness=1.0, smoothing=math.nan)
 
 
-def test_force_closed_form_and_split_on_random_inputs():
-    """F_δ = K_m(δ + ε) + C_m(δ̇ + ε̇), and tangent·(δ, δ̇) + residual reproduces it.
-
-    Reference: the closed form of eq. 30 written out here.  Random δ, δ̇, ε, ε̇ of the
-    orders met in a run (µm, mm/s); the two sides differ only by the round-off of a few
-    products, so 1e-12 relative is far above the ~1e-16 expected.
-    """
-    rng = np.random.default_rng(7)
-    km, cm = 6.1e8, 2.73e3
-    law = LinearMeshForceLaw(stiffness=km, damping=cm)
-    d, dd, e, ed = (rng.normal(size=200) * s for s in (1e-6, 1e-3, 1e-6, 1e-3))
-    force = law.force(d, dd, e, ed)
-    np.testing.assert_allclose(force, km * (d + e) + cm * (dd + ed), rtol=1e-12, atol=0)
-    split = law.tangent_stiffness * d + law.tangent_damping * dd + law.residual_force(
-        d, dd, e, ed)
-    np.testing.assert_allclose(split, force, rtol=1e-12, atol=1e-12 * np.abs(force).max())
-    # the residual does not depend on δ, δ̇ (the tangent carries all of it)
-    np.testing.assert_array_equal(law.residual_force(0 * d, 0 * dd, e, ed),
-                                  law.residual_force(d, dd, e, ed))
+def test_both_laws_satisfy_the_protocol():
+    assert isinstance(LinearMeshLaw(stiffness=1.0), MeshForceLaw)
+    assert isinstance(ContactLaw(pair_stiffness=1.0), MeshForceLaw)
+    assert LinearMeshLaw(stiffness=1.0).two_sided and not ContactLaw(pair_stiffness=1.0).two_sided
 
 
-def test_excitation_residual_one_sine_per_line():
-    """The connector's form (one phase-shifted sine per line, scaled by b_i) equals
-    scale·(K_m ε + C_m ε̇) from the excitation's value and rate.
+def test_linear_law_is_the_paper_spring():
+    """F = K_m c + C_m ċ, pulling as well as pushing (closed form written out)."""
+    law = LinearMeshLaw(stiffness=6e8, damping=2.7e3)
+    for c, cd in ((2e-5, 0.01), (-3e-6, -0.2)):
+        assert law.force(c, cd, 0.0, 0.0) == 6e8 * c + 2.7e3 * cd
+        assert law.tangent(c, cd, 0.0, 0.0) == (6e8, 2.7e3)
 
-    Reference: value/rate of HarmonicTE; the amplitude-phase rewrite is exact, so the
-    tolerance (1e-12 of the largest term) only covers round-off.
-    """
-    law = LinearMeshForceLaw(stiffness=6.1e8, damping=2.73e3)
-    exc = HarmonicTE(frequencies_hz=(206.3, 799.8, 3120.8), amplitudes_m=(1e-6, 3e-7, 2e-7),
-                     phases_rad=(0.3, -1.2, 2.9))
-    t = np.linspace(0.0, 0.01, 1001)
-    for scale in (1.0, -0.37):
-        got = law.excitation_residual(exc, t, np, scale=scale)
-        ref = scale * (law.stiffness * exc.value(t) + law.damping * exc.rate(t))
-        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+def test_sharp_contact_law_closed_form():
+    """smoothing = 0: max(0, k c + c_p ċ) in contact, 0 apart; never pulls."""
+    law = ContactLaw(pair_stiffness=KP, pair_damping=CP, smoothing=0.0)
+    assert law.force(-1e-6, 1.0, 0.0, 0.0) == 0.0  # apart: no force, however fast
+    assert law.force(2e-5, 0.0, 0.0, 0.0) == KP * 2e-5
+    assert law.force(2e-5, 0.01, 0.0, 0.0) == KP * 2e-5 + CP * 0.01
+    assert law.force(1e-7, -1.0, 0.0, 0.0) == 0.0  # separating fast: damping would pull
+    assert law.tangent(2e-5, 0.01, 0.0, 0.0) == (KP, CP)
+    assert law.tangent(-1e-6, 0.0, 0.0, 0.0) == (0.0, 0.0)
+    hertz = ContactLaw(pair_stiffness=1e13, exponent=1.5, smoothing=0.0)
+    assert math.isclose(hertz.force(1e-5, 0.0, 0.0, 0.0), 1e13 * 1e-5 ** 1.5, rel_tol=1e-14)
+    assert math.isclose(hertz.tangent(1e-5, 0.0, 0.0, 0.0)[0],
+                        1.5 * 1e13 * 1e-5 ** 0.5, rel_tol=1e-14)
+
+
+def test_smoothed_contact_law_is_close_to_the_sharp_one():
+    """Away from the kinks the default smoothing s = 1e-8 m changes the force by ~(s/c)²
+    of it (here c >= 1 µm: 1e-4 relative at most), and a pair 1 µm apart, approaching
+    at 0.05 m/s, carries less than 0.01 N (H(c)·c_p·ċ with H ≈ (s/2c)²); the force is never
+    negative."""
+    smooth = ContactLaw(pair_stiffness=KP, pair_damping=CP)
+    sharp = ContactLaw(pair_stiffness=KP, pair_damping=CP, smoothing=0.0)
+    for c in (1e-6, 5e-6, 2e-5, 1e-4):
+        for cd in (-0.05, 0.0, 0.05):
+            f0, f1 = sharp.force(c, cd, 0, 0), smooth.force(c, cd, 0, 0)
+            assert abs(f1 - f0) <= 1e-4 * abs(f0) + 1e-3, (c, cd)
+    for c in (-1e-6, -1e-5):
+        assert 0.0 <= smooth.force(c, 0.05, 0, 0) < 1e-2
+    rng = np.random.default_rng(5)
+    for c, cd in zip(rng.normal(size=200) * 1e-7, rng.normal(size=200) * 0.1, strict=True):
+        assert smooth.force(float(c), float(cd), 0, 0) >= 0.0
+
+
+@pytest.mark.parametrize("exponent", [1.0, 1.5])
+def test_contact_tangent_is_the_derivative(exponent):
+    """Reference: central differences of force(); relative 1e-6 covers the difference
+    error at the steps used (c steps 1e-12 m against the 1e-8 m smoothing scale)."""
+    k = KP if exponent == 1.0 else 1e13
+    law = ContactLaw(pair_stiffness=k, pair_damping=CP, exponent=exponent)
+    for c in (-5e-8, -1e-8, 0.0, 1e-8, 3e-7, 2e-5):
+        for cd in (-0.05, 0.0, 0.05):
+            kt, dt = law.tangent(c, cd, 0, 0)
+            kn = (law.force(c + 1e-12, cd, 0, 0) - law.force(c - 1e-12, cd, 0, 0)) / 2e-12
+            dn = (law.force(c, cd + 1e-6, 0, 0) - law.force(c, cd - 1e-6, 0, 0)) / 2e-6
+            assert math.isclose(kt, kn, rel_tol=1e-6, abs_tol=1e-6 * k), (c, cd)
+            assert math.isclose(dt, dn, rel_tol=1e-6, abs_tol=1e-9 * CP), (c, cd)
