@@ -385,7 +385,7 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
     -------
     MeshConnectorHandles
     """
-    if pinion_node == gear_node:
+    if int(pinion_node) == int(gear_node):
         raise DesignError(f"hypoid mesh: pinion and gear are the same node ({int(pinion_node)});"
                           " expected two different rigid-body nodes")
     if excitation is not None and getattr(kernel, "excitation", None) is not excitation:
@@ -552,7 +552,7 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
         raise DesignError(f"CreateHypoidGearMesh: kinematics={kinematics!r}, expected one of"
                           f" {', '.join(KINEMATICS)}")
     pinion_node, gear_node = _nodes_of(mbs, bodyNumbers, nodeNumbers)
-    if pinion_node == gear_node:
+    if int(pinion_node) == int(gear_node):
         raise DesignError(f"CreateHypoidGearMesh: pinion and gear are the same node"
                           f" ({int(pinion_node)}); expected two different rigid-body nodes")
     if design is None and meshTable is None:

@@ -90,6 +90,8 @@ def test_golden_critical_frequencies(design):
 
 
 def test_plugin_hook_and_handles(design):
+    """mbs.CreateHypoidGearMesh is bound on import and builds the same fixed mesh as the
+    model builder (its mesh vector to the last bit) on a copy of the model's nodes."""
     import hypoid_exu.mbs as hm
 
     assert hm.PLUGIN_BOUND
@@ -97,13 +99,14 @@ def test_plugin_hook_and_handles(design):
     h = model.handles
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    # a second mesh through the bound method, on freshly created nodes
-    n1 = mbs.AddNode(exu.itemInterface.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
-    n2 = mbs.AddNode(exu.itemInterface.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6))
-    mh = mbs.CreateHypoidGearMesh(pinionNode=n1, gearNode=n2, meshVector=h.mesh.mesh_vector,
-                                  stiffness=6e8, damping=1.0, excitation=EXC,
-                                  userFunction="python")
+    nodes = [mbs.AddNode(exu.itemInterface.NodeRigidBodyRxyz(
+        referenceCoordinates=model.mbs.GetNode(n)["referenceCoordinates"]))
+        for n in (h.pinion_node, h.gear_node)]
+    mh = mbs.CreateHypoidGearMesh(nodeNumbers=nodes, design=design, kinematics="fixed",
+                                  excitation=EXC, userFunction="python", sensor=False,
+                                  returnDict=True)
     assert mh.kind == "python" and mh.keep_alive
+    np.testing.assert_array_equal(mh.mesh_vector, h.mesh.mesh_vector)
     for idx in (h.pinion_body, h.gear_body, h.pinion_bearing, h.gear_bearing,
                 h.engine_shaft, h.load_shaft, h.mesh.object_number):
         assert int(idx) >= 0
