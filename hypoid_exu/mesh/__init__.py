@@ -5,6 +5,7 @@ the forces on the bodies) and the transmission-error excitation."""
 from .design_mesh import DesignMesh, design_mesh
 from .excitation import (
     HarmonicTE,
+    MeshOrderTE,
     SampledTE,
     TEExcitation,
     UserTE,
@@ -30,6 +31,7 @@ from .vectors import (
 __all__ = [
     "GEAR_FRAMES",
     "HarmonicTE",
+    "MeshOrderTE",
     "BodyCoordinates",
     "ContactLaw",
     "DesignMesh",

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
+from .excitation import MeshOrderTE
 from .force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
 from .loaded import calibrate_pair_stiffness
 from .resolve import resolve_mesh_point
@@ -114,8 +115,8 @@ def _mean_point_table(design: GearSetDesign, n1: int, n2: int, *, with_coast: bo
                      " mean point (same pressure angle on both flanks)")
     table = mean_point_table(point=mp.position, normal=mp.normal, coast_normal=coast,
                              offset=design.offset, pinion_teeth=n1, gear_teeth=n2,
-                             te_orders=m.te_orders, te_amplitudes=m.te_amplitudes,
-                             te_phases=m.te_phases_or_zero,
+                             te=MeshOrderTE(orders=m.te_orders, amplitudes_m=m.te_amplitudes,
+                                            phases_rad=m.te_phases_or_zero),
                              coast_model=notes[0] if notes else "")
     if te_from_tca and not m.te_orders:
         from ..tca import run_tca  # the TCA's unloaded TE as the kinematic excitation

@@ -1,4 +1,5 @@
-"""The transmission-error excitation ε(t) of the mesh, pure numpy.
+"""The transmission-error excitation of the mesh, pure numpy: in time, ε(t), or in the
+pinion roll angle, ε(φ₁) (:class:`MeshOrderTE`).
 
 An excitation is evaluated three ways: with numpy arrays (post-processing, tests), inside
 a Python user function of the Exudyn connector, and recorded as a symbolic expression
@@ -7,8 +8,11 @@ take the math namespace ``xp`` that provides ``sin``/``cos`` (numpy and
 ``exudyn.symbolic`` both do) and use only arithmetic otherwise — no Python ``if`` on
 values (it would be frozen when a symbolic function is recorded).
 
-ε is a length along the line of action n [m]; it enters the mesh force law of
-:mod:`hypoid_exu.mesh.force_law` as F_δ = K_m(δ + ε) + C_m(δ̇ + ε̇).
+ε is a length along the line of action n [m]; it enters the paper's mesh force as
+F_δ = K_m(δ + ε) + C_m(δ̇ + ε̇) (the fixed mesh of :mod:`hypoid_exu.mesh.kernel`).  A TE
+in the pinion roll is a kinematic error of the flanks that turns with the teeth: it is
+part of the mesh table of a spinning driveline (:func:`hypoid_exu.mesh.table.
+mean_point_table`), so it follows the pinion at any speed.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from numpy.typing import NDArray
 from ..errors import DesignError
 
 __all__ = [
+    "MeshOrderTE",
     "TEExcitation",
     "HarmonicTE",
     "SampledTE",
@@ -393,3 +398,45 @@ class UserTE(TEExcitation):
             return self.rate_function(t, xp)
         d = self.rate_step
         return (self.function(t + d, xp) - self.function(t - d, xp)) * (0.5 / d)
+
+
+@dataclass(frozen=True, kw_only=True)
+class MeshOrderTE:
+    """A TE in mesh orders of the pinion roll: ε(φ₁) = Σ_k A_k sin(k·N₁·φ₁ + φ_k).
+
+    Positive ε is the gear ahead of its nominal position (more compression on the drive
+    flank), as a displacement along the drive normal [m].
+
+    Parameters
+    ----------
+    orders : tuple of int
+        Mesh orders k >= 1.
+    amplitudes_m : tuple of float
+        A_k [m] (one per order).
+    phases_rad : tuple of float
+        φ_k [rad] (default zeros).
+    """
+
+    orders: tuple[int, ...]
+    amplitudes_m: tuple[float, ...]
+    phases_rad: tuple[float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if any(isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1
+               for k in self.orders):
+            raise DesignError(f"mesh-order TE: orders={list(self.orders)}, expected whole"
+                              " numbers >= 1")
+        amps = _as_tuple("amplitudes_m", self.amplitudes_m) if self.orders else ()
+        phases = (_as_tuple("phases_rad", self.phases_rad) if self.phases_rad
+                  else (0.0,) * len(self.orders))
+        if not (len(amps) == len(self.orders) == len(phases)):
+            raise DesignError(f"mesh-order TE: {len(self.orders)} orders, {len(amps)}"
+                              f" amplitudes, {len(phases)} phases: expected equal lengths")
+
+    def value(self, roll: Any, pinion_teeth: int) -> Any:
+        """ε [m] at pinion roll(s) φ₁ [rad] for N₁ = ``pinion_teeth``."""
+        phases = self.phases_rad if self.phases_rad else (0.0,) * len(self.orders)
+        out = np.zeros_like(np.asarray(roll, float))
+        for k, a, p in zip(self.orders, self.amplitudes_m, phases, strict=True):
+            out = out + a * np.sin(k * pinion_teeth * np.asarray(roll, float) + p)
+        return out

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import DesignError
+from .excitation import MeshOrderTE
 
 __all__ = [
     "BLANK_RULES",
@@ -290,21 +291,10 @@ class MeshTable:
         return out
 
 
-def _mesh_order_te(x: NDArray[np.float64], pinion_teeth: int, orders: tuple[int, ...],
-                   amplitudes: tuple[float, ...], phases: tuple[float, ...]
-                   ) -> NDArray[np.float64]:
-    out = np.zeros_like(x)
-    for k, a, p in zip(orders, amplitudes, phases, strict=True):
-        out += a * np.sin(k * pinion_teeth * x + p)
-    return out
-
-
 def mean_point_table(*, point: NDArray[np.float64], normal: NDArray[np.float64],
                      coast_normal: NDArray[np.float64] | None, offset: float,
-                     pinion_teeth: int, gear_teeth: int,
-                     te_orders: tuple[int, ...] = (), te_amplitudes: tuple[float, ...] = (),
-                     te_phases: tuple[float, ...] = (), samples_per_pitch: int = 288,
-                     coast_model: str = "") -> MeshTable:
+                     pinion_teeth: int, gear_teeth: int, te: MeshOrderTE | None = None,
+                     samples_per_pitch: int = 288, coast_model: str = "") -> MeshTable:
     """One-row table at an effective mesh point, with an optional TE in mesh orders.
 
     Parameters
@@ -317,13 +307,9 @@ def mean_point_table(*, point: NDArray[np.float64], normal: NDArray[np.float64],
         Hypoid offset E [m].
     pinion_teeth, gear_teeth : int
         N₁, N₂.
-    te_orders : tuple of int
-        Mesh orders k ≥ 1 of the drive-flank TE ε(φ₁) = Σ A_k sin(k·N₁·φ₁ + φ_k).
-    te_amplitudes : tuple of float
-        A_k as a displacement along the normal [m]; positive TE is the gear ahead of its
-        nominal position (more compression on the drive flank).
-    te_phases : tuple of float
-        φ_k [rad].
+    te : MeshOrderTE, optional
+        The drive flank's TE in mesh orders of the pinion roll (along the normal; positive:
+        the gear ahead of its nominal position).
     samples_per_pitch : int
         Grid points per pinion pitch (the TE is interpolated between them).
 
@@ -332,13 +318,8 @@ def mean_point_table(*, point: NDArray[np.float64], normal: NDArray[np.float64],
     MeshTable
         Periodic one-pair table, source ``"mean_point"``.
     """
-    if not (len(te_orders) == len(te_amplitudes) == len(te_phases)):
-        raise DesignError(f"mesh TE: {len(te_orders)} orders, {len(te_amplitudes)} amplitudes,"
-                          f" {len(te_phases)} phases: expected equal lengths")
-    if any(isinstance(k, bool) or int(k) != k or k < 1 for k in te_orders):
-        raise DesignError(f"mesh TE: orders={list(te_orders)}, expected whole numbers >= 1")
-    if te_orders and samples_per_pitch < 16 * max(te_orders):
-        samples_per_pitch = 16 * max(te_orders)
+    if te is not None and te.orders and samples_per_pitch < 16 * max(te.orders):
+        samples_per_pitch = 16 * max(te.orders)
     pitch = 2.0 * math.pi / pinion_teeth
     x = np.linspace(-0.5 * pitch, 0.5 * pitch, samples_per_pitch + 1)
     p = np.tile(np.asarray(point, float), (x.size, 1))
@@ -348,11 +329,10 @@ def mean_point_table(*, point: NDArray[np.float64], normal: NDArray[np.float64],
             continue
         n = np.tile(np.asarray(n_vec, float) / np.linalg.norm(n_vec), (x.size, 1))
         _, lam2 = lever_arms(p[0], n[0], offset)
-        te = np.zeros_like(x)
-        if flank == "drive" and te_orders:
-            te = _mesh_order_te(x, pinion_teeth, tuple(int(k) for k in te_orders),
-                                tuple(te_amplitudes), tuple(te_phases)) / float(lam2)
-        tables.append(FlankTable(flank=flank, roll=x, point=p, normal=n, te=te,  # type: ignore[arg-type]
+        angle = np.zeros_like(x)
+        if flank == "drive" and te is not None:
+            angle = te.value(x, pinion_teeth) / float(lam2)  # displacement -> gear angle
+        tables.append(FlankTable(flank=flank, roll=x, point=p, normal=n, te=angle,  # type: ignore[arg-type]
                                  on_tooth=np.ones(x.size, bool), offset=offset,
                                  periodic=True))
     return MeshTable(pinion_teeth=pinion_teeth, gear_teeth=gear_teeth, drive=tables[0],

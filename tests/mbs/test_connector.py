@@ -12,7 +12,6 @@ import pytest
 pytestmark = pytest.mark.exudyn
 exu = pytest.importorskip("exudyn")
 
-import hypoid_exu.mbs as hm  # noqa: E402
 from hypoid_exu.design import load_preset  # noqa: E402
 from hypoid_exu.errors import DesignError  # noqa: E402
 from hypoid_exu.mbs.frames import GLOBAL_FROM_SF, body_rotation_matrix  # noqa: E402

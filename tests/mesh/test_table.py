@@ -8,6 +8,7 @@ from scipy.interpolate import CubicSpline
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError
+from hypoid_exu.mesh.excitation import MeshOrderTE
 from hypoid_exu.mesh.table import (
     FlankTable,
     MeshTable,
@@ -101,8 +102,9 @@ def test_mean_point_table_carries_the_mesh_order_te():
     n = np.array([-0.1797, -0.7448, -0.6426])
     p = np.array([-0.04032, 0.14051, 0.002702])
     t = mean_point_table(point=p, normal=n, coast_normal=None, offset=E, pinion_teeth=10,
-                         gear_teeth=43, te_orders=(1, 3), te_amplitudes=(1e-6, 2e-7),
-                         te_phases=(0.3, -1.0))
+                         gear_teeth=43, te=MeshOrderTE(orders=(1, 3),
+                                                       amplitudes_m=(1e-6, 2e-7),
+                                                       phases_rad=(0.3, -1.0)))
     d = t.drive
     assert d.periodic and t.pairs(d) == (0,) and t.coast is None
     lam2 = float(lever_arms(p, n / np.linalg.norm(n), E)[1])
@@ -110,8 +112,7 @@ def test_mean_point_table_carries_the_mesh_order_te():
     np.testing.assert_allclose(d.te, ref, rtol=0, atol=1e-18)
     assert d.roll[-1] - d.roll[0] == pytest.approx(2 * math.pi / 10, rel=1e-12)
     with pytest.raises(DesignError, match="equal lengths"):
-        mean_point_table(point=p, normal=n, coast_normal=None, offset=E, pinion_teeth=10,
-                         gear_teeth=43, te_orders=(1,), te_amplitudes=(), te_phases=())
+        MeshOrderTE(orders=(1, 2), amplitudes_m=(1e-6,))
 
 
 def test_mesh_table_refuses_mixed_tables(tca_table):
