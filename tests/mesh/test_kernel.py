@@ -179,8 +179,8 @@ def test_identical_teeth_a_pitch_later(tca_setup):
 def test_fixed_linear_kernel_is_the_paper_law(tca_setup):
     """FixedMeshKernel with the linear law: the compressive force is F = −F_δ with
     F_δ = K_m(δ + ε) + C_m(δ̇ + ε̇) and c = −(δ + ε), so f = −F∇c = −F_δ b (eq. 30);
-    closed form written out.  The one-row table of the same mean point in the spinning kernel agrees at small
-    motion (the baseline's mean point is consistent to 1e-10)."""
+    closed form written out.  The one-row table of the same mean point in the spinning
+    kernel agrees at small motion (the TCA mean point is consistent to 1e-10)."""
     from hypoid_exu.mesh.excitation import HarmonicTE
 
     design, mv, bodies, _ = tca_setup
