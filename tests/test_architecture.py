@@ -33,12 +33,8 @@ STAGE_RANK: dict[str, int] = {
 #: stage -> earlier stages it must not import either: post analyses time data and the
 #: linear module with numpy/scipy and is used without exudyn
 FORBIDDEN: dict[str, set[str]] = {"post": {"mbs"}}
-#: (module, imported module) pairs that break the order today: tca.api's
-#: tca_mesh_vectors calls mesh_vectors at run time.  An entry that no longer occurs fails
-#: test_known_exceptions_still_occur: delete it then.
-KNOWN_EXCEPTIONS: set[tuple[str, str]] = {
-    ("hypoid_exu.tca.api", "hypoid_exu.mesh.vectors"),
-}
+#: (module, imported module) pairs allowed to break the order: none
+KNOWN_EXCEPTIONS: set[tuple[str, str]] = set()
 #: the top-level package re-exports the public API of every stage: it may import any
 #: stage, and no stage may import it (that would be an import of every stage)
 FACADE = ROOT
@@ -130,7 +126,7 @@ def test_every_stage_imports_only_itself_and_earlier_stages():
 
 
 def test_known_exceptions_still_occur():
-    """Each tolerated import is still there (else its entry must go)."""
+    """Each tolerated import is still there (else its entry must go); there are none."""
     found = package_violations()
     for module, target in KNOWN_EXCEPTIONS:
         assert any(line.startswith(f"{module} (") and f"{target!r}" in line

@@ -120,7 +120,8 @@ def _run_pitch_cone(args: argparse.Namespace, design: GearSetDesign, side: str,
 
 def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: PitchCone
              ) -> int:
-    from ..tca import run_tca, tca_mesh_vectors
+    from ..mesh.path_vectors import tca_mesh_vectors
+    from ..tca import run_tca
 
     res = run_tca(design, side=side, strict_blank=args.strict_blank)
     out = None

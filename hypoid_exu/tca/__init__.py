@@ -8,7 +8,7 @@ from .analysis import (
     march_contact,
     run_tca_surfaces,
 )
-from .api import TCAMeshVectors, run_tca, tca_mesh_point, tca_mesh_vectors
+from .api import run_tca, tca_mesh_point
 from .coast import CoastPath, conjugate_coast_path
 from .conjugate import ConjugateCheck, conjugate_self_test
 from .on_tooth import OnToothBoundary, OnToothRange, on_tooth_intervals
@@ -50,7 +50,6 @@ __all__ = [
     "SinglePairTE",
     "SolvedContact",
     "StrictEnvelope",
-    "TCAMeshVectors",
     "TCAResult",
     "conjugate_coast_path",
     "conjugate_self_test",
@@ -60,7 +59,6 @@ __all__ = [
     "run_tca_surfaces",
     "strict_envelope",
     "tca_mesh_point",
-    "tca_mesh_vectors",
     "te_envelope",
     "transfer_point",
 ]

@@ -57,24 +57,37 @@ def test_invariants_every_mesh_source(preset, rpm, law):
     _check_invariants(run)
 
 
-def test_linear_limit_at_speed_is_the_gyroscopic_frf():
-    """Heavy load, a 0.1 µm TE at mesh order 1, the linear law, 1000 rpm (f_m = 166.7 Hz,
-    between the rigid and the first elastic mode): the mesh-order amplitude of the force
-    is the linear FRF |F_δ/ε|(f_m)·ε₁ at that pinion speed, built with the spinning
-    mesh's spin coupling (λ₁ → λ₂N₁/N₂) and the gyroscopic matrix.  1 %: the integration
-    (trapezoidal, 36 steps per mesh period at h = 1e-5 s: frequency warp (ωh)²/12 ≈ 1e-4)
-    and the transient left after 1.5 s (the 206 Hz mode decays at ξω = 3.8 /s) are well
-    inside."""
+def _linear_limit_error(load_fraction):
     base = load_preset("cheng-lim-2001")
     design = _with(base, te_orders=(1,), te_amplitudes=(1e-7,))
-    run = run_spinning(design, speed_rpm=1000.0, settle_s=1.5, cycles=100)
+    run = run_spinning(design, speed_rpm=1000.0, settle_s=1.5, cycles=100,
+                       load_torque=load_fraction * TL)
     omega = 1000.0 * math.pi / 30.0
     system = build_linear_system(base, spin_consistent=True)
     frf = frequency_response(system, [run.mesh_frequency_hz], pinion_speed=omega)
     expected = abs(frf.mesh_force_per_te[0]) * 1e-7
-    assert run.mesh_force_order_amplitudes[0] == pytest.approx(expected, rel=0.01)
     # a linear response: no second mesh order from a first-order TE
     assert run.mesh_force_order_amplitudes[1] < 1e-3 * run.mesh_force_order_amplitudes[0]
+    return run.mesh_force_order_amplitudes[0] / expected - 1.0
+
+
+def test_linear_limit_at_speed_is_the_gyroscopic_frf():
+    """A 0.1 µm TE at mesh order 1, the linear law, 1000 rpm (f_m = 166.7 Hz, between the
+    rigid and the first elastic mode), 10 % of the design load: the mesh-order amplitude
+    of the force is the linear FRF |F_δ/ε|(f_m)·ε₁ at that pinion speed, built with the
+    spinning mesh's spin coupling (λ₁ → λ₂N₁/N₂) and the gyroscopic matrix, within 0.1 %
+    (measured 6e-5: integration warp (ωh)²/12 ≈ 1e-4 at 36 steps per period, the transient
+    left after 1.5 s of settling)."""
+    assert abs(_linear_limit_error(0.1)) < 1e-3
+
+
+@pytest.mark.slow
+def test_linear_limit_at_the_design_load():
+    """At the full design load the exact kinematics add what the linear model leaves out:
+    the TE's slope turns the mean force's lever arm, a torque ripple F̄·λ₂·dΔφ₂/dφ₁ in
+    quadrature with the linear response, which raises the amplitude by its square
+    (measured +0.70 %, against 6e-5 at 10 % load; docs/nonlinear.md).  Within 1 %."""
+    assert abs(_linear_limit_error(1.0)) < 0.01
 
 
 def test_more_pairs_share_as_the_load_rises_and_light_load_te_is_the_tca_te():

@@ -11,7 +11,8 @@ from hypoid_exu.design import load_preset
 from hypoid_exu.errors import ContactError, ConvergenceError, DesignError
 from hypoid_exu.geometry.mesh_point import MeshPoint
 from hypoid_exu.mesh import mesh_vectors, resolve_mesh_point
-from hypoid_exu.tca import run_tca, tca_mesh_point, tca_mesh_vectors
+from hypoid_exu.mesh.path_vectors import tca_mesh_vectors
+from hypoid_exu.tca import run_tca, tca_mesh_point
 from hypoid_exu.units import DEG
 
 
