@@ -46,8 +46,12 @@ _LAZY_NAMES = {
     "build_model": "mbs",
     "simulate": "mbs",
     "linearize": "mbs",
+    "OperatingPoint": "mbs",
     "spiral_angle_study": "studies",
     "drive_coast_study": "studies",
+    "run_spinning": "studies.spinning",
+    "run_harmonic": "studies.harmonic",
+    "design_mesh": "mesh",
 }
 
 

@@ -2,8 +2,9 @@
 and the time-domain checks of the Exudyn model against the linear module.
 
 The time-domain studies import exudyn and are therefore not imported here: use
-:mod:`hypoid_exu.studies.harmonic` (``run_harmonic``, ``run_harmonic_study``) and
-:mod:`hypoid_exu.studies.broadband` (``run_broadband``).
+:mod:`hypoid_exu.studies.harmonic` (``run_harmonic``, ``run_harmonic_study``),
+:mod:`hypoid_exu.studies.broadband` (``run_broadband``) and
+:mod:`hypoid_exu.studies.spinning` (``run_spinning``, the operating runs).
 """
 
 from .frf_figures import (
