@@ -1,6 +1,7 @@
 """``hypoid-exu`` command line: one module per subcommand, each with ``register``/``run``.
 
-A :class:`~hypoid_exu.errors.HypoidExuError` becomes one line on stderr and exit code 2.
+A :class:`~hypoid_exu.errors.HypoidExuError` becomes one line on stderr and exit code 2;
+Ctrl-C one line "interrupted" and exit code 130.
 """
 
 from __future__ import annotations
@@ -52,6 +53,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except HypoidExuError as exc:
         print(f"hypoid-exu {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: one line, the conventional exit code
+        print(f"hypoid-exu {args.command}: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # output piped into e.g. `head`: stop quietly
         import os
 

@@ -21,7 +21,11 @@ still fails raises :class:`SimulationError` with the time and the excitation.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -235,14 +239,42 @@ def _describe(model: ExudynModel) -> str:
     return f"TE of {len(freqs)} lines {min(freqs):g}-{max(freqs):g} Hz"
 
 
+@contextmanager
+def _interrupt_watch() -> Iterator[list[bool]]:
+    """Record a Ctrl-C that arrives while Exudyn integrates.
+
+    A KeyboardInterrupt raised inside a user function ends ``SolveDynamic`` as a solver
+    failure (or as a SystemError); the flag lets the caller report the interruption as
+    such instead of as a Newton failure.
+    """
+    hit = [False]
+    if threading.current_thread() is not threading.main_thread():
+        yield hit
+        return
+    previous = signal.getsignal(signal.SIGINT)
+
+    def handler(signum: int, frame: Any) -> None:
+        hit[0] = True
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    try:
+        yield hit
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
     kind = (exu.DynamicSolverType.GeneralizedAlpha if solver == "generalized_alpha"
             else exu.DynamicSolverType.RK44)
-    try:
-        ok = model.mbs.SolveDynamic(settings, solverType=kind)
-        failed = ok is False
-    except (exu.ExudynError, RuntimeError):  # "SolveDynamic terminated"
-        failed = True
+    with _interrupt_watch() as interrupted:
+        try:
+            ok = model.mbs.SolveDynamic(settings, solverType=kind)
+            failed = ok is False
+        except (exu.ExudynError, RuntimeError, SystemError):  # "SolveDynamic terminated"
+            failed = True
+    if interrupted[0]:
+        raise KeyboardInterrupt
     if failed:
         ti = settings.timeIntegration
         h = (ti.endTime - ti.startTime) / ti.numberOfSteps

@@ -151,3 +151,26 @@ def test_energy_is_conserved_through_contact_loss():
     impacts = np.sum(np.diff((resp.mesh_rows.approach > 0).any(axis=0).astype(int)) != 0)
     assert impacts >= 10
     assert np.ptp(total) < 2e-3 * total.mean()
+
+
+def test_ctrl_c_during_a_run_is_an_interruption_not_a_solver_failure():
+    """Ctrl-C while Exudyn integrates (the Python mesh user function is running) ends the
+    run with KeyboardInterrupt, not with a false "Newton did not converge" error."""
+    import subprocess
+    import sys
+
+    code = (
+        "import dataclasses, signal, threading, hypoid_exu as hx\n"
+        "from hypoid_exu.studies.spinning import run_spinning\n"
+        "d = hx.load_preset('cheng-lim-2001')\n"
+        "d = dataclasses.replace(d, mesh=dataclasses.replace(d.mesh, law='contact'))\n"
+        "threading.Timer(2.0, signal.raise_signal, (signal.SIGINT,)).start()\n"
+        "try:\n"
+        "    run_spinning(d, speed_rpm=2000.0, settle_s=20.0, max_steps=10**8)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('INTERRUPTED')\n"
+        "except Exception as exc:\n"
+        "    print('OTHER', type(exc).__name__)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.stdout.strip().splitlines()[-1] == "INTERRUPTED", out.stdout + out.stderr
