@@ -1,4 +1,11 @@
-"""``hypoid-exu simulate``: Exudyn time-domain TE response compared with the linear FRF."""
+"""``hypoid-exu simulate``: Exudyn time-domain runs.
+
+Three modes (one of the three flags is required): ``--te-harmonic`` (a harmonic TE per
+frequency, compared with the linear FRF; ``--load-torque-Nm`` preloads the mesh),
+``--te-broadband`` (one multi-sine run, FRF estimated from the data) and ``--speed-rpm``
+(the driveline spinning at the pinion speed under the load torque:
+:func:`hypoid_exu.studies.spinning.run_spinning`).
+"""
 
 from __future__ import annotations
 
@@ -16,33 +23,55 @@ from .flags import flag_errors
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs
 FLAGS = {"step": "--step", "duration": "--duration", "max_steps": "--max-steps",
-         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "kind": "--connector"}
+         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "kind": "--connector",
+         "speed_rpm": "--speed-rpm", "load_torque": "--load-torque-Nm", "cycles": "--cycles",
+         "settle_s": "--settle-s"}
+#: default of --amplitude-um [um] (harmonic and broadband runs)
+_DEFAULT_AMPLITUDE_UM = 1.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "simulate",
-        help="Exudyn time integration under TE excitation, FFT vs linear FRF",
+        help="Exudyn time integration: TE excitation vs linear FRF, or a spinning run",
         description="Integrates the Exudyn model (implicit generalized-alpha, rho_inf = 1)"
         " under a harmonic TE at each frequency (one run each) or one broadband multi-sine;"
         " the step follows the FRF slope at the excited frequency, the settling time the"
-        " modal damping; the steady state is analysed with a coherent FFT.")
+        " modal damping; the steady state is analysed with a coherent FFT.  With"
+        " --speed-rpm the driveline spins at that pinion speed under the load torque, the"
+        " mesh following the teeth (mesh table of the design), from the quasi-static loaded"
+        " state; speed ratio, tooth drift, mesh force and its mesh orders, loaded TE and"
+        " contact state are reported over whole mesh periods.")
     add_design_arguments(p)
     exc = p.add_mutually_exclusive_group(required=True)
     exc.add_argument("--te-harmonic", metavar="F1,F2,...",
                      help="excitation frequencies [Hz], one run each")
     exc.add_argument("--te-broadband", metavar="FMIN:FMAX",
                      help="one multi-sine run over the band [Hz]; FRF estimated from the data")
-    p.add_argument("--amplitude-um", type=float, default=1.0,
-                   help="TE amplitude per line (harmonic) or RMS (broadband) [um]; default 1")
+    exc.add_argument("--speed-rpm", metavar="RPM",
+                     help="spinning run at this pinion speed [rpm] (> 0)")
+    p.add_argument("--load-torque-Nm", metavar="T",
+                   help="torque on the load [N m]: spinning runs (default [load]"
+                   " mean_torque_Nm; negative loads the coast flanks) and the static preload"
+                   " of --te-harmonic runs (default 0, the linear check)")
+    p.add_argument("--amplitude-um", type=float, default=None,
+                   help="TE amplitude per line (harmonic) or RMS (broadband) [um]; default"
+                   f" {_DEFAULT_AMPLITUDE_UM:g}")
     p.add_argument("--connector", choices=("auto", "symbolic", "python"), default="auto",
                    help="mesh user-function form (default auto: symbolic when possible)")
     p.add_argument("--step", type=float, metavar="S",
-                   help="time step [s] (default: automatic, reported)")
+                   help="time step [s] (default: automatic, reported; spinning: the largest"
+                   " step, rounded down to whole steps per mesh period, default 1e-5)")
     p.add_argument("--duration", type=float, metavar="S",
                    help="simulated time [s] (harmonic; default: settling + window)")
     p.add_argument("--resolution-hz", type=float, default=1.0,
                    help="broadband line spacing [Hz] (default 1)")
+    p.add_argument("--cycles", metavar="N",
+                   help="spinning: mesh periods in the analysis window (>= 2; default 100)")
+    p.add_argument("--settle-s", metavar="S",
+                   help="spinning: settling time before the window [s] (>= 0; default: the"
+                   " free transients of the linear model decay to 2 %%, at least 20 mesh"
+                   " periods)")
     p.add_argument("--max-steps", type=float, default=_DEFAULT_MAX_STEPS, metavar="N",
                    help="refuse a run (per frequency) planned with more steps than this,"
                    f" before integrating (default {_DEFAULT_MAX_STEPS:.0e}, about a minute)")
@@ -87,6 +116,57 @@ def _max_steps(value: float) -> int:
     return int(value)
 
 
+def _number(flag: str, text: str | None, expected: str) -> float | None:
+    """The float of a flag's text (None if the flag was not given); non-numbers refused."""
+    if text is None:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise DesignError(f"{flag} {text!r}: expected {expected}") from None
+
+
+def _speed_rpm(text: str) -> float:
+    what = "a finite number > 0 [rpm]"
+    value = _number("--speed-rpm", text, what)
+    if value is None or not (math.isfinite(value) and value > 0.0):
+        raise DesignError(f"--speed-rpm {text!r}: expected {what}")
+    return value
+
+
+def _load_torque(text: str | None) -> float | None:
+    what = "a finite number [N m]"
+    value = _number("--load-torque-Nm", text, what)
+    if value is not None and not math.isfinite(value):
+        raise DesignError(f"--load-torque-Nm {text!r}: expected {what}")
+    return value
+
+
+def _cycles(text: str | None) -> int | None:
+    what = "a whole number >= 2 [mesh periods]"
+    value = _number("--cycles", text, what)
+    if value is None:
+        return None
+    if not (math.isfinite(value) and value >= 2 and value == int(value)):
+        raise DesignError(f"--cycles {text!r}: expected {what}")
+    return int(value)
+
+
+def _settle_s(text: str | None) -> float | None:
+    what = "a finite number >= 0 [s]"
+    value = _number("--settle-s", text, what)
+    if value is not None and not (math.isfinite(value) and value >= 0.0):
+        raise DesignError(f"--settle-s {text!r}: expected {what}")
+    return value
+
+
+def _refuse(mode: str, flags: dict[str, bool]) -> None:
+    """One line for the first flag given that ``mode`` does not take."""
+    for flag, given in flags.items():
+        if given:
+            raise DesignError(f"{flag} does not apply to {mode} runs")
+
+
 def run(args: argparse.Namespace) -> int:
     with flag_errors(FLAGS):
         amp = args.amplitude_um
@@ -95,12 +175,30 @@ def run(args: argparse.Namespace) -> int:
         _positive("--duration", args.duration, "s")
         _positive("--resolution-hz", args.resolution_hz, "Hz")
         max_steps = _max_steps(args.max_steps)
+        load_torque = _load_torque(args.load_torque_Nm)
+        cycles, settle_s = _cycles(args.cycles), _settle_s(args.settle_s)
+        if args.speed_rpm is not None:
+            speed = _speed_rpm(args.speed_rpm)
+            _refuse("--speed-rpm (spinning)", {
+                "--amplitude-um": amp is not None, "--duration": args.duration is not None,
+                "--connector": args.connector != "auto"})
+        else:
+            _refuse("--te-harmonic/--te-broadband", {
+                "--cycles": cycles is not None, "--settle-s": settle_s is not None})
+        if args.te_broadband and load_torque is not None:
+            raise DesignError("--load-torque-Nm with --te-broadband: not supported (a"
+                              " preload applies to --te-harmonic and --speed-rpm runs)")
+        amp = _DEFAULT_AMPLITUDE_UM if amp is None else amp
         design = design_from_args(args)
         # a bad --out fails now, not after the runs; the files are written all or none
         out = prepare_out_dir(args.out) if args.out else None
+        if args.speed_rpm is not None:
+            return _spinning(args, design, out, speed=speed, load_torque=load_torque,
+                             cycles=cycles, settle_s=settle_s, max_steps=max_steps)
         if args.te_broadband:
             return _broadband(args, design, out, amp, max_steps)
-        return _harmonic(args, design, out, amp, max_steps)
+        return _harmonic(args, design, out, amp, max_steps,
+                         load_torque=0.0 if load_torque is None else load_torque)
 
 
 def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: float,
@@ -131,7 +229,7 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
 
 
 def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: float,
-              max_steps: int) -> int:
+              max_steps: int, *, load_torque: float) -> int:
     from ..linear import build_linear_system
     from ..report.time_domain_outputs import write_harmonic_outputs
     from ..studies.harmonic import run_harmonic_study
@@ -139,7 +237,7 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
     study = run_harmonic_study(design, _frequencies(args.te_harmonic), amplitude=amp * 1e-6,
                                connector=args.connector, step=args.step,
                                duration=args.duration, max_steps=max_steps,
-                               verbose=args.verbose)
+                               load_torque=load_torque, verbose=args.verbose)
     files = []
     if out:
         files = write_harmonic_outputs(study, build_linear_system(design), out,
@@ -147,16 +245,85 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
     if args.json:
         print_json({**study.to_dict(), "files": files})
         return 0
-    print(f"design {design.name}: TE {amp:g} um, connector {study.connector}")
+    contact = study.law == "contact"
+    print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
+          f" {study.law}, preload {study.load_torque:g} N m")
     print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]   rel. err   phase [deg]"
-          "     steps    step [s]")
+          "     steps    step [s]"
+          + ("   mean F [N]  AC RMS [N]   loss  coast   H1, H2, H3 [N]" if contact else ""))
     for r in study.runs:
         c = r.comparison.mesh_force
-        print(f"  {r.comparison.freq_hz:7.5g}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
-              f"  {c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}"
-              f"  {r.response.steps:8d}  {r.response.step:10.3g}")
+        line = (f"  {r.comparison.freq_hz:7.5g}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
+                f"  {c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}"
+                f"  {r.response.steps:8d}  {r.response.step:10.3g}")
+        if r.contact is not None:
+            k = r.contact
+            line += (f"  {k.mean:11.5g}  {k.rms_ac:10.4g}  {k.contact_loss_fraction:5.3f}"
+                     f"  {k.coast_contact_fraction:5.3f}   "
+                     + ", ".join(f"{h:.4g}" for h in k.harmonics))
+        print(line)
         for note in r.plan.notes:
             print(f"    note: {note}")
+    if contact:
+        print("  (contact law: |F_d| and the errors are the 1st harmonic against the linear"
+              " FRF; loss/coast = fraction of the window without contact / on the coast"
+              " flank)")
     if files:
         print(f"wrote {len(files)} files to {args.out}")
     return 0
+
+
+def _spinning(args: argparse.Namespace, design: Any, out: Path | None, *, speed: float,
+              load_torque: float | None, cycles: int | None, settle_s: float | None,
+              max_steps: int) -> int:
+    from ..report.spinning_outputs import write_spinning_outputs
+    from ..studies.spinning import DEFAULT_CYCLES, run_spinning
+
+    res = run_spinning(design, speed_rpm=speed, load_torque=load_torque,
+                       cycles=DEFAULT_CYCLES if cycles is None else cycles,
+                       settle_s=settle_s, step=args.step, max_steps=max_steps,
+                       verbose=args.verbose)
+    files = write_spinning_outputs(res, out, plots=not args.no_plots) if out else []
+    if args.json:
+        print_json({**res.to_dict(), "files": files})
+        return 0
+    for line in _spinning_text(res.to_dict(), cycles=round(res.window_s
+                                                           * res.mesh_frequency_hz)):
+        print(line)
+    if files:
+        print(f"wrote {len(files)} files to {args.out}")
+    return 0
+
+
+def _spinning_text(d: dict[str, Any], *, cycles: int) -> list[str]:
+    """Lines for people from the ``to_dict()`` of a spinning run."""
+    kin = d["kinematic_ratio"]
+    ratio = d["mean_speed_ratio"]
+    tb = d["torque_balance"]
+    orders = "   ".join(f"{k}: {a:.4g} N" for k, a in enumerate(
+        d["mesh_force_order_amplitudes_N"], start=1))
+    k_p = d["pair_stiffness_N_per_m"]
+    lines = [
+        f"design {d['design']}: spinning at {d['pinion_speed_rpm']:g} rpm (mesh frequency"
+        f" {d['mesh_frequency_hz']:.5g} Hz), load {d['load_torque_Nm']:g} N m, law {d['law']}",
+        f"  speed ratio     {ratio:.8f}  (N2/N1 = {kin:.8f}, relative error"
+        f" {ratio / kin - 1:+.2e})",
+        f"  tooth drift     {d['tooth_drift_pitches']:+.2e} gear pitches over {cycles} mesh"
+        f" periods ({d['window_s']:.4g} s)",
+        f"  mesh force      mean {d['mesh_force_mean_N']:.6g} N, AC RMS"
+        f" {d['mesh_force_rms_ac_N']:.4g} N"
+        + ("" if tb is None else f"; torque balance mean F·λ2 / T_L = {tb:.5f}"),
+        f"  mesh orders     {orders}",
+        f"  loaded TE       {d['loaded_te_pp_arcsec']:.4g} arcsec p-p"
+        f" ({d['loaded_te_pp_um']:.4g} um along the normal)",
+        f"  contact         loss {d['contact_loss_fraction']:.4f}, coast"
+        f" {d['coast_contact_fraction']:.4f}, pairs in contact {d['pairs_in_contact_mean']:.3f},"
+        f" loaded past the blank edge {d['edge_loaded_fraction']:.4f} (fractions of the"
+        " window)",
+        "  pair stiffness  " + ("- (linear law: K_m at the mean point)" if k_p is None
+                                else f"{k_p:.4g} N/m"),
+        f"  run             {d['steps']} steps of {d['step_s']:.3g} s, settle"
+        f" {d['settle_s']:.4g} s, window {d['window_s']:.4g} s, {d['wall_s']:.1f} s wall",
+    ]
+    lines += [f"  note: {n}" for n in d["notes"]]
+    return lines

@@ -1,4 +1,5 @@
-"""Figures of the Exudyn time-domain runs: time history, spectrum over the FRF, FRF estimate.
+"""Figures of the Exudyn time-domain runs: time history, spectrum over the FRF, FRF estimate,
+the spinning run (mesh force, loaded TE, mesh-order spectrum).
 
 matplotlib is imported lazily with the Agg backend; every figure is written completely
 or not at all (:func:`hypoid_exu.plotting.figure.save_figure`).
@@ -6,7 +7,7 @@ or not at all (:func:`hypoid_exu.plotting.figure.save_figure`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,10 @@ from numpy.typing import NDArray
 
 from .figure import finish_and_save, pyplot, save_figure
 
-__all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison"]
+__all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison",
+           "plot_spinning_run"]
+
+_ARCSEC = 3600.0 * 180.0 / np.pi  # arcsec per rad
 
 
 def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float64],
@@ -84,3 +88,93 @@ def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[
     ax.set_xlabel("mode")
     ax.set_ylabel("|f_Exudyn / f_linear − 1|")
     finish_and_save(fig, ax, title=title, path=path)
+
+
+def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float64],
+                      pair_forces: Mapping[str, NDArray[np.float64]],
+                      pinion_roll: NDArray[np.float64], gear_lead: NDArray[np.float64],
+                      mesh_frequency_hz: float, spectrum_order: NDArray[np.float64],
+                      spectrum_amplitude: NDArray[np.float64],
+                      order_amplitudes: Sequence[float], title: str, path: Path,
+                      periods_shown: int = 4, max_order: float = 12.0) -> None:
+    """Spinning run: tooth forces over a few mesh periods, loaded TE, mesh-order spectrum.
+
+    Top: the total normal tooth force and the force of every pair and flank that carries
+    load (above 0.1 % of the total) over the last ``periods_shown`` mesh periods of the
+    window; middle: the loaded TE (gear lead about its mean over the window) against the
+    pinion roll over the same periods; bottom: the amplitude spectrum of the mesh force
+    over the window in mesh orders, with the run's amplitudes at orders 1-3 marked.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Sample times of the analysis window [s], uniform.
+    mesh_force : numpy.ndarray
+        Total normal tooth force [N], compression positive.
+    pair_forces : mapping of str to numpy.ndarray
+        Label (e.g. ``"drive pair -1"``) -> force of that pair and flank [N].
+    pinion_roll : numpy.ndarray
+        Pinion roll φ₁′ [rad].
+    gear_lead : numpy.ndarray
+        Gear lead d = φ₂′ − (N₁/N₂)φ₁′ [rad].
+    mesh_frequency_hz : float
+        f_m [Hz].
+    spectrum_order : numpy.ndarray
+        Frequencies of the spectrum in mesh orders f/f_m [-].
+    spectrum_amplitude : numpy.ndarray
+        Amplitudes of the mesh force at those frequencies [N].
+    order_amplitudes : sequence of float
+        The run's amplitudes at mesh orders 1, 2, 3, ... [N].
+    title : str
+        Figure title.
+    path : pathlib.Path
+        PNG file, written completely or not at all.
+
+    Other Parameters
+    ----------------
+    periods_shown : int
+        Mesh periods shown in the top and middle panels.
+    max_order : float
+        Right end of the spectrum axis [mesh orders].
+    """
+    plt = pyplot()
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 9))
+    h = float(time[1] - time[0])
+    n_show = min(len(time), int(round(periods_shown / (mesh_frequency_hz * h))) + 1)
+    shown = slice(len(time) - n_show, None)
+    t_ms = (time[shown] - time[shown][0]) * 1e3
+    a1.plot(t_ms, mesh_force[shown] * 1e-3, color="k", lw=1.4, label="total")
+    # pairs that carry load in the shown span (more than 0.1 % of the largest total)
+    floor_force = 1e-3 * max(float(np.max(np.abs(mesh_force[shown]))), 1e-300)
+    for label, force in pair_forces.items():
+        if np.max(np.abs(force[shown])) > floor_force:
+            a1.plot(t_ms, force[shown] * 1e-3, lw=1.0, label=label)
+    a1.set_xlabel(f"time from t = {time[shown][0]:.4g} s [ms]")
+    a1.set_ylabel("normal tooth force [kN]")
+    a1.set_title(title, fontsize=10)
+    a1.grid(True, alpha=0.3)
+    a1.legend(fontsize=8, loc="upper right")
+    te = (gear_lead - gear_lead.mean()) * _ARCSEC
+    roll_deg = np.degrees(pinion_roll[shown] - pinion_roll[shown][0])
+    a2.plot(roll_deg, te[shown], lw=1.2, color="C0")
+    a2.set_xlabel("pinion roll from the first shown sample [deg]")
+    a2.set_ylabel("loaded TE (gear lead) [arcsec]")
+    a2.set_title(f"loaded TE, {np.ptp(te):.4g} arcsec peak-to-peak over the window",
+                 fontsize=9)
+    a2.grid(True, alpha=0.3)
+    keep = (spectrum_order > 0) & (spectrum_order <= max_order)
+    amp = spectrum_amplitude[keep]
+    floor = max(float(amp.max()) if amp.size else 0.0, 1e-300) * 1e-9
+    a3.semilogy(spectrum_order[keep], np.maximum(amp, floor), lw=0.8, color="C0",
+                label="spectrum of the mesh force")
+    ks = np.arange(1, len(order_amplitudes) + 1)
+    a3.plot(ks, np.maximum(np.asarray(order_amplitudes, float), floor), "o", mfc="none",
+            color="C3", ms=8, label="orders " + ", ".join(
+                f"{k}: {a:.3g} N" for k, a in zip(ks, order_amplitudes, strict=True)))
+    a3.set_xlim(0.0, max_order)
+    a3.set_xlabel(f"mesh order (frequency / {mesh_frequency_hz:.4g} Hz)")
+    a3.set_ylabel("|F| [N]")
+    a3.grid(True, which="both", alpha=0.3)
+    a3.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)

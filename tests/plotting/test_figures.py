@@ -89,6 +89,29 @@ def test_harmonic_run(tmp_path, saved):
     assert spectrum["yscale"] == "log"
 
 
+
+def test_spinning_run(tmp_path, saved):
+    """Tooth forces (total + the pairs that carry load), loaded TE vs roll, order spectrum."""
+    f_m, per, cycles = 333.3, 60, 20
+    t = np.arange(per * cycles) / (f_m * per)
+    x = 2 * np.pi * f_m * t
+    pair0 = np.clip(12e3 + 3e3 * np.cos(x), 0, None)
+    pairs = {"drive pair -1": np.where(np.sin(x) > 0.9, 500.0, 0.0),
+             "drive pair 0": pair0, "coast pair 0": np.zeros_like(t)}
+    total = sum(pairs.values())
+    spec = np.abs(np.fft.rfft(total - total.mean())) * 2 / t.size
+    orders = np.fft.rfftfreq(t.size, t[1]) / f_m
+    time_domain.plot_spinning_run(
+        time=t, mesh_force=total, pair_forces=pairs, pinion_roll=x / 10,
+        gear_lead=1e-5 * np.sin(x), mesh_frequency_hz=f_m, spectrum_order=orders,
+        spectrum_amplitude=spec, order_amplitudes=spec[[cycles, 2 * cycles, 3 * cycles]],
+        title="spin", path=tmp_path / "spin.png")
+    _check_png(tmp_path / "spin.png")
+    forces, te, spectrum = saved[0]["axes"]
+    # total + the two loaded pairs (the coast pair carries nothing and is not drawn)
+    assert forces["lines"] == 3 and te["lines"] == 1
+    assert spectrum["lines"] == 2 and spectrum["yscale"] == "log"  # spectrum + orders 1-3
+
 def test_frf_estimate(tmp_path, saved):
     f = np.arange(50.0, 400.0)
     ref = 6e8 / (1 - (f / 206.0) ** 2 + 0.01j)
