@@ -368,7 +368,7 @@ def _balancing_torques(kernel: MeshKernel, mv: MeshVectors, load_torque: float,
     fixed mesh), so the external loads do no work on the rigid mode.
     """
     if isinstance(kernel, SpinningMeshKernel):
-        ratio = kernel.ratio
+        ratio = kernel.speed_ratio
     else:
         from ..mesh.table import lever_arms
 
@@ -581,7 +581,7 @@ def quasi_static_state(model: ExudynModel, *, pinion_speed: float | None = None
     qd = np.zeros(14)
     if omega > 0.0:
         s1, s2 = h.body_coordinates["pinion"].spin_sign, h.body_coordinates["gear"].spin_sign
-        ratio = kernel.ratio if isinstance(kernel, SpinningMeshKernel) else 0.0
+        ratio = kernel.speed_ratio if isinstance(kernel, SpinningMeshKernel) else 0.0
         qd[[0, _PINION_SPIN]] = s1 * omega
         qd[[7, 13]] = s2 * omega * ratio
     return q, qd

@@ -95,9 +95,9 @@ class TimeResponse:
         "fixed" or "spinning".
     model_coordinates : numpy.ndarray
         The 14 model coordinates (14, n) as Exudyn integrates them [m, rad].
-    ratio : float
-        dφ₂′/dφ₁′ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean point for
-        the fixed mesh [-].
+    speed_ratio : float
+        dφ₂′/dφ₁′ = Ω₂/Ω₁ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean
+        point for the fixed mesh [-].
     """
 
     time: NDArray[np.float64]
@@ -128,13 +128,13 @@ class TimeResponse:
         """F_δ of eq. 31 (tension positive, the linear module's sign) = −mesh_force [N]."""
         return -self.mesh_force
 
-    ratio: float = 0.0
+    speed_ratio: float = 0.0
 
     @property
     def gear_lead(self) -> NDArray[np.float64]:
-        """d = φ₂′ − ratio·φ₁′ [rad]: the gear ahead of its kinematic position (negative
+        """d = φ₂′ − speed_ratio·φ₁′ [rad]: the gear ahead of its kinematic position (negative
         when it lags under a drive load); its variation is the loaded TE."""
-        return self.gear_roll - self.ratio * self.pinion_roll
+        return self.gear_roll - self.speed_ratio * self.pinion_roll
 
     def to_columns(self) -> dict[str, NDArray[np.float64]]:
         """Named columns for CSV output (SI units in the names)."""
@@ -432,8 +432,8 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
     bc = h.body_coordinates
     phi1 = bc["pinion"].spin_sign * (q_model[6] + bc["pinion"].spin_mixing @ q_model[4:6])
     phi2 = bc["gear"].spin_sign * (q_model[13] + bc["gear"].spin_mixing @ q_model[11:13])
-    ratio = (kernel.ratio if isinstance(kernel, SpinningMeshKernel)
-             else mv.lever_arm1 / mv.lever_arm2)
+    speed_ratio = (kernel.speed_ratio if isinstance(kernel, SpinningMeshKernel)
+                   else mv.lever_arm1 / mv.lever_arm2)
 
     def bearing(sensor, frame):
         # ForceLocal of the RBSD (joint axes x', y', z' = Z_l, X_l, Y_l) is the force the
@@ -460,5 +460,5 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         step=step, steps=steps, record_from=record_from, wall_s=wall,
         connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
         gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
-        ratio=float(ratio),
+        speed_ratio=float(speed_ratio),
     )

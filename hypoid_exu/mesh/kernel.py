@@ -319,7 +319,7 @@ class SpinningMeshKernel(MeshKernel):
         self.gear = gear
         self.backlash = float(backlash)
         self.excitation = excitation
-        self.ratio = table.ratio
+        self.speed_ratio = table.speed_ratio  # N₁/N₂ = Ω₂/Ω₁
         self.pitch = table.pitch
         flanks = [_cells(table.drive, table, pinion, gear, 0.0)]
         if table.coast is not None and not law.two_sided:
@@ -345,7 +345,7 @@ class SpinningMeshKernel(MeshKernel):
     def _loop(self, q: Sequence[float], qd: Sequence[float], t: float, mode: int
               ) -> Any:
         """mode 0: generalised force; 1: tangent (K, D); 2: rows (x, c, ċ, F, in, λ₂)."""
-        s1, s2, rho, pitch = self._s1, self._s2, self.ratio, self.pitch
+        s1, s2, rho, pitch = self._s1, self._s2, self.speed_ratio, self.pitch
         w1, w2 = self._w1, self._w2
         phi1, phi2 = self.rolls(q)
         d = phi2 - rho * phi1

@@ -254,8 +254,8 @@ class MeshTable:
         return 2.0 * math.pi / self.gear_teeth
 
     @property
-    def ratio(self) -> float:
-        """Kinematic ratio N₁/N₂ = dφ₂/dφ₁ of a spinning driveline [-]."""
+    def speed_ratio(self) -> float:
+        """Kinematic speed ratio N₁/N₂ = dφ₂/dφ₁ = Ω₂/Ω₁ of a spinning driveline [-]."""
         return self.pinion_teeth / self.gear_teeth
 
     def flanks(self) -> tuple[FlankTable, ...]:

@@ -168,7 +168,7 @@ def _slope(t: NDArray[np.float64], y: NDArray[np.float64]) -> float:
 def _check_speed(speed_rpm: float) -> float:
     if not (isinstance(speed_rpm, (int, float)) and not isinstance(speed_rpm, bool)
             and math.isfinite(speed_rpm) and speed_rpm > 0.0):
-        raise DesignError(f"pinion speed = {speed_rpm!r} rpm: expected a finite number > 0")
+        raise DesignError(f"speed_rpm={speed_rpm!r}: expected a finite pinion speed > 0 [rpm]")
     return float(speed_rpm) * math.pi / 30.0
 
 
@@ -192,7 +192,7 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
     n_settle = per_period * math.ceil(settle_s / period)
     n_window = per_period * cycles
     check_run_length(n_settle + n_window, what="spinning run", max_steps=max_steps,
-                     hint="shorten settle_s or cycles, or raise max_steps")
+                     hint="shorten settle_s= or cycles=, or raise max_steps=")
     return h, n_settle, n_window
 
 
@@ -239,7 +239,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
     torque = design.load.mean_torque if load_torque is None else load_torque
     if isinstance(torque, bool) or not isinstance(torque, (int, float)) or not math.isfinite(
             torque):
-        raise DesignError(f"load torque = {torque!r}: expected a finite number [N m]")
+        raise DesignError(f"load_torque={torque!r}: expected a finite number [N m]")
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
     h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
                                   cycles=cycles, max_steps=max_steps)

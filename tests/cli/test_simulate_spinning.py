@@ -108,9 +108,6 @@ def test_library_messages_name_the_flags():
                                     " --load-torque-Nm nan; --speed-rpm 0")
 
 
-@pytest.mark.xfail(strict=True, reason="studies.spinning's run-length hint names bare"
-                   " parameters ('shorten settle_s or cycles, or raise max_steps'); with"
-                   " 'settle_s= or cycles=, or raise max_steps=' the flags would be named")
 def test_run_length_hint_names_the_flags(capsys, monkeypatch):
     _forbid_runs(monkeypatch)
     assert main(["simulate", *SHORT[:4], "--max-steps", "1e3"]) == 2
