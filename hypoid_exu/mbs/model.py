@@ -59,6 +59,7 @@ from .frames import (
     body_rotation_matrix,
     paper_from_model_matrix,
 )
+from .governor import GovernorState, SpeedGovernor, add_speed_governor
 
 __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
            "MeshBuilder", "OperatingPoint", "create_hypoid_transmission", "build_model",
@@ -80,10 +81,16 @@ class OperatingPoint:
         Load torque T_L [N m] resisting the motion on the load inertia (> 0 loads the drive
         flanks, < 0 the coast flanks); the engine carries the torque that balances it
         through the mesh kinematics, so the rigid mode carries no net torque.
+    governor : SpeedGovernor, optional
+        Hold the mean pinion speed with a PI correction of the engine torque
+        (:mod:`hypoid_exu.mbs.governor`), as a test rig's drive motor does; without it the
+        torques stay constant and the driveline slows down as its vibration dissipates
+        power.  Needs a spinning driveline.
     """
 
     pinion_speed: float = 0.0
     load_torque: float = 0.0
+    governor: SpeedGovernor | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.pinion_speed, (int, float)) and math.isfinite(self.pinion_speed)
@@ -93,6 +100,13 @@ class OperatingPoint:
         if not (isinstance(self.load_torque, (int, float)) and math.isfinite(self.load_torque)):
             raise DesignError(f"operating point: load_torque={self.load_torque!r}, expected a"
                               " finite number [N m]")
+        if self.governor is not None:
+            if not isinstance(self.governor, SpeedGovernor):
+                raise DesignError(f"operating point: governor={self.governor!r}, expected a"
+                                  " SpeedGovernor or None")
+            if self.pinion_speed <= 0.0:
+                raise DesignError("operating point: a speed governor needs pinion_speed > 0"
+                                  " [rad/s]")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -160,6 +174,8 @@ class TransmissionHandles:
     body_coordinates : dict
         ``"pinion"``/``"gear"`` -> :class:`~hypoid_exu.mesh.kernel.BodyCoordinates` of
         the nodes (spin signs, maps to S_f).
+    governor : GovernorState or None
+        The running speed governor (``operating.governor``), with its torque history.
     """
 
     ground: Any
@@ -187,6 +203,7 @@ class TransmissionHandles:
     model_torques: tuple[float, float] = (0.0, 0.0)
     operating: OperatingPoint = field(default_factory=OperatingPoint)
     body_coordinates: dict[str, Any] = field(default_factory=dict)
+    governor: GovernorState | None = None
 
 
 def _cone(radius: float, length: float, color: list[float]) -> list:
@@ -455,6 +472,17 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
                                                drawing=graphics)
     torques = _balancing_torques(kernel, mv, operating.load_torque, coords)
     loads = _add_torques(mbs, rot, markers, torques)
+    governor = None
+    if operating.governor is not None:
+        if not isinstance(kernel, SpinningMeshKernel):
+            raise DesignError("operating point: a speed governor needs kinematics='spinning'")
+        s1 = coords["pinion"].spin_sign
+        governor = add_speed_governor(mbs, engine_node=rot["engine"][0], engine_load=loads[0],
+                                      design=design, speed=operating.pinion_speed,
+                                      base_torque=s1 * torques[0],
+                                      speed_ratio=kernel.speed_ratio,
+                                      pinion_teeth=kernel.table.pinion_teeth, sign=s1,
+                                      governor=operating.governor)
     sensor_handles = _add_sensors(mbs, bodies, rot, bearings) if sensors else None
     return TransmissionHandles(
         ground=ground, pinion_body=bodies.pinion_body, pinion_node=bodies.pinion_node,
@@ -467,7 +495,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         paper_from_model=paper_from_model_matrix(mv),
         pinion_rotation=bodies.pinion_rotation, gear_rotation=bodies.gear_rotation,
         beta=beta, torque_loads=loads, model_torques=torques, operating=operating,
-        body_coordinates=coords,
+        body_coordinates=coords, governor=governor,
     )
 
 

@@ -375,6 +375,8 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
 
 
 def _set_initial_state(model: ExudynModel) -> None:
+    if model.handles.governor is not None:
+        model.handles.governor.reset()
     sd = model.mbs.systemData
     ini = exu.ConfigurationType.Initial
     q0, v0 = model.initial_state

@@ -33,6 +33,9 @@ from .vectors import mirrored_coast_normal
 __all__ = ["DesignMesh", "design_mesh", "mesh_damping_factor", "tooth_numbers"]
 
 _TE_SAMPLES_PER_PITCH = 720  # the TCA's unloaded TE resampled for the one-row table
+#: pinion pitches each way the TCA marches for extended flanks: at the design load of the
+#: baseline a pair is loaded out to about ±31° (0.86 pitch) of its path
+_EXTEND_REACH = 1.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,12 +140,14 @@ def _mean_point_table(design: GearSetDesign, n1: int, n2: int, *, with_coast: bo
 def _tca_table(design: GearSetDesign, n1: int, n2: int) -> tuple[MeshTable, list[str]]:
     from ..tca import conjugate_coast_path, run_tca
 
-    drive_result = run_tca(design)
+    # extended flanks: the path of a whole pitch each way, as far as a loaded pair can reach
+    reach = _EXTEND_REACH if design.mesh.blank_rule == "extend" else None
+    drive_result = run_tca(design, reach=reach)
     drive = flank_table_from_tca(drive_result, offset=design.offset)
     notes: list[str] = []
     if design.pinion_machine_coast is not None:
-        coast = _coast_from_tca(drive_result, run_tca(design, side="coast"), design.offset,
-                                design.mesh.blank_rule)
+        coast = _coast_from_tca(drive_result, run_tca(design, side="coast", reach=reach),
+                                design.offset, design.mesh.blank_rule)
         coast_model = ("coast flank: TCA of the [pinion_machine_coast] settings, placed so"
                        " that at zero backlash it touches at the drive mean position")
     else:

@@ -19,7 +19,8 @@ from typing import Protocol, runtime_checkable
 
 from ..errors import DesignError
 
-__all__ = ["DEFAULT_SMOOTHING", "ContactLaw", "LinearMeshLaw", "MeshForceLaw"]
+__all__ = ["DEFAULT_DAMPING_DEPTH", "DEFAULT_SMOOTHING", "ContactLaw", "LinearMeshLaw",
+           "MeshForceLaw"]
 
 
 @runtime_checkable
@@ -104,15 +105,25 @@ def _smooth_max0(x: float, width: float) -> tuple[float, float]:
 #: default smoothing width of the contact law's kinks [m]: 0.01 µm, a thousandth of a
 #: typical tooth approach, enough for Newton not to cycle between contact states
 DEFAULT_SMOOTHING = 1e-8
+#: default approach over which the contact damping builds up [m]: 0.1 µm, a few
+#: hundredths of a loaded tooth approach (the damping of a preloaded pair is unchanged)
+DEFAULT_DAMPING_DEPTH = 1e-7
 
 
 @dataclass(frozen=True, kw_only=True)
 class ContactLaw:
-    """One-sided pair contact: F = max(0, k_p·c^e + c_p·ċ) while c > 0, else 0.
+    """One-sided pair contact: F = max(0, k_p·c^e + ρ(c)·c_p·ċ) while c > 0, else 0.
 
     Rigid teeth joined by a pair spring: load sharing between pairs and the variation of
     the mesh stiffness over the cycle follow from the gaps between pairs, not from inputs.
     The damping acts only in contact and the force never pulls.
+
+    The damping builds up over the first ``damping_depth`` of approach, ρ = 3u² − 2u³
+    with u = min(1, c/d) (the penetration-dependent damping of multibody impact models):
+    a pair that meets at an approach rate ċ starts with zero force instead of the step
+    c_p·ċ of a plain spring-damper, which no finite time step can follow — a tooth that
+    engages at its edge meets at metres per second.  Beyond d the law is the
+    spring-damper; d = 0 gives it everywhere.
 
     The two kinks (touching at c = 0, the force reaching zero while the teeth separate
     fast) are rounded over ``smoothing`` s: with c⁺ = ½(c + √(c² + s²)), H = dc⁺/dc and
@@ -131,22 +142,36 @@ class ContactLaw:
         e ≥ 1: 1 a linear spring, 1.5 Hertzian point contact.
     smoothing : float
         s [m] >= 0, default :data:`DEFAULT_SMOOTHING`.
+    damping_depth : float
+        d [m] >= 0, default :data:`DEFAULT_DAMPING_DEPTH`.
     """
 
     pair_stiffness: float
     pair_damping: float = 0.0
     exponent: float = 1.0
     smoothing: float = DEFAULT_SMOOTHING
+    damping_depth: float = DEFAULT_DAMPING_DEPTH
     two_sided: bool = False
 
     def __post_init__(self) -> None:
         _check_positive("contact law", "pair_stiffness", self.pair_stiffness)
         _check_nonnegative("contact law", "pair_damping", self.pair_damping)
         _check_nonnegative("contact law", "smoothing", self.smoothing)
+        _check_nonnegative("contact law", "damping_depth", self.damping_depth)
         e = _check_positive("contact law", "exponent", self.exponent)
         if e < 1.0 or e > 3.0:
             raise DesignError(f"contact law: exponent={self.exponent!r}, expected a number in"
                               " [1, 3] (1 linear, 1.5 Hertz)")
+
+    def _ramp(self, c: float) -> tuple[float, float]:
+        """(ρ, dρ/dc) of the damping build-up at approach ``c``."""
+        d = self.damping_depth
+        if d == 0.0 or c >= d:
+            return 1.0, 0.0
+        if c <= 0.0:
+            return 0.0, 0.0
+        u = c / d
+        return u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / d
 
     def _parts(self, c: float, cd: float) -> tuple[float, float, float]:
         """(F, dF/dc, dF/dċ) with the smoothing of the class docstring."""
@@ -157,8 +182,11 @@ class ContactLaw:
                 return 0.0, 0.0, 0.0
             spring = k * c if e == 1.0 else k * c ** e
             dspring = k if e == 1.0 else e * k * c ** (e - 1.0)
-            f = spring + self.pair_damping * cd
-            return (f, dspring, self.pair_damping) if f > 0.0 else (0.0, 0.0, 0.0)
+            rho, drho = self._ramp(c)
+            damping = self.pair_damping * rho
+            f = spring + damping * cd
+            return ((f, dspring + self.pair_damping * drho * cd, damping) if f > 0.0
+                    else (0.0, 0.0, 0.0))
         root = math.sqrt(c * c + s * s)
         c_plus, h = 0.5 * (c + root), 0.5 * (1.0 + c / root)
         dh = 0.5 * s * s / root ** 3
@@ -167,9 +195,12 @@ class ContactLaw:
         else:
             spring = k * c_plus ** e
             dspring = e * k * c_plus ** (e - 1.0) * h
-        f = spring + self.pair_damping * cd
+        rho, drho = self._ramp(c_plus)
+        damping = self.pair_damping * rho
+        f = spring + damping * cd
         f_plus, g = _smooth_max0(f, k * s)
-        return h * f_plus, dh * f_plus + h * g * dspring, h * g * self.pair_damping
+        return (h * f_plus, dh * f_plus + h * g * (dspring + self.pair_damping * drho * h * cd),
+                h * g * damping)
 
     def force(self, approach: float, approach_rate: float, time: float,
               pinion_roll: float) -> float:

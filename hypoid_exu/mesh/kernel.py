@@ -40,7 +40,8 @@ from ..errors import DesignError
 from .force_law import MeshForceLaw
 from .table import FlankTable, MeshTable
 
-__all__ = ["EDGE_RELIEF_MAX", "EDGE_RELIEF_RATE", "edge_relief", "BodyCoordinates",
+__all__ = ["EDGE_RELIEF_MAX", "EDGE_RELIEF_RATE", "EDGE_RELIEF_ROLL", "edge_relief",
+           "BodyCoordinates",
            "body_coordinates",
            "FixedMeshKernel", "MeshKernel", "MeshRows",
            "SpinningMeshKernel", "fixed_mesh_vector"]
@@ -50,7 +51,8 @@ _N_COORD = 12  # pinion node (6) + gear node (6)
 #: the table under "extend") the flank recedes like a steep tip relief: r = κ·u², u the
 #: roll past the edge; 100 µm at 0.5° of roll, so a loaded pair unloads within a fraction
 #: of a degree and the force stays a smooth gradient (edge contact is not modelled)
-EDGE_RELIEF_RATE = 100e-6 / math.radians(0.5) ** 2  # κ [m/rad^2]
+EDGE_RELIEF_ROLL = math.radians(0.5)  # [rad] roll over which the relief reaches 100 µm
+EDGE_RELIEF_RATE = 100e-6 / EDGE_RELIEF_ROLL ** 2  # κ [m/rad^2]
 EDGE_RELIEF_MAX = 1e-3  # [m] relief beyond which a pair is not evaluated
 
 

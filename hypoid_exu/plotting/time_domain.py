@@ -27,16 +27,17 @@ def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
                       frf_freq_hz: NDArray[np.float64], frf_amplitude: NDArray[np.float64],
                       freq_hz: float, amplitude_td: float, amplitude_frf: float,
                       title: str, path: Path) -> None:
-    """Top: F_δ(t) and ε(t) over the analysis window; bottom: spectrum over |FRF|·|ε|."""
+    """Top: the mesh force F(t) = −F_δ(t) (compression positive) and ε(t) over the
+    analysis window; bottom: its spectrum over |FRF|·|ε| (|F| = |F_δ|)."""
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5))
     n_show = min(len(time), int(round(6 / (freq_hz * (time[1] - time[0])))) + 1)
-    a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2, label="F_δ (Exudyn) [N]")
+    a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2, label="F = −F_δ (Exudyn) [N]")
     a1b = a1.twinx()
     a1b.plot(time[-n_show:] * 1e3, te[-n_show:] * 1e6, "--", color="0.5", lw=1.0,
              label="ε [µm]")
     a1.set_xlabel("time [ms]")
-    a1.set_ylabel("F_δ [N]")
+    a1.set_ylabel("mesh force F, compression + [N]")
     a1b.set_ylabel("ε [µm]")
     a1.set_title(title, fontsize=10)
     a1.grid(True, alpha=0.3)
@@ -120,7 +121,7 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     mesh_frequency_hz : float
         f_m [Hz].
     spectrum_order : numpy.ndarray
-        Frequencies of the spectrum in mesh orders f/f_m [-].
+        Mesh orders of the spectrum (per tooth pass of the pinion roll) [-].
     spectrum_amplitude : numpy.ndarray
         Amplitudes of the mesh force at those frequencies [N].
     order_amplitudes : sequence of float
@@ -172,7 +173,8 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
             color="C3", ms=8, label="orders " + ", ".join(
                 f"{k}: {a:.3g} N" for k, a in zip(ks, order_amplitudes, strict=True)))
     a3.set_xlim(0.0, max_order)
-    a3.set_xlabel(f"mesh order (frequency / {mesh_frequency_hz:.4g} Hz)")
+    a3.set_xlabel(f"mesh order (per tooth pass over the pinion roll; {mesh_frequency_hz:.4g} Hz"
+                  " at the mean speed)")
     a3.set_ylabel("|F| [N]")
     a3.grid(True, which="both", alpha=0.3)
     a3.legend(fontsize=8)

@@ -7,7 +7,8 @@
   pair and flank (``force_drive_pair-1_N``, ``force_coast_pair0_N``, ...) and the bearing
   forces of pinion and gear;
 * ``simulate_spinning.png`` — tooth forces over a few mesh periods, loaded TE against
-  the pinion roll, amplitude spectrum of the mesh force in mesh orders;
+  the pinion roll, amplitude spectrum of the mesh force in mesh orders (order tracking
+  over the pinion roll);
 * ``simulate_spinning.json`` — the run's ``to_dict()`` (the ``simulate --speed-rpm
   --json`` object).
 
@@ -23,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..post.spectrum import amplitude_spectrum
+from ..post.orders import order_spectrum
 from .tables import write_csv
 from .time_domain_outputs import staged_outputs, write_json
 
@@ -97,8 +98,8 @@ def spinning_columns(run: Any) -> dict[str, NDArray[np.float64]]:
 def mesh_order_spectrum(run: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Amplitude spectrum of the total mesh force over the window, in mesh orders.
 
-    The window holds a whole number of mesh periods with whole steps per period, so the
-    rectangular-window DFT puts every mesh order on a line (coherent sampling).
+    Order tracking (:func:`hypoid_exu.post.orders.order_spectrum`): the force is resampled
+    over the pinion roll, so every mesh order falls on a line even when the speed varies.
 
     Parameters
     ----------
@@ -108,13 +109,16 @@ def mesh_order_spectrum(run: Any) -> tuple[NDArray[np.float64], NDArray[np.float
     Returns
     -------
     orders : numpy.ndarray
-        Frequencies f/f_m [-].
+        Orders of the tooth-passing period [-].
     amplitude : numpy.ndarray
         Single-sided amplitudes of the mesh force [N] (mean removed).
     """
     resp, sl = run.response, _window(run)
-    spec = amplitude_spectrum(resp.time[sl], resp.mesh_force[sl], window="rect")
-    return spec.freq_hz / run.mesh_frequency_hz, spec.amplitude
+    spec = order_spectrum(resp.pinion_roll[sl], resp.mesh_force[sl],
+                          period=2.0 * np.pi / run.mesh.table.pinion_teeth)
+    amplitude = spec.amplitude.copy()
+    amplitude[0] = 0.0
+    return spec.orders, amplitude
 
 
 def write_spinning_outputs(run: Any, out: Path, *, plots: bool = True) -> list[str]:

@@ -7,8 +7,10 @@ a whole number of mesh periods.  The outputs (:class:`SpinningRun`, docs/nonline
 * mean speed ratio Ω₁/Ω₂ and the drift of the gear against its kinematic position, from
   least-squares slopes of the rolls over the window (robust to the mesh-frequency
   vibration, which the end points would see);
-* mean and AC RMS of the total mesh force, its amplitudes at mesh orders 1–3 (coherent
-  DFT over the window);
+* mean and AC RMS of the total mesh force, its amplitudes at mesh orders 1–3 (order
+  tracking: the force resampled over the pinion roll, :mod:`hypoid_exu.post.orders` —
+  under constant torques the driveline slows as its vibration dissipates power, so the
+  mesh frequency of the window is measured, not assumed);
 * the loaded TE: the gear lead d = φ₂′ − (N₁/N₂)φ₁′ about its mean, peak-to-peak [arcsec]
   and along the mean point's normal [µm];
 * contact-loss fraction (no flank in contact), coast-contact fraction, mean number of
@@ -29,10 +31,12 @@ from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
+from ..mbs.governor import GovernorState, SpeedGovernor
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
-from ..mesh.kernel import SpinningMeshKernel
+from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
+from ..post.orders import order_spectrum
 from ..post.planning import DEFAULT_MAX_STEPS, check_run_length, decay_settling_time
 from ..units import ARCSEC, UM
 
@@ -43,6 +47,12 @@ MAX_STEP = 1e-5  # [s]: resolves the highest elastic mode (3.1 kHz, ω·h = 0.2)
 _SETTLE_TOL = 0.02  # free transients decayed to this fraction before the window
 _MIN_SETTLE_CYCLES = 20
 ORDERS = (1, 2, 3)
+#: the analysed orders need a few samples per period each
+MIN_STEPS_PER_PERIOD = 8
+#: steps over the edge relief's roll (a pair's load transfer at a flank edge)
+STEPS_PER_EDGE = 4
+#: the default speed control: hold the asked speed like a test rig's drive motor
+HOLD_SPEED = SpeedGovernor()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -54,11 +64,14 @@ class SpinningRun:
     design_name : str
         The design.
     pinion_speed : float
-        Ω₁ [rad/s].
+        Ω₁ asked for, the start speed [rad/s].
+    pinion_speed_mean : float
+        Mean Ω₁ over the window [rad/s] (lower than the start when vibration dissipates
+        power under constant torques).
     load_torque : float
         T_L [N m].
     mesh_frequency_hz : float
-        f_m = N₁·Ω₁/2π [Hz].
+        f_m = N₁·Ω₁/2π over the window (mean speed) [Hz].
     mean_speed_ratio : float
         Ω₁/Ω₂ over the window [-] (N₂/N₁ for a driveline that does not slip a tooth).
     tooth_drift_pitches : float
@@ -66,7 +79,13 @@ class SpinningRun:
     mesh_force_mean, mesh_force_rms_ac : float
         Mean and AC RMS of the total normal tooth force [N].
     mesh_force_order_amplitudes : tuple of float
-        Amplitudes at mesh orders 1, 2, 3 [N].
+        Amplitudes at mesh orders 1, 2, 3 [N] (order tracking over the pinion roll).
+    mesh_order_power_fraction : float
+        Share of the AC power of the force on whole mesh orders [-] (1 for a response
+        that repeats every mesh cycle).
+    governor_torque : float
+        Mean engine-torque correction of the speed governor over the window [N m] (times
+        Ω₁: the power the driveline dissipates); NaN with constant torques.
     loaded_te_pp : float
         Peak-to-peak of the gear lead over the window [rad].
     loaded_te_pp_normal : float
@@ -95,6 +114,7 @@ class SpinningRun:
 
     design_name: str
     pinion_speed: float
+    pinion_speed_mean: float
     load_torque: float
     mesh_frequency_hz: float
     mean_speed_ratio: float
@@ -102,6 +122,8 @@ class SpinningRun:
     mesh_force_mean: float
     mesh_force_rms_ac: float
     mesh_force_order_amplitudes: tuple[float, ...]
+    mesh_order_power_fraction: float
+    governor_torque: float
     loaded_te_pp: float
     loaded_te_pp_normal: float
     contact_loss_fraction: float
@@ -131,6 +153,7 @@ class SpinningRun:
             "mode": "spinning",
             "design": self.design_name,
             "pinion_speed_rpm": self.pinion_speed_rpm,
+            "pinion_speed_rpm_mean": self.pinion_speed_mean * 30.0 / math.pi,
             "load_torque_Nm": self.load_torque,
             "mesh_frequency_hz": self.mesh_frequency_hz,
             "kinematic_ratio": t.gear_teeth / t.pinion_teeth,
@@ -139,6 +162,13 @@ class SpinningRun:
             "mesh_force_mean_N": self.mesh_force_mean,
             "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
             "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
+            "mesh_order_power_fraction": self.mesh_order_power_fraction,
+            "speed_control": "governor" if math.isfinite(self.governor_torque)
+            else "constant torques",
+            "governor_torque_Nm": (self.governor_torque if math.isfinite(self.governor_torque)
+                                   else None),
+            "dissipated_power_W": (self.governor_torque * self.pinion_speed_mean
+                                   if math.isfinite(self.governor_torque) else None),
             "loaded_te_pp_arcsec": self.loaded_te_pp / ARCSEC,
             "loaded_te_pp_um": self.loaded_te_pp_normal / UM,
             "contact_loss_fraction": self.contact_loss_fraction,
@@ -173,15 +203,33 @@ def _check_speed(speed_rpm: float) -> float:
 
 
 def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
-          settle_s: float | None, cycles: int, max_steps: int) -> tuple[float, int, int]:
-    """(step, settle steps, window steps), whole steps per mesh period."""
+          settle_s: float | None, cycles: int, max_steps: int,
+          edges: bool) -> tuple[float, int, int]:
+    """(step, settle steps, window steps), whole steps per mesh period.
+
+    The default step also resolves a pair that engages or leaves at a flank edge
+    (``edges``): its load passes within the edge relief's roll, which
+    :data:`STEPS_PER_EDGE` steps must span (at 6000 rpm 3.5 µs).
+    """
     if not (isinstance(cycles, int) and not isinstance(cycles, bool) and cycles >= 2):
         raise DesignError(f"cycles={cycles!r}: expected a whole number >= 2 [mesh periods]")
     period = 2.0 * math.pi / (n1 * omega)
-    h_max = MAX_STEP if step is None else step
-    if not (math.isfinite(h_max) and h_max > 0.0):
+    if step is None:
+        h_max = MAX_STEP
+        if edges:
+            h_max = min(h_max, EDGE_RELIEF_ROLL / (STEPS_PER_EDGE * omega))
+    else:
+        h_max = step
+    if isinstance(h_max, bool) or not isinstance(h_max, (int, float)) or not (
+            math.isfinite(h_max) and h_max > 0.0):
         raise DesignError(f"step={step!r}: expected a finite number > 0 [s]")
     per_period = max(1, math.ceil(period / h_max))
+    if per_period < MIN_STEPS_PER_PERIOD:
+        raise DesignError(
+            f"step={h_max:.3g} s: a mesh period at {omega * 30.0 / math.pi:.6g} rpm lasts"
+            f" {period:.3g} s and needs at least {MIN_STEPS_PER_PERIOD} steps (mesh order"
+            f" {max(ORDERS)} and its neighbours); expected step <="
+            f" {period / MIN_STEPS_PER_PERIOD:.3g} s")
     h = period / per_period
     if settle_s is None:
         modal = modal_analysis(build_linear_system(design))
@@ -201,6 +249,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                  settle_s: float | None = None, step: float | None = None,
                  max_steps: int = DEFAULT_MAX_STEPS, mesh: DesignMesh | None = None,
                  pinion_teeth: int | None = None, gear_teeth: int | None = None,
+                 governor: SpeedGovernor | None = HOLD_SPEED,
                  verbose: bool = False) -> SpinningRun:
     """Spin the driveline of ``design`` at ``speed_rpm`` under ``load_torque``.
 
@@ -220,14 +269,21 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
         elastic mode decay to 2 % (modal damping of the linear model), at least 20 mesh
         periods.
     step : float, optional
-        Largest time step [s] (default 1e-5); rounded down to a whole number of steps
-        per mesh period.
+        Largest time step [s]; rounded down to a whole number of steps per mesh period,
+        at least :data:`MIN_STEPS_PER_PERIOD`.  Default 1e-5 s, and for the contact law
+        on a table with flank edges also a quarter of the time the pinion takes to roll
+        through the edge relief (0.5°), so that a pair that takes or sheds its load at
+        an edge is followed (3.5 µs at 6000 rpm).
     max_steps : int
         Refuse runs longer than this before they start.
     mesh : DesignMesh, optional
         Mesh table and law (default :func:`~hypoid_exu.mesh.design_mesh.design_mesh`).
     pinion_teeth, gear_teeth : int, optional
         Tooth numbers of a design without ``[gearset]``.
+    governor : SpeedGovernor or None
+        Hold the mean speed at ``speed_rpm`` with a slow PI correction of the engine torque,
+        as a test rig does (default); None keeps the torques constant, and the driveline
+        then slows down by the power its vibration dissipates.
     verbose : bool
         Exudyn's solver output.
 
@@ -241,43 +297,51 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
             torque):
         raise DesignError(f"load_torque={torque!r}: expected a finite number [N m]")
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
-    h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
-                                  cycles=cycles, max_steps=max_steps)
     dm = mesh if mesh is not None else design_mesh(design, pinion_teeth=n1, gear_teeth=n2,
                                                   load_torque=torque)
+    h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
+                                  cycles=cycles, max_steps=max_steps,
+                                  edges=not dm.law.two_sided and not dm.table.drive.periodic)
     model = build_model(design, kinematics="spinning", mesh=dm,
-                        operating=OperatingPoint(pinion_speed=omega, load_torque=torque))
+                        operating=OperatingPoint(pinion_speed=omega, load_torque=torque,
+                                                 governor=governor))
     resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
                     record_from=n_settle * h, verbose=verbose)
     kernel = model.kernel
     assert isinstance(kernel, SpinningMeshKernel)
     return _analyse(design, dm, resp, omega=omega, torque=torque, n1=n1, n2=n2,
                     window=n_window, cycles=cycles, lever_arm=kernel.reference_lever_arm2,
-                    settle_s=n_settle * h)
+                    settle_s=n_settle * h, governor=model.handles.governor)
 
 
 def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega: float,
              torque: float, n1: int, n2: int, window: int, cycles: int, lever_arm: float,
-             settle_s: float) -> SpinningRun:
+             settle_s: float, governor: GovernorState | None) -> SpinningRun:
     sl = slice(len(resp.time) - window, None)
     t = resp.time[sl]
+    correction = governor.mean_correction(float(t[0])) if governor is not None else math.nan
     phi1, phi2 = resp.pinion_roll[sl], resp.gear_roll[sl]
     om1, om2 = _slope(t, phi1), _slope(t, phi2)
     lead = phi2 - (n1 / n2) * phi1
     span = float(t[-1] - t[0])
     force = resp.mesh_force[sl]
-    spec = np.fft.rfft(force) * (2.0 / force.size)
-    orders = tuple(float(abs(spec[k * cycles])) for k in ORDERS)
+    spec = order_spectrum(phi1, force, period=2.0 * math.pi / n1)
+    orders = tuple(spec.at(k) for k in ORDERS)
+    power = spec.amplitude[1:] ** 2
+    on_orders = float(power[spec.cycles - 1::spec.cycles].sum() / power.sum()) if power.sum() \
+        else 1.0
     rows = resp.mesh_rows
     on = rows.in_contact[:, sl]
     coast = np.array([f == "coast" for f in rows.flank])[:, None]
     torque_gear = rows.torque_on_gear()[sl]
     return SpinningRun(
-        design_name=design.name, pinion_speed=omega, load_torque=float(torque),
-        mesh_frequency_hz=n1 * omega / (2.0 * math.pi), mean_speed_ratio=om1 / om2,
+        design_name=design.name, pinion_speed=omega, pinion_speed_mean=om1,
+        load_torque=float(torque),
+        mesh_frequency_hz=n1 * om1 / (2.0 * math.pi), mean_speed_ratio=om1 / om2,
         tooth_drift_pitches=_slope(t, lead) * span / (2.0 * math.pi / n2),
         mesh_force_mean=float(force.mean()), mesh_force_rms_ac=float(force.std()),
-        mesh_force_order_amplitudes=orders,
+        mesh_force_order_amplitudes=orders, mesh_order_power_fraction=on_orders,
+        governor_torque=correction,
         loaded_te_pp=float(np.ptp(lead)), loaded_te_pp_normal=float(np.ptp(lead)) * abs(lever_arm),
         contact_loss_fraction=float(np.mean(~on.any(axis=0))),
         coast_contact_fraction=float(np.mean((on & coast).any(axis=0))),

@@ -210,11 +210,14 @@ class _Pair:
 
 
 def _march_pair(solver: ContactSolver, apex: _Apex, mean: SolvedContact, pitch: float,
-                steps_per_pitch: int, ratio: float) -> _Pair:
+                steps_per_pitch: int, ratio: float, reach: float | None = None) -> _Pair:
     """March both ways from the mean: at least half a pitch plus a margin each way, then
-    on while the contact stays on the tooth, at most 1.25 pitches."""
+    on while the contact stays on the tooth, at most 1.25 pitches; with ``reach`` (in
+    pitches) exactly that far each way, on the tooth or not (extended flanks)."""
     h = pitch / steps_per_pitch
     min_steps, max_steps = steps_per_pitch // 2 + 3, int(1.25 * steps_per_pitch)
+    if reach is not None:
+        min_steps = max_steps = max(min_steps, math.ceil(reach * steps_per_pitch))
     fwd = march_contact(solver, mean, h, min_steps=min_steps, max_steps=max_steps)
     bwd = march_contact(solver, mean, -h, min_steps=min_steps, max_steps=max_steps)
     contacts = [*reversed(bwd.steps), mean, *fwd.steps]
@@ -372,7 +375,7 @@ def _result(surfaces: ToothSurfaces, pair: _Pair, cycle: _Cycle, envelope: _Enve
 
 
 def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PER_PITCH,
-                     strict_blank: bool = False) -> TCAResult:
+                     strict_blank: bool = False, reach: float | None = None) -> TCAResult:
     """Run the TCA of a pair of flanks (see the module docstring).
 
     Parameters
@@ -383,6 +386,9 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
         March steps per pinion pitch (>= 8); the default gives 0.5° for N1 = 10.
     strict_blank : bool
         Raise ContactError if a working-cycle contact lies off the tooth.
+    reach : float, optional
+        March exactly this many pinion pitches each way from the mean position, on the
+        tooth or not (the path of extended flanks, for the time-domain mesh table).
 
     Returns
     -------
@@ -404,7 +410,8 @@ def run_tca_surfaces(surfaces: ToothSurfaces, *, steps_per_pitch: int = STEPS_PE
     pitch = 2.0 * math.pi / surfaces.pinion_teeth
     phi0, x0 = solver.cold_start()
     apex = _find_apex(solver, phi0, x0, ratio, pitch)
-    pair = _march_pair(solver, apex, _mean_contact(solver, apex), pitch, steps_per_pitch, ratio)
+    pair = _march_pair(solver, apex, _mean_contact(solver, apex), pitch, steps_per_pitch, ratio,
+                       reach)
     cycle = _working_cycle(solver, pair, pitch, ratio)
     if strict_blank:
         _raise_if_off_tooth(cycle, pair.mean.roll)

@@ -11,6 +11,7 @@ the pinion convex flank as ``pinion_settings`` (the design has no table for them
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -29,16 +30,17 @@ _CACHE_SIZE = 32
 @functools.lru_cache(maxsize=_CACHE_SIZE)
 def _run_cached(gearset: GearSetBlank, gear_machine: GearMachineSettings,
                 pinion_machine: PinionMachineSettings, side: str, cutter_tilt: float | None,
-                steps_per_pitch: int, strict_blank: bool) -> TCAResult:
+                steps_per_pitch: int, strict_blank: bool, reach: float | None) -> TCAResult:
     surfaces = tooth_surfaces_from_tables(gearset, gear_machine, pinion_machine, side=side,
                                           cutter_tilt=cutter_tilt)
-    return run_tca_surfaces(surfaces, steps_per_pitch=steps_per_pitch, strict_blank=strict_blank)
+    return run_tca_surfaces(surfaces, steps_per_pitch=steps_per_pitch, strict_blank=strict_blank,
+                            reach=reach)
 
 
 def run_tca(design: GearSetDesign, *, side: str | None = None,
             pinion_settings: PinionMachineSettings | None = None,
             cutter_tilt: float | None = None, steps_per_pitch: int = STEPS_PER_PITCH,
-            strict_blank: bool = False) -> TCAResult:
+            strict_blank: bool = False, reach: float | None = None) -> TCAResult:
     """Tooth contact analysis of a design from its machine settings (cached).
 
     Parameters
@@ -59,6 +61,9 @@ def run_tca(design: GearSetDesign, *, side: str | None = None,
         March steps per pinion pitch (>= 8).
     strict_blank : bool
         Turn contact off the tooth inside the working cycle into a ContactError.
+    reach : float, optional
+        March exactly this many pinion pitches each way, on the tooth or not (default:
+        half a pitch plus a margin, then on while on the tooth).
 
     Returns
     -------
@@ -80,8 +85,11 @@ def run_tca(design: GearSetDesign, *, side: str | None = None,
     assert gearset is not None and gear_machine is not None
     pinion_machine = pinion_settings_of_side(design, side, pinion_settings)
     tilt = None if cutter_tilt is None else float(cutter_tilt)
+    if reach is not None and not (math.isfinite(reach) and 0.0 < reach <= 2.0):
+        raise DesignError(f"run_tca: reach={reach!r}, expected a number of pinion pitches in"
+                          " (0, 2]")
     return _run_cached(gearset, gear_machine, pinion_machine, side, tilt, int(steps_per_pitch),
-                       bool(strict_blank))
+                       bool(strict_blank), None if reach is None else float(reach))
 
 
 def tca_mesh_point(design: GearSetDesign) -> MeshPoint:

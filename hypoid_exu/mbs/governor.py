@@ -1,0 +1,200 @@
+"""Speed governor: the engine torque that holds the mean pinion speed, like a test rig's
+drive motor.
+
+Under constant torques a spinning driveline slows down: the mesh and bearing damping
+dissipate power that the balanced engine and load torques do not supply.  A dynamometer
+holds the speed instead.  The governor adds to the engine torque a PI correction of the
+engine speed error, measured through a first-order low-pass filter over a few mesh
+periods:
+
+    ΔT_E = −K_p·e − K_i·∫e dt,   e = ω̄_E − Ω,
+
+with K_p = 2ζJω_c and K_i = Jω_c² (J the inertia of the rigid mode reduced to the
+engine, ω_c = 2π·bandwidth, ζ = 1): the rigid mode becomes a critically damped
+oscillator of the bandwidth, far below the mesh frequency and the elastic modes, so the
+vibration at mesh orders is that of the constant-torque driveline.  Its mean ΔT_E·Ω is
+the power the driveline dissipates.
+
+The correction is computed once per time step in Exudyn's pre-step user function (which
+this replaces on the system) and written into the engine torque load.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import exudyn as exu
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import DesignError
+
+__all__ = ["SpeedGovernor", "GovernorState", "add_speed_governor"]
+
+#: default filter length [mesh periods]
+FILTER_PERIODS = 2.0
+#: default bandwidth as a fraction of the mesh frequency, and its upper limit [Hz]
+BANDWIDTH_FRACTION = 0.02
+BANDWIDTH_MAX_HZ = 5.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpeedGovernor:
+    """Settings of the speed governor on the engine.
+
+    Parameters
+    ----------
+    bandwidth_hz : float, optional
+        Closed-loop bandwidth of the rigid mode [Hz]; default
+        min(5 Hz, f_m/50) at the mesh frequency f_m.  Keep it far below f_m and the
+        lowest elastic mode, or the governor takes part in the vibration.
+    filter_periods : float
+        Time constant of the speed filter [mesh periods] (removes the mesh-order ripple
+        from the measured speed).
+    """
+
+    bandwidth_hz: float | None = None
+    filter_periods: float = FILTER_PERIODS
+
+    def __post_init__(self) -> None:
+        if self.bandwidth_hz is not None and not (
+                isinstance(self.bandwidth_hz, (int, float)) and math.isfinite(self.bandwidth_hz)
+                and self.bandwidth_hz > 0.0):
+            raise DesignError(f"speed governor: bandwidth_hz={self.bandwidth_hz!r}, expected a"
+                              " finite number > 0 [Hz]")
+        if not (isinstance(self.filter_periods, (int, float))
+                and math.isfinite(self.filter_periods) and self.filter_periods > 0.0):
+            raise DesignError(f"speed governor: filter_periods={self.filter_periods!r},"
+                              " expected a finite number > 0 [mesh periods]")
+
+    def bandwidth(self, mesh_frequency_hz: float) -> float:
+        """The bandwidth used at mesh frequency ``mesh_frequency_hz`` [Hz]."""
+        if self.bandwidth_hz is not None:
+            return float(self.bandwidth_hz)
+        return min(BANDWIDTH_MAX_HZ, BANDWIDTH_FRACTION * mesh_frequency_hz)
+
+
+@dataclass(kw_only=True)
+class GovernorState:
+    """The running governor: gains, filter state and the torque history.
+
+    Attributes
+    ----------
+    speed : float
+        Held engine speed Ω in its drive sense [rad/s].
+    base_torque : float
+        Engine torque without correction, drive sense [N m].
+    gain_p, gain_i : float
+        K_p [N m s/rad] and K_i [N m/rad].
+    filter_time : float
+        Speed-filter time constant [s].
+    """
+
+    speed: float
+    base_torque: float
+    gain_p: float
+    gain_i: float
+    filter_time: float
+    _sign: float
+    _node: Any
+    _load: Any
+    _time: list[float] = field(default_factory=list)
+    _torque: list[float] = field(default_factory=list)
+    _t_prev: float = math.nan
+    _filtered: float = math.nan
+    _integral: float = 0.0
+
+    def reset(self) -> None:
+        """Forget the filter, the integral and the history (before a new run from the
+        initial state)."""
+        self._time.clear()
+        self._torque.clear()
+        self._t_prev, self._filtered, self._integral = math.nan, math.nan, 0.0
+
+    def history(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(time [s], correction ΔT_E [N m, drive sense]) of every step so far."""
+        return np.asarray(self._time, float), np.asarray(self._torque, float)
+
+    def mean_correction(self, start: float) -> float:
+        """Mean ΔT_E over the steps at t >= ``start`` [N m]."""
+        t, dt = self.history()
+        sel = t >= start
+        return float(dt[sel].mean()) if np.any(sel) else math.nan
+
+    def step(self, mbs: Any, t: float) -> bool:
+        """Update the correction for the step that ends at ``t``; Exudyn's pre-step hook."""
+        rate = mbs.GetNodeOutput(self._node, exu.OutputVariableType.Coordinates_t)
+        omega = self._sign * float(np.ravel(rate)[0])
+        if not math.isfinite(omega):
+            return True  # the integrator reports the divergence
+        if math.isnan(self._filtered):
+            self._filtered, dt = omega, 0.0
+        else:
+            dt = max(0.0, t - self._t_prev)  # 0 when a step is repeated
+            a = math.exp(-dt / self.filter_time)
+            self._filtered = a * self._filtered + (1.0 - a) * omega
+        self._t_prev = t
+        error = self._filtered - self.speed
+        self._integral += error * dt
+        correction = -self.gain_p * error - self.gain_i * self._integral
+        mbs.SetLoadParameter(self._load, "load", self._sign * (self.base_torque + correction))
+        self._time.append(t)
+        self._torque.append(correction)
+        return True
+
+
+def rigid_inertia(design: Any, speed_ratio: float) -> float:
+    """Inertia of the rigid spin reduced to the engine: J_E + J_1 + (J_2 + J_L)·ratio²
+    [kg m^2] (``speed_ratio`` = Ω₂/Ω₁)."""
+    return (design.engine.inertia + design.pinion.polar_inertia
+            + (design.gear.polar_inertia + design.load.inertia) * speed_ratio ** 2)
+
+
+def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, design: Any,
+                       speed: float, base_torque: float, speed_ratio: float,
+                       pinion_teeth: int, sign: float = 1.0,
+                       governor: SpeedGovernor | None = None) -> GovernorState:
+    """Hold the engine at ``speed`` through its torque load; return the running state.
+
+    Parameters
+    ----------
+    mbs : exudyn.MainSystem
+        The system; its pre-step user function is replaced.
+    engine_node : exudyn.NodeIndex
+        The engine's 1-D rotation node.
+    engine_load : exudyn.LoadIndex
+        The ``LoadCoordinate`` on the engine coordinate.
+    design : GearSetDesign
+        For the inertias of the rigid mode.
+    speed : float
+        Held speed Ω in the drive sense [rad/s] > 0.
+    base_torque : float
+        Engine torque without correction, drive sense [N m].
+    speed_ratio : float
+        Ω₂/Ω₁ of the rigid spin [-].
+    pinion_teeth : int
+        N₁, for the mesh frequency N₁Ω/2π.
+    sign : float
+        Model coordinate per drive-sense rotation of the engine (±1).
+    governor : SpeedGovernor, optional
+        Settings (default :class:`SpeedGovernor`).
+
+    Returns
+    -------
+    GovernorState
+    """
+    governor = SpeedGovernor() if governor is None else governor
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise DesignError(f"speed governor: speed={speed!r}, expected a spinning driveline"
+                          " (> 0 rad/s)")
+    f_mesh = pinion_teeth * speed / (2.0 * math.pi)
+    w_c = 2.0 * math.pi * governor.bandwidth(f_mesh)
+    inertia = rigid_inertia(design, speed_ratio)
+    state = GovernorState(speed=float(speed), base_torque=float(base_torque),
+                          gain_p=2.0 * inertia * w_c, gain_i=inertia * w_c ** 2,
+                          filter_time=governor.filter_periods / f_mesh, _sign=float(sign),
+                          _node=engine_node, _load=engine_load)
+    mbs.SetPreStepUserFunction(state.step)
+    return state
