@@ -18,6 +18,12 @@ linear FRF (measured 7e-5); every run: mean force = T_L/|λ₂| within 1 % (the 
 average of the motion is the static balance; measured 0.33 % at 50 N m, < 0.01 % at
 the others); criterion: at 0.7 T* and 1.4 T* the runs lose contact (measured 0.22 of the
 window, 1st harmonic 0.74 of the linear) and keep it (1.00002 of the linear).
+The light-preload response at 1 µm is not periodic: the teeth rattle through the
+backlash, and the numbers move by ±10 % from window to window and with the last bit of
+an input (a backlash of 5e-5 vs 4.9999999999999996e-5 m gave a 1st harmonic of 368 vs
+515 N and a loss fraction of 0.45 vs 0.52); the self-check therefore tests the
+qualitative outcome only.  A reproducible contact-loss case is the 0.3 µm one of
+docs/nonlinear.md.
 Reference: hypoid_exu.linear.frequency_response with the same damping (C = βK) for the
 linear prediction; Wang & Lim, Adv. Acoust. Vib. 2011, 583678 (first contact loss where
 the dynamic mesh force reaches the mean mesh force).

@@ -70,10 +70,9 @@ def run(params: dict) -> dict:
                        settle_s=p["settle_s"])
     out = res.to_dict()
     out.pop("mesh_table")
-    cycles = int(p["cycles"])
     orders, amp = mesh_order_spectrum(res)
-    whole = amp[cycles::cycles]  # the window holds `cycles` periods: bin k·cycles = order k
-    assert abs(orders[cycles] - 1.0) < 1e-9
+    cycles = int(round(1.0 / orders[1]))  # whole mesh periods analysed: bin k·cycles = order k
+    whole = amp[cycles::cycles]
     ac_power = res.mesh_force_rms_ac ** 2
     out["order_spectrum_N"] = whole[:len(ORDERS)].tolist()
     out["mesh_periodic_share"] = (float(np.sum(whole ** 2) / 2.0 / ac_power)

@@ -1,7 +1,7 @@
 """``hypoid-exu`` command line: one module per subcommand, each with ``register``/``run``.
 
-A :class:`~hypoid_exu.errors.HypoidExuError` becomes one line on stderr and exit code 2;
-Ctrl-C one line "interrupted" and exit code 130.
+A :class:`~hypoid_exu.errors.HypoidExuError` or a usage error of the arguments becomes one
+line on stderr and exit code 2; Ctrl-C one line "interrupted" and exit code 130.
 """
 
 from __future__ import annotations
@@ -10,18 +10,56 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import Any, NoReturn
 
 from ..errors import HypoidExuError
 
-__all__ = ["main", "build_parser", "SUBCOMMANDS"]
+__all__ = ["main", "build_parser", "SUBCOMMANDS", "OneLineParser"]
 
 #: subcommand modules of hypoid_exu.cli, in the order of the help text
 SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "study", "tca", "simulate",
                "reproduce")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors are one line on stderr and exit code 2:
+    ``PROG: error: MESSAGE (see PROG --help)``, without the usage block.
+
+    Subcommand parsers are of the same class and report arguments they do not know
+    themselves, under their own name (``hypoid-exu simulate: error: unrecognized
+    arguments: --bogus``), rather than through the top-level parser.
+    """
+
+    def __init__(self, *args: Any, unknown_is_error: bool = False, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._unknown_is_error = unknown_is_error
+
+    def error(self, message: str) -> NoReturn:
+        text = " ".join(message.split())  # one line whatever argparse composed
+        self.exit(2, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+    def add_subparsers(self, **kwargs: Any) -> Any:
+        kwargs.setdefault("parser_class", _SubcommandParser)
+        return super().add_subparsers(**kwargs)
+
+    def parse_known_args(self, args: Any = None, namespace: Any = None
+                         ) -> tuple[Any, list[str]]:
+        ns, extras = super().parse_known_args(args, namespace)
+        if extras and self._unknown_is_error:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return ns, extras
+
+
+class _SubcommandParser(OneLineParser):
+    """The parser of one subcommand: an argument it does not know is its own error."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("unknown_is_error", True)
+        super().__init__(*args, **kwargs)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="hypoid-exu",
         description="Hypoid gear transmission vibration from manufacturing data "
         "(Cheng & Lim, J. Sound Vib. 2001) - linear modal module and Exudyn model.",
@@ -38,6 +76,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _commands(parser: argparse.ArgumentParser) -> set[str]:
+    """Names of the subcommands the parser holds."""
+    return {name for action in parser._actions
+            if isinstance(action, argparse._SubParsersAction) for name in action.choices}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 check failed, 2 bad input/failure)."""
     parser = build_parser()
@@ -46,7 +90,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code or 0)
     if not getattr(args, "func", None):
-        parser.print_help()
+        commands = ", ".join(sub for sub in SUBCOMMANDS if sub in _commands(parser))
+        print(f"hypoid-exu: error: expected a command ({commands}) (see hypoid-exu --help)",
+              file=sys.stderr)
         return 2
     try:
         return int(args.func(args))

@@ -28,6 +28,8 @@ FLAGS = {"step": "--step", "duration": "--duration", "max_steps": "--max-steps",
          "settle_s": "--settle-s"}
 #: default of --amplitude-um [um] (harmonic and broadband runs)
 _DEFAULT_AMPLITUDE_UM = 1.0
+#: default of --resolution-hz [Hz] (broadband runs)
+_DEFAULT_RESOLUTION_HZ = 1.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -58,14 +60,16 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="TE amplitude per line (harmonic) or RMS (broadband) [um]; default"
                    f" {_DEFAULT_AMPLITUDE_UM:g}")
     p.add_argument("--connector", choices=("auto", "symbolic", "python"), default="auto",
-                   help="mesh user-function form (default auto: symbolic when possible)")
+                   help="mesh user-function form of harmonic and broadband runs (default"
+                   " auto: symbolic when possible; spinning runs are always python)")
     p.add_argument("--step", type=float, metavar="S",
                    help="time step [s] (default: automatic, reported; spinning: the largest"
                    " step, rounded down to whole steps per mesh period, default 1e-5)")
     p.add_argument("--duration", type=float, metavar="S",
                    help="simulated time [s] (harmonic; default: settling + window)")
-    p.add_argument("--resolution-hz", type=float, default=1.0,
-                   help="broadband line spacing [Hz] (default 1)")
+    p.add_argument("--resolution-hz", type=float, default=None,
+                   help="broadband: line spacing [Hz] (default"
+                   f" {_DEFAULT_RESOLUTION_HZ:g})")
     p.add_argument("--cycles", metavar="N",
                    help="spinning: mesh periods in the analysis window (>= 2; default 100)")
     p.add_argument("--settle-s", metavar="S",
@@ -74,7 +78,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    " periods)")
     p.add_argument("--max-steps", type=float, default=_DEFAULT_MAX_STEPS, metavar="N",
                    help="refuse a run (per frequency) planned with more steps than this,"
-                   f" before integrating (default {_DEFAULT_MAX_STEPS:.0e}, about a minute)")
+                   f" before integrating (default {_DEFAULT_MAX_STEPS:.0e}: about a minute"
+                   " with the symbolic linear mesh, about 8 min with the Python mesh"
+                   " connector of spinning and contact-law runs)")
     p.add_argument("--out", metavar="DIR", help="folder for CSV, PNG and JSON files")
     p.add_argument("--no-plots", action="store_true", help="no PNG files")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -160,11 +166,38 @@ def _settle_s(text: str | None) -> float | None:
     return value
 
 
-def _refuse(mode: str, flags: dict[str, bool]) -> None:
-    """One line for the first flag given that ``mode`` does not take."""
+def _refuse(mode: str, flags: dict[str, bool], why: dict[str, str] | None = None) -> None:
+    """One line for the first flag given that ``mode`` does not take (and why, if known)."""
     for flag, given in flags.items():
         if given:
-            raise DesignError(f"{flag} does not apply to {mode} runs")
+            reason = (why or {}).get(flag)
+            raise DesignError(f"{flag} does not apply to {mode} runs"
+                              + (f" ({reason})" if reason else ""))
+
+
+def _refuse_other_modes(args: argparse.Namespace, *, amp: float | None,
+                        cycles: int | None, settle_s: float | None) -> None:
+    """Each flag that belongs to another mode than the one chosen is refused, before any
+    design is loaded: nothing given on the command line is silently ignored."""
+    resolution = args.resolution_hz is not None
+    if args.speed_rpm is not None:
+        _refuse("--speed-rpm (spinning)", {
+            "--amplitude-um": amp is not None, "--duration": args.duration is not None,
+            "--connector": args.connector != "auto", "--resolution-hz": resolution})
+    elif args.te_harmonic is not None:
+        _refuse("--te-harmonic", {
+            "--cycles": cycles is not None, "--settle-s": settle_s is not None,
+            "--resolution-hz": resolution},
+            {"--resolution-hz": "it is the line spacing of --te-broadband"})
+    else:
+        if args.load_torque_Nm is not None:
+            raise DesignError("--load-torque-Nm with --te-broadband: not supported (a"
+                              " preload applies to --te-harmonic and --speed-rpm runs)")
+        _refuse("--te-broadband", {
+            "--cycles": cycles is not None, "--settle-s": settle_s is not None,
+            "--duration": args.duration is not None},
+            {"--duration": "broadband runs wait for the modal decay and record two"
+                           " periods of the multi-sine"})
 
 
 def run(args: argparse.Namespace) -> int:
@@ -177,17 +210,12 @@ def run(args: argparse.Namespace) -> int:
         max_steps = _max_steps(args.max_steps)
         load_torque = _load_torque(args.load_torque_Nm)
         cycles, settle_s = _cycles(args.cycles), _settle_s(args.settle_s)
-        if args.speed_rpm is not None:
-            speed = _speed_rpm(args.speed_rpm)
-            _refuse("--speed-rpm (spinning)", {
-                "--amplitude-um": amp is not None, "--duration": args.duration is not None,
-                "--connector": args.connector != "auto"})
-        else:
-            _refuse("--te-harmonic/--te-broadband", {
-                "--cycles": cycles is not None, "--settle-s": settle_s is not None})
-        if args.te_broadband and load_torque is not None:
-            raise DesignError("--load-torque-Nm with --te-broadband: not supported (a"
-                              " preload applies to --te-harmonic and --speed-rpm runs)")
+        speed = _speed_rpm(args.speed_rpm) if args.speed_rpm is not None else 0.0
+        _refuse_other_modes(args, amp=amp, cycles=cycles, settle_s=settle_s)
+        # the frequencies too are checked before the design is loaded and --out created
+        freqs = _frequencies(args.te_harmonic) if args.te_harmonic is not None else []
+        band = (parse_band(args.te_broadband) if args.te_broadband is not None
+                else (0.0, 0.0))
         amp = _DEFAULT_AMPLITUDE_UM if amp is None else amp
         design = design_from_args(args)
         # a bad --out fails now, not after the runs; the files are written all or none
@@ -195,22 +223,20 @@ def run(args: argparse.Namespace) -> int:
         if args.speed_rpm is not None:
             return _spinning(args, design, out, speed=speed, load_torque=load_torque,
                              cycles=cycles, settle_s=settle_s, max_steps=max_steps)
-        if args.te_broadband:
-            return _broadband(args, design, out, amp, max_steps)
-        return _harmonic(args, design, out, amp, max_steps,
+        if args.te_broadband is not None:
+            return _broadband(args, design, out, amp, max_steps, band)
+        return _harmonic(args, design, out, amp, max_steps, freqs,
                          load_torque=0.0 if load_torque is None else load_torque)
 
 
 def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: float,
-               max_steps: int) -> int:
+               max_steps: int, band: tuple[float, float]) -> int:
     from ..report.time_domain_outputs import write_broadband_outputs
     from ..studies.broadband import run_broadband
 
-    band = parse_band(args.te_broadband)
-    if args.duration is not None:
-        raise DesignError("--duration applies to --te-harmonic only (broadband runs wait"
-                          " for the modal decay and record two periods)")
-    res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=args.resolution_hz,
+    resolution = (_DEFAULT_RESOLUTION_HZ if args.resolution_hz is None
+                  else args.resolution_hz)
+    res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=resolution,
                         connector=args.connector, step=args.step, max_steps=max_steps,
                         verbose=args.verbose)
     files = (write_broadband_outputs(res, design.name, out, plots=not args.no_plots)
@@ -229,12 +255,12 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
 
 
 def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: float,
-              max_steps: int, *, load_torque: float) -> int:
+              max_steps: int, freqs: list[float], *, load_torque: float) -> int:
     from ..linear import build_linear_system
     from ..report.time_domain_outputs import write_harmonic_outputs
     from ..studies.harmonic import run_harmonic_study
 
-    study = run_harmonic_study(design, _frequencies(args.te_harmonic), amplitude=amp * 1e-6,
+    study = run_harmonic_study(design, freqs, amplitude=amp * 1e-6,
                                connector=args.connector, step=args.step,
                                duration=args.duration, max_steps=max_steps,
                                load_torque=load_torque, verbose=args.verbose)
@@ -248,14 +274,19 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
     contact = study.law == "contact"
     print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
           f" {study.law}, preload {study.load_torque:g} N m")
-    print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]   rel. err   phase [deg]"
-          "     steps    step [s]"
+    # the linear law must match the FRF (a verification error); the contact law differs
+    # from it by the nonlinear effect
+    print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]"
+          + ("  1st harmonic vs linear FRF  phase diff [deg]" if contact
+             else "   rel. err   phase [deg]")
+          + "     steps    step [s]"
           + ("   mean F [N]  AC RMS [N]   loss  coast   H1, H2, H3 [N]" if contact else ""))
     for r in study.runs:
         c = r.comparison.mesh_force
+        versus = (f"{100 * c.relative_error:+24.1f} %  {c.phase_error_deg:+16.4f}" if contact
+                  else f"{c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}")
         line = (f"  {r.comparison.freq_hz:7.5g}  {c.amplitude:15.5g}  {c.amplitude_frf:13.5g}"
-                f"  {c.relative_error:+9.2e}  {c.phase_error_deg:+11.4f}"
-                f"  {r.response.steps:8d}  {r.response.step:10.3g}")
+                f"  {versus}  {r.response.steps:8d}  {r.response.step:10.3g}")
         if r.contact is not None:
             k = r.contact
             line += (f"  {k.mean:11.5g}  {k.rms_ac:10.4g}  {k.contact_loss_fraction:5.3f}"
@@ -265,9 +296,10 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
         for note in r.plan.notes:
             print(f"    note: {note}")
     if contact:
-        print("  (contact law: |F_d| and the errors are the 1st harmonic against the linear"
-              " FRF; loss/coast = fraction of the window without contact / on the coast"
-              " flank)")
+        print("  (contact law: |F_d| Exudyn is the 1st harmonic H1 of the mesh force, and its"
+              " difference from the linear FRF is the nonlinear effect of the contact, not"
+              " an error; loss/coast = fraction of the window without contact / on the"
+              " coast flank)")
     if files:
         print(f"wrote {len(files)} files to {args.out}")
     return 0

@@ -316,6 +316,11 @@ class MeshSpec(_Spec):
 
     def _check_te_lists(self) -> None:
         n = len(self.te_orders)
+        if n and self.source == "tca":
+            raise DesignError('[mesh] te_orders: given with source = "tca", whose TE comes from'
+                              " the tooth contact analysis; remove te_orders (and"
+                              " te_amplitudes_um, te_phases_deg) or choose source ="
+                              ' "explicit" or "pitch_cone"')
         if len(self.te_amplitudes) != n:
             um = [_as_typed(a / UM) for a in self.te_amplitudes]
             raise DesignError(f"[mesh] te_amplitudes_um = {um!r}: expected one amplitude per"

@@ -99,7 +99,8 @@ class MeshConnectorHandles:
     load_numbers : tuple
         TE coordinate loads of the linear fixed mesh.
     sensor_number : exudyn.SensorIndex or None
-        Mesh-state sensor: [total force [N], pairs in contact, coast pairs in contact,
+        Mesh-state sensor: [net normal tooth force (drive flanks minus coast flanks) [N],
+        pairs in contact, coast pairs in contact,
         largest approach [m]] per step.
     keep_alive : list
         Python closures and symbolic user functions Exudyn references but does not own:
@@ -125,8 +126,8 @@ class MeshConnectorHandles:
         return "spinning" if isinstance(self.kernel, SpinningMeshKernel) else "fixed"
 
 
-def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitation | None
-                           ) -> str:
+def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitation | None,
+                           *, argument: str = "kind", caller: str = "mesh connector") -> str:
     """The form to build: "symbolic" only for the linear fixed mesh with a recordable TE.
 
     Parameters
@@ -137,29 +138,39 @@ def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitati
         The mesh physics.
     excitation : TEExcitation or None
         The TE ε(t) [m].
+    argument, caller : str
+        The name under which the caller took ``kind`` and the caller's name, for the
+        messages (``CreateHypoidGearMesh`` takes it as ``userFunction=``).
 
     Returns
     -------
     str
         "symbolic" or "python".
     """
-    if kind not in CONNECTOR_KINDS:
-        raise DesignError(f"mesh connector: kind={kind!r}, expected one of"
-                          f" {', '.join(CONNECTOR_KINDS)}")
+    _check_kind(kind, argument=argument, caller=caller)
     linear_fixed = _is_linear_fixed(kernel)
     recordable = excitation is None or excitation.symbolic
     if kind == "auto":
         return "symbolic" if linear_fixed and recordable else "python"
     if kind == "symbolic" and not linear_fixed:
-        raise DesignError(
-            "mesh connector: kind='symbolic' exists for the paper's linear fixed mesh only;"
-            " the geometric and contact meshes read all 12 node coordinates, which exudyn"
-            " 1.13.6's symbolic user functions cannot hold (docs/exudyn.md); use"
-            " kind='python' or 'auto'")
+        raise DesignError(_no_symbolic_mesh(argument, caller))
     if kind == "symbolic" and not recordable:
-        raise DesignError(f"mesh connector: {type(excitation).__name__} has no symbolic form;"
-                          " use kind='python' (or 'auto')")
+        raise DesignError(f"{caller}: {type(excitation).__name__} has no symbolic form;"
+                          f" use {argument}='python' (or 'auto')")
     return kind
+
+
+def _check_kind(kind: Any, *, argument: str, caller: str) -> None:
+    if not isinstance(kind, str) or kind not in CONNECTOR_KINDS:
+        raise DesignError(f"{caller}: {argument}={kind!r}, expected one of"
+                          f" {', '.join(CONNECTOR_KINDS)}")
+
+
+def _no_symbolic_mesh(argument: str, caller: str) -> str:
+    return (f"{caller}: {argument}='symbolic' exists for the paper's linear fixed mesh"
+            " only; the geometric and contact meshes read all 12 node coordinates, which"
+            " exudyn 1.13.6's symbolic user functions cannot hold (docs/exudyn.md); use"
+            f" {argument}='python' or 'auto'")
 
 
 def _is_linear_fixed(kernel: MeshKernel) -> bool:
@@ -308,7 +319,7 @@ def _state_sensor(mbs: Any, nodes: list[Any], kernel: MeshKernel, keep: list[Any
         qd = np.concatenate([vals[1], vals[3]])
         rows = kernel.states(q, qd, np.array([t]))
         on = rows.in_contact[:, 0]
-        return [float(rows.force[:, 0].sum()), float(on.sum()), float((on & coast).sum()),
+        return [float(rows.total_force()[0]), float(on.sum()), float((on & coast).sum()),
                 float(rows.approach[:, 0].max())]
 
     keep.append(uf_sensor)
@@ -483,8 +494,16 @@ def _nodes_of(mbs: Any, body_numbers: Any, node_numbers: Any) -> tuple[Any, Any]
         raise DesignError("CreateHypoidGearMesh: give bodyNumbers=[pinion, gear] or"
                           " nodeNumbers=[pinion, gear], one of them")
     items = body_numbers if body_numbers is not None else node_numbers
+    arg, what = (("bodyNumbers", "rigid-body object indices") if body_numbers is not None
+                 else ("nodeNumbers", "RotationRxyz node indices"))
     if not isinstance(items, (list, tuple)) or len(items) != 2:
-        raise DesignError(f"CreateHypoidGearMesh: {items!r}, expected [pinion, gear]")
+        raise DesignError(f"CreateHypoidGearMesh: {arg}={items!r}, expected [pinion, gear],"
+                          f" two {what}")
+    for role, item in zip(("pinion", "gear"), items, strict=True):
+        if not _is_index(item):
+            raise DesignError(f"CreateHypoidGearMesh: {arg}={list(items)!r}: the {role}"
+                              f" {item!r} is not an index; expected [pinion, gear], two"
+                              f" {what}")
     if node_numbers is not None:
         return items[0], items[1]
     nodes = []
@@ -502,9 +521,89 @@ def _nodes_of(mbs: Any, body_numbers: Any, node_numbers: Any) -> tuple[Any, Any]
     return nodes[0], nodes[1]
 
 
+def _is_index(item: Any) -> bool:
+    """An Exudyn item index or a plain whole number (not a string, bool or float)."""
+    if isinstance(item, (str, bytes, bool, float)):
+        return False
+    try:
+        int(item)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def _design_argument(design: Any) -> GearSetDesign | None:
+    """``design=``: a GearSetDesign, a preset name or a design file (``.toml``)."""
+    import os
+    from pathlib import Path
+
+    if design is None or isinstance(design, GearSetDesign):
+        return design
+    if isinstance(design, os.PathLike) or (isinstance(design, str)
+                                           and design.endswith(".toml")):
+        from ..design import load_design
+
+        return load_design(Path(design))
+    if isinstance(design, str):
+        from ..design import load_preset, preset_names
+
+        if design not in preset_names():
+            raise DesignError(f"CreateHypoidGearMesh: design={design!r} is not a shipped"
+                              f" preset (expected one of: {', '.join(preset_names())}), nor a"
+                              " design file .toml")
+        return load_preset(design)
+    raise DesignError(f"CreateHypoidGearMesh: design={design!r} ({type(design).__name__}),"
+                      " expected a GearSetDesign (hypoid_exu.load_preset or load_design), a"
+                      " preset name such as 'cheng-lim-2001-tca' or a design file .toml")
+
+
+def _check_placement(global_from_sf: Any, origin: Any
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """``globalFromSf=`` (a 3×3 rotation) and ``originSf=`` (3 finite numbers [m])."""
+    q_mat = GLOBAL_FROM_SF if global_from_sf is None else _float_array(
+        "globalFromSf", global_from_sf, (3, 3), "a 3x3 rotation matrix")
+    if not (np.allclose(q_mat @ q_mat.T, np.eye(3), atol=1e-9)
+            and np.linalg.det(q_mat) > 0.0):
+        raise DesignError(f"CreateHypoidGearMesh: globalFromSf={q_mat.tolist()!r}, expected a"
+                          " 3x3 rotation matrix (orthonormal, determinant +1)")
+    o = None if origin is None else _float_array("originSf", origin, (3,),
+                                                 "3 finite numbers [m]")
+    return q_mat, o
+
+
+def _float_array(name: str, value: Any, shape: tuple[int, ...], expected: str
+                 ) -> NDArray[np.float64]:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        a = np.zeros(0)
+    if a.shape != shape or not np.all(np.isfinite(a)):
+        shown = value.tolist() if isinstance(value, np.ndarray) else value
+        raise DesignError(f"CreateHypoidGearMesh: {name}={shown!r}, expected {expected}")
+    return a
+
+
+def _check_mesh_arguments(table: Any, backlash: Any, excitation: Any) -> None:
+    """``meshTable=``, ``backlash=`` and ``excitation=`` of the right kind."""
+    if table is not None and not isinstance(table, MeshTable):
+        raise DesignError(f"CreateHypoidGearMesh: meshTable={table!r}, expected a"
+                          " hypoid_exu.mesh.MeshTable")
+    if backlash is not None and (isinstance(backlash, bool)
+                                 or not isinstance(backlash, (int, float))
+                                 or not (np.isfinite(backlash) and backlash >= 0.0)):
+        raise DesignError(f"CreateHypoidGearMesh: backlash={backlash!r}, expected a finite"
+                          " number >= 0 [m]")
+    if excitation is not None and not all(callable(getattr(excitation, f, None))
+                                          for f in ("value", "rate")):
+        raise DesignError(f"CreateHypoidGearMesh: excitation={excitation!r}, expected a TE"
+                          " in time with value(t) and rate(t) [m, m/s], e.g."
+                          " hypoid_exu.mesh.HarmonicTE")
+
+
 def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
         mbs: Any, bodyNumbers: Any = None, nodeNumbers: Any = None, *,  # noqa: N803
-        design: GearSetDesign | None = None, meshTable: MeshTable | None = None,  # noqa: N803
+        design: GearSetDesign | str | None = None,
+        meshTable: MeshTable | None = None,  # noqa: N803
         law: MeshForceLaw | None = None, backlash: float | None = None,
         excitation: TEExcitation | None = None, kinematics: str = "spinning",
         userFunction: str = "auto", globalFromSf: Any = None,  # noqa: N803
@@ -521,8 +620,10 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
         mbs: the MainSystem.
         bodyNumbers: [pinion, gear] rigid bodies (or give nodeNumbers).
         nodeNumbers: [pinion, gear] Rxyz nodes.
-        design: a GearSetDesign; its mesh table, force law and backlash are used unless
-            meshTable / law / backlash are given (``hypoid_exu.mesh.design_mesh``).
+        design: a GearSetDesign, a preset name (``"cheng-lim-2001-tca"``, loaded with
+            ``hypoid_exu.load_preset``) or a design file ``.toml``; its mesh table, force
+            law and backlash are used unless meshTable / law / backlash are given
+            (``hypoid_exu.mesh.design_mesh``).
         meshTable: the tooth-pair paths (``hypoid_exu.mesh.table.MeshTable``).
         law: force of one pair (``LinearMeshLaw``, ``ContactLaw`` or your own object with
             ``force``, ``tangent`` and ``two_sided``).
@@ -551,14 +652,19 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
     if kinematics not in KINEMATICS:
         raise DesignError(f"CreateHypoidGearMesh: kinematics={kinematics!r}, expected one of"
                           f" {', '.join(KINEMATICS)}")
+    where = "CreateHypoidGearMesh"
+    _check_kind(userFunction, argument="userFunction", caller=where)
+    if kinematics == "spinning" and userFunction == "symbolic":  # before the mesh table
+        raise DesignError(_no_symbolic_mesh("userFunction", where))
     pinion_node, gear_node = _nodes_of(mbs, bodyNumbers, nodeNumbers)
     if int(pinion_node) == int(gear_node):
         raise DesignError(f"CreateHypoidGearMesh: pinion and gear are the same node"
                           f" ({int(pinion_node)}); expected two different rigid-body nodes")
+    design = _design_argument(design)
     if design is None and meshTable is None:
         raise DesignError("CreateHypoidGearMesh: give design= or meshTable= (with law=)")
-    q_mat = GLOBAL_FROM_SF if globalFromSf is None else np.asarray(globalFromSf, float)
-    origin = None if originSf is None else np.asarray(originSf, float)
+    _check_mesh_arguments(meshTable, backlash, excitation)
+    q_mat, origin = _check_placement(globalFromSf, originSf)
     offset = _offset_of(design, meshTable)
     bodies = {role: node_body_coordinates(mbs, n, body=role, offset=offset,
                                           global_from_sf=q_mat, origin=origin)
@@ -566,8 +672,10 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
     kernel = _kernel_for(design=design, table=meshTable, law=law, backlash=backlash,
                          excitation=excitation, kinematics=kinematics, offset=offset,
                          pinion=bodies["pinion"], gear=bodies["gear"])
+    form = resolve_connector_kind(userFunction, kernel, excitation, argument="userFunction",
+                                  caller=where)
     handles = create_hypoid_gear_mesh(mbs, pinion_node=pinion_node, gear_node=gear_node,
-                                      kernel=kernel, excitation=excitation, kind=userFunction,
+                                      kernel=kernel, excitation=excitation, kind=form,
                                       name=name, sensor=sensor, drawing=drawing,
                                       global_from_sf=q_mat, origin=origin)
     return handles if returnDict else handles.object_number

@@ -4,16 +4,23 @@ drive motor.
 Under constant torques a spinning driveline slows down: the mesh and bearing damping
 dissipate power that the balanced engine and load torques do not supply.  A dynamometer
 holds the speed instead.  The governor adds to the engine torque a PI correction of the
-engine speed error, measured through a first-order low-pass filter over a few mesh
-periods:
+engine speed error, the speed measured as the mean over the last whole mesh period
+(the engine's roll over one tooth pass divided by its duration) and then low-pass
+filtered at a few times the bandwidth:
 
-    ΔT_E = −K_p·e − K_i·∫e dt,   e = ω̄_E − Ω,
+    ΔT_E = −K_p·e − K_i·∫e dt,   e = LP[ω̄_E] − Ω,   ω̄_E(t) = (θ_E(t) − θ_E(t − T_m))/T_m,
 
 with K_p = 2ζJω_c and K_i = Jω_c² (J the inertia of the rigid mode reduced to the
 engine, ω_c = 2π·bandwidth, ζ = 1): the rigid mode becomes a critically damped
-oscillator of the bandwidth, far below the mesh frequency and the elastic modes, so the
-vibration at mesh orders is that of the constant-torque driveline.  Its mean ΔT_E·Ω is
-the power the driveline dissipates.
+oscillator of the bandwidth, far below the mesh frequency and the elastic modes.  The
+mean over a whole mesh period does not see any mesh order at all (a low-pass filter
+alone would only attenuate them, and its residue acts as a spring on the engine that
+shifts the response at the mesh frequency by per cent), so the vibration at mesh orders
+is that of the constant-torque driveline.  The mean lags by half a mesh period, which
+turns a feedback of the engine speed into negative damping for elastic modes above half
+the mesh frequency; the low-pass filter after it keeps the feedback gain there a few
+per cent of K_p, far below the modes' own damping.  The mean ΔT_E·Ω is the power the
+driveline dissipates.
 
 The correction is computed once per time step in Exudyn's pre-step user function (which
 this replaces on the system) and written into the engine torque load.
@@ -22,6 +29,7 @@ this replaces on the system) and written into the engine torque load.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,11 +41,13 @@ from ..errors import DesignError
 
 __all__ = ["SpeedGovernor", "GovernorState", "add_speed_governor"]
 
-#: default filter length [mesh periods]
-FILTER_PERIODS = 2.0
+#: default length of the speed average [mesh periods]
+AVERAGE_PERIODS = 1
 #: default bandwidth as a fraction of the mesh frequency, and its upper limit [Hz]
-BANDWIDTH_FRACTION = 0.02
-BANDWIDTH_MAX_HZ = 5.0
+BANDWIDTH_FRACTION = 0.01
+BANDWIDTH_MAX_HZ = 1.0
+#: corner of the speed filter as a multiple of the bandwidth
+FILTER_FACTOR = 5.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,15 +58,15 @@ class SpeedGovernor:
     ----------
     bandwidth_hz : float, optional
         Closed-loop bandwidth of the rigid mode [Hz]; default
-        min(5 Hz, f_m/50) at the mesh frequency f_m.  Keep it far below f_m and the
+        min(1 Hz, f_m/100) at the mesh frequency f_m.  Keep it far below f_m and the
         lowest elastic mode, or the governor takes part in the vibration.
-    filter_periods : float
-        Time constant of the speed filter [mesh periods] (removes the mesh-order ripple
-        from the measured speed).
+    average_periods : int
+        Whole mesh periods over which the engine speed is averaged (keeps every mesh order
+        out of the measured speed).
     """
 
     bandwidth_hz: float | None = None
-    filter_periods: float = FILTER_PERIODS
+    average_periods: int = AVERAGE_PERIODS
 
     def __post_init__(self) -> None:
         if self.bandwidth_hz is not None and not (
@@ -64,10 +74,10 @@ class SpeedGovernor:
                 and self.bandwidth_hz > 0.0):
             raise DesignError(f"speed governor: bandwidth_hz={self.bandwidth_hz!r}, expected a"
                               " finite number > 0 [Hz]")
-        if not (isinstance(self.filter_periods, (int, float))
-                and math.isfinite(self.filter_periods) and self.filter_periods > 0.0):
-            raise DesignError(f"speed governor: filter_periods={self.filter_periods!r},"
-                              " expected a finite number > 0 [mesh periods]")
+        if isinstance(self.average_periods, bool) or not isinstance(self.average_periods, int) \
+                or self.average_periods < 1:
+            raise DesignError(f"speed governor: average_periods={self.average_periods!r},"
+                              " expected a whole number >= 1 [mesh periods]")
 
     def bandwidth(self, mesh_frequency_hz: float) -> float:
         """The bandwidth used at mesh frequency ``mesh_frequency_hz`` [Hz]."""
@@ -88,29 +98,34 @@ class GovernorState:
         Engine torque without correction, drive sense [N m].
     gain_p, gain_i : float
         K_p [N m s/rad] and K_i [N m/rad].
+    average_time : float
+        Length of the speed average [s] (whole mesh periods at the held speed).
     filter_time : float
-        Speed-filter time constant [s].
+        Time constant of the low-pass filter after the average [s].
     """
 
     speed: float
     base_torque: float
     gain_p: float
     gain_i: float
+    average_time: float
     filter_time: float
     _sign: float
     _node: Any
     _load: Any
     _time: list[float] = field(default_factory=list)
     _torque: list[float] = field(default_factory=list)
+    _angles: deque[tuple[float, float]] = field(default_factory=deque)
     _t_prev: float = math.nan
     _filtered: float = math.nan
     _integral: float = 0.0
 
     def reset(self) -> None:
-        """Forget the filter, the integral and the history (before a new run from the
-        initial state)."""
+        """Forget the speed record, the integral and the history (before a new run from
+        the initial state)."""
         self._time.clear()
         self._torque.clear()
+        self._angles.clear()
         self._t_prev, self._filtered, self._integral = math.nan, math.nan, 0.0
 
     def history(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -123,19 +138,42 @@ class GovernorState:
         sel = t >= start
         return float(dt[sel].mean()) if np.any(sel) else math.nan
 
+    def _mean_speed(self, t: float, angle: float) -> float:
+        """Mean speed over the last ``average_time`` (or since the start) [rad/s]."""
+        rec = self._angles
+        while rec and rec[-1][0] >= t:  # a repeated step replaces its record
+            rec.pop()
+        rec.append((t, angle))
+        start = t - self.average_time
+        while len(rec) > 2 and rec[1][0] <= start:
+            rec.popleft()
+        (t0, a0), (t1, a1) = rec[0], rec[1] if len(rec) > 1 else rec[0]
+        if t0 < start < t1:  # the angle at t − T by linear interpolation
+            a0, t0 = a0 + (a1 - a0) * (start - t0) / (t1 - t0), start
+        return (angle - a0) / (t - t0) if t > t0 else math.nan
+
     def step(self, mbs: Any, t: float) -> bool:
-        """Update the correction for the step that ends at ``t``; Exudyn's pre-step hook."""
-        rate = mbs.GetNodeOutput(self._node, exu.OutputVariableType.Coordinates_t)
-        omega = self._sign * float(np.ravel(rate)[0])
-        if not math.isfinite(omega):
+        """Update the correction for the step that ends at ``t``; Exudyn's pre-step hook.
+
+        The state is the one at the start of the step, at t − h; the speed record stamps it
+        with t, the same shift for every sample, which a mean over a duration ignores.
+        """
+        ovt = exu.OutputVariableType
+        angle = self._sign * float(np.ravel(mbs.GetNodeOutput(self._node, ovt.Coordinates))[0])
+        rate = self._sign * float(np.ravel(mbs.GetNodeOutput(self._node,
+                                                             ovt.Coordinates_t))[0])
+        if not (math.isfinite(angle) and math.isfinite(rate)):
             return True  # the integrator reports the divergence
-        if math.isnan(self._filtered):
-            self._filtered, dt = omega, 0.0
-        else:
-            dt = max(0.0, t - self._t_prev)  # 0 when a step is repeated
-            a = math.exp(-dt / self.filter_time)
-            self._filtered = a * self._filtered + (1.0 - a) * omega
+        mean = self._mean_speed(t, angle)
+        if math.isnan(mean):
+            mean = rate  # the first step: the initial speed
+        dt = max(0.0, t - self._t_prev) if math.isfinite(self._t_prev) else 0.0
         self._t_prev = t
+        if math.isnan(self._filtered):
+            self._filtered = mean
+        else:
+            a = math.exp(-dt / self.filter_time)
+            self._filtered = a * self._filtered + (1.0 - a) * mean
         error = self._filtered - self.speed
         self._integral += error * dt
         correction = -self.gain_p * error - self.gain_i * self._integral
@@ -191,10 +229,12 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, design: 
                           " (> 0 rad/s)")
     f_mesh = pinion_teeth * speed / (2.0 * math.pi)
     w_c = 2.0 * math.pi * governor.bandwidth(f_mesh)
+    filter_time = 1.0 / (FILTER_FACTOR * w_c)
     inertia = rigid_inertia(design, speed_ratio)
     state = GovernorState(speed=float(speed), base_torque=float(base_torque),
                           gain_p=2.0 * inertia * w_c, gain_i=inertia * w_c ** 2,
-                          filter_time=governor.filter_periods / f_mesh, _sign=float(sign),
+                          average_time=governor.average_periods / f_mesh,
+                          filter_time=filter_time, _sign=float(sign),
                           _node=engine_node, _load=engine_load)
     mbs.SetPreStepUserFunction(state.step)
     return state

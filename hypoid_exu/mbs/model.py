@@ -562,6 +562,7 @@ class ExudynModel:
 #: model coordinates of the two nodes in the 14-vector (the mesh acts on these 12)
 _NODE_COORDINATES = np.r_[1:7, 8:14]
 _PINION_SPIN = 6  # model index of the pinion node's spin angle (fixed in the static solve)
+_LOAD_COORDINATE, _GEAR_SPIN = 7, 13  # model indices of the load rotation and the gear spin
 _STATIC_TOL = 1e-10  # residual / external force scale at convergence
 _STATIC_MAX_ITER = 60
 
@@ -630,6 +631,8 @@ def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
     k_lin = k_support + model.design.mesh.stiffness * np.outer(b14, b14)
     q = np.zeros(14)
     q[free] = np.linalg.solve(k_lin[np.ix_(free, free)], f_ext[free])
+    if model.handles.operating.load_torque < 0.0:
+        q = _close_coast_gap(kernel, q)
     scale = float(np.max(np.abs(f_ext)))
 
     def residual(qq: NDArray) -> NDArray:
@@ -659,9 +662,40 @@ def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
             step *= 0.5
         q, r = trial, r_trial
     raise ConvergenceError(
-        f"quasi-static loaded state: Newton did not converge (residual"
-        f" {np.max(np.abs(r[free])):.3g} N against loads of {scale:.3g} N m); the mesh may"
-        " not carry the load torque (no pair in contact at the mean position?)")
+        f"quasi-static loaded state at load torque {model.handles.operating.load_torque:g}"
+        f" N m: Newton did not converge (residual {np.max(np.abs(r[free])):.3g} N against"
+        f" model loads of {scale:.3g} N m); the mesh may not carry the load torque (no pair"
+        " in contact at the mean position?)")
+
+
+def _close_coast_gap(kernel: MeshKernel, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """First guess of a coast-loaded state: the gear side turned through the backlash.
+
+    The linear guess loads the drive flank in tension; a one-sided law with backlash has
+    no pair in contact there and a singular tangent.  Turning the gear and load shafts
+    forward until the nearest coast pair just touches gives Newton a contact to start
+    from.
+    """
+    coast = [i for i, (flank, _) in enumerate(kernel.rows) if flank == "coast"]
+    if not coast:
+        return q
+    zeros = np.zeros((12, 1))
+
+    def coast_approach(qq: NDArray) -> NDArray:
+        rows = kernel.states(qq[_NODE_COORDINATES][:, None], zeros, np.zeros(1))
+        c = rows.approach[coast, 0]
+        return np.where(rows.in_range[coast, 0], c, -np.inf)
+
+    c0 = coast_approach(q)
+    j = int(np.argmax(c0))
+    if not math.isfinite(c0[j]) or c0[j] > 0.0:
+        return q
+    turn = np.zeros(14)
+    turn[[_LOAD_COORDINATE, _GEAR_SPIN]] = 1e-6  # [rad]
+    slope = (coast_approach(q + turn)[j] - c0[j]) / 1e-6
+    if not (math.isfinite(slope) and slope != 0.0):
+        return q
+    return q + turn * (-c0[j] / slope / 1e-6)
 
 
 def fixed_law_linear(design: GearSetDesign) -> Any:

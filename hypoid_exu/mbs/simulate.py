@@ -66,7 +66,8 @@ class TimeResponse:
     te, te_rate : numpy.ndarray
         ε [m] and ε̇ [m/s] of the TE in time (zeros without one).
     mesh_force : numpy.ndarray
-        Total normal tooth force Σ F over pairs and flanks [N], compression positive, from
+        Net normal tooth force [N]: Σ F of the drive-flank pairs minus Σ F of the
+        coast-flank pairs, positive when the drive flanks are pressed, from
         the mesh kernel at the recorded states (the paper's F_δ is −mesh_force:
         :attr:`dynamic_mesh_force`).
     dte : numpy.ndarray

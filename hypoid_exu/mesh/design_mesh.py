@@ -121,7 +121,7 @@ def _mean_point_table(design: GearSetDesign, n1: int, n2: int, *, with_coast: bo
                              te=MeshOrderTE(orders=m.te_orders, amplitudes_m=m.te_amplitudes,
                                             phases_rad=m.te_phases_or_zero),
                              coast_model=notes[0] if notes else "")
-    if te_from_tca and not m.te_orders:
+    if te_from_tca:
         from ..tca import run_tca  # the TCA's unloaded TE as the kinematic excitation
 
         x, te = _tca_envelope_te(run_tca(design), table.pitch)
@@ -190,6 +190,24 @@ def _coast_from_tca(drive, coast_result, offset: float, blank_rule: str) -> Flan
                       te=te - first, on_tooth=own.on_tooth, offset=offset, on_tooth_span=span)
 
 
+def _linear_law_notes(design: GearSetDesign) -> list[str]:
+    """What a user of the linear law should know: contact keys it does not use, and a
+    mesh without excitation."""
+    m = design.mesh
+    unused = [key for key, given in (("backlash_um", m.backlash != 0.0),
+                                     ("pair_stiffness_N_per_m", m.pair_stiffness is not None),
+                                     ("contact_exponent", m.contact_exponent != 1.0))
+              if given]
+    notes = []
+    if unused:
+        notes.append(f"[mesh] {', '.join(unused)}: not used by law = \"linear\" (the paper's"
+                     ' two-sided mesh spring); law = "contact" uses them')
+    if m.source != "tca" and not any(a != 0.0 for a in m.te_amplitudes):
+        notes.append("no transmission-error excitation (no te_orders): the linear mesh carries"
+                     " a constant force, and its AC outputs are round-off")
+    return notes
+
+
 def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
                 gear_teeth: int | None = None, load_torque: float | None = None
                 ) -> DesignMesh:
@@ -220,12 +238,10 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
         table, notes = _mean_point_table(design, n1, n2, with_coast=False,
                                          te_from_tca=m.source == "tca")
         law: MeshForceLaw = LinearMeshLaw(stiffness=m.stiffness, damping=beta * m.stiffness)
+        notes.extend(_linear_law_notes(design))
         return DesignMesh(table=table, law=law, backlash=0.0,
                           pair_stiffness_calibrated=False, notes=tuple(notes))
     if m.source == "tca":
-        if m.te_orders:
-            raise DesignError('[mesh] te_orders: the TE of a source = "tca" design comes from'
-                              " the tooth contact analysis; remove te_orders")
         table, notes = _tca_table(design, n1, n2)
     else:
         table, notes = _mean_point_table(design, n1, n2, with_coast=True, te_from_tca=False)
@@ -239,8 +255,9 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
                                        load_torque=abs(torque),
                                        exponent=m.contact_exponent, damping_factor=beta)
         notes.append(f"pair stiffness {contact.pair_stiffness:.4g} N/m: calibrated so that the"
-                     f" cycle-mean mesh stiffness at {abs(torque):g} N m equals K_m ="
-                     f" {m.stiffness:.4g} N/m")
+                     f" cycle-mean mesh stiffness at {abs(torque):g} N m"
+                     f"{' (the coast load, on the drive flanks)' if torque < 0 else ''}"
+                     f" equals K_m = {m.stiffness:.4g} N/m")
     else:
         assert m.pair_stiffness is not None
         contact = ContactLaw(pair_stiffness=m.pair_stiffness,

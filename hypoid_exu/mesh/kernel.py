@@ -126,10 +126,14 @@ class MeshRows:
     in_range: NDArray[np.bool_]  # the contact lies on the tooth (blank rule)
     lever_arm2: NDArray[np.float64]  # λ₂ [m] (signed: negative on the coast flank)
     edge: NDArray[np.bool_]  # the pair is past its edge, in the relief zone
+    two_sided: bool = False  # the law pulls as well: its pair never separates
 
     @property
     def in_contact(self) -> NDArray[np.bool_]:
-        """Rows whose teeth touch on the tooth: in range and approach c > 0."""
+        """Rows whose teeth touch on the tooth: in range and approach c > 0 (every row in
+        range for a two-sided law, whose spring never separates)."""
+        if self.two_sided:
+            return self.in_range.copy()
         return self.in_range & (self.approach > 0.0)
 
     @property
@@ -138,8 +142,11 @@ class MeshRows:
         return self.edge & (self.approach > 0.0)
 
     def total_force(self) -> NDArray[np.float64]:
-        """Σ F over rows (n_samples,) [N]."""
-        return np.sum(self.force, axis=0)
+        """Net normal tooth force (n_samples,) [N]: Σ F of the drive rows − Σ F of the
+        coast rows, positive when the drive flanks are pressed (a coast-flank contact
+        pushes the other way)."""
+        sign = np.array([-1.0 if f == "coast" else 1.0 for f in self.flank])
+        return sign @ self.force if self.force.size else np.zeros(self.force.shape[1:])
 
     def torque_on_gear(self) -> NDArray[np.float64]:
         """Σ F·λ₂ (n_samples,) [N m]: the drive-sense torque of the mesh on the gear."""
@@ -442,7 +449,8 @@ class SpinningMeshKernel(MeshKernel):
             out[:, :, s] = np.asarray(rows, float).T
         return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
                         roll=out[0], approach=out[1], approach_rate=out[2], force=out[3],
-                        in_range=out[4] == 1.0, lever_arm2=out[5], edge=out[4] == 2.0)
+                        in_range=out[4] == 1.0, lever_arm2=out[5], edge=out[4] == 2.0,
+                        two_sided=self.law.two_sided)
 
     def contact_points(self, q: Sequence[float]) -> list[tuple[str, int, NDArray[np.float64],
                                                                 NDArray[np.float64]]]:
@@ -570,7 +578,7 @@ class FixedMeshKernel(MeshKernel):
         return MeshRows(flank=tuple(r[0] for r in self.rows), pair=tuple(r[1] for r in self.rows),
                         roll=np.zeros_like(c), approach=c, approach_rate=cd, force=force,
                         in_range=np.ones_like(c, bool), lever_arm2=np.zeros_like(c),
-                        edge=np.zeros_like(c, bool))
+                        edge=np.zeros_like(c, bool), two_sided=self.law.two_sided)
 
 
 def fixed_mesh_vector(point: NDArray[np.float64], normal: NDArray[np.float64], *,

@@ -14,10 +14,14 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.interpolate import CubicSpline
 
 from ..errors import SimulationError
 
 __all__ = ["OrderSpectrum", "order_spectrum"]
+
+#: share of a period that may be missing from a record of whole periods
+MAX_GAP = 0.05
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -51,9 +55,13 @@ def order_spectrum(roll: NDArray[np.float64], signal: NDArray[np.float64], *,
                    period: float, samples_per_period: int | None = None) -> OrderSpectrum:
     """Spectrum of ``signal`` in orders of ``period`` of the monotonic angle ``roll``.
 
-    The last whole number of periods of the record is resampled (linear interpolation)
+    The last whole number of periods of the record is resampled (cubic spline)
     on ``samples_per_period`` points per period — by default about as many as the record
-    has — and transformed with a rectangular window (exact for whole orders).
+    has — and transformed with a rectangular window (exact for whole orders).  Like a
+    time record of whole periods, the resampled record ends one point before the period
+    closes, so a record of N periods sampled without its closing point gives N periods
+    (and so does one that falls short by up to :data:`MAX_GAP` of a period, when the
+    speed varies: the gap is filled from the next period).
 
     Parameters
     ----------
@@ -75,19 +83,25 @@ def order_spectrum(roll: NDArray[np.float64], signal: NDArray[np.float64], *,
     if r.shape != x.shape or r.ndim != 1 or r.size < 8:
         raise SimulationError("order spectrum: roll and signal must be 1-D of equal length >= 8")
     if r[-1] < r[0]:
-        r, x = -r[::-1], x[::-1]
+        r = -r  # a shaft turning the other way: the same cycles, rolled backwards
     if np.any(np.diff(r) <= 0.0):
         raise SimulationError("order spectrum: the roll angle is not monotonic over the record"
                               " (the shaft reverses)")
     span = float(r[-1] - r[0])
-    cycles = int(math.floor(span / period + 1e-9))
+    m = samples_per_period or max(8, int(round((r.size - 1) * period / span)))
+    step = period / m
+    # n = cycles·m points step apart end at the last sample; a record of whole periods
+    # sampled without its closing point (the next period's first) spans one step less.
+    # A speed that varies may leave a little more uncovered: up to MAX_GAP of a period is
+    # filled from one period later (the signal repeats every period)
+    cycles = int(math.floor((span + step) / period + MAX_GAP))
     if cycles < 1:
         raise SimulationError(f"order spectrum: the record covers {span / period:.3f} periods,"
                               " expected at least one")
-    m = samples_per_period or max(8, int(round(r.size * period / span)))
     n = cycles * m
-    grid = r[-1] - cycles * period + np.arange(n) * (period / m)
-    y = np.interp(grid, r, x)
+    grid = r[-1] - (n - 1 - np.arange(n)) * step
+    grid = np.where(grid < r[0], grid + period, grid)
+    y = CubicSpline(r, x)(np.clip(grid, r[0], r[-1]))
     spec = np.fft.rfft(y) * (2.0 / n)
     spec[0] *= 0.5
     return OrderSpectrum(orders=np.arange(spec.size) / cycles, amplitude=np.abs(spec),

@@ -24,7 +24,11 @@
   total steps (settling with σ̃_r(h) plus the window).
 * **Run length.** A plan whose steps exceed ``max_steps`` (default
   :data:`DEFAULT_MAX_STEPS`) is refused before any integration, with the estimated
-  steps and wall time and what to change.
+  steps and wall time and what to change.  The wall time depends on the mesh connector:
+  about :data:`STEPS_PER_SECOND` steps/s for the linear fixed mesh with the symbolic
+  connector, down to about :data:`STEPS_PER_SECOND_PYTHON` for the Python user functions
+  of the spinning and contact meshes (docs/exudyn.md, benchmarks); a caller that knows
+  its connector passes its rate, otherwise the message gives the range.
 """
 
 from __future__ import annotations
@@ -45,7 +49,8 @@ from ..mesh.excitation import multisine_lines
 __all__ = ["HarmonicPlan", "BroadbandPlan", "plan_harmonic", "plan_broadband",
            "output_log_slope", "settling_time", "decay_settling_time", "discrete_decay_rate",
            "check_run_length", "DEFAULT_STEP_TOL", "DEFAULT_TRANSIENT_TOL",
-           "DEFAULT_MAX_STEPS", "STEPS_PER_SECOND"]
+           "DEFAULT_MAX_STEPS", "STEPS_PER_SECOND", "STEPS_PER_SECOND_PYTHON",
+           "run_time_estimate"]
 
 DEFAULT_STEP_TOL = 2e-3  # allowed Δ·slope: ≈0.2 % amplitude / 0.1° phase, well inside the
 #: 1 % / 2° to which the time domain is compared with the FRF
@@ -54,10 +59,16 @@ _MIN_STEPS_PER_PERIOD = 20  # never fewer, whatever the slope (resolves the wave
 _MIN_WINDOW_PERIODS = 20
 _MIN_WINDOW_S = 0.02
 _MIN_OMEGA_STEP = 0.5  # step search stops once ω_max·h ≤ this (decay ≈ continuous there)
-DEFAULT_MAX_STEPS = 5_000_000  # per run: ≈ 1 min of solver time at STEPS_PER_SECOND
+#: per run: ≈ 1 min of solver time at STEPS_PER_SECOND, ≈ 8 min at STEPS_PER_SECOND_PYTHON
+DEFAULT_MAX_STEPS = 5_000_000
 #: order of the measured solver speed (GA, modified Newton, sensors on; docs/exudyn.md) for
-#: the run-time estimate in messages [steps/s]
+#: the run-time estimate in messages [steps/s]: the linear fixed mesh with the symbolic
+#: connector (measured 9.6e4; with the Python TE function 6e4)
 STEPS_PER_SECOND = 1e5
+#: the same for the Python mesh user functions of the nonlinear meshes [steps/s]: the
+#: contact law on the fixed mesh (measured 2.2e4), the spinning mesh (2.6e4 linear law,
+#: 1.0e4-1.4e4 contact law on the TCA table)
+STEPS_PER_SECOND_PYTHON = 1e4
 _PEAK_STEP_TOL = 0.02  # broadband: allowed warp/ξ_r at each resonance in the band
 # (measured 0.3 % at the peaks against the 3 % the broadband check allows)
 _OVERSAMPLE = 2.5  # broadband: recorded samples per period of the highest line, at least
@@ -234,8 +245,37 @@ def _check_max_steps(max_steps: int) -> None:
         raise DesignError(f"{max_steps=}: expected a whole number >= 1 [steps]")
 
 
+def run_time_estimate(steps: float, steps_per_second: float | None = None) -> str:
+    """The rough wall time of ``steps`` solver steps, for messages.
+
+    Parameters
+    ----------
+    steps : float
+        Number of steps.
+    steps_per_second : float, optional
+        The solver speed of the run's connector [steps/s]; without it the range from
+        :data:`STEPS_PER_SECOND` (symbolic linear mesh) to
+        :data:`STEPS_PER_SECOND_PYTHON` (Python mesh user functions).
+
+    Returns
+    -------
+    str
+        E.g. ``"≈ 13 s at ~1e+04 steps/s"`` or ``"≈ 1 s to 13 s: ~1e+05 steps/s for the
+        symbolic linear mesh, ~1e+04 for the Python mesh connector"``.
+    """
+    if steps_per_second is not None:
+        if not (isinstance(steps_per_second, (int, float)) and math.isfinite(steps_per_second)
+                and steps_per_second > 0):
+            raise DesignError(f"{steps_per_second=}: expected a finite number > 0 [steps/s]")
+        return f"≈ {_rough_time(steps / steps_per_second)} at ~{steps_per_second:.0e} steps/s"
+    fast, slow = STEPS_PER_SECOND, STEPS_PER_SECOND_PYTHON
+    return (f"≈ {_rough_time(steps / fast)} to {_rough_time(steps / slow)}: ~{fast:.0e}"
+            f" steps/s for the symbolic linear mesh, ~{slow:.0e} for the Python mesh"
+            " connector")
+
+
 def check_run_length(steps: float, *, what: str, max_steps: int = DEFAULT_MAX_STEPS,
-                     hint: str = "") -> None:
+                     hint: str = "", steps_per_second: float | None = None) -> None:
     """Raise a one-line SimulationError when a planned run exceeds ``max_steps``.
 
     Parameters
@@ -248,13 +288,17 @@ def check_run_length(steps: float, *, what: str, max_steps: int = DEFAULT_MAX_ST
         Largest admissible number of steps.
     hint : str
         What to change, appended to the message (parameter names, e.g. ``step=``).
+    steps_per_second : float, optional
+        Solver speed of the run [steps/s] for the wall-time estimate, e.g.
+        :data:`STEPS_PER_SECOND_PYTHON` for a spinning or contact mesh; default: the
+        range of the connectors (:func:`run_time_estimate`).
     """
     _check_max_steps(max_steps)
     if steps > max_steps:
         raise SimulationError(
-            f"{what}: the run needs {steps:.3g} steps (≈ {_rough_time(steps / STEPS_PER_SECOND)}"
-            f" at ~{STEPS_PER_SECOND:.0e} steps/s), more than max_steps = {max_steps:.3g}"
-            + (f"; {hint}" if hint else ""))
+            f"{what}: the run needs {steps:.3g} steps"
+            f" ({run_time_estimate(steps, steps_per_second)}), more than max_steps ="
+            f" {max_steps:.3g}" + (f"; {hint}" if hint else ""))
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -9,8 +9,8 @@
 * ``simulate_spinning.png`` — tooth forces over a few mesh periods, loaded TE against
   the pinion roll, amplitude spectrum of the mesh force in mesh orders (order tracking
   over the pinion roll);
-* ``simulate_spinning.json`` — the run's ``to_dict()`` (the ``simulate --speed-rpm
-  --json`` object).
+* ``simulate_spinning.json`` — the run's ``to_dict()`` with ``"files"``, the names of
+  the files written (the ``simulate --speed-rpm --json`` object).
 
 The numbers come from :mod:`hypoid_exu.studies.spinning` and :mod:`hypoid_exu.post`;
 this module only arranges and writes them.
@@ -164,6 +164,6 @@ def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
                    f" {run.mesh_force_mean:.5g} N, AC RMS {run.mesh_force_rms_ac:.4g} N"),
             path=out / png_name)
         files.append(png_name)
-    write_json(out / json_name, run.to_dict())
     files.append(json_name)
+    write_json(out / json_name, {**run.to_dict(), "files": files})
     return files

@@ -59,7 +59,11 @@ def _tag(freq_hz: float) -> str:
 def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
                            plots: bool = True) -> list[str]:
     """Per frequency: ``simulate_<f>Hz.csv`` (window time history) and ``.png``; plus
-    ``simulate_summary.csv`` and ``simulate.json`` (all or none).  Returns the names."""
+    ``simulate_summary.csv`` (one row per frequency; with the contact law also the mean
+    and AC RMS force, the contact-loss and coast-contact fractions and the first three
+    harmonics) and ``simulate.json`` (the ``simulate --json`` object: the study's
+    ``to_dict()`` and ``"files"``, the names written, itself included).  All or none.
+    Returns the names."""
     with staged_outputs(out) as stage:
         return _write_harmonic(study, system, stage, plots=plots)
 
@@ -67,7 +71,7 @@ def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
 def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
                             plots: bool = True) -> list[str]:
     """``simulate_broadband.csv`` (H1 vs modal FRF per line), ``.png`` and ``.json``
-    (all or none).  Returns the names."""
+    (the ``simulate --json`` object, with ``"files"``; all or none).  Returns the names."""
     with staged_outputs(out) as stage:
         return _write_broadband(run, design_name, stage, plots=plots)
 
@@ -96,8 +100,7 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
                 frf_freq_hz=fgrid, frf_amplitude=frf_curve * c.te_amplitude,
                 freq_hz=c.freq_hz, amplitude_td=mf.amplitude, amplitude_frf=mf.amplitude_frf,
                 title=(f"{study.design_name}: TE {c.te_amplitude * 1e6:g} µm at {c.freq_hz:g}"
-                       f" Hz, error {100 * mf.relative_error:+.3f} %,"
-                       f" {mf.phase_error_deg:+.3f}°"),
+                       f" Hz, {_versus_frf(mf, contact=run.contact is not None)}"),
                 path=out / f"{name}.png")
             files.append(f"{name}.png")
     summary: dict[str, list[float]] = {"freq_hz": []}
@@ -112,11 +115,42 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
         summary.setdefault("steps", []).append(run.response.steps)
         summary.setdefault("step_s", []).append(run.response.step)
         summary.setdefault("wall_s", []).append(run.response.wall_s)
+    summary.update(_contact_columns(study.runs))
     _write_csv(out / "simulate_summary.csv", summary)
     files.append("simulate_summary.csv")
-    write_json(out / "simulate.json", study.to_dict())
     files.append("simulate.json")
+    write_json(out / "simulate.json", {**study.to_dict(), "files": files})
     return files
+
+
+def _versus_frf(mf: Any, *, contact: bool) -> str:
+    """How a run's mesh force compares with the linear FRF, for the figure title.
+
+    A linear-law run must match the FRF: the difference is its verification ``error``.
+    A contact-law run differs from it by the nonlinear effect of the contact: its 1st
+    harmonic ``vs linear FRF``.
+    """
+    if contact:
+        return (f"1st harmonic vs linear FRF {100 * mf.relative_error:+.1f} %, phase"
+                f" {mf.phase_error_deg:+.1f}°")
+    return f"error {100 * mf.relative_error:+.3f} %, {mf.phase_error_deg:+.3f}°"
+
+
+def _contact_columns(runs: Any) -> dict[str, list[float]]:
+    """The contact-law summary of every run (:class:`~hypoid_exu.studies.harmonic.
+    ContactSummary`, the keys of its JSON), or no columns if the runs have none."""
+    if not runs or any(r.contact is None for r in runs):
+        return {}
+    cols: dict[str, list[float]] = {
+        "load_torque_Nm": [r.load_torque for r in runs],
+        "mesh_force_mean_N": [r.contact.mean for r in runs],
+        "mesh_force_rms_ac_N": [r.contact.rms_ac for r in runs],
+        "contact_loss_fraction": [r.contact.contact_loss_fraction for r in runs],
+        "coast_contact_fraction": [r.contact.coast_contact_fraction for r in runs],
+    }
+    for k in range(len(runs[0].contact.harmonics)):
+        cols[f"harmonic{k + 1}_N"] = [r.contact.harmonics[k] for r in runs]
+    return cols
 
 
 def _write_broadband(run: Any, design_name: str, out: Path, *, plots: bool) -> list[str]:
@@ -140,6 +174,7 @@ def _write_broadband(run: Any, design_name: str, out: Path, *, plots: bool) -> l
                                  f" {100 * run.max_peak_error():.2f} %"),
                           path=out / "simulate_broadband.png")
         files.append("simulate_broadband.png")
-    write_json(out / "simulate_broadband.json", {"design": design_name, **run.to_dict()})
     files.append("simulate_broadband.json")
+    write_json(out / "simulate_broadband.json",
+               {"design": design_name, **run.to_dict(), "files": files})
     return files

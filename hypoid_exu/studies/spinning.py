@@ -37,7 +37,12 @@ from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
 from ..post.orders import order_spectrum
-from ..post.planning import DEFAULT_MAX_STEPS, check_run_length, decay_settling_time
+from ..post.planning import (
+    DEFAULT_MAX_STEPS,
+    STEPS_PER_SECOND_PYTHON,
+    check_run_length,
+    decay_settling_time,
+)
 from ..units import ARCSEC, UM
 
 __all__ = ["SpinningRun", "run_spinning", "DEFAULT_CYCLES", "MAX_STEP"]
@@ -143,8 +148,8 @@ class SpinningRun:
 
     @property
     def pinion_speed_rpm(self) -> float:
-        """Ω₁ [rpm]."""
-        return self.pinion_speed * 30.0 / math.pi
+        """Ω₁ [rpm] (to 12 digits: the speed asked for, without the rad/s round trip)."""
+        return float(f"{self.pinion_speed * 30.0 / math.pi:.12g}")
 
     def to_dict(self) -> dict[str, Any]:
         """The ``simulate --speed-rpm --json`` object (docs/design-file.md)."""
@@ -224,6 +229,8 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
             math.isfinite(h_max) and h_max > 0.0):
         raise DesignError(f"step={step!r}: expected a finite number > 0 [s]")
     per_period = max(1, math.ceil(period / h_max))
+    if step is None:
+        per_period = max(per_period, MIN_STEPS_PER_PERIOD)
     if per_period < MIN_STEPS_PER_PERIOD:
         raise DesignError(
             f"step={h_max:.3g} s: a mesh period at {omega * 30.0 / math.pi:.6g} rpm lasts"
@@ -240,7 +247,8 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
     n_settle = per_period * math.ceil(settle_s / period)
     n_window = per_period * cycles
     check_run_length(n_settle + n_window, what="spinning run", max_steps=max_steps,
-                     hint="shorten settle_s= or cycles=, or raise max_steps=")
+                     hint="shorten settle_s= or cycles=, or raise max_steps=",
+                     steps_per_second=STEPS_PER_SECOND_PYTHON)
     return h, n_settle, n_window
 
 

@@ -88,7 +88,60 @@ def test_design_and_preset_together_rejected(capsys):
 
 def test_no_command_and_help(capsys):
     assert main([]) == 2
+    err = capsys.readouterr().err
+    assert err == ("hypoid-exu: error: expected a command (designs, design, modal, frf, modes,"
+                   " study, tca, simulate, reproduce) (see hypoid-exu --help)\n")
     assert main(["--help"]) == 0
+    assert "usage: hypoid-exu" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["simulate"], "hypoid-exu simulate: error: one of the arguments --te-harmonic"
+     " --te-broadband --speed-rpm is required (see hypoid-exu simulate --help)"),
+    (["simulate", "--speed-rpm"], "hypoid-exu simulate: error: argument --speed-rpm:"
+     " expected one argument (see hypoid-exu simulate --help)"),
+    (["simulate", "--preset", "cheng-lim-2001", "--speed-rpm", "2000", "--te-harmonic",
+      "800"], "hypoid-exu simulate: error: argument --te-harmonic: not allowed with argument"
+     " --speed-rpm (see hypoid-exu simulate --help)"),
+    (["simulate", "--preset", "cheng-lim-2001", "--speed-rpm", "100", "--bogus"],
+     "hypoid-exu simulate: error: unrecognized arguments: --bogus (see hypoid-exu simulate"
+     " --help)"),
+    (["frf", "--out", "x", "--fmin", "low"], "hypoid-exu frf: error: argument --fmin: invalid"
+     " float value: 'low' (see hypoid-exu frf --help)"),
+    (["design", "show", "cheng-lim-2001", "extra"], "hypoid-exu design show: error:"
+     " unrecognized arguments: extra (see hypoid-exu design show --help)"),
+    (["design"], "hypoid-exu design: error: the following arguments are required: ACTION"
+     " (see hypoid-exu design --help)"),
+    (["simulat"], "hypoid-exu: error: argument COMMAND: invalid choice: 'simulat' (choose"
+     " from 'designs', 'design', 'modal', 'frf', 'modes', 'study', 'tca', 'simulate',"
+     " 'reproduce') (see hypoid-exu --help)"),
+    (["--bogus"], "hypoid-exu: error: unrecognized arguments: --bogus (see hypoid-exu"
+     " --help)"),
+])
+def test_usage_errors_are_one_line(argv, line, capsys):
+    """Argument errors: one line on stderr under the subcommand's name, no usage block,
+    exit code 2, nothing on stdout."""
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.err == line + "\n" and captured.out == ""
+
+
+def test_subcommand_parsers_are_one_line_parsers():
+    """Every subcommand (and the design actions) parses with the one-line class."""
+    import argparse
+
+    from hypoid_exu.cli.main import OneLineParser, build_parser
+
+    def parsers(p):
+        yield p
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                for child in a.choices.values():
+                    yield from parsers(child)
+
+    found = list(parsers(build_parser()))
+    assert len(found) >= 11  # top level, 9 subcommands, design show
+    assert all(isinstance(p, OneLineParser) for p in found)
 
 
 def test_bad_output_folder_fails_before_computing(tmp_path, capsys):

@@ -81,6 +81,16 @@ def _contact_design(tmp_path, capsys, preset="cheng-lim-2001", backlash_um=50.0)
     (["--speed-rpm", "2000", "--duration", "1"], "--duration does not apply to --speed-rpm"),
     (["--speed-rpm", "2000", "--connector", "symbolic"], "--connector does not apply to"
      " --speed-rpm"),
+    (["--speed-rpm", "2000", "--resolution-hz", "3"], "--resolution-hz does not apply to"
+     " --speed-rpm (spinning) runs"),
+    (["--te-harmonic", "800", "--resolution-hz", "3"], "--resolution-hz does not apply to"
+     " --te-harmonic runs (it is the line spacing of --te-broadband)"),
+    (["--te-broadband", "50:4000", "--duration", "1"], "--duration does not apply to"
+     " --te-broadband runs"),
+    (["--te-broadband", "50:4000", "--cycles", "10"], "--cycles does not apply to"
+     " --te-broadband runs"),
+    (["--te-broadband", "50:4000", "--settle-s", "1"], "--settle-s does not apply to"
+     " --te-broadband runs"),
     (["--te-harmonic", "800", "--cycles", "10"], "--cycles does not apply to --te-harmonic"),
     (["--te-harmonic", "800", "--settle-s", "1"], "--settle-s does not apply to"),
     (["--speed-rpm", "2000", "--step=-1e-5"], "--step -1e-05: expected a finite number > 0"),
@@ -129,7 +139,8 @@ def test_short_spinning_run_json_and_files(tmp_path, capsys):
         assert key in d, key
     assert d["mode"] == "spinning" and d["pinion_speed_rpm"] == pytest.approx(2000.0)
     assert d["load_torque_Nm"] == 1355.8  # [load] mean_torque_Nm of the preset
-    assert d["mesh_frequency_hz"] == pytest.approx(10 * 2000 / 60)  # N1·Ω1/2π
+    # N1·Ω1/2π at the mean speed, which the governor holds to 1e-4 in a short window
+    assert d["mesh_frequency_hz"] == pytest.approx(10 * 2000 / 60, rel=1e-4)
     assert len(d["mesh_force_order_amplitudes_N"]) == 3
     # 4 periods after 2 ms are not settled; still the teeth stay in mesh: the ratio is
     # N2/N1 to a few 1e-4 (the vibration biases the short least-squares slope)

@@ -93,18 +93,17 @@ def test_linear_limit_at_the_design_load():
 def test_more_pairs_share_as_the_load_rises_and_light_load_te_is_the_tca_te():
     """TCA preset, contact law, flanks extended past the blank (the TCA's own assumption),
     quasi-static (60 rpm: f_m = 10 Hz, far below the first mode): the mean number of
-    pairs in contact rises with the load, the loaded TE falls from 0.5 % to 5 % of the
-    design load as the second pair begins to share, and at 5 % it is the unloaded TCA TE
-    (12.09 arcsec) within 5 %.  (Above ~10 % the loaded TE grows again: with a contact
-    ratio of 1.25 the mesh stiffness switches between one and two pairs, and the compliant
-    supports follow the force; docs/nonlinear.md.)"""
+    pairs in contact rises with the load (measured 1.004 / 1.043 / 1.187 at 0.5 / 5 /
+    20 % of the design load), the loaded TE falls as the second pair shares (12.27 /
+    11.98 / 10.32 arcsec), and at 5 % it is the unloaded TCA TE (12.09 arcsec) within
+    5 %."""
     design = _with(load_preset("cheng-lim-2001-tca"), law="contact", blank_rule="extend")
     runs = [run_spinning(design, speed_rpm=60.0, load_torque=f * TL, cycles=3, settle_s=0.01,
                          step=1e-4) for f in (0.005, 0.05, 0.2)]
     pairs = [r.pairs_in_contact_mean for r in runs]
     te = [r.loaded_te_pp / ARCSEC for r in runs]
     assert pairs[0] < pairs[1] < pairs[2]
-    assert te[1] < te[0]
+    assert te[2] < te[1] < te[0]
     assert te[1] == pytest.approx(12.09, rel=0.05)
 
 
@@ -174,3 +173,37 @@ def test_ctrl_c_during_a_run_is_an_interruption_not_a_solver_failure():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120)
     assert out.stdout.strip().splitlines()[-1] == "INTERRUPTED", out.stdout + out.stderr
+
+
+def test_coast_load_starts_from_the_coast_contact_across_the_backlash():
+    """−500 N m with 40 µm of backlash: the static start turns the gear through the
+    backlash onto the coast flank; the coast flank carries the load (net force = T_L/λ₂
+    within 0.5 %, measured −4467 N), and the drive flank never touches."""
+    design = _with(load_preset("cheng-lim-2001"), law="contact", backlash=40e-6)
+    run = run_spinning(design, speed_rpm=2000.0, load_torque=-500.0, cycles=20, settle_s=0.2)
+    assert run.coast_contact_fraction == 1.0 and run.contact_loss_fraction == 0.0
+    assert run.mesh_force_mean < 0.0  # the net force: coast pairs push the other way
+    assert run.torque_balance == pytest.approx(1.0, abs=5e-3)
+    assert run.mean_speed_ratio == pytest.approx(4.3, rel=1e-6)
+
+
+def test_linear_law_never_separates_and_says_so():
+    """The paper's two-sided spring: no contact loss even at zero load (its force only
+    crosses zero), one pair always; the run's notes name the contact keys it ignores
+    and that without a TE the AC outputs are round-off."""
+    design = _with(load_preset("cheng-lim-2001"), backlash=40e-6)
+    run = run_spinning(design, speed_rpm=2000.0, load_torque=0.0, cycles=10, settle_s=0.02)
+    assert run.contact_loss_fraction == 0.0 and run.pairs_in_contact_mean == 1.0
+    notes = " ".join(run.mesh.notes)
+    assert "backlash_um" in notes and "not used" in notes
+    assert "no transmission-error excitation" in notes
+
+
+def test_a_step_too_coarse_for_the_mesh_orders_is_refused():
+    """2000 rpm: a mesh period of 3 ms needs at least 8 steps (order 3 and its
+    neighbours); 1 ms is refused before anything runs, naming the step and the limit."""
+    from hypoid_exu.errors import DesignError
+
+    with pytest.raises(DesignError, match=r"step=0\.001 s: .* expected step <= 0\.000375"):
+        run_spinning(load_preset("cheng-lim-2001"), speed_rpm=2000.0, step=1e-3, cycles=2,
+                     settle_s=0.0)

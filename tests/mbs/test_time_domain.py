@@ -158,11 +158,12 @@ def test_low_frequency_matches_frf(freq):
 @pytest.mark.slow
 def test_quasi_static_frequency():
     """0.01 Hz: the TE is taken up by the rigid driveline rotation, |F_δ| = 5.9e-8 N per
-    µm; still within 1 % (measured 1.3e-5), the residual is round-off (measured 0.9 %)."""
+    µm.  A 100 µm TE (the model is linear) lifts the force to 5.9e-6 N, 300 times the
+    solver's force resolution (1.9e-8 N): within 1 % of the FRF (measured -7e-6)."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.harmonic import run_harmonic
 
-    c = run_harmonic(load_preset("cheng-lim-2001"), 0.01, amplitude=1e-6).comparison
+    c = run_harmonic(load_preset("cheng-lim-2001"), 0.01, amplitude=1e-4).comparison
     assert abs(c.mesh_force.relative_error) < 0.01 and abs(c.mesh_force.phase_error_deg) < 2
 
 

@@ -84,3 +84,33 @@ def test_contact_tangent_is_the_derivative(exponent):
             dn = (law.force(c, cd + 1e-6, 0, 0) - law.force(c, cd - 1e-6, 0, 0)) / 2e-6
             assert math.isclose(kt, kn, rel_tol=1e-6, abs_tol=1e-6 * k), (c, cd)
             assert math.isclose(dt, dn, rel_tol=1e-6, abs_tol=1e-9 * CP), (c, cd)
+
+
+def test_contact_damping_builds_up_over_the_first_tenth_of_a_micron():
+    """A pair meeting at 2.6 m/s (an edge engagement at 2000 rpm) starts from zero force:
+    with the sharp law the force is k·c + ρ(c)·c_p·ċ, ρ = 3u² − 2u³, u = c/d; beyond
+    d = 0.1 µm it is the plain spring-damper (closed form written out)."""
+    law = ContactLaw(pair_stiffness=KP, pair_damping=CP, smoothing=0.0)
+    assert law.damping_depth == 1e-7
+    cd = 2.6
+    assert law.force(1e-12, cd, 0, 0) == pytest.approx(KP * 1e-12 + 3e-10 * CP * cd, rel=1e-3)
+    u = 0.5
+    assert law.force(5e-8, cd, 0, 0) == pytest.approx(KP * 5e-8 + u * u * (3 - 2 * u) * CP * cd,
+                                                      rel=1e-14)
+    assert law.force(2e-7, cd, 0, 0) == KP * 2e-7 + CP * cd
+    plain = ContactLaw(pair_stiffness=KP, pair_damping=CP, smoothing=0.0, damping_depth=0.0)
+    assert plain.force(1e-12, cd, 0, 0) == pytest.approx(CP * cd)  # the step it avoids
+    with pytest.raises(DesignError, match="damping_depth"):
+        ContactLaw(pair_stiffness=1.0, damping_depth=-1e-7)
+
+
+def test_contact_tangent_in_the_damping_build_up():
+    """Central differences in the build-up zone at an engagement rate of 2.6 m/s."""
+    law = ContactLaw(pair_stiffness=KP, pair_damping=CP)
+    for c in (2e-8, 5e-8, 9e-8):
+        for cd in (-0.3, 2.6):
+            kt, dt = law.tangent(c, cd, 0, 0)
+            kn = (law.force(c + 1e-13, cd, 0, 0) - law.force(c - 1e-13, cd, 0, 0)) / 2e-13
+            dn = (law.force(c, cd + 1e-6, 0, 0) - law.force(c, cd - 1e-6, 0, 0)) / 2e-6
+            assert math.isclose(kt, kn, rel_tol=1e-5, abs_tol=1e-6 * KP), (c, cd)
+            assert math.isclose(dt, dn, rel_tol=1e-6, abs_tol=1e-9 * CP), (c, cd)

@@ -17,11 +17,13 @@ from hypoid_exu.post import amplitude_spectrum, harmonic_phasor, plan_harmonic, 
 from hypoid_exu.post.frf_estimate import estimate_frf, peak_comparison
 from hypoid_exu.post.planning import (
     DEFAULT_MAX_STEPS,
+    STEPS_PER_SECOND_PYTHON,
     check_run_length,
     decay_settling_time,
     discrete_decay_rate,
     output_log_slope,
     plan_broadband,
+    run_time_estimate,
     settling_time,
 )
 
@@ -184,9 +186,24 @@ def test_plan_refuses_long_broadband_runs(system):
 
 
 def test_check_run_length_message():
+    """The wall time of a refused run: 1.2e7 steps are 2 min at the symbolic linear mesh's
+    1e5 steps/s and 20 min at the Python connector's 1e4 (the range when the caller does
+    not say), or the time at the rate the caller gives."""
     check_run_length(10, what="x", max_steps=10)
-    with pytest.raises(SimulationError, match=r"x: the run needs 1.2e\+07 steps \(≈ 2 min"):
+    with pytest.raises(SimulationError) as info:
         check_run_length(1.2e7, what="x", max_steps=5_000_000, hint="do y")
+    assert str(info.value) == (
+        "x: the run needs 1.2e+07 steps (≈ 2 min to 20 min: ~1e+05 steps/s for the symbolic"
+        " linear mesh, ~1e+04 for the Python mesh connector), more than max_steps = 5e+06;"
+        " do y")
+    # a spinning contact run of the default length at the Python connector's rate
+    with pytest.raises(SimulationError, match=r"1.34e\+05 steps \(≈ 13 s at ~1e\+04"
+                                              r" steps/s\), more than max_steps = 1e\+03$"):
+        check_run_length(1.338e5, what="x", max_steps=1000,
+                         steps_per_second=STEPS_PER_SECOND_PYTHON)
+    assert run_time_estimate(3.6e8, 1e4) == "≈ 10 h at ~1e+04 steps/s"
+    with pytest.raises(DesignError, match="steps_per_second=0"):
+        run_time_estimate(10, 0)
 
 
 def test_between_peak_frequencies_lie_between_peaks(system):

@@ -38,20 +38,22 @@ def test_columns(run):
     pairs = [f"force_{f}_pair{j}_N" for f, j in zip(rows.flank, rows.pair, strict=True)]
     assert "force_drive_pair-1_N" in pairs and "force_coast_pair0_N" in pairs
     assert set(pairs) <= set(cols)
-    # the total is the sum over pairs and flanks (same samples, round-off only)
-    np.testing.assert_allclose(sum(cols[p] for p in pairs), cols["mesh_force_N"],
-                               rtol=1e-12, atol=1e-9)
+    # the net force: drive pairs minus coast pairs (same samples, round-off only)
+    net = sum(cols[p] for p in pairs if "_drive_" in p) - sum(cols[p] for p in pairs
+                                                              if "_coast_" in p)
+    np.testing.assert_allclose(net, cols["mesh_force_N"], rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(np.diff(cols["time_s"]), run.step, rtol=1e-9)
     for body in ("pinion", "gear"):
         assert all(f"{body}_bearing_force_{c}_N" in cols for c in "xyz")
 
 
 def test_spectrum_in_mesh_orders_matches_the_run(run):
-    """Coherent window: bin k·cycles is order k and carries the run's order amplitude."""
+    """Order tracking over the window's whole mesh periods: bin k·cycles is order k and
+    carries the run's order amplitude."""
     orders, amp = so.mesh_order_spectrum(run)
     assert orders[CYCLES] == pytest.approx(1.0, abs=1e-12)
     got = amp[[CYCLES, 2 * CYCLES, 3 * CYCLES]]
-    # the same DFT as studies.spinning (rectangular window): equal to round-off
+    # the same order tracking as studies.spinning: equal to round-off
     np.testing.assert_allclose(got, run.mesh_force_order_amplitudes, rtol=1e-9)
 
 
