@@ -59,6 +59,7 @@ from .frames import (
     body_rotation_matrix,
     paper_from_model_matrix,
 )
+from .governor import GovernorState, SpeedGovernor, add_speed_governor
 
 __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
            "MeshBuilder", "OperatingPoint", "create_hypoid_transmission", "build_model",
@@ -80,10 +81,16 @@ class OperatingPoint:
         Load torque T_L [N m] resisting the motion on the load inertia (> 0 loads the drive
         flanks, < 0 the coast flanks); the engine carries the torque that balances it
         through the mesh kinematics, so the rigid mode carries no net torque.
+    governor : SpeedGovernor, optional
+        Hold the mean pinion speed with a PI correction of the engine torque
+        (:mod:`hypoid_exu.mbs.governor`), as a test rig's drive motor does; without it the
+        torques stay constant and the driveline slows down as its vibration dissipates
+        power.  Needs a spinning driveline.
     """
 
     pinion_speed: float = 0.0
     load_torque: float = 0.0
+    governor: SpeedGovernor | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.pinion_speed, (int, float)) and math.isfinite(self.pinion_speed)
@@ -93,6 +100,13 @@ class OperatingPoint:
         if not (isinstance(self.load_torque, (int, float)) and math.isfinite(self.load_torque)):
             raise DesignError(f"operating point: load_torque={self.load_torque!r}, expected a"
                               " finite number [N m]")
+        if self.governor is not None:
+            if not isinstance(self.governor, SpeedGovernor):
+                raise DesignError(f"operating point: governor={self.governor!r}, expected a"
+                                  " SpeedGovernor or None")
+            if self.pinion_speed <= 0.0:
+                raise DesignError("operating point: a speed governor needs pinion_speed > 0"
+                                  " [rad/s]")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -160,6 +174,8 @@ class TransmissionHandles:
     body_coordinates : dict
         ``"pinion"``/``"gear"`` -> :class:`~hypoid_exu.mesh.kernel.BodyCoordinates` of
         the nodes (spin signs, maps to S_f).
+    governor : GovernorState or None
+        The running speed governor (``operating.governor``), with its torque history.
     """
 
     ground: Any
@@ -187,6 +203,7 @@ class TransmissionHandles:
     model_torques: tuple[float, float] = (0.0, 0.0)
     operating: OperatingPoint = field(default_factory=OperatingPoint)
     body_coordinates: dict[str, Any] = field(default_factory=dict)
+    governor: GovernorState | None = None
 
 
 def _cone(radius: float, length: float, color: list[float]) -> list:
@@ -455,6 +472,17 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
                                                drawing=graphics)
     torques = _balancing_torques(kernel, mv, operating.load_torque, coords)
     loads = _add_torques(mbs, rot, markers, torques)
+    governor = None
+    if operating.governor is not None:
+        if not isinstance(kernel, SpinningMeshKernel):
+            raise DesignError("operating point: a speed governor needs kinematics='spinning'")
+        s1 = coords["pinion"].spin_sign
+        governor = add_speed_governor(mbs, engine_node=rot["engine"][0], engine_load=loads[0],
+                                      design=design, speed=operating.pinion_speed,
+                                      base_torque=s1 * torques[0],
+                                      speed_ratio=kernel.speed_ratio,
+                                      pinion_teeth=kernel.table.pinion_teeth, sign=s1,
+                                      governor=operating.governor)
     sensor_handles = _add_sensors(mbs, bodies, rot, bearings) if sensors else None
     return TransmissionHandles(
         ground=ground, pinion_body=bodies.pinion_body, pinion_node=bodies.pinion_node,
@@ -467,7 +495,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         paper_from_model=paper_from_model_matrix(mv),
         pinion_rotation=bodies.pinion_rotation, gear_rotation=bodies.gear_rotation,
         beta=beta, torque_loads=loads, model_torques=torques, operating=operating,
-        body_coordinates=coords,
+        body_coordinates=coords, governor=governor,
     )
 
 
@@ -534,6 +562,7 @@ class ExudynModel:
 #: model coordinates of the two nodes in the 14-vector (the mesh acts on these 12)
 _NODE_COORDINATES = np.r_[1:7, 8:14]
 _PINION_SPIN = 6  # model index of the pinion node's spin angle (fixed in the static solve)
+_LOAD_COORDINATE, _GEAR_SPIN = 7, 13  # model indices of the load rotation and the gear spin
 _STATIC_TOL = 1e-10  # residual / external force scale at convergence
 _STATIC_MAX_ITER = 60
 
@@ -602,6 +631,8 @@ def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
     k_lin = k_support + model.design.mesh.stiffness * np.outer(b14, b14)
     q = np.zeros(14)
     q[free] = np.linalg.solve(k_lin[np.ix_(free, free)], f_ext[free])
+    if model.handles.operating.load_torque < 0.0:
+        q = _close_coast_gap(kernel, q)
     scale = float(np.max(np.abs(f_ext)))
 
     def residual(qq: NDArray) -> NDArray:
@@ -631,9 +662,40 @@ def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
             step *= 0.5
         q, r = trial, r_trial
     raise ConvergenceError(
-        f"quasi-static loaded state: Newton did not converge (residual"
-        f" {np.max(np.abs(r[free])):.3g} N against loads of {scale:.3g} N m); the mesh may"
-        " not carry the load torque (no pair in contact at the mean position?)")
+        f"quasi-static loaded state at load torque {model.handles.operating.load_torque:g}"
+        f" N m: Newton did not converge (residual {np.max(np.abs(r[free])):.3g} N against"
+        f" model loads of {scale:.3g} N m); the mesh may not carry the load torque (no pair"
+        " in contact at the mean position?)")
+
+
+def _close_coast_gap(kernel: MeshKernel, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """First guess of a coast-loaded state: the gear side turned through the backlash.
+
+    The linear guess loads the drive flank in tension; a one-sided law with backlash has
+    no pair in contact there and a singular tangent.  Turning the gear and load shafts
+    forward until the nearest coast pair just touches gives Newton a contact to start
+    from.
+    """
+    coast = [i for i, (flank, _) in enumerate(kernel.rows) if flank == "coast"]
+    if not coast:
+        return q
+    zeros = np.zeros((12, 1))
+
+    def coast_approach(qq: NDArray) -> NDArray:
+        rows = kernel.states(qq[_NODE_COORDINATES][:, None], zeros, np.zeros(1))
+        c = rows.approach[coast, 0]
+        return np.where(rows.in_range[coast, 0], c, -np.inf)
+
+    c0 = coast_approach(q)
+    j = int(np.argmax(c0))
+    if not math.isfinite(c0[j]) or c0[j] > 0.0:
+        return q
+    turn = np.zeros(14)
+    turn[[_LOAD_COORDINATE, _GEAR_SPIN]] = 1e-6  # [rad]
+    slope = (coast_approach(q + turn)[j] - c0[j]) / 1e-6
+    if not (math.isfinite(slope) and slope != 0.0):
+        return q
+    return q + turn * (-c0[j] / slope / 1e-6)
 
 
 def fixed_law_linear(design: GearSetDesign) -> Any:
