@@ -6,13 +6,8 @@ geometry-based gear mesh theory", J. Sound Vib. 240(3) (2001) 519-543, with a li
 design -> geometry -> tca -> mesh -> linear / mbs -> post -> studies -> plotting, report, cli.
 """
 
-from .design import (
-    DEFAULT_PRESET,
-    GearSetDesign,
-    load_design,
-    load_preset,
-    preset_names,
-)
+from typing import TYPE_CHECKING
+
 from .errors import (
     ContactError,
     ConvergenceError,
@@ -21,25 +16,46 @@ from .errors import (
     OutputError,
     SimulationError,
 )
-from .linear import (
-    FRFResult,
-    LinearSystem,
-    ModalResult,
-    build_linear_system,
-    dynamic_compliance,
-    frequency_response,
-    modal_analysis,
-    transfer_matrices,
-)
-from .mesh import MeshPoint, MeshVectors, mesh_vectors, resolve_mesh_point
+
+if TYPE_CHECKING:  # the names below are imported on first use (see _LAZY_NAMES)
+    from .design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset, preset_names
+    from .linear import (
+        FRFResult,
+        LinearSystem,
+        ModalResult,
+        build_linear_system,
+        dynamic_compliance,
+        frequency_response,
+        modal_analysis,
+        transfer_matrices,
+    )
+    from .mesh import MeshPoint, MeshVectors, mesh_vectors, resolve_mesh_point
 
 __version__ = "0.1.0"
 
-#: stages imported on first use: ``hypoid_exu.tca``, ``.geometry``, ``.post``, ``.studies``
-#: and ``.mbs`` (the only one that imports exudyn) stay out of the numeric core's import
-_LAZY_STAGES = ("geometry", "tca", "mbs", "post", "studies")
+#: every stage is imported on first use: ``import hypoid_exu`` (and the command line's
+#: start, which Ctrl-C may then interrupt cleanly) loads no numpy, scipy or exudyn;
+#: ``.mbs`` is the only stage that imports exudyn
+_LAZY_STAGES = ("design", "geometry", "tca", "mesh", "linear", "mbs", "post", "studies")
 #: names re-exported from the lazily imported stages
 _LAZY_NAMES = {
+    "DEFAULT_PRESET": "design",
+    "GearSetDesign": "design",
+    "load_design": "design",
+    "load_preset": "design",
+    "preset_names": "design",
+    "FRFResult": "linear",
+    "LinearSystem": "linear",
+    "ModalResult": "linear",
+    "build_linear_system": "linear",
+    "dynamic_compliance": "linear",
+    "frequency_response": "linear",
+    "modal_analysis": "linear",
+    "transfer_matrices": "linear",
+    "MeshPoint": "mesh",
+    "MeshVectors": "mesh",
+    "mesh_vectors": "mesh",
+    "resolve_mesh_point": "mesh",
     "pitch_cone_from_design": "geometry",
     "run_tca": "tca",
     "tca_mesh_point": "tca",

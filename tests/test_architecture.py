@@ -1,7 +1,7 @@
 """Layout rules of the package (docs/conventions.md, house style):
 
 * stage order design -> geometry -> tca -> mesh -> linear | mbs -> post -> studies ->
-  plotting -> report -> cli, with errors/units as the base: a module imports only its
+  plotting -> report -> cli, with errors/units/progress as the base: a module imports only its
   own stage or earlier ones, and linear and mbs (one rank) never import each other;
 * exudyn only in mbs/, matplotlib only in plotting/ (lazily).
 
@@ -25,7 +25,7 @@ ROOT = "hypoid_exu"
 
 #: stage -> rank; equal ranks are siblings that must not import each other
 STAGE_RANK: dict[str, int] = {
-    "errors": 0, "units": 0,
+    "errors": 0, "units": 0, "progress": 0,
     "design": 1, "geometry": 2, "tca": 3, "mesh": 4,
     "linear": 5, "mbs": 5,
     "post": 6, "studies": 7, "plotting": 8, "report": 9, "cli": 10,

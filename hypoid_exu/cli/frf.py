@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 
+from ..progress import report
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
+from .progress_bar import progress_bar
 
 #: library parameter -> flag, for error messages
 FLAGS = {"fmin": "--fmin", "fmax": "--fmax", "points": "--points"}
@@ -21,6 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--simple-mesh", action="store_true", help="simple mesh model n = (0,0,-/+1)")
     p.add_argument("--no-plots", action="store_true", help="CSV only")
     p.add_argument("--json", action="store_true", help="print the peaks of F_delta as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -33,9 +36,13 @@ def run(args: argparse.Namespace) -> int:
     with flag_errors(FLAGS):
         freq = frequency_grid(args.fmin, args.fmax, args.points)
     out = prepare_out_dir(args.out)
-    study = frf_study(design, freq, simple_mesh=args.simple_mesh)
-    files = write_frf_outputs(study, out, with_paper=has_paper_reference(design),
-                              plots=not args.no_plots)
+    with progress_bar("frf", quiet=args.quiet) as bar:
+        report(bar, 0.0)
+        study = frf_study(design, freq, simple_mesh=args.simple_mesh)
+        report(bar, 0.3)  # the figures take most of the time
+        files = write_frf_outputs(study, out, with_paper=has_paper_reference(design),
+                                  plots=not args.no_plots)
+        report(bar, 1.0)
     summary = {"design": design.name, "files": files} | study.to_dict()
     if args.json:
         print_json(summary)

@@ -84,11 +84,14 @@ def _commands(parser: argparse.ArgumentParser) -> set[str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code (0 ok, 1 check failed, 2 bad input/failure)."""
-    parser = build_parser()
-    try:
+    try:  # the subcommands import numpy, scipy and matplotlib: Ctrl-C may come now
+        parser = build_parser()
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code or 0)
+    except KeyboardInterrupt:
+        print("hypoid-exu: interrupted", file=sys.stderr)
+        return 130
     if not getattr(args, "func", None):
         commands = ", ".join(sub for sub in SUBCOMMANDS if sub in _commands(parser))
         print(f"hypoid-exu: error: expected a command ({commands}) (see hypoid-exu --help)",

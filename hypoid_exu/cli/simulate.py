@@ -17,6 +17,7 @@ from typing import Any
 from ..errors import DesignError
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
+from .progress_bar import progress_bar
 
 #: default of --max-steps (hypoid_exu.post.planning.DEFAULT_MAX_STEPS, not imported here to
 #: keep ``hypoid-exu --help`` light)
@@ -84,7 +85,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", metavar="DIR", help="folder for CSV, PNG and JSON files")
     p.add_argument("--no-plots", action="store_true", help="no PNG files")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--constant-torques", action="store_true",
+                   help="spinning: keep the engine and load torques constant instead of"
+                   " holding the speed with the governor (the driveline then slows down by"
+                   " the power its vibration dissipates)")
     p.add_argument("--verbose", action="store_true", help="Exudyn's own solver output")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (drawn on a terminal for runs over a second)")
     p.set_defaults(func=run)
 
 
@@ -187,7 +194,7 @@ def _refuse_other_modes(args: argparse.Namespace, *, amp: float | None,
     elif args.te_harmonic is not None:
         _refuse("--te-harmonic", {
             "--cycles": cycles is not None, "--settle-s": settle_s is not None,
-            "--resolution-hz": resolution},
+            "--resolution-hz": resolution, "--constant-torques": args.constant_torques},
             {"--resolution-hz": "it is the line spacing of --te-broadband"})
     else:
         if args.load_torque_Nm is not None:
@@ -195,7 +202,8 @@ def _refuse_other_modes(args: argparse.Namespace, *, amp: float | None,
                               " preload applies to --te-harmonic and --speed-rpm runs)")
         _refuse("--te-broadband", {
             "--cycles": cycles is not None, "--settle-s": settle_s is not None,
-            "--duration": args.duration is not None},
+            "--duration": args.duration is not None,
+            "--constant-torques": args.constant_torques},
             {"--duration": "broadband runs wait for the modal decay and record two"
                            " periods of the multi-sine"})
 
@@ -236,9 +244,10 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
 
     resolution = (_DEFAULT_RESOLUTION_HZ if args.resolution_hz is None
                   else args.resolution_hz)
-    res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=resolution,
-                        connector=args.connector, step=args.step, max_steps=max_steps,
-                        verbose=args.verbose)
+    with progress_bar(f"simulate {band[0]:g}-{band[1]:g} Hz", quiet=args.quiet) as bar:
+        res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=resolution,
+                            connector=args.connector, step=args.step, max_steps=max_steps,
+                            verbose=args.verbose, progress=bar)
     files = (write_broadband_outputs(res, design.name, out, plots=not args.no_plots)
              if out else [])
     if args.json:
@@ -260,10 +269,12 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
     from ..report.time_domain_outputs import write_harmonic_outputs
     from ..studies.harmonic import run_harmonic_study
 
-    study = run_harmonic_study(design, freqs, amplitude=amp * 1e-6,
-                               connector=args.connector, step=args.step,
-                               duration=args.duration, max_steps=max_steps,
-                               load_torque=load_torque, verbose=args.verbose)
+    with progress_bar(f"simulate {len(freqs)} frequencies", quiet=args.quiet) as bar:
+        study = run_harmonic_study(design, freqs, amplitude=amp * 1e-6,
+                                   connector=args.connector, step=args.step,
+                                   duration=args.duration, max_steps=max_steps,
+                                   load_torque=load_torque, verbose=args.verbose,
+                                   progress=bar)
     files = []
     if out:
         files = write_harmonic_outputs(study, build_linear_system(design), out,
@@ -309,12 +320,14 @@ def _spinning(args: argparse.Namespace, design: Any, out: Path | None, *, speed:
               load_torque: float | None, cycles: int | None, settle_s: float | None,
               max_steps: int) -> int:
     from ..report.spinning_outputs import write_spinning_outputs
-    from ..studies.spinning import DEFAULT_CYCLES, run_spinning
+    from ..studies.spinning import DEFAULT_CYCLES, HOLD_SPEED, run_spinning
 
-    res = run_spinning(design, speed_rpm=speed, load_torque=load_torque,
-                       cycles=DEFAULT_CYCLES if cycles is None else cycles,
-                       settle_s=settle_s, step=args.step, max_steps=max_steps,
-                       verbose=args.verbose)
+    with progress_bar(f"simulate {speed:g} rpm", quiet=args.quiet) as bar:
+        res = run_spinning(design, speed_rpm=speed, load_torque=load_torque,
+                           cycles=DEFAULT_CYCLES if cycles is None else cycles,
+                           settle_s=settle_s, step=args.step, max_steps=max_steps,
+                           governor=None if args.constant_torques else HOLD_SPEED,
+                           verbose=args.verbose, progress=bar)
     files = write_spinning_outputs(res, out, plots=not args.no_plots) if out else []
     if args.json:
         print_json({**res.to_dict(), "files": files})
@@ -338,6 +351,10 @@ def _spinning_text(d: dict[str, Any], *, cycles: int) -> list[str]:
     lines = [
         f"design {d['design']}: spinning at {d['pinion_speed_rpm']:g} rpm (mesh frequency"
         f" {d['mesh_frequency_hz']:.5g} Hz), load {d['load_torque_Nm']:g} N m, law {d['law']}",
+        f"  speed           mean {d['pinion_speed_rpm_mean']:.6g} rpm, "
+        + (f"held by the governor ({d['governor_torque_Nm']:.3g} N m on the engine,"
+           f" {d['dissipated_power_W']:.3g} W dissipated)"
+           if d["speed_control"] == "governor" else "constant torques"),
         f"  speed ratio     {ratio:.8f}  (N2/N1 = {kin:.8f}, relative error"
         f" {ratio / kin - 1:+.2e})",
         f"  tooth drift     {d['tooth_drift_pitches']:+.2e} gear pitches over {cycles} mesh"
@@ -345,7 +362,8 @@ def _spinning_text(d: dict[str, Any], *, cycles: int) -> list[str]:
         f"  mesh force      mean {d['mesh_force_mean_N']:.6g} N, AC RMS"
         f" {d['mesh_force_rms_ac_N']:.4g} N"
         + ("" if tb is None else f"; torque balance mean F·λ2 / T_L = {tb:.5f}"),
-        f"  mesh orders     {orders}",
+        f"  mesh orders     {orders}  ({100 * d['mesh_order_power_fraction']:.2f} % of the AC"
+        " power on whole mesh orders)",
         f"  loaded TE       {d['loaded_te_pp_arcsec']:.4g} arcsec p-p"
         f" ({d['loaded_te_pp_um']:.4g} um along the normal)",
         f"  contact         loss {d['contact_loss_fraction']:.4f}, coast"

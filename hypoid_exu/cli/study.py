@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 
 from ..errors import DesignError
+from ..progress import report
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
 from .frf import FLAGS as FRF_FLAGS
+from .progress_bar import progress_bar
 
 #: library parameter -> flag, for error messages
 FLAGS = {**FRF_FLAGS, "angles_deg": "--angles"}
@@ -24,6 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fmax", type=float, default=4000.0)
     p.add_argument("--points", type=int, default=3981)
     p.add_argument("--json", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -46,9 +49,13 @@ def run(args: argparse.Namespace) -> int:
         freq = frequency_grid(args.fmin, args.fmax, args.points)
     angles = parse_angles(args.angles)
     out = prepare_out_dir(args.out)  # before computing: a bad folder fails at once
-    with flag_errors(FLAGS):
-        result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles)
-    files = write_sweep_outputs(result, out)
+    with progress_bar(f"study {args.which}", quiet=args.quiet) as bar:
+        report(bar, 0.0)
+        with flag_errors(FLAGS):
+            result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles)
+        report(bar, 0.5)
+        files = write_sweep_outputs(result, out)
+        report(bar, 1.0)
     if args.json:
         print_json({**result.to_dict(), "files": files})
     else:

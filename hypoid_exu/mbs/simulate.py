@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from ..errors import SimulationError
 from ..mesh.kernel import MeshRows, SpinningMeshKernel
+from ..progress import Progress, report
 from .frames import LOCAL_FROM_PAPER
 from .model import ExudynModel, SensorHandles
 
@@ -289,7 +290,8 @@ def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
 
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,
              solver: str = "generalized_alpha", spectral_radius: float = 1.0,
-             write_every: int = 1, verbose: bool = False) -> TimeResponse:
+             write_every: int = 1, verbose: bool = False,
+             progress: Progress | None = None) -> TimeResponse:
     """Integrate ``model`` over [0, end_time] with fixed ``step`` [s].
 
     The run starts from the model's initial state (the quasi-static loaded state with every
@@ -316,6 +318,9 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         Record every ``write_every``-th step.
     verbose : bool
         Exudyn's own solver output.
+    progress : callable, optional
+        Called with the fraction of the run done (:mod:`hypoid_exu.progress`), from
+        Exudyn's pre-step hook about 200 times per run (which costs 1-2 µs per step).
 
     Returns
     -------
@@ -342,6 +347,8 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
     previous = exu.config.printToConsole
     exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (docs/exudyn.md)
     wall = 0.0
+    if progress is not None:
+        _watch_progress(model, progress, end_time=end_time, steps=n_settle + n_rec)
     try:
         if n_settle > 0:
             s1 = solver_settings(step=step, start=0.0, end=t_rec, write_period=10.0 * t_rec,
@@ -370,9 +377,34 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         wall += time.perf_counter() - t0
     finally:
         exu.config.printToConsole = previous
+        if progress is not None:
+            _watch_progress(model, None, end_time=end_time, steps=0)
+    report(progress, 1.0)
     return _collect(model, model.handles.sensors, step=step, steps=n_settle + n_rec,
                     record_from=t_rec, wall=wall, solver=solver,
                     write_period=write_every * step)
+
+
+def _watch_progress(model: ExudynModel, progress: Progress | None, *, end_time: float,
+                    steps: int) -> None:
+    """Install the pre-step hook: the speed governor's step (if any), and every
+    ``steps``/200 steps the progress callback with t/end_time; None restores the
+    governor alone (a run with progress replaces a pre-step function of the user's)."""
+    mbs, governor = model.mbs, model.handles.governor
+    if progress is None:
+        mbs.SetPreStepUserFunction(governor.step if governor is not None else 0)
+        return
+    every = max(1, steps // 200)
+    count = [0]
+
+    def pre_step(mbs: Any, t: float) -> bool:
+        ok = governor.step(mbs, t) if governor is not None else True
+        count[0] += 1
+        if count[0] % every == 0:
+            progress(min(1.0, t / end_time))
+        return ok
+
+    mbs.SetPreStepUserFunction(pre_step)
 
 
 def _set_initial_state(model: ExudynModel) -> None:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
+from ..progress import Progress, report
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
 from ..units import UM
 from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
@@ -130,17 +131,23 @@ def _optional_sections() -> list[tuple[str, Callable[[Path], str]]]:
     return found
 
 
-def reproduce(out_dir: str | Path) -> Path:
-    """Run every stage on the baseline; write figures, CSV and ``report.md`` into out_dir."""
+def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
+    """Run every stage on the baseline; write figures, CSV and ``report.md`` into out_dir.
+
+    ``progress`` (:mod:`hypoid_exu.progress`) is called with the share of the stages
+    done.
+    """
     out = Path(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
-                 "Paper values beside ours. Assumptions: docs/assumptions.md.", "",
-                 linear_section(work), studies_section(work)]
-        for _, section in _optional_sections():
+                 "Paper values beside ours. Assumptions: docs/assumptions.md.", ""]
+        sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
+        report(progress, 0.0)
+        for i, section in enumerate(sections):
             parts.append(section(work))
+            report(progress, (i + 1) / len(sections))
         write_text_atomic(work / "report.md", "\n".join(parts))
         out.mkdir(parents=True, exist_ok=True)
         for item in work.iterdir():

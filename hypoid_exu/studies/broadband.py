@@ -28,6 +28,7 @@ from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
 from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
+from ..progress import Progress
 
 __all__ = ["BroadbandRun", "run_broadband", "CRITICAL_MODES"]
 
@@ -87,7 +88,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                   connector: str = "auto", step: float | None = None,
                   transient_tol: float = DEFAULT_TRANSIENT_TOL,
                   max_steps: int = DEFAULT_MAX_STEPS,
-                  verbose: bool = False) -> BroadbandRun:
+                  verbose: bool = False, progress: Progress | None = None) -> BroadbandRun:
     """Multi-sine TE of RMS ``rms`` [m] over ``band_hz``; H1 estimate vs modal FRF.
 
     The run is planned by :func:`hypoid_exu.post.planning.plan_broadband` (which refuses
@@ -115,6 +116,8 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
         Largest admissible number of steps.
     verbose : bool
         Exudyn's own solver output.
+    progress : callable, optional
+        Called with the fraction done (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
@@ -134,7 +137,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     table = sampled_on_grid(exc, time_step=h, period=period)
     model = build_model(design, excitation=table, connector=connector)
     resp = simulate(model, step=h, end_time=settle + periods * period, record_from=settle,
-                    write_every=every, verbose=verbose)
+                    write_every=every, verbose=verbose, progress=progress)
     te = exc.value(resp.time)  # the exact multi-sine at the recorded times
     est = estimate_frf(resp.time, te, resp.dynamic_mesh_force, segment_s=period,
                        lines_hz=np.asarray(exc.frequencies_hz))

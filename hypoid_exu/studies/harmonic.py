@@ -40,6 +40,7 @@ from ..post.planning import (
     plan_harmonic,
 )
 from ..post.spectrum import harmonic_phasor
+from ..progress import Progress, span
 
 __all__ = ["ContactSummary", "HarmonicRun", "HarmonicStudy", "contact_summary",
            "run_harmonic", "run_harmonic_study", "STEADY_TOL"]
@@ -212,15 +213,15 @@ def _not_steady_reason(comp: HarmonicComparison, resolution: float) -> str:
 
 def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
                  plan: HarmonicPlan, *, amplitude: float, connector: str,
-                 check_steady: bool, verbose: bool, load_torque: float = 0.0
-                 ) -> HarmonicRun:
+                 check_steady: bool, verbose: bool, load_torque: float = 0.0,
+                 progress: Progress | None = None) -> HarmonicRun:
     """Integrate one planned run and compare its steady window with the FRF."""
     freq_hz = plan.freq_hz
     exc = HarmonicTE(frequencies_hz=(freq_hz,), amplitudes_m=(amplitude,))
     model = build_model(design, excitation=exc, connector=connector,
                         operating=OperatingPoint(load_torque=load_torque))
     resp = simulate(model, step=plan.step, end_time=plan.duration_s,
-                    record_from=plan.settle_s, verbose=verbose)
+                    record_from=plan.settle_s, verbose=verbose, progress=progress)
     n = plan.window_periods * plan.steps_per_period
     if len(resp.time) < n:
         raise SimulationError(f"{freq_hz:g} Hz: recorded {len(resp.time)} samples, expected"
@@ -250,7 +251,8 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                  transient_tol: float = DEFAULT_TRANSIENT_TOL,
                  max_steps: int = DEFAULT_MAX_STEPS,
                  system: LinearSystem | None = None, check_steady: bool = True,
-                 load_torque: float = 0.0, verbose: bool = False) -> HarmonicRun:
+                 load_torque: float = 0.0, verbose: bool = False,
+                 progress: Progress | None = None) -> HarmonicRun:
     """One harmonic TE run ε = amplitude·sin(2πft) and its FRF comparison.
 
     The plan (:func:`hypoid_exu.post.planning.plan_harmonic`) refuses runs longer than
@@ -280,6 +282,8 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
         Static preload: torque on the load [N m] (> 0 compresses the drive flanks).
     verbose : bool
         Exudyn's own solver output.
+    progress : callable, optional
+        Called with the fraction done (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
@@ -295,7 +299,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                          transient_tol=transient_tol, max_steps=max_steps, modal=modal)
     return _run_planned(design, system, modal, plan, amplitude=amplitude,
                         connector=connector, check_steady=check_steady, verbose=verbose,
-                        load_torque=load_torque)
+                        load_torque=load_torque, progress=progress)
 
 
 def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float,
@@ -303,7 +307,8 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
                        duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                        transient_tol: float = DEFAULT_TRANSIENT_TOL,
                        max_steps: int = DEFAULT_MAX_STEPS, load_torque: float = 0.0,
-                       verbose: bool = False) -> HarmonicStudy:
+                       verbose: bool = False,
+                       progress: Progress | None = None) -> HarmonicStudy:
     """:func:`run_harmonic` for each frequency, every run planned before the first starts.
 
     Parameters
@@ -321,6 +326,8 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
         before any run).
     load_torque : float
         Static preload of every run [N m].
+    progress : callable, optional
+        Called with the fraction done over all runs, by their steps.
 
     Returns
     -------
@@ -338,10 +345,13 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     plans = [plan_harmonic(system, float(fi), step=step, duration=duration,
                            step_tol=step_tol, transient_tol=transient_tol,
                            max_steps=max_steps, modal=modal) for fi in f]
+    weights = np.cumsum([0.0] + [plan.duration_s / plan.step for plan in plans])
+    weights /= weights[-1]
     runs = tuple(_run_planned(design, system, modal, plan, amplitude=amplitude,
                               connector=connector, check_steady=True, verbose=verbose,
-                              load_torque=load_torque)
-                 for plan in plans)
+                              load_torque=load_torque,
+                              progress=span(progress, weights[i], weights[i + 1]))
+                 for i, plan in enumerate(plans))
     return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
                          connector=runs[0].response.connector, runs=runs,
                          load_torque=float(load_torque), law=design.mesh.law)

@@ -43,6 +43,7 @@ from ..post.planning import (
     check_run_length,
     decay_settling_time,
 )
+from ..progress import Progress
 from ..units import ARCSEC, UM
 
 __all__ = ["SpinningRun", "run_spinning", "DEFAULT_CYCLES", "MAX_STEP"]
@@ -258,7 +259,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                  max_steps: int = DEFAULT_MAX_STEPS, mesh: DesignMesh | None = None,
                  pinion_teeth: int | None = None, gear_teeth: int | None = None,
                  governor: SpeedGovernor | None = HOLD_SPEED,
-                 verbose: bool = False) -> SpinningRun:
+                 verbose: bool = False, progress: Progress | None = None) -> SpinningRun:
     """Spin the driveline of ``design`` at ``speed_rpm`` under ``load_torque``.
 
     Parameters
@@ -314,7 +315,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                         operating=OperatingPoint(pinion_speed=omega, load_torque=torque,
                                                  governor=governor))
     resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
-                    record_from=n_settle * h, verbose=verbose)
+                    record_from=n_settle * h, verbose=verbose, progress=progress)
     kernel = model.kernel
     assert isinstance(kernel, SpinningMeshKernel)
     return _analyse(design, dm, resp, omega=omega, torque=torque, n1=n1, n2=n2,

@@ -92,6 +92,10 @@ def _contact_design(tmp_path, capsys, preset="cheng-lim-2001", backlash_um=50.0)
     (["--te-broadband", "50:4000", "--settle-s", "1"], "--settle-s does not apply to"
      " --te-broadband runs"),
     (["--te-harmonic", "800", "--cycles", "10"], "--cycles does not apply to --te-harmonic"),
+    (["--te-harmonic", "800", "--constant-torques"], "--constant-torques does not apply to"
+     " --te-harmonic"),
+    (["--speed-rpm", "2000", "--step", "1e-3"], "--step 0.001 s: a mesh period at 2000 rpm"
+     " lasts 0.003 s and needs at least 8 steps"),
     (["--te-harmonic", "800", "--settle-s", "1"], "--settle-s does not apply to"),
     (["--speed-rpm", "2000", "--step=-1e-5"], "--step -1e-05: expected a finite number > 0"),
     (["--speed-rpm", "2000", "--max-steps", "1e3"], "more than max_steps = 1e+03"),
@@ -246,3 +250,15 @@ def test_harmonic_preload_is_passed_and_contact_columns_shown(contact_study, tmp
     assert r["mesh_force_mean_N"] == pytest.approx(446.7, rel=1e-3)
     assert main(["simulate", "--te-harmonic", "1100", "--json"]) == 0
     assert seen == [50.0, 50.0, 0.0]  # without the flag: no preload (the linear check)
+
+
+def test_constant_torques_instead_of_the_governor(capsys):
+    """--constant-torques: the JSON says so and has no governor torque; by default the
+    governor holds the speed (its torque and the dissipated power are reported)."""
+    assert main(["simulate", *SHORT, "--json", "--constant-torques"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["speed_control"] == "constant torques" and d["governor_torque_Nm"] is None
+    assert main(["simulate", *SHORT, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["speed_control"] == "governor" and d["dissipated_power_W"] is not None
+    assert d["pinion_speed_rpm_mean"] == pytest.approx(2000.0, rel=1e-4)
