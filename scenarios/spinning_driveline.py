@@ -9,13 +9,13 @@ quasi-static loaded state; after the settling time it is recorded over 100 mesh 
 AC mesh force, its spectrum in mesh orders, the loaded TE, contact fractions, the
 calibrated pair stiffness.
 Expected outcome: mean speed ratio Ω₁/Ω₂ = N₂/N₁ = 43/10 within 1e-6 (relative;
-measured 2.4e-7), drift of the gear against its kinematic position below 0.01 gear pitch
-over the window (measured 2.3e-5), mean Σ F·λ₂ within 0.5 % of the load torque
-(measured 0.999).  The loaded TE (measured 97.5 arcsec p-p) and the mesh-order spectrum
-(orders 1-3: 34, 7.6, 3.8 N) are reported, not checked: at this speed most of the AC
-force is not at mesh orders (a component at 0.95 mesh orders, 317 Hz, still decaying
-slowly after the settling time; ``mesh_periodic_share`` gives the fraction of the AC power
-on whole mesh orders, measured 0.002).
+measured 4.1e-7), drift of the gear against its kinematic position below 0.01 gear pitch
+over the window (measured 4.1e-5), mean Σ F·λ₂ within 0.5 % of the load torque
+(measured 0.99998); the speed governor holds 1999.9997 rpm.  The loaded TE (measured
+176 arcsec p-p) and the mesh-order spectrum (orders 1-3: 1555, 341, 284 N; the largest
+line is order 4, 5.2 kN: the entering pair's edge engagement rings the elastic modes) are
+reported, not checked; ``mesh_periodic_share`` is the share of the AC power on whole mesh
+orders (measured 0.998: the response repeats every tooth pass).
 Reference: kinematics N₂/N₁ of the tooth numbers (10/43) and the static torque balance
 of the gear; both hold for any force law and mesh table.
 
@@ -33,8 +33,6 @@ import dataclasses
 import json
 import math
 import sys
-
-import numpy as np
 
 DEFAULTS: dict = {"preset": "cheng-lim-2001-tca", "law": "contact", "speed_rpm": 2000.0,
                   "load_torque_Nm": None, "cycles": 100, "settle_s": None}
@@ -59,7 +57,6 @@ def run(params: dict) -> dict:
     orders [-]), ``ratio_relative_error`` and ``torque_balance_error`` [-].
     """
     from hypoid_exu.design import load_preset
-    from hypoid_exu.report.spinning_outputs import mesh_order_spectrum
     from hypoid_exu.studies.spinning import run_spinning
 
     p = {**DEFAULTS, **params}
@@ -70,13 +67,8 @@ def run(params: dict) -> dict:
                        settle_s=p["settle_s"])
     out = res.to_dict()
     out.pop("mesh_table")
-    orders, amp = mesh_order_spectrum(res)
-    cycles = int(round(1.0 / orders[1]))  # whole mesh periods analysed: bin k·cycles = order k
-    whole = amp[cycles::cycles]
-    ac_power = res.mesh_force_rms_ac ** 2
-    out["order_spectrum_N"] = whole[:len(ORDERS)].tolist()
-    out["mesh_periodic_share"] = (float(np.sum(whole ** 2) / 2.0 / ac_power)
-                                  if ac_power > 0 else 1.0)
+    out["order_spectrum_N"] = out["mesh_force_orders_N"][:len(ORDERS)]
+    out["mesh_periodic_share"] = out["mesh_order_power_fraction"]
     out["ratio_relative_error"] = out["mean_speed_ratio"] / out["kinematic_ratio"] - 1.0
     tb = out["torque_balance"]
     out["torque_balance_error"] = math.nan if tb is None else tb - 1.0

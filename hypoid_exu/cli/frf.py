@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..progress import report
+from ..progress import report, span
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
 from .progress_bar import progress_bar
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         study = frf_study(design, freq, simple_mesh=args.simple_mesh)
         report(bar, 0.3)  # the figures take most of the time
         files = write_frf_outputs(study, out, with_paper=has_paper_reference(design),
-                                  plots=not args.no_plots)
+                                  plots=not args.no_plots, progress=span(bar, 0.3, 1.0))
         report(bar, 1.0)
     summary = {"design": design.name, "files": files} | study.to_dict()
     if args.json:

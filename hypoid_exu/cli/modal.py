@@ -13,6 +13,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("modal", help="eigenmodes, modal index T_r (Table 4), strain energy")
     add_design_arguments(p)
     p.add_argument("--json", action="store_true", help="one JSON object for machines")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (accepted by every command; modal takes under a"
+                   " second and draws none)")
     p.add_argument("--simple-mesh", action="store_true",
                    help="the earlier simple mesh model, n = (0, 0, -/+1) for drive/coast")
     p.set_defaults(func=run)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 
 from ..errors import DesignError
+from ..progress import report
 from .common import add_design_arguments, design_from_args, prepare_out_dir
 from .flags import flag_errors
+from .progress_bar import progress_bar
 
 #: library parameter -> flag, for error messages
 FLAGS = {"modes": "--modes"}
@@ -19,6 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--modes", default="critical",
                    help='mode numbers, e.g. "2,4,8,12,14", or "critical" (the five with the '
                         "largest T_r)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -40,9 +43,13 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     out = prepare_out_dir(args.out)
     modes = parse_modes(args.modes)
-    with flag_errors(FLAGS):
-        study = mode_shape_study(design, modes)
-    write_modes_outputs(study, out, with_paper=has_paper_reference(design))
+    with progress_bar("modes", quiet=args.quiet) as bar:
+        report(bar, 0.0)
+        with flag_errors(FLAGS):
+            study = mode_shape_study(design, modes)
+        report(bar, 0.3)  # the figures take most of the time
+        write_modes_outputs(study, out, with_paper=has_paper_reference(design))
+        report(bar, 1.0)
     print(f"design {design.name}: modes {list(study.modes)} -> {out}/fig4_mode_shapes.png, "
           "fig5_strain_energy.png, strain_energy.csv")
     return 0

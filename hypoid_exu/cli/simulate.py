@@ -349,21 +349,26 @@ def _spinning_text(d: dict[str, Any], *, cycles: int) -> list[str]:
         d["mesh_force_order_amplitudes_N"], start=1))
     k_p = d["pair_stiffness_N_per_m"]
     lines = [
-        f"design {d['design']}: spinning at {d['pinion_speed_rpm']:g} rpm (mesh frequency"
-        f" {d['mesh_frequency_hz']:.5g} Hz), load {d['load_torque_Nm']:g} N m, law {d['law']}",
+        f"design {d['design']}: spinning at {d['pinion_speed_rpm']:g} rpm (mean"
+        f" {d['pinion_speed_rpm_mean']:.6g} rpm, mesh frequency {d['mesh_frequency_hz']:.5g} Hz"
+        f" at the mean), load {d['load_torque_Nm']:g} N m, law {d['law']}",
         f"  speed           mean {d['pinion_speed_rpm_mean']:.6g} rpm, "
         + (f"held by the governor ({d['governor_torque_Nm']:.3g} N m on the engine,"
            f" {d['dissipated_power_W']:.3g} W dissipated)"
            if d["speed_control"] == "governor" else "constant torques"),
         f"  speed ratio     {ratio:.8f}  (N2/N1 = {kin:.8f}, relative error"
         f" {ratio / kin - 1:+.2e})",
-        f"  tooth drift     {d['tooth_drift_pitches']:+.2e} gear pitches over {cycles} mesh"
-        f" periods ({d['window_s']:.4g} s)",
+        f"  tooth drift     {d['tooth_drift_pitches']:+.2e} gear pitches over {cycles} tooth"
+        f" passes ({d['window_s']:.4g} s)",
         f"  mesh force      mean {d['mesh_force_mean_N']:.6g} N, AC RMS"
         f" {d['mesh_force_rms_ac_N']:.4g} N"
         + ("" if tb is None else f"; torque balance mean F·λ2 / T_L = {tb:.5f}"),
         f"  mesh orders     {orders}  ({100 * d['mesh_order_power_fraction']:.2f} % of the AC"
         " power on whole mesh orders)",
+        f"  largest order   {d['largest_mesh_order']}:"
+        f" {d['mesh_force_orders_N'][d['largest_mesh_order'] - 1]:.4g} N (orders 1-"
+        f"{len(d['mesh_force_orders_N'])}: "
+        + ", ".join(f"{a:.3g}" for a in d["mesh_force_orders_N"]) + " N)",
         f"  loaded TE       {d['loaded_te_pp_arcsec']:.4g} arcsec p-p"
         f" ({d['loaded_te_pp_um']:.4g} um along the normal)",
         f"  contact         loss {d['contact_loss_fraction']:.4f}, coast"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..errors import DesignError
-from ..progress import report
+from ..progress import report, span
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
 from .frf import FLAGS as FRF_FLAGS
@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         with flag_errors(FLAGS):
             result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles)
         report(bar, 0.5)
-        files = write_sweep_outputs(result, out)
+        files = write_sweep_outputs(result, out, progress=span(bar, 0.5, 1.0))
         report(bar, 1.0)
     if args.json:
         print_json({**result.to_dict(), "files": files})

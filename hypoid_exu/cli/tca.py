@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import DesignError
+from ..progress import report
 from ..report.paper import TABLE2
 from ..report.tables import write_text_atomic
 from ..units import ARCSEC, DEG, MM
@@ -19,6 +20,7 @@ from .common import (
     prepare_out_dir,
     print_json,
 )
+from .progress_bar import progress_bar
 
 if TYPE_CHECKING:
     from ..design.spec import GearSetDesign
@@ -46,6 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write tca_te.png, tca_contact_path.png,"
                    " tca_path.csv")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
     p.set_defaults(func=run)
 
 
@@ -123,15 +126,20 @@ def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: Pit
     from ..mesh.path_vectors import tca_mesh_vectors
     from ..tca import run_tca
 
-    res = run_tca(design, side=side, strict_blank=args.strict_blank)
-    out = None
-    if args.out:
-        from ..geometry.surfaces import tooth_surfaces
-        from ..plotting.tca import save_tca_figures
+    out = prepare_out_dir(args.out) if args.out else None
+    with progress_bar("tca", quiet=args.quiet) as bar:
+        report(bar, 0.0)
+        res = run_tca(design, side=side, strict_blank=args.strict_blank)
+        report(bar, 0.5)
+        if out is not None:
+            from ..geometry.surfaces import tooth_surfaces
+            from ..plotting.tca import save_tca_figures
+            from ..report.tables import staged_outputs
 
-        out = prepare_out_dir(args.out)
-        save_tca_figures(res, out, tooth_surfaces(design, side=side).blank)
-        write_text_atomic(out / "tca_path.csv", path_csv(res))
+            with staged_outputs(out) as stage:  # the figures and the path: all or none
+                save_tca_figures(res, stage, tooth_surfaces(design, side=side).blank)
+                write_text_atomic(stage / "tca_path.csv", path_csv(res))
+        report(bar, 1.0)
     if args.json:
         d = res.to_dict()
         d["design"] = design.name

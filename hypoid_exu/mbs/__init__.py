@@ -21,6 +21,7 @@ from .connector import (
     node_body_coordinates,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
+from .governor import GovernorState, SpeedGovernor, add_speed_governor
 from .linearize import LinearizedModel, linearize
 from .model import (
     BodyHandles,
@@ -37,6 +38,9 @@ from .simulate import TimeResponse, simulate
 
 __all__ = [
     "BodyHandles",
+    "GovernorState",
+    "SpeedGovernor",
+    "add_speed_governor",
     "CONNECTOR_KINDS",
     "KINEMATICS",
     "OperatingPoint",

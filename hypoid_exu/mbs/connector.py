@@ -626,7 +626,9 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
             (``hypoid_exu.mesh.design_mesh``).
         meshTable: the tooth-pair paths (``hypoid_exu.mesh.table.MeshTable``).
         law: force of one pair (``LinearMeshLaw``, ``ContactLaw`` or your own object with
-            ``force``, ``tangent`` and ``two_sided``).
+            ``force``, ``tangent`` and ``two_sided``).  With a design, a one-sided law gets
+            the design's tooth-pair paths (as ``[mesh] law = "contact"``: the TCA paths of
+            a ``source = "tca"`` design), a two-sided law its one effective mesh.
         backlash: normal backlash [m] (coast flank).
         excitation: TE ε(t) [m] in time (``hypoid_exu.mesh.excitation.HarmonicTE`` ...).
         kinematics: "spinning" (the mesh follows the teeth, any speed) or "fixed" (the
@@ -696,8 +698,16 @@ def _kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
     if design is not None and kinematics == "fixed" and law is None:
         law = fixed_law(design)
     if design is not None and (table is None or law is None):
+        import dataclasses
+
         from ..mesh.design_mesh import design_mesh
 
+        if law is not None:
+            # the table follows the law given: tooth-pair paths for a one-sided law (the
+            # design's [mesh] law = "contact"), the one effective mesh for a two-sided one
+            if design.mesh.law != ("linear" if law.two_sided else "contact"):
+                design = dataclasses.replace(design, mesh=dataclasses.replace(
+                    design.mesh, law="linear" if law.two_sided else "contact"))
         dm = design_mesh(design)
         table = dm.table if table is None else table
         law = dm.law if law is None else law

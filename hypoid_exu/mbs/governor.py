@@ -183,6 +183,28 @@ class GovernorState:
         return True
 
 
+def _check_engine(mbs: Any, node: Any, load: Any) -> None:
+    """The engine must be a 1-D rotation node and the load a LoadCoordinate on it."""
+    try:
+        node_type = str(mbs.GetNode(node)["nodeType"])
+        load_data = mbs.GetLoad(load)
+    except Exception as exc:  # an index that is not an item of mbs
+        raise DesignError(f"speed governor: engine_node={node!r} / engine_load={load!r}: not a"
+                          f" node and a load of this system ({exc})") from None
+    if node_type != "1D":
+        raise DesignError(f"speed governor: engine_node={node!r} is a {node_type!r} node,"
+                          " expected the engine's 1-D rotation node (exudyn Node1D) whose"
+                          " coordinate is the engine angle")
+    if str(load_data.get("loadType")) != "Coordinate":
+        raise DesignError(f"speed governor: engine_load={load!r} is a"
+                          f" {load_data.get('loadType')!r} load, expected the LoadCoordinate of"
+                          " the engine torque")
+    marker_node = mbs.GetMarker(load_data["markerNumber"]).get("nodeNumber")
+    if int(marker_node) != int(node):
+        raise DesignError(f"speed governor: engine_load={load!r} acts on node {marker_node},"
+                          f" not on engine_node={node!r}")
+
+
 def rigid_inertia(design: Any, speed_ratio: float) -> float:
     """Inertia of the rigid spin reduced to the engine: J_E + J_1 + (J_2 + J_L)·ratio²
     [kg m^2] (``speed_ratio`` = Ω₂/Ω₁)."""
@@ -190,9 +212,10 @@ def rigid_inertia(design: Any, speed_ratio: float) -> float:
             + (design.gear.polar_inertia + design.load.inertia) * speed_ratio ** 2)
 
 
-def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, design: Any,
-                       speed: float, base_torque: float, speed_ratio: float,
-                       pinion_teeth: int, sign: float = 1.0,
+def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, speed: float,
+                       base_torque: float, pinion_teeth: int, design: Any = None,
+                       speed_ratio: float | None = None, inertia: float | None = None,
+                       sign: float = 1.0,
                        governor: SpeedGovernor | None = None) -> GovernorState:
     """Hold the engine at ``speed`` through its torque load; return the running state.
 
@@ -204,16 +227,20 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, design: 
         The engine's 1-D rotation node.
     engine_load : exudyn.LoadIndex
         The ``LoadCoordinate`` on the engine coordinate.
-    design : GearSetDesign
-        For the inertias of the rigid mode.
     speed : float
         Held speed Ω in the drive sense [rad/s] > 0.
     base_torque : float
         Engine torque without correction, drive sense [N m].
-    speed_ratio : float
-        Ω₂/Ω₁ of the rigid spin [-].
     pinion_teeth : int
         N₁, for the mesh frequency N₁Ω/2π.
+    design : GearSetDesign, optional
+        For the inertia of the rigid mode (with ``speed_ratio``), unless ``inertia`` is
+        given.
+    speed_ratio : float, optional
+        Ω₂/Ω₁ of the rigid spin [-] (with ``design``).
+    inertia : float, optional
+        Inertia of the rigid spin reduced to the engine [kg m^2] (your own model's
+        J_E + J_1 + (J_2 + J_L)(Ω₂/Ω₁)²).
     sign : float
         Model coordinate per drive-sense rotation of the engine (±1).
     governor : SpeedGovernor, optional
@@ -224,13 +251,24 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, design: 
     GovernorState
     """
     governor = SpeedGovernor() if governor is None else governor
-    if not (math.isfinite(speed) and speed > 0.0):
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0.0):
         raise DesignError(f"speed governor: speed={speed!r}, expected a spinning driveline"
                           " (> 0 rad/s)")
+    if isinstance(pinion_teeth, bool) or not isinstance(pinion_teeth, int) or pinion_teeth < 1:
+        raise DesignError(f"speed governor: pinion_teeth={pinion_teeth!r}, expected a whole"
+                          " number >= 1")
+    _check_engine(mbs, engine_node, engine_load)
+    if inertia is None:
+        if design is None or speed_ratio is None:
+            raise DesignError("speed governor: give inertia= (the rigid spin's inertia at the"
+                              " engine [kg m^2]) or design= and speed_ratio=")
+        inertia = rigid_inertia(design, speed_ratio)
+    if not (isinstance(inertia, (int, float)) and math.isfinite(inertia) and inertia > 0.0):
+        raise DesignError(f"speed governor: inertia={inertia!r}, expected a finite number > 0"
+                          " [kg m^2]")
     f_mesh = pinion_teeth * speed / (2.0 * math.pi)
     w_c = 2.0 * math.pi * governor.bandwidth(f_mesh)
     filter_time = 1.0 / (FILTER_FACTOR * w_c)
-    inertia = rigid_inertia(design, speed_ratio)
     state = GovernorState(speed=float(speed), base_torque=float(base_torque),
                           gain_p=2.0 * inertia * w_c, gain_i=inertia * w_c ** 2,
                           average_time=governor.average_periods / f_mesh,

@@ -202,10 +202,17 @@ def _linear_law_notes(design: GearSetDesign) -> list[str]:
     if unused:
         notes.append(f"[mesh] {', '.join(unused)}: not used by law = \"linear\" (the paper's"
                      ' two-sided mesh spring); law = "contact" uses them')
-    if m.source != "tca" and not any(a != 0.0 for a in m.te_amplitudes):
-        notes.append("no transmission-error excitation (no te_orders): the linear mesh carries"
-                     " a constant force, and its AC outputs are round-off")
+    notes.extend(_no_excitation_note(design))
     return notes
+
+
+def _no_excitation_note(design: GearSetDesign) -> list[str]:
+    """A one-row mesh without te_orders has nothing that excites it."""
+    m = design.mesh
+    if m.source == "tca" or any(a != 0.0 for a in m.te_amplitudes):
+        return []
+    return ["no transmission-error excitation (no te_orders): the one-pair mesh carries a"
+            " constant force, and its AC outputs are round-off"]
 
 
 def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
@@ -262,5 +269,6 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
         assert m.pair_stiffness is not None
         contact = ContactLaw(pair_stiffness=m.pair_stiffness,
                              pair_damping=beta * m.pair_stiffness, exponent=m.contact_exponent)
+    notes.extend(_no_excitation_note(design))
     return DesignMesh(table=table, law=contact, backlash=m.backlash,
                       pair_stiffness_calibrated=calibrated, notes=tuple(notes))

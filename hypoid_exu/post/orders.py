@@ -69,9 +69,9 @@ def order_spectrum(roll: NDArray[np.float64], signal: NDArray[np.float64], *,
         Unwrapped, strictly monotonic roll angle of the samples [rad].
     signal : ndarray, shape (n,)
         The samples [any unit].
-    period : float
-        Roll of one cycle (e.g. a pinion pitch) [rad].
-    samples_per_period : int, optional
+    period : float, keyword
+        Roll of one cycle (e.g. a pinion pitch 2π/N₁) [rad].
+    samples_per_period : int, keyword, optional
         Resampling density.
 
     Returns
@@ -82,6 +82,11 @@ def order_spectrum(roll: NDArray[np.float64], signal: NDArray[np.float64], *,
     x = np.asarray(signal, float)
     if r.shape != x.shape or r.ndim != 1 or r.size < 8:
         raise SimulationError("order spectrum: roll and signal must be 1-D of equal length >= 8")
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(x))):
+        raise SimulationError("order spectrum: roll or signal holds NaN or infinite values")
+    if not (isinstance(period, (int, float)) and math.isfinite(period) and period > 0.0):
+        raise SimulationError(f"order spectrum: period={period!r}, expected a finite number"
+                              " > 0 [rad]")
     if r[-1] < r[0]:
         r = -r  # a shaft turning the other way: the same cycles, rolled backwards
     if np.any(np.diff(r) <= 0.0):

@@ -11,11 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..progress import Progress, report
 from ..studies.frf_figures import MESH_FORCE_SET, FigureCurves, FRFStudy
 from ..studies.mode_shapes import ModeShapeStudy
 from ..units import UM
 from .paper import TABLE4
-from .tables import curves_to_columns, write_csv
+from .tables import curves_to_columns, staged_outputs, write_csv
 
 __all__ = ["write_frf_outputs", "write_modes_outputs", "MESH_FORCE_FILE"]
 
@@ -33,8 +34,8 @@ def _per_um(fc: FigureCurves) -> FigureCurves:
 
 
 def write_frf_outputs(study: FRFStudy, out: Path, *, with_paper: bool = False,
-                      plots: bool = True) -> list[str]:
-    """One CSV (|y| and phase per curve) and PNG per figure set of ``study``.
+                      plots: bool = True, progress: Progress | None = None) -> list[str]:
+    """One CSV (|y| and phase per curve) and PNG per figure set of ``study``, all or none.
 
     Parameters
     ----------
@@ -46,16 +47,24 @@ def write_frf_outputs(study: FRFStudy, out: Path, *, with_paper: bool = False,
         Mark the paper's Table 4 frequencies in the figures.
     plots : bool
         Write the PNG files too.
+    progress : callable, optional
+        Called with the share of the figure sets written (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
     list of str
         The written file names, in order.
     """
-    out = Path(out)
+    with staged_outputs(out) as stage:
+        return _write_frf(study, stage, with_paper=with_paper, plots=plots,
+                          progress=progress)
+
+
+def _write_frf(study: FRFStudy, out: Path, *, with_paper: bool, plots: bool,
+               progress: Progress | None) -> list[str]:
     markers = [TABLE4[r][1] for r in TABLE4] if with_paper else []
     files = []
-    for key, fc in study.sets.items():
+    for i, (key, fc) in enumerate(study.sets.items()):
         if key == MESH_FORCE_SET:
             fc = _per_um(fc)
         write_csv(out / f"{fc.key}.csv", curves_to_columns(fc.freq_hz, fc.curves))
@@ -66,12 +75,14 @@ def write_frf_outputs(study: FRFStudy, out: Path, *, with_paper: bool = False,
             plot_frf_curves(fc.freq_hz, fc.curves, title=f"{study.design_name}: {fc.title}",
                             ylabel=fc.ylabel, path=out / f"{fc.key}.png", markers=markers)
             files.append(f"{fc.key}.png")
+        report(progress, (i + 1) / len(study.sets))
     return files
 
 
 def write_modes_outputs(study: ModeShapeStudy, out: Path, *,
                         with_paper: bool = False) -> list[str]:
-    """Fig. 4 mode shapes, Fig. 5 strain-energy bars (PNG) and ``strain_energy.csv``.
+    """Fig. 4 mode shapes, Fig. 5 strain-energy bars (PNG) and ``strain_energy.csv``, all
+    or none.
 
     Parameters
     ----------
@@ -87,9 +98,13 @@ def write_modes_outputs(study: ModeShapeStudy, out: Path, *,
     list of str
         The written file names.
     """
+    with staged_outputs(out) as stage:
+        return _write_modes(study, stage, with_paper=with_paper)
+
+
+def _write_modes(study: ModeShapeStudy, out: Path, *, with_paper: bool) -> list[str]:
     from ..plotting.linear import plot_mode_shapes, plot_strain_energy
 
-    out = Path(out)
     modal, modes = study.modal, list(study.modes)
     paper = {r: v[1] for r, v in TABLE4.items()} if with_paper else None
     plot_strain_energy(modal, modes, out / "fig5_strain_energy.png", paper_freq=paper)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
-from ..progress import Progress, report
+from ..progress import Progress, report, span
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
 from ..units import UM
 from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
@@ -43,7 +43,7 @@ def _table4_rows(name: str) -> list[str]:
     return rows
 
 
-def linear_section(out: Path) -> str:
+def linear_section(out: Path, *, progress: Progress | None = None) -> str:
     """Table 4, Fig. 5 energies and Figs 4, 6-8 of the linear module."""
     lines = ["## Linear 14-DOF modal module (Table 4, Figs 4-8)", ""]
     head = ("| mode | paper f [Hz] | ours f [Hz] | error | paper T_r | ours T_r |"
@@ -73,8 +73,10 @@ def linear_section(out: Path) -> str:
     with_paper = has_paper_reference(design)
     shapes = mode_shape_study(design)
     write_modes_outputs(shapes, out, with_paper=with_paper)
+    report(progress, 0.2)
     frf = frf_study(design, frequency_grid(20.0, 4000.0, 3981))
-    write_frf_outputs(frf, out, with_paper=with_paper)
+    report(progress, 0.3)
+    write_frf_outputs(frf, out, with_paper=with_paper, progress=span(progress, 0.3, 1.0))
     lines += ["", f"Critical modes drawn (largest T_r): {list(shapes.modes)}.", "",
               "![Fig. 4 mode shapes](fig4_mode_shapes.png)", "",
               "![Fig. 5 strain energy](fig5_strain_energy.png)", "",
@@ -93,7 +95,7 @@ def linear_section(out: Path) -> str:
     return "\n".join(lines)
 
 
-def studies_section(out: Path) -> str:
+def studies_section(out: Path, *, progress: Progress | None = None) -> str:
     """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
     design = load_preset("cheng-lim-2001")
     freq = frequency_grid(20.0, 4000.0, 3981)
@@ -118,7 +120,7 @@ def studies_section(out: Path) -> str:
     return "\n".join(lines)
 
 
-def _optional_sections() -> list[tuple[str, Callable[[Path], str]]]:
+def _optional_sections() -> list[tuple[str, Callable[..., str]]]:
     found = []
     for module_name, func in OPTIONAL_SECTIONS:
         try:
@@ -146,7 +148,8 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
         sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
         report(progress, 0.0)
         for i, section in enumerate(sections):
-            parts.append(section(work))
+            parts.append(section(work, progress=span(progress, i / len(sections),
+                                                     (i + 1) / len(sections))))
             report(progress, (i + 1) / len(sections))
         write_text_atomic(work / "report.md", "\n".join(parts))
         out.mkdir(parents=True, exist_ok=True)

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..progress import Progress, report
 from ..studies.sweeps import SweepResult
 from ..units import UM
-from .tables import curves_to_columns, write_csv
+from .tables import curves_to_columns, staged_outputs, write_csv
 
 __all__ = ["SWEEP_FIGURES", "PAPER_FIGURE", "write_sweep_outputs"]
 
@@ -26,8 +27,9 @@ PAPER_FIGURE = {("spiral_angle", "mesh_force"): "fig9", ("spiral_angle",
                 ("spiral_angle", "G1_y-wy"): "fig12", ("drive_coast", "mesh_force"): "fig13"}
 
 
-def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True) -> list[str]:
-    """CSV per figure (all cases as columns) and PNG.
+def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True,
+                        progress: Progress | None = None) -> list[str]:
+    """CSV per figure (all cases as columns) and PNG, all or none.
 
     Parameters
     ----------
@@ -37,15 +39,23 @@ def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True) -
         Output folder (exists).
     plots : bool
         Write the PNG files too.
+    progress : callable, optional
+        Called with the share of the figures written (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
     list of str
         The written file names, in order.
     """
-    out = Path(out)
+    with staged_outputs(out) as stage:
+        return _write_sweep(result, stage, plots=plots, progress=progress)
+
+
+def _write_sweep(result: SweepResult, out: Path, *, plots: bool,
+                 progress: Progress | None) -> list[str]:
     files = []
-    for key, (field, factor, title, ylabel) in SWEEP_FIGURES.items():
+    for i, (key, (field, factor, title, ylabel)) in enumerate(SWEEP_FIGURES.items()):
+        report(progress, i / len(SWEEP_FIGURES))
         if result.name == "drive_coast" and key != "mesh_force":
             continue
         prefix = PAPER_FIGURE.get((result.name, key), "")

@@ -1,19 +1,40 @@
-"""CSV tables, written completely or not at all."""
+"""CSV tables and text files, written completely or not at all; sets of output files
+staged and committed together."""
 
 from __future__ import annotations
 
 import csv
 import io
 import os
+import shutil
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["write_csv", "write_text_atomic", "curves_to_columns"]
+__all__ = ["write_csv", "write_text_atomic", "curves_to_columns", "staged_outputs"]
+
+
+@contextmanager
+def staged_outputs(out: Path) -> Iterator[Path]:
+    """Yield a staging folder inside ``out``; move its files into ``out`` on success.
+
+    A failure or a Ctrl-C inside the block leaves ``out`` as it was: the set of files is
+    written completely or not at all.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(dir=out, prefix=".staging-"))
+    try:
+        yield stage
+        for f in sorted(stage.iterdir()):
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _umask() -> int:

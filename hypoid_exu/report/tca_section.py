@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..progress import Progress
 from ..units import ARCSEC, DEG, MM
 from .paper import TABLE2
 
@@ -119,7 +120,7 @@ def _fig2_lines(res: TCAResult, figs: dict[str, Path], conj: ConjugateCheck) -> 
     return lines
 
 
-def tca_section(out_dir: Path) -> str:
+def tca_section(out_dir: Path, *, progress: Progress | None = None) -> str:
     """Run the baseline TCA and pitch cone on the presets; write Fig. 2 and the contact
     path plot into ``out_dir``; return the Markdown section."""
     from ..design import load_preset

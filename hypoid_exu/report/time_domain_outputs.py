@@ -10,11 +10,6 @@ only writes them.)
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import tempfile
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +18,7 @@ import numpy as np
 from ..linear.frf import frequency_response
 from ..linear.system import LinearSystem
 from ..post.spectrum import amplitude_spectrum
-from .tables import write_csv, write_text_atomic
+from .tables import staged_outputs, write_csv, write_text_atomic
 
 __all__ = ["write_harmonic_outputs", "write_broadband_outputs", "write_json",
            "staged_outputs"]
@@ -36,20 +31,6 @@ def _write_csv(path: Path, columns: dict[str, Any]) -> None:
 def write_json(path: Path, obj: Any) -> None:
     """One JSON file, written completely or not at all."""
     write_text_atomic(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
-
-
-@contextmanager
-def staged_outputs(out: Path) -> Iterator[Path]:
-    """Yield a staging folder inside ``out``; move its files into ``out`` on success."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(dir=out, prefix=".staging-"))
-    try:
-        yield stage
-        for f in sorted(stage.iterdir()):
-            os.replace(f, out / f.name)
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _tag(freq_hz: float) -> str:

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..progress import Progress
+
 __all__ = ["time_domain_section", "QUICK_FREQUENCIES_HZ"]
 
 QUICK_FREQUENCIES_HZ = (799.8, 1419.7, 3120.8)
@@ -22,7 +24,7 @@ _EIGEN_TOL = 1e-6
 _AMP_TOL, _PHASE_TOL = 0.01, 2.0
 
 
-def time_domain_section(out_dir: Path) -> str:
+def time_domain_section(out_dir: Path, *, progress: Progress | None = None) -> str:
     """Markdown section "Exudyn time domain"; PNGs written into ``out_dir``."""
     from ..design import DEFAULT_PRESET, load_preset
     from ..linear import build_linear_system, modal_analysis
@@ -44,7 +46,8 @@ def time_domain_section(out_dir: Path) -> str:
     plot_eigen_comparison(linear_hz=f_lin, exudyn_hz=f_exu,
                           title=f"{design.name}: Exudyn vs linear eigenfrequencies",
                           path=out_dir / "exudyn_eigenfrequencies.png")
-    study = run_harmonic_study(design, QUICK_FREQUENCIES_HZ, amplitude=1e-6)
+    study = run_harmonic_study(design, QUICK_FREQUENCIES_HZ, amplitude=1e-6,
+                               progress=progress)
     files = write_harmonic_outputs(study, system, out_dir)
     lines = [
         "## Exudyn time domain",

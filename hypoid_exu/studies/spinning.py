@@ -53,6 +53,9 @@ MAX_STEP = 1e-5  # [s]: resolves the highest elastic mode (3.1 kHz, ω·h = 0.2)
 _SETTLE_TOL = 0.02  # free transients decayed to this fraction before the window
 _MIN_SETTLE_CYCLES = 20
 ORDERS = (1, 2, 3)
+#: mesh orders of the reported order spectrum (the largest line is often above 3: a tooth
+#: pass rings the elastic modes at their own orders)
+SPECTRUM_ORDERS = 12
 #: the analysed orders need a few samples per period each
 MIN_STEPS_PER_PERIOD = 8
 #: steps over the edge relief's roll (a pair's load transfer at a flank edge)
@@ -86,6 +89,9 @@ class SpinningRun:
         Mean and AC RMS of the total normal tooth force [N].
     mesh_force_order_amplitudes : tuple of float
         Amplitudes at mesh orders 1, 2, 3 [N] (order tracking over the pinion roll).
+    mesh_force_orders : tuple of float
+        Amplitudes at mesh orders 1 to :data:`SPECTRUM_ORDERS` [N] (fewer when the step
+        does not resolve them).
     mesh_order_power_fraction : float
         Share of the AC power of the force on whole mesh orders [-] (1 for a response
         that repeats every mesh cycle).
@@ -128,6 +134,7 @@ class SpinningRun:
     mesh_force_mean: float
     mesh_force_rms_ac: float
     mesh_force_order_amplitudes: tuple[float, ...]
+    mesh_force_orders: tuple[float, ...]
     mesh_order_power_fraction: float
     governor_torque: float
     loaded_te_pp: float
@@ -168,6 +175,8 @@ class SpinningRun:
             "mesh_force_mean_N": self.mesh_force_mean,
             "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
             "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
+            "mesh_force_orders_N": list(self.mesh_force_orders),
+            "largest_mesh_order": 1 + int(np.argmax(self.mesh_force_orders)),
             "mesh_order_power_fraction": self.mesh_order_power_fraction,
             "speed_control": "governor" if math.isfinite(self.governor_torque)
             else "constant torques",
@@ -229,6 +238,13 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
     if isinstance(h_max, bool) or not isinstance(h_max, (int, float)) or not (
             math.isfinite(h_max) and h_max > 0.0):
         raise DesignError(f"step={step!r}: expected a finite number > 0 [s]")
+    edge_step = EDGE_RELIEF_ROLL / (STEPS_PER_EDGE * omega)
+    if step is not None and edges and h_max > edge_step * (1.0 + 1e-9):
+        raise DesignError(
+            f"step={h_max:.3g} s: with the contact law on a table with flank edges a pair"
+            f" takes its load within the 0.5° edge relief, {EDGE_RELIEF_ROLL / omega:.3g} s"
+            f" at {omega * 30.0 / math.pi:.6g} rpm, which {STEPS_PER_EDGE} steps must"
+            f" resolve; expected step <= {edge_step:.3g} s")
     per_period = max(1, math.ceil(period / h_max))
     if step is None:
         per_period = max(per_period, MIN_STEPS_PER_PERIOD)
@@ -295,6 +311,8 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
         then slows down by the power its vibration dissipates.
     verbose : bool
         Exudyn's solver output.
+    progress : callable, optional
+        Called with the fraction of the integration done (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
@@ -336,6 +354,8 @@ def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega
     force = resp.mesh_force[sl]
     spec = order_spectrum(phi1, force, period=2.0 * math.pi / n1)
     orders = tuple(spec.at(k) for k in ORDERS)
+    resolved = (spec.amplitude.size - 1) // spec.cycles
+    spectrum = tuple(spec.at(k) for k in range(1, min(SPECTRUM_ORDERS, resolved) + 1))
     power = spec.amplitude[1:] ** 2
     on_orders = float(power[spec.cycles - 1::spec.cycles].sum() / power.sum()) if power.sum() \
         else 1.0
@@ -349,7 +369,8 @@ def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega
         mesh_frequency_hz=n1 * om1 / (2.0 * math.pi), mean_speed_ratio=om1 / om2,
         tooth_drift_pitches=_slope(t, lead) * span / (2.0 * math.pi / n2),
         mesh_force_mean=float(force.mean()), mesh_force_rms_ac=float(force.std()),
-        mesh_force_order_amplitudes=orders, mesh_order_power_fraction=on_orders,
+        mesh_force_order_amplitudes=orders, mesh_force_orders=spectrum,
+        mesh_order_power_fraction=on_orders,
         governor_torque=correction,
         loaded_te_pp=float(np.ptp(lead)), loaded_te_pp_normal=float(np.ptp(lead)) * abs(lever_arm),
         contact_loss_fraction=float(np.mean(~on.any(axis=0))),

@@ -171,7 +171,7 @@ def test_short_spinning_run_text(capsys):
     assert main(["simulate", *SHORT, "--load-torque-Nm", "1000", "--no-plots"]) == 0
     out = capsys.readouterr().out
     for words in ("spinning at 2000 rpm", "load 1000 N m", "speed ratio", "N2/N1 = 4.3",
-                  "tooth drift", "gear pitches over 4 mesh periods", "mesh force", "AC RMS",
+                  "tooth drift", "gear pitches over 4 tooth passes", "mesh force", "AC RMS",
                   "torque balance", "mesh orders", "1: ", "3: ", "loaded TE", "arcsec p-p",
                   "contact", "pairs in contact", "pair stiffness", "steps of", "s wall",
                   "note: TE"):
@@ -262,3 +262,16 @@ def test_constant_torques_instead_of_the_governor(capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["speed_control"] == "governor" and d["dissipated_power_W"] is not None
     assert d["pinion_speed_rpm_mean"] == pytest.approx(2000.0, rel=1e-4)
+
+
+def test_a_step_too_coarse_for_the_edge_engagements_is_refused(tmp_path, capsys, monkeypatch):
+    """TCA preset with the contact law at 2000 rpm: a pair takes its load within the 0.5°
+    edge relief (41.7 µs), which 4 steps must resolve: --step 2e-5 is refused up front
+    with the admissible step (1.04e-05 s), before any model is built."""
+    path = _contact_design(tmp_path, capsys, preset="cheng-lim-2001-tca", backlash_um=0.0)
+    _forbid_runs(monkeypatch)
+    assert main(["simulate", str(path), "--speed-rpm", "2000", "--step", "2e-5"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "--step 2e-05 s: with the contact law on a table with flank edges" in err
+    assert "expected step <= 1.04e-05 s" in err

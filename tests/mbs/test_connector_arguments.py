@@ -114,3 +114,20 @@ def test_symbolic_on_the_fixed_contact_mesh_names_user_function(base):
         mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=contact, kinematics="fixed",
                                  userFunction="symbolic")
     assert "kind=" not in str(info.value)
+
+
+def test_a_contact_law_given_with_a_linear_design_gets_the_tooth_pair_paths():
+    """design="cheng-lim-2001-tca" (whose [mesh] law is linear) with law=ContactLaw(...):
+    the mesh follows the TCA's tooth-pair paths (several pairs, flank edges), as with
+    [mesh] law = "contact" — not the linear law's one periodic effective mesh."""
+    from hypoid_exu.mesh.force_law import ContactLaw
+
+    tca = load_preset("cheng-lim-2001-tca")
+    assert tca.mesh.law == "linear"
+    sc, mbs, bodies = _bodies(tca)
+    h = mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design="cheng-lim-2001-tca",
+                                 law=ContactLaw(pair_stiffness=5.3e8, pair_damping=2.4e3),
+                                 sensor=False, returnDict=True)
+    table = h.kernel.table
+    assert table.source == "tca" and not table.drive.periodic
+    assert len({pair for flank, pair in h.kernel.rows if flank == "drive"}) >= 2

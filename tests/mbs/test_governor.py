@@ -71,3 +71,42 @@ def test_governor_holds_the_speed_that_constant_torques_lose():
     assert d["speed_control"] == "governor" and d["dissipated_power_W"] > 0.0
     assert free.to_dict()["speed_control"] == "constant torques"
     assert free.to_dict()["governor_torque_Nm"] is None
+
+
+def test_a_users_engine_node_and_load_are_checked():
+    """add_speed_governor on a user's own model: the engine must be a Node1D with its
+    LoadCoordinate; a rigid-body node, another load or no inertia is one clear line."""
+    import exudyn as exu
+    from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate, Node1D
+
+    from hypoid_exu.mbs import add_speed_governor
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    engine = mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
+    other = mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
+    torque = mbs.AddLoad(LoadCoordinate(markerNumber=mbs.AddMarker(
+        MarkerNodeCoordinate(nodeNumber=engine, coordinate=0)), load=300.0))
+    wrong = mbs.AddLoad(LoadCoordinate(markerNumber=mbs.AddMarker(
+        MarkerNodeCoordinate(nodeNumber=other, coordinate=0)), load=0.0))
+    body = mbs.CreateRigidBody(inertia=_cube_inertia(), nodeType=exu.NodeType.RotationRxyz,
+                               returnDict=True)
+    kw = {"speed": 200.0, "base_torque": 300.0, "pinion_teeth": 10}
+    with pytest.raises(DesignError, match="expected the engine's 1-D rotation node"):
+        add_speed_governor(mbs, engine_node=body["nodeNumber"], engine_load=torque,
+                           inertia=0.05, **kw)
+    with pytest.raises(DesignError, match="not on engine_node"):
+        add_speed_governor(mbs, engine_node=engine, engine_load=wrong, inertia=0.05, **kw)
+    with pytest.raises(DesignError, match="give inertia="):
+        add_speed_governor(mbs, engine_node=engine, engine_load=torque, **kw)
+    state = add_speed_governor(mbs, engine_node=engine, engine_load=torque, inertia=0.05,
+                               **kw)
+    # bandwidth min(1 Hz, f_m/100) = 1 Hz at f_m = 318 Hz: K_p = 2Jω_c, K_i = Jω_c²
+    assert state.gain_p == pytest.approx(2 * 0.05 * 2 * math.pi)
+    assert state.gain_i == pytest.approx(0.05 * (2 * math.pi) ** 2)
+
+
+def _cube_inertia():
+    from exudyn.utilities import InertiaCuboid
+
+    return InertiaCuboid(7800.0, [0.1, 0.1, 0.1])

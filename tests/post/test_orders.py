@@ -61,5 +61,9 @@ def test_reversed_and_bad_records():
         order_spectrum(np.r_[roll, roll[-1]], np.r_[_signal(roll), 0.0], period=PERIOD)
     with pytest.raises(SimulationError, match="at least one"):
         order_spectrum(roll[:20], _signal(roll[:20]), period=PERIOD)
+    with pytest.raises(SimulationError, match="NaN"):
+        order_spectrum(roll, np.where(roll > 1.0, np.nan, 1.0), period=PERIOD)
+    with pytest.raises(SimulationError, match="period="):
+        order_spectrum(roll, _signal(roll), period=0.0)
     with pytest.raises(SimulationError, match="equal length"):
         order_spectrum(roll, roll[:-1], period=PERIOD)

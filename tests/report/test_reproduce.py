@@ -63,7 +63,7 @@ def test_reproduce_writes_nothing_when_a_stage_fails(tmp_path, monkeypatch):
 
     mod = types.ModuleType("hypoid_exu_failing_section")
 
-    def boom(out):
+    def boom(out, **kwargs):
         raise RuntimeError("stage failed")
 
     mod.boom = boom

@@ -51,8 +51,11 @@ def test_spinning_run_is_a_parameter_function(spinning):
     # orders 1-3 of the spectrum are the run's own mesh-order amplitudes
     assert res["order_spectrum_N"][:3] == pytest.approx(res["mesh_force_order_amplitudes_N"],
                                                         rel=1e-9)
-    # Parseval: the power on whole orders is part of the AC power
+    # the run's share of the AC power on whole mesh orders (a fraction)
+    assert res["mesh_periodic_share"] == res["mesh_order_power_fraction"]
     assert 0.0 <= res["mesh_periodic_share"] <= 1.0 + 1e-9
+    assert res["largest_mesh_order"] == 1 + res["mesh_force_orders_N"].index(
+        max(res["mesh_force_orders_N"]))
     # the teeth stay in mesh even unsettled: ratio to 1e-3, drift far below a pitch
     assert abs(res["ratio_relative_error"]) < 1e-3 and abs(res["tooth_drift_pitches"]) < 0.01
     checks = spinning.check(res)
