@@ -120,7 +120,7 @@ def _set_initial_state(model: ExudynModel) -> None:
 def _check_turning(model: ExudynModel) -> None:
     idx = model.model_coordinate_indices()
     v = np.asarray(model.mbs.systemData.GetODE2Coordinates_t(), float)[idx]
-    ratio = model.kernel.ratio  # N₁/N₂
+    ratio = model.kernel.speed_ratio  # N₁/N₂
     if not (np.all(np.isfinite(v)) and v[6] != 0.0
             and abs(abs(v[13] / v[6]) - ratio) <= RATIO_CHECK * ratio):
         raise RuntimeError(f"geometric connector: at the end the speed ratio is"
