@@ -50,5 +50,5 @@ def run(args: argparse.Namespace) -> int:
         print(f"design {design.name}: wrote {len(files)} files to {out}")
         for f, a in zip(summary["mesh_force_peaks_hz"], summary["mesh_force_peaks_N_per_um"],
                         strict=True):
-            print(f"  F_delta peak {a:8.3f} N/um at {f:7.1f} Hz")
+            print(f"  F_delta peak {a:8.3f} N/um at {f:8.2f} Hz")
     return 0

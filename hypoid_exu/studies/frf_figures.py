@@ -20,6 +20,7 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response, transfer_matrices
 from ..linear.modal import modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
+from ..post.peaks import refine_peaks
 from ..units import UM
 
 __all__ = ["FigureCurves", "FIGURE_SETS", "MESH_FORCE_SET", "MAX_POINTS", "FRFStudy",
@@ -173,12 +174,6 @@ def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
     return out, phys_modal
 
 
-def _local_maxima(y: NDArray[np.float64]) -> NDArray[np.intp]:
-    from scipy.signal import find_peaks
-
-    return np.asarray(find_peaks(y)[0], dtype=np.intp)
-
-
 @dataclass(frozen=True, kw_only=True)
 class FRFStudy:
     """The figure sets of Figs 6-8 and the resonance peaks of F_δ and F_b,y1.
@@ -194,11 +189,12 @@ class FRFStudy:
     natural_frequencies_hz : numpy.ndarray
         Natural frequencies of the design [Hz] (rigid mode first).
     mesh_force_peaks_hz : numpy.ndarray
-        Frequencies of the local maxima of |F_δ/ε| [Hz].
+        Frequencies of the local maxima of |F_δ/ε| [Hz], refined to 1e-7 of the frequency
+        between the grid's samples (:func:`hypoid_exu.post.peaks.refine_peaks`).
     mesh_force_peaks_per_te : numpy.ndarray
         |F_δ/ε| at those maxima [N/m].
     pinion_axial_bearing_force_peaks_hz : numpy.ndarray
-        Frequencies of the local maxima of |F_b,y1/ε| [Hz].
+        Frequencies of the local maxima of |F_b,y1/ε| [Hz], refined likewise.
     pinion_axial_bearing_force_peaks_per_te : numpy.ndarray
         |F_b,y1/ε| at those maxima [N/m].
     """
@@ -249,9 +245,19 @@ def frf_study(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
     curves = sets[MESH_FORCE_SET].curves
     fd = np.abs(curves["F_delta"])
     fb = np.abs(curves[AXIAL_BEARING_CURVE])
-    peaks, peaks_b = _local_maxima(fd), _local_maxima(fb)
+    phys = system.physical()
+
+    def mesh_force(f: float) -> float:
+        return float(abs(frequency_response(phys, [f], modal=modal).mesh_force_per_te[0]))
+
+    def bearing_force(f: float) -> float:
+        return float(abs(frequency_response(phys, [f], modal=modal).bearing_force_per_te[2][0]))
+
+    natural = modal.frequencies_hz[1:]
+    peaks_hz, peaks = refine_peaks(mesh_force, freq, fd, candidates_hz=natural)
+    peaks_b_hz, peaks_b = refine_peaks(bearing_force, freq, fb, candidates_hz=natural)
     return FRFStudy(design_name=design.name, freq_hz=freq, sets=sets,
                     natural_frequencies_hz=modal.frequencies_hz,
-                    mesh_force_peaks_hz=freq[peaks], mesh_force_peaks_per_te=fd[peaks],
-                    pinion_axial_bearing_force_peaks_hz=freq[peaks_b],
-                    pinion_axial_bearing_force_peaks_per_te=fb[peaks_b])
+                    mesh_force_peaks_hz=peaks_hz, mesh_force_peaks_per_te=peaks,
+                    pinion_axial_bearing_force_peaks_hz=peaks_b_hz,
+                    pinion_axial_bearing_force_peaks_per_te=peaks_b)
