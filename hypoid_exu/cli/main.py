@@ -18,7 +18,7 @@ __all__ = ["main", "build_parser", "SUBCOMMANDS", "OneLineParser"]
 
 #: subcommand modules of hypoid_exu.cli, in the order of the help text
 SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "study", "tca", "simulate",
-               "reproduce")
+               "campbell", "runup", "sweep", "reproduce")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -21,7 +21,7 @@ from .connector import (
     node_body_coordinates,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
-from .governor import GovernorState, SpeedGovernor, add_speed_governor
+from .governor import GovernorState, SpeedGovernor, SpeedRamp, add_speed_governor
 from .linearize import LinearizedModel, linearize
 from .model import (
     BodyHandles,
@@ -41,6 +41,7 @@ __all__ = [
     "GovernorState",
     "SpeedGovernor",
     "add_speed_governor",
+    "SpeedRamp",
     "CONNECTOR_KINDS",
     "KINEMATICS",
     "OperatingPoint",

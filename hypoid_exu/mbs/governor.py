@@ -22,14 +22,22 @@ the mesh frequency; the low-pass filter after it keeps the feedback gain there a
 per cent of K_p, far below the modes' own damping.  The mean ΔT_E·Ω is the power the
 driveline dissipates.
 
+A run-up (:class:`SpeedRamp`) moves the set point Ω(t) linearly from the held speed to
+an end speed.  The engine then also carries the torque that accelerates the rigid spin,
+J·dΩ/dt (feedforward), the average runs over the mesh period at the set speed of the
+moment, and the error compares the measured mean with the same mean of the set point
+over the same interval, ε = LP[ω̄_E] − LP[Ω̄], so the lag of the average and of the
+filter (half a mesh period and the filter's time constant, each a speed offset α·τ on a
+ramp α) is not taken for a speed error.
+
 The correction is computed once per time step in Exudyn's pre-step user function (which
 this replaces on the system) and written into the engine torque load.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
-from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,7 +47,7 @@ from numpy.typing import NDArray
 
 from ..errors import DesignError
 
-__all__ = ["SpeedGovernor", "GovernorState", "add_speed_governor"]
+__all__ = ["SpeedGovernor", "SpeedRamp", "GovernorState", "add_speed_governor"]
 
 #: default length of the speed average [mesh periods]
 AVERAGE_PERIODS = 1
@@ -86,6 +94,36 @@ class SpeedGovernor:
         return min(BANDWIDTH_MAX_HZ, BANDWIDTH_FRACTION * mesh_frequency_hz)
 
 
+@dataclass(frozen=True, kw_only=True)
+class SpeedRamp:
+    """A run-up (or run-down) of the governor's set point: from the held speed at
+    ``start`` linearly to ``end_speed`` at ``start + duration``, then held there.
+
+    Parameters
+    ----------
+    end_speed : float
+        Pinion speed at the end of the ramp, drive sense [rad/s] > 0.
+    start : float
+        Time the ramp begins [s] >= 0.
+    duration : float
+        Length of the ramp [s] > 0.
+    """
+
+    end_speed: float
+    start: float
+    duration: float
+
+    def __post_init__(self) -> None:
+        for name, low, strict in (("end_speed", 0.0, True), ("start", 0.0, False),
+                                  ("duration", 0.0, True)):
+            v = getattr(self, name)
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            if not ok or (v <= low if strict else v < low):
+                unit = "rad/s" if name == "end_speed" else "s"
+                raise DesignError(f"speed ramp: {name}={v!r}, expected a finite number"
+                                  f" {'>' if strict else '>='} 0 [{unit}]")
+
+
 @dataclass(kw_only=True)
 class GovernorState:
     """The running governor: gains, filter state and the torque history.
@@ -93,15 +131,23 @@ class GovernorState:
     Attributes
     ----------
     speed : float
-        Held engine speed Ω in its drive sense [rad/s].
+        Held engine speed Ω in its drive sense [rad/s] (the start of a ramp).
     base_torque : float
         Engine torque without correction, drive sense [N m].
     gain_p, gain_i : float
         K_p [N m s/rad] and K_i [N m/rad].
     average_time : float
-        Length of the speed average [s] (whole mesh periods at the held speed).
+        Length of the speed average at the held speed [s] (whole mesh periods); on a
+        ramp the same number of mesh periods at the set speed of the moment.
     filter_time : float
         Time constant of the low-pass filter after the average [s].
+    ramp : SpeedRamp or None
+        The set point's run-up, if any.
+    inertia : float
+        Inertia of the rigid spin at the engine [kg m^2], for the ramp's feedforward.
+    initial_correction : float
+        ΔT_E at the start of a run [N m] (the integral's start value): a run continued from
+        a settled state keeps the torque that held it.
     """
 
     speed: float
@@ -113,20 +159,30 @@ class GovernorState:
     _sign: float
     _node: Any
     _load: Any
+    ramp: SpeedRamp | None = None
+    inertia: float = 0.0
+    initial_correction: float = 0.0
     _time: list[float] = field(default_factory=list)
     _torque: list[float] = field(default_factory=list)
-    _angles: deque[tuple[float, float]] = field(default_factory=deque)
+    _rec_t: list[float] = field(default_factory=list)
+    _rec_a: list[float] = field(default_factory=list)
     _t_prev: float = math.nan
     _filtered: float = math.nan
+    _filtered_ref: float = math.nan
     _integral: float = 0.0
 
+    def __post_init__(self) -> None:
+        self.reset()
+
     def reset(self) -> None:
-        """Forget the speed record, the integral and the history (before a new run from
-        the initial state)."""
+        """Forget the speed record and the history and restart the integral at
+        ``initial_correction`` (before a new run from the initial state)."""
         self._time.clear()
         self._torque.clear()
-        self._angles.clear()
-        self._t_prev, self._filtered, self._integral = math.nan, math.nan, 0.0
+        self._rec_t.clear()
+        self._rec_a.clear()
+        self._t_prev, self._filtered, self._filtered_ref = math.nan, math.nan, math.nan
+        self._integral = -self.initial_correction / self.gain_i if self.gain_i else 0.0
 
     def history(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """(time [s], correction ΔT_E [N m, drive sense]) of every step so far."""
@@ -138,18 +194,58 @@ class GovernorState:
         sel = t >= start
         return float(dt[sel].mean()) if np.any(sel) else math.nan
 
-    def _mean_speed(self, t: float, angle: float) -> float:
-        """Mean speed over the last ``average_time`` (or since the start) [rad/s]."""
-        rec = self._angles
-        while rec and rec[-1][0] >= t:  # a repeated step replaces its record
-            rec.pop()
-        rec.append((t, angle))
-        start = t - self.average_time
-        while len(rec) > 2 and rec[1][0] <= start:
-            rec.popleft()
-        (t0, a0), (t1, a1) = rec[0], rec[1] if len(rec) > 1 else rec[0]
-        if t0 < start < t1:  # the angle at t − T by linear interpolation
-            a0, t0 = a0 + (a1 - a0) * (start - t0) / (t1 - t0), start
+    def set_speed(self, t: float) -> float:
+        """The set point Ω(t) [rad/s]."""
+        r = self.ramp
+        if r is None:
+            return self.speed
+        x = min(max(t - r.start, 0.0), r.duration) / r.duration
+        return self.speed + (r.end_speed - self.speed) * x
+
+    def set_acceleration(self, t: float) -> float:
+        """dΩ/dt of the set point [rad/s^2]."""
+        r = self.ramp
+        if r is None or not (r.start <= t < r.start + r.duration):
+            return 0.0
+        return (r.end_speed - self.speed) / r.duration
+
+    def set_angle(self, t: float) -> float:
+        """∫Ω dt of the set point from t = 0 [rad]."""
+        r = self.ramp
+        if r is None:
+            return self.speed * t
+        alpha = (r.end_speed - self.speed) / r.duration
+        x = min(max(t - r.start, 0.0), r.duration)
+        return self.speed * t + alpha * x * (0.5 * x + max(t - r.start - r.duration, 0.0))
+
+    def _averaging_time(self, t: float) -> float:
+        if self.ramp is None:
+            return self.average_time
+        return self.average_time * self.speed / self.set_speed(t)
+
+    def _mean_speed(self, t: float, angle: float, duration: float | None = None) -> float:
+        """Mean speed over the last ``duration`` (default ``average_time``; or since the
+        start) [rad/s]."""
+        duration = self.average_time if duration is None else duration
+        rt, ra = self._rec_t, self._rec_a
+        while rt and rt[-1] >= t:  # a repeated step replaces its record
+            rt.pop()
+            ra.pop()
+        rt.append(t)
+        ra.append(angle)
+        start = t - duration
+        i = bisect.bisect_right(rt, start)  # rt[i-1] <= start < rt[i]
+        if i > 4096:  # keep the record short (a ramp down lengthens the average by < 2x)
+            cut = max(0, bisect.bisect_right(rt, t - 2.0 * duration) - 1)
+            del rt[:cut], ra[:cut]
+            i -= cut
+        if i == 0:  # the record does not reach back so far: since the start
+            t0, a0 = rt[0], ra[0]
+        else:
+            t0, a0 = rt[i - 1], ra[i - 1]
+            if t0 < start and i < len(rt):  # the angle at t − T by linear interpolation
+                t1, a1 = rt[i], ra[i]
+                a0, t0 = a0 + (a1 - a0) * (start - t0) / (t1 - t0), start
         return (angle - a0) / (t - t0) if t > t0 else math.nan
 
     def step(self, mbs: Any, t: float) -> bool:
@@ -164,20 +260,32 @@ class GovernorState:
                                                              ovt.Coordinates_t))[0])
         if not (math.isfinite(angle) and math.isfinite(rate)):
             return True  # the integrator reports the divergence
-        mean = self._mean_speed(t, angle)
-        if math.isnan(mean):
+        duration = self._averaging_time(t)
+        n_before = len(self._rec_t)
+        mean = self._mean_speed(t, angle, duration)
+        if self.ramp is None:
+            reference = self.speed
+        else:  # the set point's mean over the interval the measured mean spans
+            t0 = max(t - duration, self._rec_t[0])
+            reference = ((self.set_angle(t) - self.set_angle(t0)) / (t - t0) if t > t0
+                         else self.set_speed(t))
+        if math.isnan(mean) or n_before == 0:
             mean = rate  # the first step: the initial speed
+            reference = self.set_speed(t)
         dt = max(0.0, t - self._t_prev) if math.isfinite(self._t_prev) else 0.0
         self._t_prev = t
         if math.isnan(self._filtered):
-            self._filtered = mean
+            self._filtered, self._filtered_ref = mean, reference
         else:
             a = math.exp(-dt / self.filter_time)
             self._filtered = a * self._filtered + (1.0 - a) * mean
-        error = self._filtered - self.speed
+            self._filtered_ref = a * self._filtered_ref + (1.0 - a) * reference
+        error = self._filtered - self._filtered_ref
         self._integral += error * dt
         correction = -self.gain_p * error - self.gain_i * self._integral
-        mbs.SetLoadParameter(self._load, "load", self._sign * (self.base_torque + correction))
+        feedforward = self.inertia * self.set_acceleration(t)
+        mbs.SetLoadParameter(self._load, "load",
+                             self._sign * (self.base_torque + feedforward + correction))
         self._time.append(t)
         self._torque.append(correction)
         return True
@@ -215,8 +323,8 @@ def rigid_inertia(design: Any, speed_ratio: float) -> float:
 def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, speed: float,
                        base_torque: float, pinion_teeth: int, design: Any = None,
                        speed_ratio: float | None = None, inertia: float | None = None,
-                       sign: float = 1.0,
-                       governor: SpeedGovernor | None = None) -> GovernorState:
+                       sign: float = 1.0, governor: SpeedGovernor | None = None,
+                       ramp: SpeedRamp | None = None) -> GovernorState:
     """Hold the engine at ``speed`` through its torque load; return the running state.
 
     Parameters
@@ -245,6 +353,9 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, speed: f
         Model coordinate per drive-sense rotation of the engine (±1).
     governor : SpeedGovernor, optional
         Settings (default :class:`SpeedGovernor`).
+    ramp : SpeedRamp, optional
+        Run the set point up (or down) from ``speed``; the engine then also carries the
+        feedforward torque J·dΩ/dt of the rigid spin.
 
     Returns
     -------
@@ -257,6 +368,8 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, speed: f
     if isinstance(pinion_teeth, bool) or not isinstance(pinion_teeth, int) or pinion_teeth < 1:
         raise DesignError(f"speed governor: pinion_teeth={pinion_teeth!r}, expected a whole"
                           " number >= 1")
+    if ramp is not None and not isinstance(ramp, SpeedRamp):
+        raise DesignError(f"speed governor: ramp={ramp!r}, expected a SpeedRamp or None")
     _check_engine(mbs, engine_node, engine_load)
     if inertia is None:
         if design is None or speed_ratio is None:
@@ -267,12 +380,14 @@ def add_speed_governor(mbs: Any, *, engine_node: Any, engine_load: Any, speed: f
         raise DesignError(f"speed governor: inertia={inertia!r}, expected a finite number > 0"
                           " [kg m^2]")
     f_mesh = pinion_teeth * speed / (2.0 * math.pi)
-    w_c = 2.0 * math.pi * governor.bandwidth(f_mesh)
+    slowest = min(speed, ramp.end_speed) if ramp is not None else speed
+    w_c = 2.0 * math.pi * governor.bandwidth(pinion_teeth * slowest / (2.0 * math.pi))
     filter_time = 1.0 / (FILTER_FACTOR * w_c)
     state = GovernorState(speed=float(speed), base_torque=float(base_torque),
                           gain_p=2.0 * inertia * w_c, gain_i=inertia * w_c ** 2,
                           average_time=governor.average_periods / f_mesh,
                           filter_time=filter_time, _sign=float(sign),
-                          _node=engine_node, _load=engine_load)
+                          _node=engine_node, _load=engine_load, ramp=ramp,
+                          inertia=float(inertia))
     mbs.SetPreStepUserFunction(state.step)
     return state

@@ -59,7 +59,7 @@ from .frames import (
     body_rotation_matrix,
     paper_from_model_matrix,
 )
-from .governor import GovernorState, SpeedGovernor, add_speed_governor
+from .governor import GovernorState, SpeedGovernor, SpeedRamp, add_speed_governor
 
 __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
            "MeshBuilder", "OperatingPoint", "create_hypoid_transmission", "build_model",
@@ -86,11 +86,14 @@ class OperatingPoint:
         (:mod:`hypoid_exu.mbs.governor`), as a test rig's drive motor does; without it the
         torques stay constant and the driveline slows down as its vibration dissipates
         power.  Needs a spinning driveline.
+    ramp : SpeedRamp, optional
+        A run-up of the governor's set point from ``pinion_speed`` (needs ``governor``).
     """
 
     pinion_speed: float = 0.0
     load_torque: float = 0.0
     governor: SpeedGovernor | None = None
+    ramp: SpeedRamp | None = None
 
     def __post_init__(self) -> None:
         if not (isinstance(self.pinion_speed, (int, float)) and math.isfinite(self.pinion_speed)
@@ -482,7 +485,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
                                       base_torque=s1 * torques[0],
                                       speed_ratio=kernel.speed_ratio,
                                       pinion_teeth=kernel.table.pinion_teeth, sign=s1,
-                                      governor=operating.governor)
+                                      governor=operating.governor, ramp=operating.ramp)
     sensor_handles = _add_sensors(mbs, bodies, rot, bearings) if sensors else None
     return TransmissionHandles(
         ground=ground, pinion_body=bodies.pinion_body, pinion_node=bodies.pinion_node,

@@ -100,6 +100,9 @@ class TimeResponse:
     speed_ratio : float
         dφ₂′/dφ₁′ = Ω₂/Ω₁ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean
         point for the fixed mesh [-].
+    final_state : tuple of numpy.ndarray or None
+        (q, q̇) of the 14 model coordinates at the end of the run [m, rad], [m/s, rad/s]
+        (the order of the model's ``initial_state``): the start of a continued run.
     """
 
     time: NDArray[np.float64]
@@ -131,6 +134,7 @@ class TimeResponse:
         return -self.mesh_force
 
     speed_ratio: float = 0.0
+    final_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
 
     @property
     def gear_lead(self) -> NDArray[np.float64]:
@@ -291,11 +295,13 @@ def _solve(model: ExudynModel, settings: Any, solver: str) -> None:
 def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: float = 0.0,
              solver: str = "generalized_alpha", spectral_radius: float = 1.0,
              write_every: int = 1, verbose: bool = False,
+             initial_state: tuple[Any, Any] | None = None,
              progress: Progress | None = None) -> TimeResponse:
     """Integrate ``model`` over [0, end_time] with fixed ``step`` [s].
 
     The run starts from the model's initial state (the quasi-static loaded state with every
-    body at its spin speed, :func:`~hypoid_exu.mbs.model.quasi_static_state`).  Sensors
+    body at its spin speed, :func:`~hypoid_exu.mbs.model.quasi_static_state`), or from
+    ``initial_state`` (e.g. the ``final_state`` of a previous run: a continuation).  Sensors
     are recorded every ``write_every`` steps on [record_from, end_time]
     (record_from is rounded to a whole number of steps).  Exudyn's console output is off
     unless ``verbose``.
@@ -318,6 +324,8 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         Record every ``write_every``-th step.
     verbose : bool
         Exudyn's own solver output.
+    initial_state : tuple of array_like, optional
+        (q₀, q̇₀) of the 14 model coordinates [m, rad], [m/s, rad/s]; default the model's.
     progress : callable, optional
         Called with the fraction of the run done (:mod:`hypoid_exu.progress`), from
         Exudyn's pre-step hook about 200 times per run (which costs 1-2 µs per step).
@@ -343,7 +351,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         raise SimulationError(f"simulate: recording window [{t_rec}, {end_time}] s holds < 2"
                               " steps")
     mbs = model.mbs
-    _set_initial_state(model)
+    _set_initial_state(model, initial_state)
     previous = exu.config.printToConsole
     exu.config.printToConsole = bool(verbose)  # also silences C++ warnings (docs/exudyn.md)
     wall = 0.0
@@ -375,6 +383,10 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
         t0 = time.perf_counter()
         _solve(model, s2, solver)
         wall += time.perf_counter() - t0
+        idx = model.model_coordinate_indices()
+        sd, cur = mbs.systemData, exu.ConfigurationType.Current
+        final = (np.asarray(sd.GetODE2Coordinates(configuration=cur), float)[idx],
+                 np.asarray(sd.GetODE2Coordinates_t(configuration=cur), float)[idx])
     finally:
         exu.config.printToConsole = previous
         if progress is not None:
@@ -382,7 +394,7 @@ def simulate(model: ExudynModel, *, step: float, end_time: float, record_from: f
     report(progress, 1.0)
     return _collect(model, model.handles.sensors, step=step, steps=n_settle + n_rec,
                     record_from=t_rec, wall=wall, solver=solver,
-                    write_period=write_every * step)
+                    write_period=write_every * step, final_state=final)
 
 
 def _watch_progress(model: ExudynModel, progress: Progress | None, *, end_time: float,
@@ -407,12 +419,17 @@ def _watch_progress(model: ExudynModel, progress: Progress | None, *, end_time: 
     mbs.SetPreStepUserFunction(pre_step)
 
 
-def _set_initial_state(model: ExudynModel) -> None:
+def _set_initial_state(model: ExudynModel, state: tuple[Any, Any] | None = None) -> None:
     if model.handles.governor is not None:
         model.handles.governor.reset()
     sd = model.mbs.systemData
     ini = exu.ConfigurationType.Initial
-    q0, v0 = model.initial_state
+    q0, v0 = model.initial_state if state is None else state
+    q0, v0 = np.asarray(q0, float), np.asarray(v0, float)
+    if q0.shape != (14,) or v0.shape != (14,) or not (np.all(np.isfinite(q0))
+                                                      and np.all(np.isfinite(v0))):
+        raise SimulationError(f"simulate: initial_state of shapes {q0.shape} and {v0.shape},"
+                              " expected two finite vectors of the 14 model coordinates")
     idx = model.model_coordinate_indices()
     q = np.asarray(sd.GetODE2Coordinates(configuration=ini), float).copy()
     v = np.asarray(sd.GetODE2Coordinates_t(configuration=ini), float).copy()
@@ -422,8 +439,9 @@ def _set_initial_state(model: ExudynModel) -> None:
 
 
 def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
-             record_from: float, wall: float, solver: str,
-             write_period: float) -> TimeResponse:
+             record_from: float, wall: float, solver: str, write_period: float,
+             final_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+             ) -> TimeResponse:
     mbs, h = model.mbs, model.handles
 
     def data(sensor):
@@ -495,5 +513,5 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         step=step, steps=steps, record_from=record_from, wall_s=wall,
         connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
         gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
-        speed_ratio=float(speed_ratio),
+        speed_ratio=float(speed_ratio), final_state=final_state,
     )

@@ -275,6 +275,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                  max_steps: int = DEFAULT_MAX_STEPS, mesh: DesignMesh | None = None,
                  pinion_teeth: int | None = None, gear_teeth: int | None = None,
                  governor: SpeedGovernor | None = HOLD_SPEED,
+                 continue_from: SpinningRun | None = None,
                  verbose: bool = False, progress: Progress | None = None) -> SpinningRun:
     """Spin the driveline of ``design`` at ``speed_rpm`` under ``load_torque``.
 
@@ -309,6 +310,12 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
         Hold the mean speed at ``speed_rpm`` with a slow PI correction of the engine torque,
         as a test rig does (default); None keeps the torques constant, and the driveline
         then slows down by the power its vibration dissipates.
+    continue_from : SpinningRun, optional
+        Start from the end of this run (a continuation, e.g. the previous point of a speed
+        sweep) instead of the quasi-static state: its coordinates and velocities, the rigid
+        spin moved to ``speed_rpm`` and the governor's torque carried over, so the run
+        stays on the branch the previous one settled on.  It must be a run of the same
+        design and mesh.
     verbose : bool
         Exudyn's solver output.
     progress : callable, optional
@@ -332,13 +339,32 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
     model = build_model(design, kinematics="spinning", mesh=dm,
                         operating=OperatingPoint(pinion_speed=omega, load_torque=torque,
                                                  governor=governor))
+    start = None
+    if continue_from is not None:
+        start = _continued_state(model, continue_from, omega)
     resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
-                    record_from=n_settle * h, verbose=verbose, progress=progress)
+                    record_from=n_settle * h, verbose=verbose, initial_state=start,
+                    progress=progress)
     kernel = model.kernel
     assert isinstance(kernel, SpinningMeshKernel)
     return _analyse(design, dm, resp, omega=omega, torque=torque, n1=n1, n2=n2,
                     window=n_window, cycles=cycles, lever_arm=kernel.reference_lever_arm2,
                     settle_s=n_settle * h, governor=model.handles.governor)
+
+
+def _continued_state(model: Any, previous: SpinningRun, omega: float
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The end state of ``previous`` with its rigid spin moved to ``omega``."""
+    final = previous.response.final_state
+    if final is None:
+        raise DesignError("continue_from: the run has no final state to continue from")
+    q, v = final
+    v_spin = model.initial_state[1]  # the rigid spin at omega (elastic velocities zero)
+    v = v + v_spin * (1.0 - previous.pinion_speed / omega)
+    gov = model.handles.governor
+    if gov is not None and math.isfinite(previous.governor_torque):
+        gov.initial_correction = previous.governor_torque
+    return q, v
 
 
 def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega: float,

@@ -1,0 +1,125 @@
+"""``hypoid-exu sweep``: steady-state sweeps with continuation, up, down or both.
+
+Each point starts from the previous point's settled state, so a mesh that separates
+(``[mesh] law = "contact"``) shows its two branches and the jumps between them
+(:mod:`hypoid_exu.studies.continuation`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from ..errors import DesignError
+from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+from .flags import flag_errors
+from .progress_bar import progress_bar
+from .ranges import parse_grid, parse_number
+
+#: library parameter -> flag
+FLAGS = {"load_torque": "--load-torque-Nm", "direction": "--direction",
+         "amplitude": "--amplitude-um"}
+_DEFAULT_AMPLITUDE_UM = 1.0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "sweep", help="up/down steady-state sweeps with continuation: branches and jumps",
+        description="Steps a harmonic TE frequency (standing, preloaded driveline) or the"
+        " pinion speed (spinning driveline, speed governor on) through a range; every point"
+        " starts from the previous point's settled state, so a mesh that separates (law ="
+        " 'contact') stays on its branch until the branch ends and then jumps.  Reports the"
+        " mesh force's mean, AC RMS and 1st-3rd harmonics, the contact-loss fraction, the"
+        " jumps and where the up and down branches differ.")
+    add_design_arguments(p)
+    var = p.add_mutually_exclusive_group(required=True)
+    var.add_argument("--te-harmonic", metavar="A:B:STEP",
+                     help="TE frequencies [Hz], e.g. 1150:1450:10")
+    var.add_argument("--rpm", metavar="A:B:STEP",
+                     help="pinion speeds [rpm], e.g. 7000:9000:100")
+    p.add_argument("--direction", choices=("up", "down", "both"), default="both",
+                   help="sweep direction (default both: up, then down from the top)")
+    p.add_argument("--amplitude-um", metavar="A", default=None,
+                   help=f"TE amplitude of --te-harmonic [um] (default {_DEFAULT_AMPLITUDE_UM:g})")
+    p.add_argument("--load-torque-Nm", metavar="T", default=None,
+                   help="torque on the load [N m] (default: 0 for --te-harmonic, [load]"
+                   " mean_torque_Nm for --rpm)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="folder for sweep.csv, sweep.png and sweep.json")
+    p.add_argument("--no-plots", action="store_true", help="no PNG file")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    with flag_errors(FLAGS):
+        if args.te_harmonic is not None:
+            values = parse_grid("--te-harmonic", args.te_harmonic, "Hz", "1150:1450:10")
+        else:
+            values = parse_grid("--rpm", args.rpm, "rpm", "7000:9000:100")
+            if args.amplitude_um is not None:
+                raise DesignError("--amplitude-um does not apply to --rpm sweeps (the"
+                                  " spinning driveline is excited by the design's own TE)")
+        amp = parse_number("--amplitude-um", args.amplitude_um, unit="um", low=0.0)
+        torque = parse_number("--load-torque-Nm", args.load_torque_Nm, unit="N m")
+        if args.out is not None and not args.out.strip():
+            raise DesignError("--out: expected a folder name, got an empty string")
+        design = design_from_args(args)
+        out = prepare_out_dir(args.out) if args.out else None
+        from ..studies.continuation import sweep_speed, sweep_te_harmonic
+
+        n = len(values) * (2 if args.direction == "both" else 1)
+        with progress_bar(f"sweep {n} points", quiet=args.quiet) as bar:
+            if args.te_harmonic is not None:
+                sweep = sweep_te_harmonic(
+                    design, values,
+                    amplitude=(_DEFAULT_AMPLITUDE_UM if amp is None else amp) * 1e-6,
+                    load_torque=0.0 if torque is None else torque, direction=args.direction,
+                    progress=bar)
+            else:
+                sweep = sweep_speed(design, values, load_torque=torque,
+                                    direction=args.direction, progress=bar)
+    files: list[str] = []
+    if out is not None:
+        from ..report.nvh_outputs import write_sweep_outputs
+
+        files = write_sweep_outputs(sweep, out, plots=not args.no_plots)
+    if args.json:
+        print_json({**sweep.to_dict(), "files": files})
+        return 0
+    for line in summary_lines(sweep):
+        print(line)
+    if files:
+        print(f"wrote {len(files)} files to {args.out}")
+    return 0
+
+
+def summary_lines(sweep: Any) -> list[str]:
+    """Lines for people: one row per point and branch, then the jumps and hysteresis."""
+    u = sweep.unit
+    lines = [f"design {sweep.design_name}: {sweep.variable} sweep, law {sweep.law}, load"
+             f" {sweep.load_torque:g} N m"
+             + (f", TE {sweep.amplitude * 1e6:g} um" if sweep.amplitude is not None else ""),
+             f"  branch  {'value [' + u + ']':>12}  mean F [N]  AC RMS [N]  H1 [N]  linear H1 [N]"
+             "   loss"]
+    for b in sweep.branches:
+        for p in b.points:
+            lin = f"{p.linear_amplitude:13.4g}" if p.linear_amplitude == p.linear_amplitude \
+                else f"{'-':>13}"
+            lines.append(f"  {b.direction:>6}  {p.value:12.6g}  {p.mean_force:10.5g}"
+                         f"  {p.rms_ac:10.4g}  {p.harmonics[0]:6.4g}  {lin}"
+                         f"  {p.contact_loss_fraction:5.3f}")
+    for b in sweep.branches:
+        first = b.first_contact_loss()
+        lines.append(f"  {b.direction} sweep: first contact loss "
+                     + (f"at {first:g} {u}" if first is not None else "nowhere"))
+    for j in sweep.jumps:
+        lines.append(f"  jump {j.kind} on the {j.direction} sweep between {j.from_value:g} and"
+                     f" {j.to_value:g} {u}: AC RMS {j.rms_before:.4g} -> {j.rms_after:.4g} N")
+    if not sweep.jumps:
+        lines.append("  no jumps")
+    band = sweep.hysteresis()
+    if band is not None:
+        lines.append(f"  up and down branches differ from {band[0]:g} to {band[1]:g} {u}")
+    return lines

@@ -1,0 +1,124 @@
+"""Files of the speed studies: up/down sweeps and run-ups, each set all or none.
+
+``write_sweep_outputs``:
+
+* ``sweep.csv`` — one row per point and branch: ``branch``, the sweep value
+  (``te_frequency_Hz`` or ``pinion_speed_rpm``), excitation frequency, mean and AC RMS of
+  the mesh force, its 1st-3rd harmonics, contact-loss and coast-contact fractions and the
+  linear model's 1st harmonic;
+* ``sweep.png`` — the up and down branches in one figure with their jumps and the linear
+  model, contact loss below;
+* ``sweep.json`` — the sweep's ``to_dict()`` with ``"files"``.
+
+``write_runup_outputs``:
+
+* ``runup.csv`` — one row per order-tracking block: speed, mean mesh force, amplitudes of
+  the mesh orders of the mesh force and of the pinion bearing force components, and the
+  linear prediction of order 1 where there is one;
+* ``runup_orders.png`` — order curves against speed with the critical speeds;
+* ``runup_spectrogram.png`` — the spectrogram (waterfall) with the mesh-order lines and
+  the natural frequencies at speed;
+* ``runup.json`` — the run-up's ``to_dict()`` with ``"critical_speeds"`` and ``"files"``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .tables import staged_outputs, write_csv
+from .time_domain_outputs import write_json
+
+__all__ = ["SWEEP_FILES", "RUNUP_FILES", "write_sweep_outputs", "write_runup_outputs"]
+
+SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.json")
+RUNUP_FILES = ("runup.csv", "runup_orders.png", "runup_spectrogram.png", "runup.json")
+
+
+def write_sweep_outputs(sweep: Any, out: Path, *, plots: bool = True) -> list[str]:
+    """Write the CSV, PNG and JSON of a :class:`~hypoid_exu.studies.continuation.ContinuationSweep`
+    into ``out``, all or none; returns the names written."""
+    with staged_outputs(out) as stage:
+        csv_name, png_name, json_name = SWEEP_FILES
+        key = "te_frequency_Hz" if sweep.variable == "te_harmonic" else "pinion_speed_rpm"
+        rows = [(b.direction, p) for b in sweep.branches for p in b.points]
+        cols: dict[str, Any] = {
+            "branch": np.array([0.0 if d == "up" else 1.0 for d, _ in rows]),
+            key: np.array([p.value for _, p in rows]),
+            "excitation_Hz": np.array([p.excitation_hz for _, p in rows]),
+            "mesh_force_mean_N": np.array([p.mean_force for _, p in rows]),
+            "mesh_force_rms_ac_N": np.array([p.rms_ac for _, p in rows]),
+        }
+        for k in range(3):
+            cols[f"mesh_force_harmonic{k + 1}_N"] = np.array([p.harmonics[k] for _, p in rows])
+        cols["contact_loss_fraction"] = np.array([p.contact_loss_fraction for _, p in rows])
+        cols["coast_contact_fraction"] = np.array([p.coast_contact_fraction for _, p in rows])
+        cols["linear_harmonic1_N"] = np.array([p.linear_amplitude for _, p in rows])
+        write_csv(stage / csv_name, cols)
+        files = [csv_name]
+        if plots:
+            from ..plotting.nvh import plot_sweep
+
+            branches = {b.direction: (b.values, b.rms_ac, b.contact_loss)
+                        for b in sweep.branches}
+            first = sweep.branches[0]
+            lin = np.array([p.linear_amplitude for p in first.points]) / np.sqrt(2.0)
+            linear = (first.values, lin) if np.all(np.isfinite(lin)) else None
+            what = ("harmonic TE of"
+                    f" {sweep.amplitude * 1e6:g} um" if sweep.amplitude is not None
+                    else "pinion speed")
+            plot_sweep(branches=branches, linear=linear,
+                       jumps=[(j.value, j.direction, j.kind) for j in sweep.jumps],
+                       unit=sweep.unit,
+                       title=(f"{sweep.design_name}: up and down sweep of the {what},"
+                              f" load {sweep.load_torque:g} N m, {sweep.law} mesh"),
+                       path=stage / png_name)
+            files.append(png_name)
+        files.append(json_name)
+        write_json(stage / json_name, {**sweep.to_dict(), "files": files})
+        return files
+
+
+def write_runup_outputs(runup: Any, out: Path, *, critical: Sequence[dict[str, Any]] = (),
+                        plots: bool = True) -> list[str]:
+    """Write the CSV, PNGs and JSON of a :class:`~hypoid_exu.studies.runup.RunUp` into
+    ``out``, all or none; ``critical`` are the critical speeds in the range
+    ({"order", "mode", "rpm", "frequency_hz"}).  Returns the names written."""
+    with staged_outputs(out) as stage:
+        csv_name, orders_png, spec_png, json_name = RUNUP_FILES
+        cols: dict[str, Any] = {"pinion_speed_rpm": runup.block_rpm,
+                                "mesh_force_mean_N": runup.mesh_force_mean}
+        for i, k in enumerate(runup.orders):
+            cols[f"mesh_force_order{k}_N"] = runup.mesh_force_orders[i]
+        for j, c in enumerate("xyz"):
+            for i, k in enumerate(runup.orders):
+                cols[f"pinion_bearing_force_{c}_order{k}_N"] = runup.bearing_force_orders[j, i]
+        if runup.linear_order1 is not None:
+            cols["linear_order1_N"] = runup.linear_order1
+        write_csv(stage / csv_name, cols)
+        files = [csv_name]
+        if plots:
+            from ..plotting.nvh import plot_runup_orders, plot_runup_spectrogram
+
+            head = (f"{runup.design_name}: run-up {runup.rpm_start:g} to {runup.rpm_end:g} rpm"
+                    f" in {runup.duration:g} s, load {runup.load_torque:g} N m")
+            plot_runup_orders(rpm=runup.block_rpm, orders=runup.orders,
+                              mesh_force=runup.mesh_force_orders,
+                              bearing=runup.bearing_force_orders, linear=runup.linear_order1,
+                              critical=[(c["rpm"], c["order"], c["mode"]) for c in critical],
+                              title=f"Mesh-order tracking, {head}", path=stage / orders_png)
+            plot_runup_spectrogram(rpm=runup.spectrogram_rpm, freq_hz=runup.spectrogram_hz,
+                                   amplitude=runup.spectrogram,
+                                   pinion_teeth=runup.pinion_teeth, orders=runup.orders,
+                                   campbell_rpm=runup.campbell_rpm,
+                                   campbell_hz=runup.campbell_hz,
+                                   title=f"Spectrogram of the mesh force, {head}",
+                                   path=stage / spec_png)
+            files += [orders_png, spec_png]
+        files.append(json_name)
+        write_json(stage / json_name, {**runup.to_dict(), "critical_speeds": list(critical),
+                                       "files": files})
+        return files

@@ -1,0 +1,553 @@
+"""Steady-state sweeps with continuation: up and down through a resonance, with jumps.
+
+A mesh that can separate (``[mesh] law = "contact"``) is a softening oscillator: once
+the dynamic mesh force reaches the mean force the teeth lose contact, the resonance bends
+toward lower frequencies and the response becomes multi-valued near it.  Which branch a
+run settles on depends on where it starts, so a sweep starts every point from the
+previous point's settled state (a continuation) instead of from the static state:
+
+* an upward sweep stays on the low (in-contact) branch until that branch ends, where the
+  dynamic force reaches the mean force (Wang & Lim's criterion of first contact loss),
+  and jumps up;
+* a downward sweep stays on the high (separating) branch down to lower frequencies, and
+  jumps down where that branch ends.
+
+Between the two jump frequencies the branches differ (hysteresis); outside they agree.
+
+Two sweep variables:
+
+* ``te_harmonic`` — a standing, preloaded driveline excited by a harmonic TE
+  ε = A·sin(2πft) at frequencies f (:func:`sweep_te_harmonic`): every point lasts whole
+  excitation periods, so it ends where the next starts its excitation (phase 0);
+* ``rpm`` — the spinning driveline at pinion speeds (:func:`sweep_speed`), excited by its
+  own TE at the mesh orders; every point continues the previous one's vibration with the
+  rigid spin moved to the new speed.
+
+A jump is a discontinuity between neighbouring points of a branch: the contact-loss
+fraction changes by more than :data:`LOSS_JUMP` (on a continuous branch it starts from
+zero and grows smoothly), or the mesh force's AC RMS changes by more than
+:data:`JUMP_FACTOR` beyond what the linear model predicts for the same two points (the
+linear FRF changes steeply near a resonance too; a jump is what it does not explain;
+between two separating points, the AC RMS ratio itself).  A point whose contact state
+differs from its predecessor's (it jumped) settles again as long as a point started from
+the static state: the jump rings the lightly damped low modes too.
+Its kind is "up" when the response moves onto the separating (upper) branch — the
+contact-loss fraction rises — or, with the contact state unchanged, rises against the
+linear prediction; else "down".
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+from ..linear.frf import frequency_response
+from ..linear.modal import ModalResult, modal_analysis
+from ..linear.system import LinearSystem, build_linear_system
+from ..mbs.connector import fixed_law
+from ..mbs.model import OperatingPoint, build_model
+from ..mbs.simulate import simulate
+from ..mesh.design_mesh import tooth_numbers
+from ..mesh.excitation import HarmonicTE
+from ..post.planning import DEFAULT_MAX_STEPS, discrete_decay_rate, plan_harmonic
+from ..progress import Progress, span
+from .harmonic import contact_summary
+from .spinning import SpinningRun, run_spinning
+
+__all__ = ["SweepPoint", "SweepBranch", "Jump", "ContinuationSweep", "sweep_te_harmonic",
+           "sweep_speed", "find_jumps", "DIRECTIONS", "JUMP_FACTOR", "LOSS_JUMP", "SETTLE_PERIODS",
+           "WINDOW_PERIODS", "continued_settle_time"]
+
+DIRECTIONS = ("up", "down", "both")
+#: a change between neighbouring points this much larger than the linear one is a jump
+JUMP_FACTOR = 1.5
+#: a change of the contact-loss fraction between neighbouring points above this is a jump
+LOSS_JUMP = 0.1
+#: branches that differ by more than this fraction of the larger AC RMS are apart
+HYSTERESIS_TOL = 0.1
+#: a continued point settles until the mode nearest its excitation has decayed to this
+#: fraction (the step between two points excites mostly that mode), at least
+#: SETTLE_PERIODS excitation periods
+CONTINUED_SETTLE_TOL = 0.01
+#: excitation periods a continued harmonic point settles at least before its window
+SETTLE_PERIODS = 150
+#: excitation periods of a harmonic point's analysis window
+WINDOW_PERIODS = 30
+#: mesh periods a continued speed point settles, and its analysis window
+SPEED_SETTLE_PERIODS = 60
+SPEED_WINDOW_PERIODS = 40
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepPoint:
+    """The settled response at one value of the sweep variable.
+
+    Parameters
+    ----------
+    value : float
+        TE frequency [Hz] or pinion speed [rpm].
+    excitation_hz : float
+        Frequency of the fundamental: the TE frequency, or the mesh frequency [Hz].
+    mean_force, rms_ac : float
+        Mean and AC RMS of the net normal tooth force [N].
+    harmonics : tuple of float
+        Amplitudes of its 1st-3rd harmonics of the excitation (mesh orders 1-3) [N].
+    contact_loss_fraction, coast_contact_fraction : float
+        Share of the window with no flank in contact, and with the coast flank in contact.
+    linear_amplitude : float
+        The linear model's amplitude of the 1st harmonic at this point [N] (NaN where the
+        design has no TE harmonic to predict it from).
+    continued : bool
+        True when the point started from the previous point's state.
+    """
+
+    value: float
+    excitation_hz: float
+    mean_force: float
+    rms_ac: float
+    harmonics: tuple[float, ...]
+    contact_loss_fraction: float
+    coast_contact_fraction: float
+    linear_amplitude: float
+    continued: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form (SI, N)."""
+        return {"value": self.value, "excitation_hz": self.excitation_hz,
+                "mesh_force_mean_N": self.mean_force, "mesh_force_rms_ac_N": self.rms_ac,
+                "mesh_force_harmonics_N": list(self.harmonics),
+                "contact_loss_fraction": self.contact_loss_fraction,
+                "coast_contact_fraction": self.coast_contact_fraction,
+                "linear_amplitude_N": (self.linear_amplitude
+                                       if math.isfinite(self.linear_amplitude) else None),
+                "continued": self.continued}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Jump:
+    """A jump of the response between two neighbouring points of a branch.
+
+    Parameters
+    ----------
+    direction : str
+        The branch: "up" or "down".
+    from_value, to_value : float
+        The two points, in sweep order [Hz or rpm].
+    kind : str
+        "up" (onto the separating branch, or the AC RMS rises against the linear model)
+        or "down".
+    rms_before, rms_after : float
+        AC RMS of the mesh force at the two points [N].
+    linear_ratio : float
+        The linear model's ratio of the 1st harmonic between the two points [-] (1 where
+        unknown).
+    """
+
+    direction: str
+    from_value: float
+    to_value: float
+    kind: str
+    rms_before: float
+    rms_after: float
+    linear_ratio: float
+
+    @property
+    def value(self) -> float:
+        """Where the jump is: midway between its two points [Hz or rpm]."""
+        return 0.5 * (self.from_value + self.to_value)
+
+    @property
+    def size(self) -> float:
+        """AC RMS after over before [-]."""
+        return self.rms_after / self.rms_before if self.rms_before > 0.0 else math.inf
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form."""
+        return {"branch": self.direction, "kind": self.kind, "value": self.value,
+                "from_value": self.from_value, "to_value": self.to_value,
+                "rms_before_N": self.rms_before, "rms_after_N": self.rms_after,
+                "size": self.size, "linear_ratio": self.linear_ratio}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepBranch:
+    """One direction of a sweep, its points in sweep order."""
+
+    direction: str
+    points: tuple[SweepPoint, ...]
+
+    @property
+    def values(self) -> NDArray[np.float64]:
+        """Sweep values in sweep order."""
+        return np.array([p.value for p in self.points], float)
+
+    @property
+    def rms_ac(self) -> NDArray[np.float64]:
+        """AC RMS of the mesh force [N]."""
+        return np.array([p.rms_ac for p in self.points], float)
+
+    @property
+    def contact_loss(self) -> NDArray[np.float64]:
+        """Contact-loss fractions."""
+        return np.array([p.contact_loss_fraction for p in self.points], float)
+
+    def first_contact_loss(self) -> float | None:
+        """The first value of the branch (in sweep order) with contact loss, or None."""
+        for p in self.points:
+            if p.contact_loss_fraction > 0.0:
+                return p.value
+        return None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form."""
+        return {"direction": self.direction, "first_contact_loss": self.first_contact_loss(),
+                "points": [p.to_dict() for p in self.points]}
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContinuationSweep:
+    """An up, down or up-and-down sweep with its jumps.
+
+    Parameters
+    ----------
+    design_name : str
+        The design.
+    variable : str
+        "te_harmonic" (values in Hz) or "rpm" (pinion speed in rpm).
+    branches : tuple of SweepBranch
+        In the order run ("up" before "down").
+    jumps : tuple of Jump
+        Detected jumps (:func:`find_jumps`).
+    load_torque : float
+        Load torque [N m].
+    amplitude : float or None
+        TE amplitude of a ``te_harmonic`` sweep [m].
+    law : str
+        The mesh force law.
+    wall_s : float
+        Solver wall time of all points [s].
+    """
+
+    design_name: str
+    variable: str
+    branches: tuple[SweepBranch, ...]
+    jumps: tuple[Jump, ...]
+    load_torque: float
+    amplitude: float | None
+    law: str
+    wall_s: float
+    runs: tuple[Any, ...] = field(default=(), repr=False)
+
+    @property
+    def unit(self) -> str:
+        """Unit of the sweep values."""
+        return "Hz" if self.variable == "te_harmonic" else "rpm"
+
+    def branch(self, direction: str) -> SweepBranch | None:
+        """The branch of ``direction``, or None."""
+        return next((b for b in self.branches if b.direction == direction), None)
+
+    def hysteresis(self, tol: float = HYSTERESIS_TOL) -> tuple[float, float] | None:
+        """(lowest, highest) value where the up and down branches differ by more than
+        ``tol`` of the larger AC RMS, or None (one branch, or no difference)."""
+        up, down = self.branch("up"), self.branch("down")
+        if up is None or down is None:
+            return None
+        rd = dict(zip(np.round(down.values, 9), down.rms_ac, strict=True))
+        apart = []
+        for v, r in zip(up.values, up.rms_ac, strict=True):
+            other = rd.get(round(float(v), 9))
+            if other is not None and abs(r - other) > tol * max(r, other, 1e-300):
+                apart.append(float(v))
+        return (min(apart), max(apart)) if apart else None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of ``hypoid-exu sweep --json``."""
+        band = self.hysteresis()
+        return {"design": self.design_name, "variable": self.variable, "unit": self.unit,
+                "law": self.law, "load_torque_Nm": self.load_torque,
+                "te_amplitude_um": None if self.amplitude is None else self.amplitude * 1e6,
+                "branches": [b.to_dict() for b in self.branches],
+                "jumps": [j.to_dict() for j in self.jumps],
+                "hysteresis": None if band is None else {"from": band[0], "to": band[1]},
+                "wall_s": self.wall_s}
+
+
+def find_jumps(branch: SweepBranch, factor: float = JUMP_FACTOR,
+               loss_jump: float = LOSS_JUMP) -> tuple[Jump, ...]:
+    """Jumps of a branch: neighbouring points whose contact-loss fractions differ by more
+    than ``loss_jump``, or whose AC RMS ratio exceeds the linear model's ratio of the same
+    two points by more than ``factor`` (either way; between two separating points, where
+    the linear model does not hold, the AC RMS ratio itself)."""
+    jumps = []
+    pts = branch.points
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        if not (a.rms_ac > 0.0 and b.rms_ac > 0.0):
+            continue
+        lin = (b.linear_amplitude / a.linear_amplitude
+               if math.isfinite(a.linear_amplitude) and math.isfinite(b.linear_amplitude)
+               and a.linear_amplitude > 0.0 else 1.0)
+        separating = a.contact_loss_fraction > 0.0 and b.contact_loss_fraction > 0.0
+        # two separating states: the linear model says nothing about them
+        excess = math.log(b.rms_ac / a.rms_ac) - (0.0 if separating else math.log(lin))
+        loss_step = abs(b.contact_loss_fraction - a.contact_loss_fraction)
+        if abs(excess) > math.log(factor) or loss_step > loss_jump:
+            # onto the separating (resonant, upper) branch or off it; by the amplitude
+            # where the contact state stays
+            rises = (b.contact_loss_fraction > a.contact_loss_fraction
+                     if loss_step > loss_jump else excess > 0)
+            jumps.append(Jump(direction=branch.direction, from_value=a.value,
+                              to_value=b.value, kind="up" if rises else "down",
+                              rms_before=a.rms_ac, rms_after=b.rms_ac, linear_ratio=lin))
+    return tuple(jumps)
+
+
+def _grid(values: Any, name: str, unit: str) -> NDArray[np.float64]:
+    v = np.asarray(values, float).ravel()
+    if v.size < 2 or not np.all(np.isfinite(v)) or np.any(v <= 0.0):
+        raise DesignError(f"{name}: expected at least two finite values > 0 [{unit}], got"
+                          f" {np.asarray(values).tolist()!r}")
+    if np.any(np.diff(v) <= 0.0):
+        raise DesignError(f"{name}: expected increasing values [{unit}] (the direction is"
+                          " chosen separately: up, down or both)")
+    return v
+
+
+def _orders(direction: str, v: NDArray[np.float64]) -> list[tuple[str, NDArray[np.float64]]]:
+    if direction not in DIRECTIONS:
+        raise DesignError(f"direction={direction!r}: expected one of {', '.join(DIRECTIONS)}")
+    out = []
+    if direction in ("up", "both"):
+        out.append(("up", v))
+    if direction in ("down", "both"):
+        out.append(("down", v[::-1]))
+    return out
+
+
+def continued_settle_time(modal: ModalResult, freq_hz: float, *, periods: int,
+                          step: float | None = None,
+                          tol: float = CONTINUED_SETTLE_TOL) -> float:
+    """Settling of a continued point [s]: the elastic mode nearest ``freq_hz`` decays to
+    ``tol`` (its rate under the time step, :func:`~hypoid_exu.post.planning.discrete_decay_rate`),
+    and at least ``periods`` periods of ``freq_hz`` pass."""
+    sigma = discrete_decay_rate(modal, step)
+    f_el = modal.frequencies_hz[modal.n_rigid:]
+    r = int(np.argmin(np.abs(f_el - freq_hz)))
+    return max(periods / freq_hz, math.log(1.0 / tol) / float(sigma[r]))
+
+
+def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
+                    freq: float, *, amplitude: float, load_torque: float, connector: str,
+                    start: Any, settle_periods: int, window_periods: int, max_steps: int,
+                    progress: Progress | None, resume: Any = None
+                    ) -> tuple[SweepPoint, Any, float]:
+    """One point: from ``start`` (continued, short settling) or, with ``start`` None, with
+    the full settling from the static state or from ``resume``."""
+    plan = plan_harmonic(system, freq, modal=modal, max_steps=max_steps)
+    h, spp = plan.step, plan.steps_per_period
+    period = spp * h
+    settle_s = (plan.settle_s if start is None else
+                continued_settle_time(modal, freq, periods=settle_periods, step=h))
+    settle = math.ceil(settle_s / period - 1e-9)
+    n_settle, n_window = settle * spp, window_periods * spp
+    exc = HarmonicTE(frequencies_hz=(freq,), amplitudes_m=(amplitude,))
+    model = build_model(design, excitation=exc, connector=connector,
+                        operating=OperatingPoint(load_torque=load_torque))
+    resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
+                    record_from=n_settle * h,
+                    initial_state=start if start is not None else resume, progress=progress)
+    sl = slice(len(resp.time) - n_window, None)
+    c = contact_summary(resp, sl, freq)
+    lin = abs(complex(frequency_response(system, [freq], modal=modal).mesh_force_per_te[0]))
+    point = SweepPoint(value=float(freq), excitation_hz=float(freq), mean_force=c.mean,
+                       rms_ac=c.rms_ac, harmonics=tuple(c.harmonics),
+                       contact_loss_fraction=c.contact_loss_fraction,
+                       coast_contact_fraction=c.coast_contact_fraction,
+                       linear_amplitude=lin * amplitude, continued=start is not None)
+    return point, resp.final_state, resp.wall_s
+
+
+def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
+                      amplitude: float, load_torque: float, direction: str = "both",
+                      settle_periods: int = SETTLE_PERIODS,
+                      window_periods: int = WINDOW_PERIODS, connector: str = "auto",
+                      max_steps: int = DEFAULT_MAX_STEPS,
+                      progress: Progress | None = None) -> ContinuationSweep:
+    """Sweep a harmonic TE over ``freqs_hz`` on the preloaded standing driveline.
+
+    The first point of each branch starts from the static preloaded state and settles as
+    long as :func:`~hypoid_exu.post.planning.plan_harmonic` plans; every later point starts
+    from the previous point's end state and settles until the mode nearest the excitation
+    has decayed to 1 % (:func:`continued_settle_time`).
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design; ``[mesh] law = "contact"`` lets the teeth separate (the linear law
+        gives one branch, the FRF).
+    freqs_hz : array_like
+        Increasing TE frequencies [Hz] > 0.
+    amplitude : float
+        TE amplitude [m] > 0.
+    load_torque : float
+        Preload on the load [N m] (> 0 presses the drive flanks).
+    direction : str
+        "up", "down" or "both" (up first, then down from the top).
+    settle_periods, window_periods : int
+        Excitation periods a continued point settles at least (until the mode nearest the
+        excitation has decayed to 1 %, :func:`continued_settle_time`), and of each
+        analysis window.
+    connector : str
+        Mesh user-function form ("auto", "symbolic", "python").
+    max_steps : int
+        Largest admissible number of steps of one point.
+    progress : callable, optional
+        Fraction of the points done (:mod:`hypoid_exu.progress`).
+
+    Returns
+    -------
+    ContinuationSweep
+    """
+    f = _grid(freqs_hz, "TE frequencies", "Hz")
+    if not (isinstance(amplitude, (int, float)) and math.isfinite(amplitude) and amplitude > 0):
+        raise DesignError(f"TE amplitude = {amplitude!r}: expected a finite number > 0 [m]")
+    if isinstance(load_torque, bool) or not isinstance(load_torque, (int, float)) or not (
+            math.isfinite(load_torque)):
+        raise DesignError(f"load torque = {load_torque!r}: expected a finite number [N m]")
+    for name, n in (("settle_periods", settle_periods), ("window_periods", window_periods)):
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise DesignError(f"{name}={n!r}: expected a whole number >= 1 [periods]")
+    fixed_law(design)
+    system = build_linear_system(design)
+    modal = modal_analysis(system)
+    order = _orders(direction, f)
+    total = sum(len(v) for _, v in order)
+    branches, wall, done = [], 0.0, 0
+    for name, values in order:
+        points, start = [], None
+        for fr in values:
+            kw: dict[str, Any] = dict(amplitude=float(amplitude),
+                                      load_torque=float(load_torque), connector=connector,
+                                      settle_periods=settle_periods,
+                                      window_periods=window_periods, max_steps=max_steps)
+            bar = span(progress, done / total, (done + 1) / total)
+            point, state, w = _harmonic_point(design, system, modal, float(fr), start=start,
+                                              progress=span(bar, 0.0, 0.5), **kw)
+            wall += w
+            if points and ((point.contact_loss_fraction > 0.0)
+                           != (points[-1].contact_loss_fraction > 0.0)):
+                # it jumped: settle from there as long as from the static state
+                point, state, w = _harmonic_point(design, system, modal, float(fr),
+                                                  start=None, resume=state,
+                                                  progress=span(bar, 0.5, 1.0), **kw)
+                point = replace(point, continued=True)
+                wall += w
+            points.append(point)
+            start = state
+            done += 1
+        branches.append(SweepBranch(direction=name, points=tuple(points)))
+    jumps = tuple(j for b in branches for j in find_jumps(b))
+    return ContinuationSweep(design_name=design.name, variable="te_harmonic",
+                             branches=tuple(branches), jumps=jumps,
+                             load_torque=float(load_torque), amplitude=float(amplitude),
+                             law=design.mesh.law, wall_s=wall)
+
+
+def _speed_linear_amplitude(design: GearSetDesign, run: SpinningRun,
+                            system: LinearSystem | None) -> float:
+    """|F_δ/ε|(f_m)·ε₁ at the run's speed (gyroscopic FRF), NaN without a TE harmonic."""
+    m = design.mesh
+    if system is None or 1 not in m.te_orders:
+        return math.nan
+    eps1 = float(m.te_amplitudes[m.te_orders.index(1)])
+    frf = frequency_response(system, [run.mesh_frequency_hz], pinion_speed=run.pinion_speed)
+    return abs(complex(frf.mesh_force_per_te[0])) * eps1
+
+
+def sweep_speed(design: GearSetDesign, rpm: Sequence[float] | Any, *,
+                load_torque: float | None = None, direction: str = "both",
+                settle_periods: int = SPEED_SETTLE_PERIODS,
+                window_periods: int = SPEED_WINDOW_PERIODS, first_settle_s: float | None = None,
+                max_steps: int = DEFAULT_MAX_STEPS,
+                progress: Progress | None = None) -> ContinuationSweep:
+    """Sweep the spinning driveline over pinion speeds ``rpm`` with continuation.
+
+    Each point is a :func:`~hypoid_exu.studies.spinning.run_spinning` (speed governor on);
+    the first of each branch starts from the quasi-static state and settles
+    ``first_settle_s`` (default: the modal decay), every later one continues the previous
+    (``continue_from``) and settles until the mode nearest the mesh frequency has decayed
+    to 1 %.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design, with its TE (``[mesh] source = "tca"``, or ``te_orders``).
+    rpm : array_like
+        Increasing pinion speeds [rpm] > 0.
+    load_torque : float, optional
+        Load torque [N m]; default ``[load] mean_torque_Nm``.
+    direction : str
+        "up", "down" or "both".
+    settle_periods, window_periods : int
+        Mesh periods a continued point settles at least (until the mode nearest the mesh
+        frequency has decayed to 1 %), and of each analysis window (>= 2).
+    first_settle_s : float, optional
+        Settling of each branch's first point [s].
+    max_steps : int
+        Largest admissible number of steps of one point.
+    progress : callable, optional
+        Fraction of the points done.
+
+    Returns
+    -------
+    ContinuationSweep
+    """
+    v = _grid(rpm, "pinion speeds", "rpm")
+    if isinstance(settle_periods, bool) or not isinstance(settle_periods, int) or \
+            settle_periods < 1:
+        raise DesignError(f"settle_periods={settle_periods!r}: expected a whole number >= 1"
+                          " [mesh periods]")
+    torque = design.load.mean_torque if load_torque is None else load_torque
+    system = None
+    if 1 in design.mesh.te_orders and design.mesh.law == "linear":
+        system = build_linear_system(design, spin_consistent=True)
+    order = _orders(direction, v)
+    total = sum(len(x) for _, x in order)
+    n1, _n2 = tooth_numbers(design, None, None)
+    modal = modal_analysis(build_linear_system(design))
+    branches, wall, done = [], 0.0, 0
+    for name, values in order:
+        points: list[SweepPoint] = []
+        prev: SpinningRun | None = None
+        for r in values:
+            settle = first_settle_s
+            if prev is not None:
+                settle = continued_settle_time(modal, n1 * float(r) / 60.0,
+                                               periods=settle_periods)
+            run = run_spinning(design, speed_rpm=float(r), load_torque=torque,
+                               cycles=window_periods, settle_s=settle, max_steps=max_steps,
+                               continue_from=prev,
+                               progress=span(progress, done / total, (done + 1) / total))
+            points.append(SweepPoint(
+                value=float(r), excitation_hz=run.mesh_frequency_hz,
+                mean_force=run.mesh_force_mean, rms_ac=run.mesh_force_rms_ac,
+                harmonics=tuple(run.mesh_force_order_amplitudes),
+                contact_loss_fraction=run.contact_loss_fraction,
+                coast_contact_fraction=run.coast_contact_fraction,
+                linear_amplitude=_speed_linear_amplitude(design, run, system),
+                continued=prev is not None))
+            wall += run.wall_s
+            done += 1
+            prev = run  # its end state starts the next point
+        branches.append(SweepBranch(direction=name, points=tuple(points)))
+    jumps = tuple(j for b in branches for j in find_jumps(b))
+    return ContinuationSweep(design_name=design.name, variable="rpm", branches=tuple(branches),
+                             jumps=jumps, load_torque=float(torque), amplitude=None,
+                             law=design.mesh.law, wall_s=wall)
