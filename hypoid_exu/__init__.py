@@ -67,6 +67,7 @@ _LAZY_NAMES = {
     "drive_coast_study": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
+    "campbell": "studies.campbell",
     "design_mesh": "mesh",
 }
 

@@ -17,8 +17,8 @@ from ..errors import HypoidExuError
 __all__ = ["main", "build_parser", "SUBCOMMANDS", "OneLineParser"]
 
 #: subcommand modules of hypoid_exu.cli, in the order of the help text
-SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "study", "tca", "simulate",
-               "reproduce")
+SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "campbell", "study", "tca",
+               "simulate", "reproduce")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -18,13 +18,16 @@ from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from ..progress import Progress, report, span
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
+from ..studies.campbell import campbell, rpm_grid
 from ..units import UM
+from .campbell_outputs import write_campbell_outputs
 from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
 from .paper import TABLE4, has_paper_reference
 from .sweep_outputs import write_sweep_outputs
 from .tables import write_text_atomic
 
-__all__ = ["reproduce", "linear_section", "studies_section", "OPTIONAL_SECTIONS"]
+__all__ = ["reproduce", "linear_section", "campbell_section", "studies_section",
+           "OPTIONAL_SECTIONS"]
 
 #: sections contributed by other stages: (module, function), skipped if not installed
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
@@ -95,6 +98,27 @@ def linear_section(out: Path, *, progress: Progress | None = None) -> str:
     return "\n".join(lines)
 
 
+def campbell_section(out: Path, *, progress: Progress | None = None) -> str:
+    """Campbell diagram of the baseline, 0 to 8000 rpm, and its critical speeds."""
+    design = load_preset("cheng-lim-2001")
+    result = campbell(design, rpm_grid(0.0, 8000.0, 81), progress=span(progress, 0.0, 0.3))
+    write_campbell_outputs(result, out, progress=span(progress, 0.3, 1.0))
+    lines = ["## Campbell diagram (the model at speed; not in the paper)", "",
+             "Natural frequencies of the undamped driveline with the gyroscopic terms of the"
+             " spinning pinion and gear (docs/linear.md), against pinion speed; dashed: the"
+             f" mesh orders k·N₁·rpm/60 (N₁ = {result.pinion_teeth}). Critical speeds: an"
+             " order line meets a mode of the critical class (largest T_r at rest:"
+             f" {', '.join(map(str, result.critical_modes))}). Modes are numbered in sorted"
+             " order.", "",
+             "| order | mode | speed [rpm] | f [Hz] | whirl |", "|---|---|---|---|---|"]
+    lines += [f"| {c.order} | {c.mode} | {c.speed_rpm:.1f} | {c.frequency_hz:.2f} |"
+              f" {c.whirl_direction} |" for c in result.critical_speeds]
+    lines += [""] + [f"Modes {', '.join(map(str, m.modes))} cross between {m.speed_rpm[0]:g}"
+                     f" and {m.speed_rpm[1]:g} rpm." for m in result.mode_swaps]
+    lines += ["![Campbell diagram](campbell.png)", ""]
+    return "\n".join(lines)
+
+
 def studies_section(out: Path, *, progress: Progress | None = None) -> str:
     """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
     design = load_preset("cheng-lim-2001")
@@ -145,7 +169,8 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
                  "Paper values beside ours. Assumptions: docs/assumptions.md.", ""]
-        sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
+        sections = ([linear_section, campbell_section, studies_section]
+                    + [f for _, f in _optional_sections()])
         report(progress, 0.0)
         for i, section in enumerate(sections):
             parts.append(section(work, progress=span(progress, i / len(sections),

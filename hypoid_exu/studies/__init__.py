@@ -1,5 +1,6 @@
 """Studies built on the stages: the paper's FRF figure sets, mode shapes, parameter sweeps,
-and the time-domain checks of the Exudyn model against the linear module.
+the Campbell diagram (:mod:`hypoid_exu.studies.campbell`, ``campbell``), and the
+time-domain checks of the Exudyn model against the linear module.
 
 The time-domain studies import exudyn and are therefore not imported here: use
 :mod:`hypoid_exu.studies.harmonic` (``run_harmonic``, ``run_harmonic_study``),

@@ -90,7 +90,7 @@ def test_no_command_and_help(capsys):
     assert main([]) == 2
     err = capsys.readouterr().err
     assert err == ("hypoid-exu: error: expected a command (designs, design, modal, frf, modes,"
-                   " study, tca, simulate, reproduce) (see hypoid-exu --help)\n")
+                   " campbell, study, tca, simulate, reproduce) (see hypoid-exu --help)\n")
     assert main(["--help"]) == 0
     assert "usage: hypoid-exu" in capsys.readouterr().out
 
@@ -113,8 +113,8 @@ def test_no_command_and_help(capsys):
     (["design"], "hypoid-exu design: error: the following arguments are required: ACTION"
      " (see hypoid-exu design --help)"),
     (["simulat"], "hypoid-exu: error: argument COMMAND: invalid choice: 'simulat' (choose"
-     " from 'designs', 'design', 'modal', 'frf', 'modes', 'study', 'tca', 'simulate',"
-     " 'reproduce') (see hypoid-exu --help)"),
+     " from 'designs', 'design', 'modal', 'frf', 'modes', 'campbell', 'study', 'tca',"
+     " 'simulate', 'reproduce') (see hypoid-exu --help)"),
     (["--bogus"], "hypoid-exu: error: unrecognized arguments: --bogus (see hypoid-exu"
      " --help)"),
 ])
@@ -140,7 +140,7 @@ def test_subcommand_parsers_are_one_line_parsers():
                     yield from parsers(child)
 
     found = list(parsers(build_parser()))
-    assert len(found) >= 11  # top level, 9 subcommands, design show
+    assert len(found) >= 12  # top level, 10 subcommands, design show
     assert all(isinstance(p, OneLineParser) for p in found)
 
 
@@ -189,3 +189,53 @@ def test_edited_preset_copy_is_not_compared_with_the_paper(tmp_path, capsys):
 def test_frf_points_limit(tmp_path, capsys):
     assert main(["frf", "--out", str(tmp_path), "--points", "10000000"]) == 2
     assert "--points 10000000" in capsys.readouterr().err
+
+
+def test_campbell_json(capsys):
+    assert main(["campbell", "--preset", "cheng-lim-2001", "--json"]) == 0
+    d = _json(capsys)
+    assert {"design", "rpm", "frequencies_hz", "critical_speeds", "orders", "pinion_teeth",
+            "whirl", "critical_modes", "mode_swaps"} <= set(d)
+    # defaults: 0 to 8000 rpm in 81 speeds, orders 1-3
+    assert d["rpm"] == pytest.approx(list(np.linspace(0.0, 8000.0, 81)))
+    assert d["orders"] == [1, 2, 3] and len(d["frequencies_hz"]) == 81
+    assert "files" not in d  # nothing written without --out
+    crit = d["critical_speeds"]
+    assert len(crit) == 12 and {"order", "mode", "rpm", "frequency_hz"} <= set(crit[0])
+    for c in crit:  # each on its order line to 1e-6 (measured ~1e-15)
+        line = c["order"] * d["pinion_teeth"] * c["rpm"] / 60.0
+        assert c["frequency_hz"] / line - 1 == pytest.approx(0.0, abs=1e-6)
+
+
+def test_campbell_table_and_files(tmp_path, capsys):
+    out = tmp_path / "camp"
+    assert main(["campbell", "--rpm", "0:3000", "--points", "31", "--orders", "1,3",
+                 "--out", str(out), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    # order 3 meets mode 12 at 2838.0 rpm (tests/studies/test_campbell.py)
+    assert "critical modes [2, 4, 8, 12, 14]" in text and "2838.0" in text
+    assert "campbell.csv, campbell.png, campbell.json" in text
+    assert sorted(p.name for p in out.iterdir()) == ["campbell.csv", "campbell.json",
+                                                     "campbell.png"]
+    with open(out / "campbell.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:3] == ["speed_rpm", "mode_1_hz", "mode_2_hz"] and len(rows) == 32
+    assert "order_3_hz" in rows[0] and "order_2_hz" not in rows[0]
+    saved = json.loads((out / "campbell.json").read_text())
+    assert saved["files"] == ["campbell.csv", "campbell.png", "campbell.json"]
+    assert saved["orders"] == [1, 3] and len(saved["rpm"]) == 31
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--rpm", "8000:0"], "--rpm '8000:0': expected 0 <= MIN < MAX [rpm]"),
+    (["--rpm", "fast"], "--rpm 'fast': expected MIN:MAX in rpm"),
+    (["--rpm=-5:100"], "--rpm '-5:100': expected 0 <= MIN"),
+    (["--points", "1"], "--points 1: expected a whole number from 2"),
+    (["--orders", "0,2"], "--orders '0,2': expected whole numbers >= 1"),
+    (["--orders", "1.5"], "--orders '1.5'"),
+])
+def test_campbell_bad_flags(argv, words, capsys):
+    assert main(["campbell", *argv]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.splitlines()) == 1
+    assert captured.err.startswith("hypoid-exu campbell: error: ") and words in captured.err

@@ -132,6 +132,41 @@ def test_eigen_comparison(tmp_path, saved, system):
     assert ax["lines"] == 2 and ax["yscale"] == "log"  # deviations + the 1e-6 limit
 
 
+def test_campbell_diagram(tmp_path, monkeypatch, baseline):
+    from hypoid_exu.plotting import campbell as campbell_plot
+    from hypoid_exu.studies.campbell import campbell
+
+    seen = {}
+    original = campbell_plot.save_figure
+
+    def record_then_save(fig, path):
+        (ax,) = fig.axes
+        fig.canvas.draw()
+        legend = ax.get_legend()
+        seen.update(lines=ax.get_lines(), texts=ax.texts, title=ax.get_title(),
+                    xlabel=ax.get_xlabel(), ylabel=ax.get_ylabel(),
+                    legend=[t.get_text() for t in legend.get_texts()],
+                    legend_x0=legend.get_window_extent().x0,
+                    axes_x1=ax.get_window_extent().x1)
+        original(fig, path)
+
+    monkeypatch.setattr(campbell_plot, "save_figure", record_then_save)
+    result = campbell(baseline, np.linspace(0.0, 8000.0, 41))
+    campbell_plot.plot_campbell(result, tmp_path / "campbell.png")
+    _check_png(tmp_path / "campbell.png")
+    # 13 elastic modes, 3 order lines, the critical-speed markers
+    assert len(seen["lines"]) == 13 + 3 + 1
+    dashed = [ln for ln in seen["lines"] if ln.get_label().startswith("mesh order")]
+    assert len(dashed) == 3 and all(ln.get_linestyle() == "--" for ln in dashed)
+    assert len(seen["texts"]) == len(result.critical_speeds) == 12  # each one labelled
+    assert seen["title"].startswith("Campbell diagram: natural frequencies against pinion"
+                                    " speed")
+    assert seen["xlabel"] == "pinion speed [rpm]" and seen["ylabel"] == "natural frequency [Hz]"
+    # one entry per critical mode, one for the other modes, one per order, the markers
+    assert len(seen["legend"]) == 5 + 1 + 3 + 1 and seen["legend"][5] == "other modes"
+    assert seen["legend_x0"] > seen["axes_x1"]  # the legend sits outside the data
+
+
 def test_save_figure_all_or_nothing(tmp_path):
     """A failing save leaves neither the target nor the temporary file."""
     plt = figure.pyplot()

@@ -59,3 +59,27 @@ def test_sweep_set_is_all_or_none(design, tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         write_sweep_outputs(result, tmp_path)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_campbell_set_is_all_or_none(design, tmp_path, monkeypatch):
+    from hypoid_exu.plotting import campbell as campbell_plot
+    from hypoid_exu.report.campbell_outputs import write_campbell_outputs
+    from hypoid_exu.studies.campbell import campbell
+
+    result = campbell(design, [0.0, 2000.0, 4000.0])
+    seen = []
+    files = write_campbell_outputs(result, tmp_path / "whole", progress=seen.append)
+    assert files == ["campbell.csv", "campbell.png", "campbell.json"] and seen[-1] == 1.0
+    assert sorted(p.name for p in (tmp_path / "whole").iterdir()) == sorted(files)
+    assert write_campbell_outputs(result, tmp_path / "np", plots=False) == [
+        "campbell.csv", "campbell.json"]
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(campbell_plot, "plot_campbell", interrupted)
+    out = tmp_path / "cut"
+    out.mkdir()
+    with pytest.raises(KeyboardInterrupt):  # the CSV was written first, and is gone too
+        write_campbell_outputs(result, out)
+    assert list(out.iterdir()) == []

@@ -55,6 +55,14 @@ def test_reproduce_linear_report(tmp_path, monkeypatch, linear_ref):
                  "fig7a_R11_x.png", "fig8c_R11_wz.png", "mesh_force_per_um_te.csv"):
         assert (tmp_path / "out" / name).is_file(), name
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out-")]  # no leftovers
+    # the Campbell section: figure, files and the twelve critical speeds of orders 1-3
+    section = text.split("## Campbell diagram", 1)[1].split("\n## ", 1)[0]
+    assert "![Campbell diagram](campbell.png)" in section
+    rows = [line for line in section.splitlines() if line.startswith("| ") and
+            line[2].isdigit()]
+    assert len(rows) == 12 and rows[0].startswith("| 1 | 2 | 1239.1 | 206.52 |")
+    for name in ("campbell.png", "campbell.csv", "campbell.json"):
+        assert (tmp_path / "out" / name).is_file(), name
 
 
 def test_reproduce_writes_nothing_when_a_stage_fails(tmp_path, monkeypatch):
