@@ -46,7 +46,7 @@ def parse_grid(flag: str, text: str, unit: str, example: str) -> NDArray[np.floa
                           " least two")
     if n > MAX_POINTS:
         raise DesignError(f"{flag} {text!r}: {n} points, expected at most {MAX_POINTS}")
-    return a + step * np.arange(n)
+    return np.asarray(a + step * np.arange(n), dtype=np.float64)
 
 
 def parse_number(flag: str, text: str | None, *, unit: str, low: float | None = None,

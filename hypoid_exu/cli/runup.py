@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
 
 from ..errors import DesignError
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
@@ -53,16 +52,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def critical_speeds(design: Any, rpm: tuple[float, float], orders: tuple[int, ...]
-                    ) -> list[dict[str, Any]]:
-    """Critical speeds in the run-up's range (Campbell diagram of the linear module)."""
-    from ..studies.campbell import campbell
-
-    lo, hi = min(rpm), max(rpm)
-    res = campbell(design, [lo, hi], orders=orders)
-    return [c for c in res.to_dict()["critical_speeds"] if lo <= c["rpm"] <= hi]
-
-
 def run(args: argparse.Namespace) -> int:
     with flag_errors(FLAGS):
         a, b = parse_span("--rpm", args.rpm, "rpm", "4000:9000")
@@ -85,14 +74,13 @@ def run(args: argparse.Namespace) -> int:
             res = run_runup(design, rpm_start=a, rpm_end=b, duration=duration,
                             load_torque=torque, settle_s=settle, orders=orders,
                             max_steps=int(max_steps), progress=bar)
-        critical = critical_speeds(design, (a, b), orders)
     files: list[str] = []
     if out is not None:
         from ..report.nvh_outputs import write_runup_outputs
 
-        files = write_runup_outputs(res, out, critical=critical, plots=not args.no_plots)
+        files = write_runup_outputs(res, out, plots=not args.no_plots)
     if args.json:
-        print_json({**res.to_dict(), "critical_speeds": critical, "files": files})
+        print_json({**res.to_dict(), "files": files})
         return 0
     print(f"design {res.design_name}: run-up {a:g} -> {b:g} rpm in {duration:g} s, load"
           f" {res.load_torque:g} N m, law {res.law}; {res.steps} steps of {res.step:.3g} s,"
@@ -105,9 +93,11 @@ def run(args: argparse.Namespace) -> int:
         for pk in res.peaks(k):
             print(f"  order {k} peak {pk['amplitude_N']:10.4g} N at {pk['rpm']:8.1f} rpm"
                   f" ({pk['frequency_hz']:.1f} Hz)")
-    for c in critical:
+    for c in res.critical_speeds:
         print(f"  critical speed: order {c['order']} x mode {c['mode']} at {c['rpm']:.1f} rpm"
               f" ({c['frequency_hz']:.1f} Hz)")
+    for note in res.notes:
+        print(f"  note: {note}")
     if files:
         print(f"wrote {len(files)} files to {args.out}")
     return 0

@@ -22,10 +22,13 @@ the mesh frequency; the low-pass filter after it keeps the feedback gain there a
 per cent of K_p, far below the modes' own damping.  The mean ΔT_E·Ω is the power the
 driveline dissipates.
 
-A run-up (:class:`SpeedRamp`) moves the set point Ω(t) linearly from the held speed to
-an end speed.  The engine then also carries the torque that accelerates the rigid spin,
-J·dΩ/dt (feedforward), the average runs over the mesh period at the set speed of the
-moment, and the error compares the measured mean with the same mean of the set point
+A run-up (:class:`SpeedRamp`) moves the set point Ω(t) from the held speed to an end
+speed: a linear ramp passed through the governor's low-pass filter, so that the
+acceleration rises and falls smoothly over the filter's time constant τ and the start and
+end of the ramp are not torque steps that ring the elastic modes.  The engine then also
+carries the torque that accelerates the rigid spin, J·dΩ/dt (feedforward), the average
+runs over the mesh period at the set speed of the moment, and the error compares the
+measured mean with the same mean of the set point
 over the same interval, ε = LP[ω̄_E] − LP[Ω̄], so the lag of the average and of the
 filter (half a mesh period and the filter's time constant, each a speed offset α·τ on a
 ramp α) is not taken for a speed error.
@@ -97,7 +100,9 @@ class SpeedGovernor:
 @dataclass(frozen=True, kw_only=True)
 class SpeedRamp:
     """A run-up (or run-down) of the governor's set point: from the held speed at
-    ``start`` linearly to ``end_speed`` at ``start + duration``, then held there.
+    ``start`` linearly to ``end_speed`` at ``start + duration``, then held there, the
+    ramp smoothed by the governor's low-pass filter (the set point lags the straight
+    ramp by the filter's time constant, ~30 ms).
 
     Parameters
     ----------
@@ -194,29 +199,42 @@ class GovernorState:
         sel = t >= start
         return float(dt[sel].mean()) if np.any(sel) else math.nan
 
+    def _ramp_terms(self, t: float, order: int) -> float:
+        """α·[g(t − t₀) − g(t − t₀ − T)] for the filtered ramp: g of ``order`` 0 is the
+        filtered ramp's acceleration shape 1 − e^(−x/τ), 1 its speed x − τ(1 − e^(−x/τ)),
+        2 its angle x²/2 − τx + τ²(1 − e^(−x/τ)) (x > 0; zero before)."""
+        r = self.ramp
+        assert r is not None
+        tau = self.filter_time
+        alpha = (r.end_speed - self.speed) / r.duration
+
+        def g(x: float) -> float:
+            if x <= 0.0:
+                return 0.0
+            e = -math.expm1(-x / tau)  # 1 − e^(−x/τ)
+            if order == 0:
+                return e
+            if order == 1:
+                return x - tau * e
+            return 0.5 * x * x - tau * x + tau * tau * e
+
+        return alpha * (g(t - r.start) - g(t - r.start - r.duration))
+
     def set_speed(self, t: float) -> float:
         """The set point Ω(t) [rad/s]."""
-        r = self.ramp
-        if r is None:
+        if self.ramp is None:
             return self.speed
-        x = min(max(t - r.start, 0.0), r.duration) / r.duration
-        return self.speed + (r.end_speed - self.speed) * x
+        return self.speed + self._ramp_terms(t, 1)
 
     def set_acceleration(self, t: float) -> float:
         """dΩ/dt of the set point [rad/s^2]."""
-        r = self.ramp
-        if r is None or not (r.start <= t < r.start + r.duration):
-            return 0.0
-        return (r.end_speed - self.speed) / r.duration
+        return 0.0 if self.ramp is None else self._ramp_terms(t, 0)
 
     def set_angle(self, t: float) -> float:
         """∫Ω dt of the set point from t = 0 [rad]."""
-        r = self.ramp
-        if r is None:
+        if self.ramp is None:
             return self.speed * t
-        alpha = (r.end_speed - self.speed) / r.duration
-        x = min(max(t - r.start, 0.0), r.duration)
-        return self.speed * t + alpha * x * (0.5 * x + max(t - r.start - r.duration, 0.0))
+        return self.speed * t + self._ramp_terms(t, 2)
 
     def _averaging_time(self, t: float) -> float:
         if self.ramp is None:

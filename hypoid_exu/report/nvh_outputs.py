@@ -18,12 +18,12 @@
 * ``runup_orders.png`` — order curves against speed with the critical speeds;
 * ``runup_spectrogram.png`` — the spectrogram (waterfall) with the mesh-order lines and
   the natural frequencies at speed;
-* ``runup.json`` — the run-up's ``to_dict()`` with ``"critical_speeds"`` and ``"files"``.
+* ``runup.json`` — the run-up's ``to_dict()`` (with the critical speeds in the range)
+  and ``"files"``.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -82,11 +82,9 @@ def write_sweep_outputs(sweep: Any, out: Path, *, plots: bool = True) -> list[st
         return files
 
 
-def write_runup_outputs(runup: Any, out: Path, *, critical: Sequence[dict[str, Any]] = (),
-                        plots: bool = True) -> list[str]:
+def write_runup_outputs(runup: Any, out: Path, *, plots: bool = True) -> list[str]:
     """Write the CSV, PNGs and JSON of a :class:`~hypoid_exu.studies.runup.RunUp` into
-    ``out``, all or none; ``critical`` are the critical speeds in the range
-    ({"order", "mode", "rpm", "frequency_hz"}).  Returns the names written."""
+    ``out``, all or none; returns the names written."""
     with staged_outputs(out) as stage:
         csv_name, orders_png, spec_png, json_name = RUNUP_FILES
         cols: dict[str, Any] = {"pinion_speed_rpm": runup.block_rpm,
@@ -108,7 +106,8 @@ def write_runup_outputs(runup: Any, out: Path, *, critical: Sequence[dict[str, A
             plot_runup_orders(rpm=runup.block_rpm, orders=runup.orders,
                               mesh_force=runup.mesh_force_orders,
                               bearing=runup.bearing_force_orders, linear=runup.linear_order1,
-                              critical=[(c["rpm"], c["order"], c["mode"]) for c in critical],
+                              critical=[(c["rpm"], c["order"], c["mode"])
+                                        for c in runup.critical_speeds],
                               title=f"Mesh-order tracking, {head}", path=stage / orders_png)
             plot_runup_spectrogram(rpm=runup.spectrogram_rpm, freq_hz=runup.spectrogram_hz,
                                    amplitude=runup.spectrogram,
@@ -119,6 +118,5 @@ def write_runup_outputs(runup: Any, out: Path, *, critical: Sequence[dict[str, A
                                    path=stage / spec_png)
             files += [orders_png, spec_png]
         files.append(json_name)
-        write_json(stage / json_name, {**runup.to_dict(), "critical_speeds": list(critical),
-                                       "files": files})
+        write_json(stage / json_name, {**runup.to_dict(), "files": files})
         return files

@@ -431,7 +431,8 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
     total = sum(len(v) for _, v in order)
     branches, wall, done = [], 0.0, 0
     for name, values in order:
-        points, start = [], None
+        points: list[SweepPoint] = []
+        start = None
         for fr in values:
             kw: dict[str, Any] = dict(amplitude=float(amplitude),
                                       load_torque=float(load_torque), connector=connector,

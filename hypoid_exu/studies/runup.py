@@ -6,8 +6,10 @@ duration, the engine also carrying the torque J·dΩ/dt that accelerates the rig
 The record is analysed as an NVH engineer does on a test rig:
 
 * order tracking: the record is cut into blocks of whole mesh periods of the pinion roll,
-  and each block's order spectrum (:func:`hypoid_exu.post.orders.order_spectrum`) gives
-  the amplitudes of the mesh orders of the mesh force and of the three pinion bearing
+  each block's linear trend over the roll is removed (the mean force follows the torque
+  that accelerates the load), and each block's order spectrum
+  (:func:`hypoid_exu.post.orders.order_spectrum`) gives the amplitudes of the mesh
+  orders of the mesh force and of the three pinion bearing
   force components at the block's mean speed;
 * a spectrogram of the mesh force (scipy's STFT, after decimation to the band of
   interest), on which the mesh-order lines k·N₁·rpm/60 and the natural frequencies at
@@ -37,7 +39,6 @@ from ..design.spec import GearSetDesign
 from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import critical_modes, modal_analysis
-from ..linear.speed import modal_analysis_at_speed
 from ..linear.system import build_linear_system
 from ..mbs.governor import SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
@@ -52,6 +53,7 @@ from ..post.planning import (
     decay_settling_time,
 )
 from ..progress import Progress
+from .campbell import campbell
 
 __all__ = ["RunUp", "run_runup", "sweep_rate_ratio", "BLOCK_PERIODS", "ORDERS"]
 
@@ -96,6 +98,8 @@ class RunUp:
         Mean pinion speed of each order-tracking block [rpm].
     block_time : numpy.ndarray
         Middle of each block [s] (the ramp starts at ``settle_s``).
+    block_set_rpm : numpy.ndarray
+        The governor's set point at each block's middle [rpm].
     mesh_force_orders : numpy.ndarray
         (n_orders, n_blocks) amplitudes of the mesh force at the mesh orders [N].
     mesh_force_mean : numpy.ndarray
@@ -115,7 +119,11 @@ class RunUp:
     campbell_rpm : numpy.ndarray
         Speeds of the natural-frequency lines [rpm].
     campbell_hz : numpy.ndarray
-        (n_speeds, n_elastic) natural frequencies at those speeds [Hz].
+        (n_speeds, n_elastic) natural frequencies at those speeds [Hz]
+        (:func:`~hypoid_exu.studies.campbell.campbell`, with the spinning mesh's spin
+        coupling).
+    critical_speeds : tuple of dict
+        Critical speeds in the range: {"order", "mode", "rpm", "frequency_hz", ...}.
     sweep_rate_ratio : float
         Smallest time to cross a half-power band over the mode's decay time, over the
         modes the order-1 line crosses (:func:`sweep_rate_ratio`).
@@ -127,6 +135,8 @@ class RunUp:
         Settling at the start speed before the ramp [s].
     wall_s : float
         Solver wall time [s].
+    notes : tuple of str
+        What the mesh table assumes (:class:`~hypoid_exu.mesh.design_mesh.DesignMesh`).
     """
 
     design_name: str
@@ -139,6 +149,7 @@ class RunUp:
     orders: tuple[int, ...]
     block_rpm: NDArray[np.float64]
     block_time: NDArray[np.float64]
+    block_set_rpm: NDArray[np.float64]
     mesh_force_orders: NDArray[np.float64]
     mesh_force_mean: NDArray[np.float64]
     bearing_force_orders: NDArray[np.float64]
@@ -149,11 +160,13 @@ class RunUp:
     spectrogram_rpm: NDArray[np.float64]
     campbell_rpm: NDArray[np.float64]
     campbell_hz: NDArray[np.float64]
+    critical_speeds: tuple[dict[str, Any], ...]
     sweep_rate_ratio: float
     step: float
     steps: int
     settle_s: float
     wall_s: float
+    notes: tuple[str, ...] = ()
 
     def peaks(self, order: int = 1) -> list[dict[str, float]]:
         """Local maxima of the order curve: [{"rpm", "frequency_hz", "amplitude_N"}]."""
@@ -172,6 +185,7 @@ class RunUp:
             "duration_s": self.duration, "load_torque_Nm": self.load_torque, "law": self.law,
             "pinion_teeth": self.pinion_teeth, "orders": list(self.orders),
             "rpm": self.block_rpm.tolist(), "time_s": self.block_time.tolist(),
+            "set_rpm": self.block_set_rpm.tolist(),
             "mesh_force_orders_N": {str(k): self.mesh_force_orders[i].tolist()
                                     for i, k in enumerate(self.orders)},
             "mesh_force_mean_N": self.mesh_force_mean.tolist(),
@@ -181,9 +195,11 @@ class RunUp:
             "linear_order1_N": (None if self.linear_order1 is None
                                 else self.linear_order1.tolist()),
             "peaks": {str(k): self.peaks(k) for k in self.orders},
-            "sweep_rate_ratio": self.sweep_rate_ratio,
+            "critical_speeds": list(self.critical_speeds),
+            "sweep_rate_ratio": (self.sweep_rate_ratio if math.isfinite(self.sweep_rate_ratio)
+                                 else None),
             "step_s": self.step, "steps": self.steps, "settle_s": self.settle_s,
-            "wall_s": self.wall_s,
+            "wall_s": self.wall_s, "notes": list(self.notes),
         }
         return d
 
@@ -342,7 +358,11 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     def track(x: NDArray[np.float64]) -> NDArray[np.float64]:
         out = np.empty((len(ords), len(blocks)))
         for j, s in enumerate(blocks):
-            spec = order_spectrum(phi1[s], x[s], period=period)
+            # the mean force follows the acceleration torque: a trend in the block, which a
+            # rectangular window would leak into every order
+            r, y = phi1[s], x[s]
+            y = y - np.polyval(np.polyfit(r - r[0], y, 1), r - r[0])
+            spec = order_spectrum(r, y, period=period)
             for i, k in enumerate(ords):
                 out[i, j] = spec.at(k) if k * spec.cycles < spec.amplitude.size else math.nan
         return out
@@ -375,18 +395,25 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     t_abs = resp.time[0] + t_s
     rpm_t = np.interp(t_abs, t[1:], np.diff(phi1) / np.diff(t) * 30.0 / math.pi)
     keep = f_s <= f_top
+    t_mid = np.array([0.5 * (t[s][0] + t[s][-1]) for s in blocks])
+    gov = model.handles.governor
+    assert gov is not None
     # natural frequencies at speed, for the lines on the spectrogram
-    crpm = np.linspace(min(a, b), max(a, b), CAMPBELL_POINTS)
-    system = build_linear_system(design)
-    chz = np.array([modal_analysis_at_speed(system, r * math.pi / 30.0, modal=modal)
-                    .frequencies_hz[modal.n_rigid:] for r in crpm])
+    camp = campbell(design, np.linspace(min(a, b), max(a, b), CAMPBELL_POINTS), orders=ords,
+                    spin_consistent=True)
+    crpm = camp.speed_rpm
+    chz = camp.frequencies_hz[:, modal.n_rigid:]
     return RunUp(
         design_name=design.name, rpm_start=a, rpm_end=b, duration=float(duration),
         load_torque=float(torque), law=design.mesh.law, pinion_teeth=n1, orders=ords,
-        block_rpm=rpm_b, block_time=np.array([0.5 * (t[s][0] + t[s][-1]) for s in blocks]),
+        block_rpm=rpm_b, block_time=t_mid,
+        block_set_rpm=np.array([gov.set_speed(float(x)) for x in t_mid]) * 30.0 / math.pi,
         mesh_force_orders=mesh_orders, mesh_force_mean=means,
         bearing_force_orders=bearing, linear_order1=linear, spectrogram_time=t_abs,
         spectrogram_hz=f_s[keep], spectrogram=amp[keep], spectrogram_rpm=rpm_t,
         campbell_rpm=crpm, campbell_hz=chz,
+        critical_speeds=tuple(c for c in camp.to_dict()["critical_speeds"]
+                              if min(a, b) <= c["rpm"] <= max(a, b)),
         sweep_rate_ratio=sweep_rate_ratio(modal, a, b, duration, n1),
-        step=h, steps=resp.steps, settle_s=n_settle * h, wall_s=resp.wall_s)
+        step=h, steps=resp.steps, settle_s=n_settle * h, wall_s=resp.wall_s,
+        notes=tuple(dm.notes))
