@@ -1,0 +1,211 @@
+"""Load × backlash study: where the jumps of a separating mesh begin.
+
+For every load torque and normal backlash of a grid, a harmonic TE is swept up and down
+through a frequency band with continuation (:func:`~hypoid_exu.studies.continuation.sweep_te_harmonic`,
+``[mesh] law = "contact"``): the AC RMS of the mesh force against frequency, the jumps
+and the band where the two branches differ.  Each (load, backlash, direction) is an
+independent case, run through :func:`~hypoid_exu.studies.runner.run_cases` (a local
+process pool, a Dask cluster, the case cache).
+
+The Wang & Lim criterion: contact is first lost where the dynamic mesh force reaches the
+mean mesh force.  Below that point the response is linear, so the linear FRF predicts it:
+the lowest frequency of the band where |F_δ/ε|(f)·ε reaches the mean force T_L/|λ₂|.
+Each cell reports that prediction beside the up sweep's first contact loss; a light load
+loses contact early and jumps, a heavy one stays linear through the band.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design.spec import GearSetDesign
+from ..errors import DesignError
+from ..linear.frf import frequency_response
+from ..linear.modal import modal_analysis
+from ..linear.system import build_linear_system
+from ..progress import Progress
+from .continuation import ContinuationSweep, SweepBranch, find_jumps, sweep_te_harmonic
+from .runner import Case, CasePool, run_cases
+
+__all__ = ["LoadBacklashCell", "LoadBacklashStudy", "load_backlash_study", "branch_case",
+           "predicted_first_loss", "DEFAULT_LOADS_NM", "DEFAULT_BACKLASH_UM",
+           "DEFAULT_BAND_HZ", "DEFAULT_AMPLITUDE"]
+
+#: load torques of the default grid [N m] (the design load is 1355.8 N m): at a TE of
+#: 0.3 um the linear FRF's peak force reaches the mean force up to 178 N m, so the two
+#: lighter loads lose contact in the band and the heaviest stays in contact
+DEFAULT_LOADS_NM = (50.0, 100.0, 200.0)
+#: normal backlash values of the default grid [um]: the separated teeth travel a few
+#: tenths of a micrometre at this TE, so they reach the coast flank at the small value
+#: and fly free at the large one (the response scales with the TE, the load and the
+#: backlash together: the contact law is piecewise linear)
+DEFAULT_BACKLASH_UM = (0.1, 50.0)
+#: frequency band and step [Hz]: through the 1420 Hz mode (largest modal index)
+DEFAULT_BAND_HZ = (1150.0, 1450.0, 25.0)
+#: TE amplitude [m]
+DEFAULT_AMPLITUDE = 0.3e-6
+#: the result format of a case (change it when old cached cases would be wrong)
+CASE_VERSION = "1"
+
+
+def branch_case(design: GearSetDesign, load_torque: float, backlash: float, direction: str,
+                freqs_hz: Any, amplitude: float,
+                progress: Progress | None = None) -> ContinuationSweep:
+    """One case: the ``direction`` branch of the sweep at one load and backlash."""
+    d = replace(design, mesh=replace(design.mesh, law="contact", backlash=float(backlash)))
+    return sweep_te_harmonic(d, np.asarray(freqs_hz, float), amplitude=amplitude,
+                             load_torque=load_torque, direction=direction, progress=progress)
+
+
+def predicted_first_loss(design: GearSetDesign, freqs_hz: NDArray[np.float64],
+                         amplitude: float, mean_force: float,
+                         resolution_hz: float = 0.5) -> float | None:
+    """Lowest frequency of the band where the linear |F_δ| = |F_δ/ε|·ε reaches
+    ``mean_force`` (to ``resolution_hz``), or None if it stays below [Hz]."""
+    system = build_linear_system(design)
+    modal = modal_analysis(system)
+    f = np.arange(float(freqs_hz[0]), float(freqs_hz[-1]) + resolution_hz, resolution_hz)
+    amp = np.abs(frequency_response(system, f, modal=modal).mesh_force_per_te) * amplitude
+    over = np.nonzero(amp >= abs(mean_force))[0]
+    return float(f[over[0]]) if over.size else None
+
+
+@dataclass(frozen=True, kw_only=True)
+class LoadBacklashCell:
+    """One load and backlash: its up and down branches and where contact is lost.
+
+    Parameters
+    ----------
+    load_torque : float
+        Preload on the load [N m].
+    backlash : float
+        Normal backlash [m].
+    sweep : ContinuationSweep
+        Both branches and their jumps.
+    mean_force : float
+        Mean mesh force of the first up point [N] (the static T_L/|λ₂|).
+    predicted_first_loss_hz : float or None
+        Wang & Lim's first contact loss from the linear FRF [Hz].
+    """
+
+    load_torque: float
+    backlash: float
+    sweep: ContinuationSweep
+    mean_force: float
+    predicted_first_loss_hz: float | None
+
+    @property
+    def first_loss_hz(self) -> float | None:
+        """The up sweep's first contact loss [Hz] (None: none in the band)."""
+        up = self.sweep.branch("up")
+        return None if up is None else up.first_contact_loss()
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form."""
+        return {"load_torque_Nm": self.load_torque, "backlash_um": self.backlash * 1e6,
+                "mesh_force_mean_N": self.mean_force,
+                "predicted_first_loss_hz": self.predicted_first_loss_hz,
+                "first_loss_hz": self.first_loss_hz, **self.sweep.to_dict()}
+
+
+@dataclass(frozen=True, kw_only=True)
+class LoadBacklashStudy:
+    """The grid of :class:`LoadBacklashCell`, loads × backlash values."""
+
+    design_name: str
+    freqs_hz: NDArray[np.float64]
+    amplitude: float
+    cells: tuple[LoadBacklashCell, ...]
+
+    def cell(self, load_torque: float, backlash: float) -> LoadBacklashCell:
+        """The cell of a load [N m] and backlash [m]."""
+        for c in self.cells:
+            if math.isclose(c.load_torque, load_torque) and math.isclose(c.backlash, backlash):
+                return c
+        raise KeyError((load_torque, backlash))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of ``hypoid-exu study load-backlash --json``."""
+        return {"design": self.design_name, "study": "load_backlash",
+                "te_amplitude_um": self.amplitude * 1e6, "freq_hz": self.freqs_hz.tolist(),
+                "cells": [c.to_dict() for c in self.cells]}
+
+
+def _values(values: Sequence[float], name: str, unit: str, *, positive: bool) -> list[float]:
+    out = [float(v) for v in values]
+    if not out or any(not math.isfinite(v) or (v <= 0.0 if positive else v == 0.0)
+                      for v in out):
+        raise DesignError(f"{name}={list(values)!r}: expected finite values"
+                          f" {'> 0' if positive else '!= 0'} [{unit}]")
+    if len(set(out)) != len(out):
+        raise DesignError(f"{name}={list(values)!r}: a value is given twice")
+    return out
+
+
+def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAULT_LOADS_NM,
+                        backlash: Sequence[float] = tuple(b * 1e-6
+                                                          for b in DEFAULT_BACKLASH_UM),
+                        freqs_hz: Any = None, amplitude: float = DEFAULT_AMPLITUDE,
+                        cache_dir: str | Path | None = None,
+                        scheduler: str | CasePool | None = None, workers: int | None = None,
+                        progress: Progress | None = None) -> LoadBacklashStudy:
+    """Sweep up and down at every load torque × backlash; one case per branch.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design; its mesh gets the contact law and each backlash.
+    loads : sequence of float
+        Load torques [N m] (> 0 presses the drive flanks).
+    backlash : sequence of float
+        Normal backlash values [m] > 0.
+    freqs_hz : array_like, optional
+        Increasing TE frequencies [Hz] (default 1150-1450 Hz in 20 Hz steps).
+    amplitude : float
+        TE amplitude [m].
+    cache_dir, scheduler, workers
+        Where cases run and are kept (:func:`~hypoid_exu.studies.runner.run_cases`).
+    progress : callable, optional
+        Fraction of the cases done.
+
+    Returns
+    -------
+    LoadBacklashStudy
+    """
+    ts = _values(loads, "loads", "N m", positive=False)
+    bs = _values(backlash, "backlash", "m", positive=True)
+    if freqs_hz is None:
+        lo, hi, step = DEFAULT_BAND_HZ
+        freqs_hz = np.arange(lo, hi + 0.5 * step, step)
+    f = np.asarray(freqs_hz, float)
+    combos = [(t, b, d) for t in ts for b in bs for d in ("up", "down")]
+    cases = [Case(func=branch_case, version=CASE_VERSION, progress_keyword="progress",
+                  label=f"{d} sweep at {t:g} N m, backlash {b * 1e6:g} um",
+                  inputs={"design": design, "load_torque": t, "backlash": b, "direction": d,
+                          "freqs_hz": f, "amplitude": float(amplitude)},
+                  estimate_s=3.0 * f.size)
+             for t, b, d in combos]
+    results = run_cases(cases, cache_dir=cache_dir, scheduler=scheduler, workers=workers,
+                        progress=progress)
+    by_key = {(t, b, d): r for (t, b, d), r in zip(combos, results, strict=True)}
+    cells = []
+    for t in ts:
+        for b in bs:
+            up, down = by_key[t, b, "up"], by_key[t, b, "down"]
+            branches: tuple[SweepBranch, ...] = (*up.branches, *down.branches)
+            sweep = replace(up, branches=branches,
+                            jumps=tuple(j for br in branches for j in find_jumps(br)),
+                            wall_s=up.wall_s + down.wall_s)
+            mean = branches[0].points[0].mean_force
+            cells.append(LoadBacklashCell(
+                load_torque=t, backlash=b, sweep=sweep, mean_force=mean,
+                predicted_first_loss_hz=predicted_first_loss(design, f, amplitude, mean)))
+    return LoadBacklashStudy(design_name=design.name, freqs_hz=f, amplitude=float(amplitude),
+                             cells=tuple(cells))
