@@ -13,12 +13,21 @@ from .errors import (
     ConvergenceError,
     DesignError,
     HypoidExuError,
+    MissingTablesError,
     OutputError,
     SimulationError,
 )
 
 if TYPE_CHECKING:  # the names below are imported on first use (see _LAZY_NAMES)
-    from .design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset, preset_names
+    from .design import (
+        DEFAULT_PRESET,
+        GearSetDesign,
+        GeometryDesign,
+        load_design,
+        load_geometry,
+        load_preset,
+        preset_names,
+    )
     from .linear import (
         FRFResult,
         LinearSystem,
@@ -41,7 +50,9 @@ _LAZY_STAGES = ("design", "geometry", "tca", "mesh", "linear", "mbs", "post", "s
 _LAZY_NAMES = {
     "DEFAULT_PRESET": "design",
     "GearSetDesign": "design",
+    "GeometryDesign": "design",
     "load_design": "design",
+    "load_geometry": "design",
     "load_preset": "design",
     "preset_names": "design",
     "FRFResult": "linear",
@@ -87,8 +98,10 @@ __all__ = [
     "DesignError",
     "FRFResult",
     "GearSetDesign",
+    "GeometryDesign",
     "HypoidExuError",
     "LinearSystem",
+    "MissingTablesError",
     "MeshPoint",
     "MeshVectors",
     "ModalResult",
@@ -98,6 +111,7 @@ __all__ = [
     "dynamic_compliance",
     "frequency_response",
     "load_design",
+    "load_geometry",
     "load_preset",
     "mesh_vectors",
     "modal_analysis",

@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = [
     "HypoidExuError",
     "DesignError",
+    "MissingTablesError",
     "ConvergenceError",
     "ContactError",
     "SimulationError",
@@ -22,6 +23,41 @@ class HypoidExuError(Exception):
 
 class DesignError(HypoidExuError, ValueError):
     """A design value is missing, of the wrong type, or outside its admissible range."""
+
+
+class MissingTablesError(DesignError):
+    """A design file lacks tables that a computation needs; all of them are named at once.
+
+    Parameters
+    ----------
+    where : str
+        The design, e.g. ``"design file 'x.toml'"``.
+    missing : tuple of str
+        The missing tables, without brackets (``("pinion", "damping")``).
+    user : str
+        What needs them, e.g. ``"the dynamic model"`` or ``"hypoid-exu modal"``.
+    hint : str
+        What the file is enough for, e.g. ``"the TCA needs only [gearset] and
+        [gear_machine]"`` (may be empty).
+    detail : str
+        More about the missing tables, e.g. ``"[gearset] may hold only offset_mm"``.
+    """
+
+    def __init__(self, where: str, missing: tuple[str, ...], *, user: str, hint: str = "",
+                 detail: str = ""):
+        self.where, self.missing, self.user = where, tuple(missing), user
+        self.hint, self.detail = hint, detail
+        tables = ", ".join(f"[{m}]" for m in self.missing)
+        word = "table" if len(self.missing) == 1 else "tables"
+        text = f"{where}: {user} needs the {word} {tables} (missing"
+        text += f"; {detail})" if detail else ")"
+        super().__init__(text + (f"; {hint}" if hint else ""))
+
+    def reworded(self, *, user: str, hint: str | None = None) -> MissingTablesError:
+        """The same missing tables, needed by ``user`` (and ``hint`` if given)."""
+        return MissingTablesError(self.where, self.missing, user=user,
+                                  hint=self.hint if hint is None else hint,
+                                  detail=self.detail)
 
 
 class ConvergenceError(HypoidExuError, RuntimeError):

@@ -8,10 +8,21 @@ import os
 from pathlib import Path
 from typing import Any
 
-from ..design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset
-from ..errors import DesignError, OutputError
+from ..design import (
+    DEFAULT_PRESET,
+    GearSetDesign,
+    GeometryDesign,
+    load_design,
+    load_geometry,
+    load_preset,
+)
+from ..errors import DesignError, MissingTablesError, OutputError
 
-__all__ = ["add_design_arguments", "design_from_args", "print_json", "prepare_out_dir"]
+__all__ = ["add_design_arguments", "design_from_args", "geometry_from_args", "print_json",
+           "prepare_out_dir"]
+
+#: what a file for the tca command needs, for messages about a design file short of tables
+TCA_NEEDS = "hypoid-exu tca needs only [gearset] and [gear_machine]"
 
 
 def add_design_arguments(parser: argparse.ArgumentParser) -> None:
@@ -22,12 +33,35 @@ def add_design_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"a shipped design (hypoid-exu designs); default {DEFAULT_PRESET}")
 
 
+def _command(args: argparse.Namespace) -> str:
+    return f"hypoid-exu {getattr(args, 'command', None) or 'this command'}"
+
+
 def design_from_args(args: argparse.Namespace) -> GearSetDesign:
-    """Load the design named on the command line (file, preset, or the default preset)."""
+    """Load the complete design named on the command line (file, preset, or the default
+    preset); tables it lacks are named with the command that needs them."""
     if args.design and args.preset:
         raise DesignError(f"design = {args.design!r} and --preset {args.preset!r}: give one")
     if args.design:
-        return load_design(args.design)
+        try:
+            return load_design(args.design)
+        except MissingTablesError as exc:
+            raise exc.reworded(user=_command(args),
+                               hint=TCA_NEEDS if exc.hint else "") from None
+    return load_preset(args.preset or DEFAULT_PRESET)
+
+
+def geometry_from_args(args: argparse.Namespace) -> GeometryDesign:
+    """Load the tooth geometry of the design named on the command line: a design file
+    needs only ``name``, ``[gearset]`` and ``[gear_machine]`` (``[pinion_machine]`` for
+    the TCA); a preset is a complete design."""
+    if args.design and args.preset:
+        raise DesignError(f"design = {args.design!r} and --preset {args.preset!r}: give one")
+    if args.design:
+        try:
+            return load_geometry(args.design)
+        except MissingTablesError as exc:
+            raise exc.reworded(user=_command(args)) from None
     return load_preset(args.preset or DEFAULT_PRESET)
 
 
@@ -37,16 +71,29 @@ def print_json(obj: Any) -> None:
 
 
 def prepare_out_dir(path: str | Path) -> Path:
-    """Create the output folder (parents included) and return it; a path that cannot
-    be a folder raises OutputError (one clear error line), before any computing."""
+    """Check that the output folder can be written, before any computing, and return it.
+
+    Nothing is created here: the writers create the folder with its files (all or none,
+    :func:`hypoid_exu.report.tables.staged_outputs`), so a run refused later on leaves
+    no empty folder behind.  A path that cannot be a folder raises OutputError (one
+    clear error line).
+    """
+    if str(path) == "":
+        raise OutputError("--out: expected a folder name, got an empty string")
     out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"--out {str(out)!r}: exists and is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"--out {str(out)!r}: cannot create the folder ({exc.strerror})")\
-            from None
-    if not os.access(out, os.W_OK):
-        raise OutputError(f"--out {str(out)!r}: the folder is not writable")
+    if out.exists():
+        if not out.is_dir():
+            raise OutputError(f"--out {str(out)!r}: exists and is not a folder")
+        if not os.access(out, os.W_OK):
+            raise OutputError(f"--out {str(out)!r}: the folder is not writable")
+        return out
+    parent = out.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise OutputError(f"--out {str(out)!r}: cannot create the folder ({str(parent)!r} is"
+                          " not a folder)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"--out {str(out)!r}: cannot create the folder ({str(parent)!r} is"
+                          " not writable)")
     return out

@@ -32,10 +32,10 @@ def run(args: argparse.Namespace) -> int:
     from ..report.paper import has_paper_reference
     from ..studies import frequency_grid, frf_study
 
-    design = design_from_args(args)
-    with flag_errors(FLAGS):
+    with flag_errors(FLAGS):  # every flag before the design is read
         freq = frequency_grid(args.fmin, args.fmax, args.points)
     out = prepare_out_dir(args.out)
+    design = design_from_args(args)
     with progress_bar("frf", quiet=args.quiet) as bar:
         report(bar, 0.0)
         study = frf_study(design, freq, simple_mesh=args.simple_mesh)
@@ -51,4 +51,6 @@ def run(args: argparse.Namespace) -> int:
         for f, a in zip(summary["mesh_force_peaks_hz"], summary["mesh_force_peaks_N_per_um"],
                         strict=True):
             print(f"  F_delta peak {a:8.3f} N/um at {f:8.2f} Hz")
+        for note in study.notes:
+            print(f"  note: {note}")
     return 0

@@ -8,17 +8,49 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from ..errors import HypoidExuError
 
-__all__ = ["main", "build_parser", "SUBCOMMANDS", "OneLineParser"]
+__all__ = ["main", "build_parser", "SUBCOMMANDS", "OneLineParser", "version"]
 
 #: subcommand modules of hypoid_exu.cli, in the order of the help text
 SUBCOMMANDS = ("designs", "design", "modal", "frf", "modes", "study", "tca", "simulate",
                "reproduce")
+
+
+def version() -> str:
+    """The installed version of hypoid-exu (the package's own when not installed)."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as installed
+
+    try:
+        return installed("hypoid-exu")
+    except PackageNotFoundError:  # pragma: no cover - run from a source tree
+        from .. import __version__
+
+        return __version__
+
+
+class DefaultsHelpFormatter(argparse.HelpFormatter):
+    """Help texts that end with the option's default, ``(default: 4000.0)``, unless the
+    text already speaks of it or the option has none (a switch, an optional value)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        default = action.default
+        if (not action.option_strings or "default" in text or default is None
+                or default is False or default is argparse.SUPPRESS):
+            return text
+        return text + " (default: %(default)s)"
+
+
+#: a command-line word that starts with a minus and a digit is a value ("-10,95", "-1e3"),
+#: not an unknown flag: no flag of hypoid-exu starts with a digit
+_NEGATIVE_VALUE = re.compile(r"^-\.?\d")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -27,12 +59,17 @@ class OneLineParser(argparse.ArgumentParser):
 
     Subcommand parsers are of the same class and report arguments they do not know
     themselves, under their own name (``hypoid-exu simulate: error: unrecognized
-    arguments: --bogus``), rather than through the top-level parser.
+    arguments: --bogus``), rather than through the top-level parser.  Help texts show
+    the defaults (:class:`DefaultsHelpFormatter`), and a value with a leading minus
+    (``--angles -10,95``) is taken as the flag's value.
     """
 
     def __init__(self, *args: Any, unknown_is_error: bool = False, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", DefaultsHelpFormatter)
         super().__init__(*args, **kwargs)
         self._unknown_is_error = unknown_is_error
+        # argparse takes only plain negative numbers ("-10", "-0.5") as values
+        self._negative_number_matcher = _NEGATIVE_VALUE
 
     def error(self, message: str) -> NoReturn:
         text = " ".join(message.split())  # one line whatever argparse composed
@@ -64,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Hypoid gear transmission vibration from manufacturing data "
         "(Cheng & Lim, J. Sound Vib. 2001) - linear modal module and Exudyn model.",
     )
+    parser.add_argument("--version", action="version", version=f"hypoid-exu {version()}",
+                        help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in SUBCOMMANDS:
         try:

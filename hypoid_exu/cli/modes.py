@@ -17,7 +17,9 @@ FLAGS = {"modes": "--modes"}
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("modes", help="mode shapes (Fig. 4) and strain energy bars (Fig. 5)")
     add_design_arguments(p)
-    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="folder for fig4_mode_shapes.png, fig5_strain_energy.png and"
+                   " strain_energy.csv")
     p.add_argument("--modes", default="critical",
                    help='mode numbers, e.g. "2,4,8,12,14", or "critical" (the five with the '
                         "largest T_r)")
@@ -40,9 +42,9 @@ def run(args: argparse.Namespace) -> int:
     from ..report.paper import has_paper_reference
     from ..studies import mode_shape_study
 
-    design = design_from_args(args)
+    modes = parse_modes(args.modes)  # every flag before the design is read
     out = prepare_out_dir(args.out)
-    modes = parse_modes(args.modes)
+    design = design_from_args(args)
     with progress_bar("modes", quiet=args.quiet) as bar:
         report(bar, 0.0)
         with flag_errors(FLAGS):

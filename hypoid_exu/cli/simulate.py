@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -227,7 +228,7 @@ def run(args: argparse.Namespace) -> int:
         amp = _DEFAULT_AMPLITUDE_UM if amp is None else amp
         design = design_from_args(args)
         # a bad --out fails now, not after the runs; the files are written all or none
-        out = prepare_out_dir(args.out) if args.out else None
+        out = prepare_out_dir(args.out) if args.out is not None else None
         if args.speed_rpm is not None:
             return _spinning(args, design, out, speed=speed, load_torque=load_torque,
                              cycles=cycles, settle_s=settle_s, max_steps=max_steps)
@@ -235,6 +236,19 @@ def run(args: argparse.Namespace) -> int:
             return _broadband(args, design, out, amp, max_steps, band)
         return _harmonic(args, design, out, amp, max_steps, freqs,
                          load_torque=0.0 if load_torque is None else load_torque)
+
+
+def _connector_note(args: argparse.Namespace, used: str, reason: str) -> None:
+    """One line when the connector asked for ("auto": symbolic when possible) is not the
+    one built, and why: on stdout, or on stderr beside --json."""
+    if args.connector == used or not reason:
+        return
+    line = (f"note: mesh connector {used}, not the faster symbolic one that --connector"
+            f" {args.connector} prefers: {reason}")
+    if args.json:
+        print(f"hypoid-exu simulate: {line}", file=sys.stderr)
+    else:
+        print(f"  {line}")
 
 
 def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: float,
@@ -251,11 +265,13 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
     files = (write_broadband_outputs(res, design.name, out, plots=not args.no_plots)
              if out else [])
     if args.json:
+        _connector_note(args, res.response.connector, res.response.connector_reason)
         print_json({"design": design.name, **res.to_dict(), "files": files})
         return 0
     print(f"design {design.name}: broadband {band[0]:g}-{band[1]:g} Hz,"
           f" {res.response.steps} steps of {res.response.step:.3g} s,"
-          f" {res.response.wall_s:.1f} s wall")
+          f" {res.response.wall_s:.1f} s wall, connector {res.response.connector}")
+    _connector_note(args, res.response.connector, res.response.connector_reason)
     for pk in res.peaks:
         print(f"  peak {pk['peak_hz']:8.1f} Hz: |H1| {pk['estimate_abs'] * 1e-6:9.3f}"
               f" vs modal {pk['reference_abs'] * 1e-6:9.3f} N/um"
@@ -279,12 +295,15 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
     if out:
         files = write_harmonic_outputs(study, build_linear_system(design), out,
                                        plots=not args.no_plots)
+    reason = study.runs[0].response.connector_reason if study.runs else ""
     if args.json:
+        _connector_note(args, study.connector, reason)
         print_json({**study.to_dict(), "files": files})
         return 0
     contact = study.law == "contact"
     print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
           f" {study.law}, preload {study.load_torque:g} N m")
+    _connector_note(args, study.connector, reason)
     # the linear law must match the FRF (a verification error); the contact law differs
     # from it by the nonlinear effect
     print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,14 +17,14 @@ from ..report.tables import write_text_atomic
 from ..units import ARCSEC, DEG, MM
 from .common import (
     add_design_arguments,
-    design_from_args,
+    geometry_from_args,
     prepare_out_dir,
     print_json,
 )
 from .progress_bar import progress_bar
 
 if TYPE_CHECKING:
-    from ..design.spec import GearSetDesign
+    from ..design.spec import GeometryDesign
     from ..geometry.pitch_cone import PitchCone
     from ..tca.analysis import TCAResult
 
@@ -87,21 +88,35 @@ def _print_table2() -> None:
 def run(args: argparse.Namespace) -> int:
     from ..geometry import pitch_cone_from_design
 
-    design = design_from_args(args)
-    side = args.side or design.mesh.side
-    beta = None if args.spiral_angle_deg is None else args.spiral_angle_deg * DEG
-    pc = pitch_cone_from_design(design, pinion_spiral_angle=beta)
-    if args.method == "pitch-cone":
-        return _run_pitch_cone(args, design, side, pc)
-    if beta is not None:
+    if args.method == "tca" and args.spiral_angle_deg is not None:
         raise DesignError(
             "--spiral-angle-deg: the machine settings are for one spiral angle; use"
             " --method pitch-cone to vary it"
         )
-    return _run_tca(args, design, side, pc)
+    out = prepare_out_dir(args.out) if args.out is not None else None
+    design = geometry_from_args(args)  # the geometry tables are enough
+    side = args.side or design.side
+    if args.method == "tca":
+        _require_tca_tables(args, design, side)
+    beta = None if args.spiral_angle_deg is None else args.spiral_angle_deg * DEG
+    pc = pitch_cone_from_design(design, pinion_spiral_angle=beta)
+    if args.method == "pitch-cone":
+        return _run_pitch_cone(args, design, side, pc)
+    return _run_tca(args, design, side, pc, out)
 
 
-def _run_pitch_cone(args: argparse.Namespace, design: GearSetDesign, side: str,
+def _require_tca_tables(args: argparse.Namespace, design: GeometryDesign, side: str) -> None:
+    """The drive TCA of a design file needs [pinion_machine] as well: say so with what the
+    file is enough for (the coast flank's table is named by the library)."""
+    from ..errors import MissingTablesError
+
+    if args.design and side == "drive" and design.pinion_machine is None:
+        raise MissingTablesError(
+            f"design file {args.design!r}", ("pinion_machine",), user="hypoid-exu tca",
+            hint="hypoid-exu tca --method pitch-cone needs only [gearset] and [gear_machine]")
+
+
+def _run_pitch_cone(args: argparse.Namespace, design: GeometryDesign, side: str,
                     pc: PitchCone) -> int:
     pc_normal = pc.normal(side)
     if args.json:
@@ -121,12 +136,12 @@ def _run_pitch_cone(args: argparse.Namespace, design: GearSetDesign, side: str,
     return 0
 
 
-def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: PitchCone
-             ) -> int:
+def _run_tca(args: argparse.Namespace, design: GeometryDesign, side: str, pc: PitchCone,
+             out: Path | None) -> int:
+    from ..design.spec import GearSetDesign
     from ..mesh.path_vectors import tca_mesh_vectors
     from ..tca import run_tca
 
-    out = prepare_out_dir(args.out) if args.out else None
     with progress_bar("tca", quiet=args.quiet) as bar:
         report(bar, 0.0)
         res = run_tca(design, side=side, strict_blank=args.strict_blank)
@@ -144,10 +159,14 @@ def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: Pit
         d = res.to_dict()
         d["design"] = design.name
         d["method"] = "tca"
-        mv = tca_mesh_vectors(design, res)
-        d["mesh_h1_mean"] = mv.h1_mean.tolist()  # on-tooth points only
-        d["mesh_h2_mean"] = mv.h2_mean.tolist()
-        d["mesh_mean_points"] = int(np.count_nonzero(mv.on_tooth))
+        if isinstance(design, GearSetDesign):  # the bodies place the centroids
+            mv = tca_mesh_vectors(design, res)
+            d["mesh_h1_mean"] = mv.h1_mean.tolist()  # on-tooth points only
+            d["mesh_h2_mean"] = mv.h2_mean.tolist()
+            d["mesh_mean_points"] = int(np.count_nonzero(mv.on_tooth))
+        else:  # a geometry-only design file: no bodies, no mesh vectors
+            d["mesh_h1_mean"] = d["mesh_h2_mean"] = None
+            d["mesh_mean_points"] = int(np.count_nonzero(res.path_on_tooth))
         print_json(d)
         return 0
     _print_tca(design, side, res, pc)
@@ -157,7 +176,7 @@ def _run_tca(args: argparse.Namespace, design: GearSetDesign, side: str, pc: Pit
     return 0
 
 
-def _print_tca(design: GearSetDesign, side: str, res: TCAResult, pc: PitchCone) -> None:
+def _print_tca(design: GeometryDesign, side: str, res: TCAResult, pc: PitchCone) -> None:
     print(f"{design.name}: TCA ({side}), mean position = TE apex at pinion roll"
           f" {res.mean_pinion_roll / DEG:.4f} deg, gear roll {res.mean_gear_roll / DEG:.4f} deg")
     print("  method              point [mm]                          normal")

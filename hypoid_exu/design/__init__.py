@@ -1,6 +1,14 @@
 """Stage 0: designs — validated dataclasses, TOML I/O and the shipped presets."""
 
-from .io import design_from_dict, design_to_dict, dumps_toml, load_design, save_design
+from .io import (
+    design_from_dict,
+    design_to_dict,
+    dumps_toml,
+    geometry_from_dict,
+    load_design,
+    load_geometry,
+    save_design,
+)
 from .presets import DEFAULT_PRESET, load_preset, preset_names, preset_text
 from .spec import (
     BodySpec,
@@ -9,6 +17,7 @@ from .spec import (
     GearMachineSettings,
     GearSetBlank,
     GearSetDesign,
+    GeometryDesign,
     LoadSpec,
     MeshSpec,
     PinionMachineSettings,
@@ -21,6 +30,7 @@ __all__ = [
     "GearMachineSettings",
     "GearSetBlank",
     "GearSetDesign",
+    "GeometryDesign",
     "LoadSpec",
     "MeshSpec",
     "PinionMachineSettings",
@@ -28,7 +38,9 @@ __all__ = [
     "design_from_dict",
     "design_to_dict",
     "dumps_toml",
+    "geometry_from_dict",
     "load_design",
+    "load_geometry",
     "load_preset",
     "preset_names",
     "preset_text",

@@ -55,6 +55,7 @@ __all__ = [
     "GearMachineSettings",
     "PinionMachineSettings",
     "PinionCoastMachineSettings",
+    "GeometryDesign",
     "GearSetDesign",
     "FileKey",
     "file_keys",
@@ -205,7 +206,7 @@ class _Spec:
             value = getattr(self, f.name)
             if value is None and f.default is None:
                 continue
-            key.check(f"[{self._where}] {key.name}", key.in_file_units(value))
+            key.check(f"[{self._where}] {key.name}", key.in_file_units(value), key.file_unit)
 
     def to_dict(self) -> dict[str, Any]:
         """Design-file form: TOML keys and units of the file."""
@@ -482,7 +483,8 @@ class GearSetBlank(_Spec):
         Hand of spiral of the pinion (``pinion_hand``, default ``"left"``).
     pinion_mean_spiral_angle : float
         Pinion mean spiral angle beta1 [rad] (``pinion_mean_spiral_angle_deg``, in deg in
-        the file, default 46 deg), in [0, 90) deg.
+        the file, default 46 deg), in the open range
+        :data:`~.validators.SPIRAL_ANGLE_RANGE_DEG`, (0, 80) deg.
     """
 
     _section = "gearset"
@@ -599,7 +601,83 @@ def _listing(items: list[str]) -> str:
 
 
 @dataclass(frozen=True, kw_only=True)
-class GearSetDesign:
+class GeometryDesign:
+    """The tooth geometry of a design: what the pitch cone and the TCA read.
+
+    A design file with only ``name``, ``[gearset]`` and ``[gear_machine]`` (and
+    ``[pinion_machine]`` for the TCA) is read as this by
+    :func:`~hypoid_exu.design.load_geometry`; a complete design (:class:`GearSetDesign`)
+    is one too.
+
+    Attributes
+    ----------
+    name : str
+        Design name, non-empty (shown in reports and JSON ``design``).
+    source : str
+        Where the data come from (may be empty).
+    gearset : GearSetBlank or None
+        Blank data ``[gearset]``; None for a dynamics-only design.
+    gear_machine : GearMachineSettings or None
+        Gear machine settings ``[gear_machine]``.
+    pinion_machine : PinionMachineSettings or None
+        Pinion machine settings ``[pinion_machine]``.
+    pinion_machine_coast : PinionCoastMachineSettings or None
+        Pinion convex-flank settings ``[pinion_machine_coast]`` (coast flank).
+    mesh : MeshSpec or None
+        Effective mesh ``[mesh]``; only its ``side`` matters here (None: drive).
+    """
+
+    name: str
+    source: str = ""
+    gearset: GearSetBlank | None = None
+    gear_machine: GearMachineSettings | None = None
+    pinion_machine: PinionMachineSettings | None = None
+    pinion_machine_coast: PinionCoastMachineSettings | None = None
+    mesh: MeshSpec | None = None
+
+    def __post_init__(self) -> None:
+        nonempty_text("name", self.name)
+        text("source", self.source)
+
+    @property
+    def side(self) -> MeshSide:
+        """Flank pair of the design, ``[mesh] side`` (``"drive"`` without a mesh)."""
+        return "drive" if self.mesh is None else self.mesh.side
+
+    def require_tables(self, *names: str, purpose: str = "TCA") -> None:
+        """Raise DesignError unless the design has each of the optional tables ``names``.
+
+        Parameters
+        ----------
+        *names : str
+            Tables out of ``"gearset"``, ``"gear_machine"``, ``"pinion_machine"``,
+            ``"pinion_machine_coast"``.
+        purpose : str
+            What needs them, e.g. ``"TCA"``; it starts the message:
+            ``TCA: the design has no [pinion_machine] table (the TCA needs [gearset],
+            [gear_machine] and [pinion_machine])``.
+
+        Raises
+        ------
+        DesignError
+            One of the tables is absent (None).
+        ValueError
+            ``names`` is empty or names no optional table.
+        """
+        unknown = [n for n in names if n not in _REQUIRABLE_TABLES]
+        if not names or unknown:
+            raise ValueError(f"require_tables: {names=}, expected names out of"
+                             f" {_REQUIRABLE_TABLES}")
+        missing = [n for n in names if getattr(self, n) is None]
+        if missing:
+            raise DesignError(
+                f"{purpose}: the design has no " + ", ".join(f"[{m}]" for m in missing)
+                + f" table (the {purpose} needs {_listing([f'[{n}]' for n in names])})"
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class GearSetDesign(GeometryDesign):
     """A complete design: mesh, bodies, drive-line inertias, damping and (optionally) the
     blank data and machine settings that the TCA and pitch-cone stages need.
 
@@ -632,30 +710,28 @@ class GearSetDesign:
         S_f.  Equal to ``gearset.offset`` when a full ``[gearset]`` is given.
     """
 
-    name: str
-    source: str = ""
     mesh: MeshSpec
     pinion: BodySpec
     gear: BodySpec
     engine: EngineSpec
     load: LoadSpec
     damping: DampingSpec = field(default_factory=DampingSpec)
-    gearset: GearSetBlank | None = None
-    gear_machine: GearMachineSettings | None = None
-    pinion_machine: PinionMachineSettings | None = None
-    pinion_machine_coast: PinionCoastMachineSettings | None = None
     offset: float
 
     def __post_init__(self) -> None:
-        nonempty_text("name", self.name)
-        text("source", self.source)
+        super().__post_init__()
         self._check_offset()
         self._check_tables_for_mesh_source()
+
+    @property
+    def side(self) -> MeshSide:
+        """Flank pair of the design, ``[mesh] side``."""
+        return self.mesh.side
 
     def _check_offset(self) -> None:
         if self.gearset is None:
             key = file_keys(GearSetBlank)["offset_mm"][1]
-            key.check("[gearset] offset_mm", key.in_file_units(self.offset))
+            key.check("[gearset] offset_mm", key.in_file_units(self.offset), key.file_unit)
         elif self.offset != self.gearset.offset:
             raise DesignError(f"offset = {self.offset!r} [m]: expected the [gearset] offset_mm"
                               f" in m ({self.gearset.offset!r}), the offset is given once")
@@ -671,34 +747,4 @@ class GearSetDesign:
             raise DesignError(
                 '[mesh] source = "pitch_cone": needs the [gearset] table and the gear cutter'
                 " radius from [gear_machine]"
-            )
-
-    def require_tables(self, *names: str, purpose: str = "TCA") -> None:
-        """Raise DesignError unless the design has each of the optional tables ``names``.
-
-        Parameters
-        ----------
-        *names : str
-            Tables out of ``"gearset"``, ``"gear_machine"``, ``"pinion_machine"``.
-        purpose : str
-            What needs them, e.g. ``"TCA"``; it starts the message:
-            ``TCA: the design has no [pinion_machine] table (the TCA needs [gearset],
-            [gear_machine] and [pinion_machine])``.
-
-        Raises
-        ------
-        DesignError
-            One of the tables is absent (None).
-        ValueError
-            ``names`` is empty or names no optional table.
-        """
-        unknown = [n for n in names if n not in _REQUIRABLE_TABLES]
-        if not names or unknown:
-            raise ValueError(f"require_tables: {names=}, expected names out of"
-                             f" {_REQUIRABLE_TABLES}")
-        missing = [n for n in names if getattr(self, n) is None]
-        if missing:
-            raise DesignError(
-                f"{purpose}: the design has no " + ", ".join(f"[{m}]" for m in missing)
-                + f" table (the {purpose} needs {_listing([f'[{n}]' for n in names])})"
             )

@@ -2,11 +2,13 @@
 
 A validator is called as ``check(label, value)``: it returns nothing for an admissible
 value and otherwise raises one :class:`~hypoid_exu.errors.DesignError` line that names the
-place, the value and what was expected, e.g.
-``[pinion] mass_kg = -1.0: expected a finite number > 0``.  Validators see values in the
-units of the design file (mm, deg, ... as the key names say); :mod:`.spec` converts from
-SI before it calls them.  ``expected`` is the same phrase without a value, for messages
-about a missing key.
+place, the value and what was expected, in words, e.g.
+``[pinion] mass_kg = -1.0: expected a finite number > 0``.  A value of the wrong kind (a
+string or a boolean where a number belongs) is named by its kind, with the unit of the
+key: ``[pinion] mass_kg: expected a number [kg], got true``.  Validators see values in
+the units of the design file (mm, deg, ... as the key names say); :mod:`.spec` converts
+from SI before it calls them.  ``expected`` is the same phrase without a value, for
+messages about a missing key.
 """
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ from ..errors import DesignError
 
 __all__ = [
     "UNIT_TOL",
+    "SPIRAL_ANGLE_RANGE_DEG",
+    "SPIRAL_ANGLE_EXPECTED",
+    "in_spiral_angle_range",
+    "describe",
     "Validator",
     "Number",
     "WholeNumber",
@@ -51,6 +57,45 @@ __all__ = [
 #: a unit vector's length may differ from 1 by this much [-] (docs/design-file.md)
 UNIT_TOL = 1e-3
 
+#: Admissible pinion mean spiral angles β₁ [deg], an open interval, used by the design
+#: file, the pitch cone and the spiral-angle study alike (docs/design-file.md).  At 0 the
+#: tooth has no hand of spiral.  Toward 90° the pitch-cone ratio condition
+#: N2/N1 = r2 cos β2 / (r1 cos β1) drives the gear pitch radius to zero (cos β1 → 0), so
+#: the construction degenerates at 90°; well before that it stops describing a practical
+#: pair: for the baseline the solution family turns near 80° (the pinion cone distance
+#: passes its minimum, 92 mm, and the limit pressure angle its maximum, 11°) and the gear
+#: pitch angle has fallen from 72.7° at 46° to 46.6°.  Hypoid pinions are cut with
+#: spiral angles well inside (0, 80).
+SPIRAL_ANGLE_RANGE_DEG = (0.0, 80.0)
+#: the same range in words, for messages
+SPIRAL_ANGLE_EXPECTED = (f"a spiral angle in degrees, > {SPIRAL_ANGLE_RANGE_DEG[0]:g} and"
+                         f" < {SPIRAL_ANGLE_RANGE_DEG[1]:g}")
+
+
+def in_spiral_angle_range(beta_deg: float) -> bool:
+    """True when ``beta_deg`` [deg] lies in :data:`SPIRAL_ANGLE_RANGE_DEG` (open)."""
+    lo, hi = SPIRAL_ANGLE_RANGE_DEG
+    return lo < beta_deg < hi
+
+
+def describe(value: object) -> str:
+    """A value as a design file shows it, with its kind: ``true``, ``the number 5``,
+    ``the text "heavy"``, ``a list [1, 2]``, ``a table``."""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if is_number(value):
+        return f"the number {value!r}"
+    if isinstance(value, str):
+        return 'the text "' + value.replace('"', '\\"') + '"'
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, (list, tuple)):
+        return "a list [" + ", ".join(
+            "true" if v is True else "false" if v is False else repr(v) for v in value) + "]"
+    if value is None:
+        return "nothing"
+    return f"the {type(value).__name__} {value}"  # TOML dates and times
+
 
 def is_number(value: object) -> TypeGuard[int | float | np.integer | np.floating]:
     """True for an int or float (numpy scalars included), False for bool and the rest."""
@@ -62,7 +107,8 @@ def is_number(value: object) -> TypeGuard[int | float | np.integer | np.floating
 class Validator(ABC):
     """Base of the validators: ``check(label, value)`` raises DesignError or returns None.
 
-    Subclasses give :attr:`expected` and :meth:`unmet`.
+    Subclasses give :attr:`expected` and :meth:`unmet`, and :meth:`right_kind` when a
+    value can be of the wrong kind altogether (a string where a number belongs).
     """
 
     @property
@@ -74,11 +120,21 @@ class Validator(ABC):
     def unmet(self, value: object) -> str | None:
         """The expectation ``value`` does not meet, or None if it is admissible."""
 
-    def __call__(self, label: str, value: object) -> None:
-        """Raise DesignError ``"{label} = {value!r}: expected ..."`` for a bad value."""
+    def right_kind(self, value: object) -> bool:
+        """False when ``value`` is not even of the kind the key takes (a boolean or a
+        string for a number); the message then names its kind instead of its value."""
+        return True
+
+    def __call__(self, label: str, value: object, unit: str = "-") -> None:
+        """Raise DesignError for a bad value: ``"{label} = {value!r}: expected ..."``, or
+        ``"{label}: expected ... [{unit}], got {kind}"`` for one of the wrong kind."""
         problem = self.unmet(value)
-        if problem is not None:
-            raise DesignError(f"{label} = {value!r}: expected {problem}")
+        if problem is None:
+            return
+        if not self.right_kind(value):
+            where = "" if unit in ("", "-") else f" [{unit}]"
+            raise DesignError(f"{label}: expected {problem}{where}, got {describe(value)}")
+        raise DesignError(f"{label} = {value!r}: expected {problem}")
 
 
 @dataclass(frozen=True)
@@ -100,6 +156,9 @@ class Number(Validator):
     def expected(self) -> str:
         return self.range_text
 
+    def right_kind(self, value: object) -> bool:
+        return is_number(value)
+
     def unmet(self, value: object) -> str | None:
         if not is_number(value):
             return "a number"
@@ -117,7 +176,12 @@ class WholeNumber(Validator):
 
     @property
     def expected(self) -> str:
+        if self.minimum == 1:
+            return "a positive whole number"
         return f"a whole number >= {self.minimum}"
+
+    def right_kind(self, value: object) -> bool:
+        return is_number(value)
 
     def unmet(self, value: object) -> str | None:
         if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
@@ -137,6 +201,9 @@ class Vector3(Validator):
     def expected(self) -> str:
         return "a unit vector of 3 numbers" if self.unit else "a list of 3 numbers"
 
+    def right_kind(self, value: object) -> bool:
+        return isinstance(value, (list, tuple, np.ndarray))
+
     def unmet(self, value: object) -> str | None:
         if isinstance(value, np.ndarray):
             items: Sequence[object] | None = list(value) if value.shape == (3,) else None
@@ -152,7 +219,8 @@ class Vector3(Validator):
         if self.unit:
             norm = float(np.linalg.norm(arr))
             if abs(norm - 1.0) > UNIT_TOL:
-                return f"a unit vector (|n| within {UNIT_TOL} of 1), got |n| = {norm:.6f}"
+                return (f"a unit vector (length 1 within {UNIT_TOL:g}), got length"
+                        f" {norm:.6f}")
         return None
 
 
@@ -165,6 +233,9 @@ class Choice(Validator):
     @property
     def expected(self) -> str:
         return "one of " + ", ".join(f'"{o}"' for o in self.options)
+
+    def right_kind(self, value: object) -> bool:
+        return isinstance(value, str)
 
     def unmet(self, value: object) -> str | None:
         return None if value in self.options else self.expected
@@ -179,6 +250,9 @@ class Text(Validator):
     @property
     def expected(self) -> str:
         return "a non-empty string" if self.nonempty else "a string"
+
+    def right_kind(self, value: object) -> bool:
+        return isinstance(value, str)
 
     def unmet(self, value: object) -> str | None:
         if not isinstance(value, str) or (self.nonempty and not value):
@@ -196,6 +270,9 @@ class NumberList(Validator):
     def expected(self) -> str:
         return f"a list of numbers, each {self.element.expected}"
 
+    def right_kind(self, value: object) -> bool:
+        return isinstance(value, (list, tuple))
+
     def unmet(self, value: object) -> str | None:
         if not isinstance(value, (list, tuple)):
             return self.expected
@@ -211,11 +288,11 @@ nonnegative = Number("a finite number >= 0", lambda x: x >= 0.0)
 #: any finite number (signed offsets and settings)
 finite = Number("a finite number", lambda x: True)
 #: a number in [0, 1) (modal damping ratio)
-fraction = Number("a number in [0, 1)", lambda x: 0.0 <= x < 1.0)
+fraction = Number("a number >= 0 and < 1", lambda x: 0.0 <= x < 1.0)
 #: an angle in radians with |value| < 2 pi
-angle = Number("an angle in radians, |value| < 2*pi", lambda x: abs(x) < 2.0 * math.pi)
-#: a spiral angle in degrees in [0, 90)
-spiral_angle_deg = Number("a spiral angle in degrees in [0, 90)", lambda x: 0.0 <= x < 90.0)
+angle = Number("an angle in radians between -2π and 2π", lambda x: abs(x) < 2.0 * math.pi)
+#: a pinion mean spiral angle in degrees in SPIRAL_ANGLE_RANGE_DEG
+spiral_angle_deg = Number(SPIRAL_ANGLE_EXPECTED, in_spiral_angle_range)
 #: an integer >= 1 (tooth numbers)
 whole_number = WholeNumber(1)
 #: 3 finite numbers (a point)
@@ -227,7 +304,7 @@ whole_number_list = NumberList(whole_number)
 #: a list of finite numbers (amplitudes, phases)
 finite_list = NumberList(finite)
 #: a contact exponent in [1, 3] (1 linear spring, 1.5 Hertz)
-contact_exponent = Number("a number in [1, 3] (1 linear spring, 1.5 Hertz)",
+contact_exponent = Number("a number from 1 to 3 (1 linear spring, 1.5 Hertz)",
                           lambda x: 1.0 <= x <= 3.0)
 #: any string
 text = Text(nonempty=False)

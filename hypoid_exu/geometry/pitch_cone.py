@@ -25,7 +25,8 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design.spec import GearSetBlank, GearSetDesign
+from ..design.spec import GearSetBlank, GeometryDesign
+from ..design.validators import SPIRAL_ANGLE_EXPECTED, in_spiral_angle_range
 from ..errors import ConvergenceError, DesignError
 from ..units import DEG, MM
 from .arrays import read_only
@@ -253,10 +254,10 @@ def _check_inputs(pinion_hand: str, pinion_spiral_angle: float, pressure_angle: 
             f"[gearset] pinion_hand = {pinion_hand!r}: the pitch-cone normal is implemented"
             ' for a left-hand pinion only (expected "left")'
         )
-    if not 0.0 < pinion_spiral_angle < 80.0 * DEG:
+    if not in_spiral_angle_range(pinion_spiral_angle / DEG):
         raise DesignError(
-            f"pitch cone: pinion_spiral_angle = {pinion_spiral_angle / DEG:.3f} deg:"
-            " expected a value in (0, 80) deg"
+            f"pitch cone: pinion spiral angle = {pinion_spiral_angle / DEG:.6g} deg: expected"
+            f" {SPIRAL_ANGLE_EXPECTED} (the construction degenerates toward 90 deg)"
         )
     if not 0.0 < pressure_angle < 45.0 * DEG:
         raise DesignError(
@@ -392,7 +393,8 @@ def pitch_cone(
     cutter_radius : float
         Nominal gear cutter radius r_c0 [m].
     pinion_spiral_angle : float
-        Pinion mean spiral angle β1 [rad], in (0, 80°).
+        Pinion mean spiral angle β1 [rad], in the open range
+        :data:`~hypoid_exu.design.validators.SPIRAL_ANGLE_RANGE_DEG`, (0, 80°).
     pressure_angle : float
         Normal pressure angle α of the normals [rad], in (0, 45°).
     pinion_hand : str
@@ -467,7 +469,7 @@ def pitch_cone_from_blank(
 
 
 def pitch_cone_from_design(
-    design: GearSetDesign,
+    design: GeometryDesign,
     *,
     pinion_spiral_angle: float | None = None,
     pressure_angle: float = PITCH_CONE_PRESSURE_ANGLE,
@@ -476,7 +478,7 @@ def pitch_cone_from_design(
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs the ``[gearset]`` and ``[gear_machine]`` tables.
     pinion_spiral_angle : float, optional
         Overrides ``[gearset] pinion_mean_spiral_angle_deg`` [rad] (the paper's study
@@ -504,12 +506,12 @@ def pitch_cone_from_design(
                                  pressure_angle=pressure_angle)
 
 
-def pitch_cone_mesh_point(design: GearSetDesign) -> MeshPoint:
+def pitch_cone_mesh_point(design: GeometryDesign) -> MeshPoint:
     """The pitch-cone mesh point and normal of a design, for the dynamic model.
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs ``[gearset]`` and ``[gear_machine]``; ``[mesh] side`` picks the normal.
 
     Returns
@@ -518,4 +520,4 @@ def pitch_cone_mesh_point(design: GearSetDesign) -> MeshPoint:
         Pitch point P [m] and the unit normal of that side [-], in S_f.
     """
     pc = pitch_cone_from_design(design)
-    return MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))
+    return MeshPoint.from_values(pc.point, pc.normal(design.side))

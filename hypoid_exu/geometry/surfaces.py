@@ -21,7 +21,7 @@ from typing import Any
 from ..design.spec import (
     GearMachineSettings,
     GearSetBlank,
-    GearSetDesign,
+    GeometryDesign,
     PinionMachineSettings,
 )
 from ..errors import DesignError
@@ -165,7 +165,7 @@ def tooth_surfaces_from_tables(
 
 
 def tooth_surfaces(
-    design: GearSetDesign,
+    design: GeometryDesign,
     *,
     side: str = "drive",
     cutter_tilt: float | None = None,
@@ -176,7 +176,7 @@ def tooth_surfaces(
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs ``[gearset]``, ``[gear_machine]`` and, for drive without
         ``pinion_settings``, ``[pinion_machine]``.
     side : {"drive", "coast"}
@@ -212,14 +212,14 @@ def tooth_surfaces(
                                       cutter_tilt=cutter_tilt, pinion_apex_y=pinion_apex_y)
 
 
-def pinion_settings_of_side(design: GearSetDesign, side: str,
+def pinion_settings_of_side(design: GeometryDesign, side: str,
                             pinion_settings: PinionMachineSettings | None = None
                             ) -> PinionMachineSettings:
     """The pinion machine settings of one side of a design.
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         The design.
     side : {"drive", "coast"}
         Flank pair.
@@ -256,7 +256,7 @@ def pinion_settings_of_side(design: GearSetDesign, side: str,
     return design.pinion_machine
 
 
-def conjugate_tooth_surfaces(design: GearSetDesign, *, side: str = "drive",
+def conjugate_tooth_surfaces(design: GeometryDesign, *, side: str = "drive",
                              blade_shift: float = 0.0) -> ToothSurfaces:
     """The gear of a design with its ideal complementary pinion (conjugate self-test).
 
@@ -264,7 +264,7 @@ def conjugate_tooth_surfaces(design: GearSetDesign, *, side: str = "drive",
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs ``[gearset]`` and ``[gear_machine]``.
     side : {"drive", "coast"}
         Drive: the convex gear flank and its concave mate; coast: the concave gear

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..design.spec import GearSetDesign
+from ..design.spec import GeometryDesign
 from ..errors import DesignError
 
 __all__: list[str] = []
@@ -13,7 +13,7 @@ def _table_list(names: tuple[str, ...]) -> str:
     return tables[0] if len(tables) == 1 else ", ".join(tables[:-1]) + " and " + tables[-1]
 
 
-def _require_tables(design: GearSetDesign, names: tuple[str, ...], *, user: str,
+def _require_tables(design: GeometryDesign, names: tuple[str, ...], *, user: str,
                     needs: str | None = None) -> None:
     """Raise DesignError naming every table of ``names`` the design lacks.
 

@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError, SimulationError
-from ..mesh.excitation import TEExcitation
+from ..mesh.excitation import SampledTE, TEExcitation
 from ..mesh.force_law import LinearMeshLaw, MeshForceLaw
 from ..mesh.kernel import (
     BodyCoordinates,
@@ -68,6 +68,7 @@ __all__ = [
     "fixed_law",
     "node_body_coordinates",
     "resolve_connector_kind",
+    "symbolic_form_unavailable",
 ]
 
 #: user-function forms: "symbolic" only for the linear fixed mesh, "python" always
@@ -107,6 +108,8 @@ class MeshConnectorHandles:
         they must live as long as ``mbs``.
     marker_numbers : tuple
         Markers the connector added.
+    kind_reason : str
+        Why ``kind`` "auto" became "python" (:func:`symbolic_form_unavailable`), else "".
     """
 
     object_number: Any
@@ -119,6 +122,7 @@ class MeshConnectorHandles:
     sensor_number: Any = None
     keep_alive: list[Any] = field(default_factory=list, repr=False)
     marker_numbers: tuple[Any, ...] = ()
+    kind_reason: str = ""
 
     @property
     def kinematics(self) -> str:
@@ -158,6 +162,33 @@ def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitati
         raise DesignError(f"{caller}: {type(excitation).__name__} has no symbolic form;"
                           f" use {argument}='python' (or 'auto')")
     return kind
+
+
+def symbolic_form_unavailable(kernel: MeshKernel, excitation: TEExcitation | None
+                              ) -> str | None:
+    """Why the faster symbolic form cannot be built for this mesh (None when it can).
+
+    Parameters
+    ----------
+    kernel : MeshKernel
+        The mesh physics.
+    excitation : TEExcitation or None
+        The TE ε(t) [m].
+
+    Returns
+    -------
+    str or None
+        The reason in words, for the note of a run whose ``"auto"`` form became
+        ``"python"``.
+    """
+    if not _is_linear_fixed(kernel):
+        return ("the mesh reads all 12 node coordinates (contact law or spinning mesh), which"
+                " exudyn's symbolic user functions cannot hold")
+    if excitation is not None and not excitation.symbolic:
+        what = ("a table sampled on the time-step grid" if isinstance(excitation, SampledTE)
+                else f"a {type(excitation).__name__}")
+        return f"the TE is {what}, which has no symbolic form"
+    return None
 
 
 def _check_kind(kind: Any, *, argument: str, caller: str) -> None:
@@ -418,10 +449,12 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
             if drawing else None
         obj = _kernel_object(mbs, nodes, kernel, name, keep, vis)
     sensor_number = _state_sensor(mbs, nodes, kernel, keep) if sensor else None
+    reason = (symbolic_form_unavailable(kernel, excitation) or ""
+              if kind == "auto" and form == "python" else "")
     return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
                                 kind=form, kernel=kernel, excitation=excitation,
                                 mesh_vector=b, load_numbers=loads, sensor_number=sensor_number,
-                                keep_alive=keep, marker_numbers=markers)
+                                keep_alive=keep, marker_numbers=markers, kind_reason=reason)
 
 
 def fixed_kernel(*, point: NDArray[np.float64], normal: NDArray[np.float64],

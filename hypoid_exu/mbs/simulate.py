@@ -100,6 +100,8 @@ class TimeResponse:
     speed_ratio : float
         dφ₂′/dφ₁′ = Ω₂/Ω₁ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean
         point for the fixed mesh [-].
+    connector_reason : str
+        Why the connector asked as "auto" is the Python one, in words ("" otherwise).
     """
 
     time: NDArray[np.float64]
@@ -131,6 +133,7 @@ class TimeResponse:
         return -self.mesh_force
 
     speed_ratio: float = 0.0
+    connector_reason: str = ""
 
     @property
     def gear_lead(self) -> NDArray[np.float64]:
@@ -496,4 +499,5 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
         gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
         speed_ratio=float(speed_ratio),
+        connector_reason=model.handles.mesh.kind_reason,
     )

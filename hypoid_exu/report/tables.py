@@ -23,18 +23,29 @@ __all__ = ["write_csv", "write_text_atomic", "curves_to_columns", "staged_output
 def staged_outputs(out: Path) -> Iterator[Path]:
     """Yield a staging folder inside ``out``; move its files into ``out`` on success.
 
-    A failure or a Ctrl-C inside the block leaves ``out`` as it was: the set of files is
-    written completely or not at all.
+    ``out`` (and its missing parents) is created here, with the mode of a plain
+    ``mkdir``.  A failure or a Ctrl-C inside the block leaves the disk as it was: the set
+    of files is written completely or not at all, and the folders created for it are
+    removed again.
     """
     out = Path(out)
+    created = [d for d in (out, *out.parents) if not d.exists()]
     out.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(dir=out, prefix=".staging-"))
+    done = False
     try:
         yield stage
         for f in sorted(stage.iterdir()):
             os.replace(f, out / f.name)
+        done = True
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+        if not done:
+            for d in created:  # innermost first; only the empty folders made above
+                try:
+                    d.rmdir()
+                except OSError:
+                    break
 
 
 def _umask() -> int:

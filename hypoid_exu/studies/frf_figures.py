@@ -24,7 +24,7 @@ from ..post.peaks import refine_peaks
 from ..units import UM
 
 __all__ = ["FigureCurves", "FIGURE_SETS", "MESH_FORCE_SET", "MAX_POINTS", "FRFStudy",
-           "frequency_grid", "frf_study", "paper_frf_curves"]
+           "frequency_grid", "frf_study", "grid_notes", "paper_frf_curves"]
 
 MAX_POINTS = 50_000  #: frequencies per grid; ~30 kB of working memory each
 #: key of the figure set with F_δ and the pinion axial bearing force per unit TE [N/m]
@@ -197,6 +197,9 @@ class FRFStudy:
         Frequencies of the local maxima of |F_b,y1/ε| [Hz], refined likewise.
     pinion_axial_bearing_force_peaks_per_te : numpy.ndarray
         |F_b,y1/ε| at those maxima [N/m].
+    notes : tuple of str
+        Why the peaks may be incomplete (:func:`grid_notes`): a grid coarser than the
+        resonances, or no peak in the band.
     """
 
     design_name: str
@@ -207,6 +210,7 @@ class FRFStudy:
     mesh_force_peaks_per_te: NDArray[np.float64]
     pinion_axial_bearing_force_peaks_hz: NDArray[np.float64]
     pinion_axial_bearing_force_peaks_per_te: NDArray[np.float64]
+    notes: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """The ``frf --json`` summary; forces per µm TE, as the paper plots them [N/µm]."""
@@ -219,7 +223,53 @@ class FRFStudy:
             "pinion_axial_bearing_force_peaks_N_per_um": [
                 float(a * UM) for a in self.pinion_axial_bearing_force_peaks_per_te],
             "natural_frequencies_hz": [float(f) for f in self.natural_frequencies_hz],
+            "notes": list(self.notes),
         }
+
+
+def grid_notes(freq_hz: NDArray[np.float64], frequencies_hz: NDArray[np.float64],
+               damping_ratio: NDArray[np.float64], peaks_hz: NDArray[np.float64]
+               ) -> tuple[str, ...]:
+    """Notes on a frequency grid too coarse for the resonances it should show.
+
+    The half-power bandwidth of mode r is 2 ζ_r f_r [Hz]; a grid whose step exceeds
+    the narrowest one in the band samples past the tops of the resonances, and the
+    peak refinement (which starts from the grid and the natural frequencies) may then
+    miss them.
+
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        The linear grid [Hz].
+    frequencies_hz, damping_ratio : numpy.ndarray
+        Natural frequencies [Hz] and damping ratios [-], rigid mode first.
+    peaks_hz : numpy.ndarray
+        The peaks found [Hz].
+
+    Returns
+    -------
+    tuple of str
+        One line each: the grid coarser than the narrowest half-power bandwidth of the
+        modes in the band; no peak found although modes lie in the band.
+    """
+    f = np.asarray(freq_hz, float)
+    fr, zeta = np.asarray(frequencies_hz, float), np.asarray(damping_ratio, float)
+    modes = [r for r in range(1, fr.size) if f[0] <= fr[r] <= f[-1]]  # elastic, in band
+    notes = []
+    if modes and f.size > 1:
+        step = float(f[1] - f[0])
+        widths = {r: 2.0 * float(zeta[r]) * float(fr[r]) for r in modes}
+        r = min(widths, key=lambda k: widths[k])
+        if step > widths[r]:
+            notes.append(
+                f"the grid step {step:.3g} Hz is wider than the narrowest half-power bandwidth"
+                f" of the modes in the band, {widths[r]:.3g} Hz (mode {r + 1} at"
+                f" {fr[r]:.1f} Hz): the curves pass below the resonance tops and peaks may be"
+                " missing; use more points or a narrower band")
+    if modes and np.asarray(peaks_hz).size == 0:
+        notes.append(f"no F_delta peak found between {f[0]:g} and {f[-1]:g} Hz, though"
+                     f" {len(modes)} natural frequencies lie in the band")
+    return tuple(notes)
 
 
 def frf_study(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
@@ -260,4 +310,6 @@ def frf_study(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
                     natural_frequencies_hz=modal.frequencies_hz,
                     mesh_force_peaks_hz=peaks_hz, mesh_force_peaks_per_te=peaks,
                     pinion_axial_bearing_force_peaks_hz=peaks_b_hz,
-                    pinion_axial_bearing_force_peaks_per_te=peaks_b)
+                    pinion_axial_bearing_force_peaks_per_te=peaks_b,
+                    notes=grid_notes(freq, modal.frequencies_hz, modal.damping_ratio,
+                                     peaks_hz))

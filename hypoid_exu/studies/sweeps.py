@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
+from ..design.validators import SPIRAL_ANGLE_EXPECTED, in_spiral_angle_range
 from ..errors import DesignError
 from ..linear.frf import frequency_response, transfer_matrices
 from ..linear.modal import critical_modes, modal_analysis
@@ -144,7 +145,8 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
     freq_hz : array_like
         Frequencies [Hz].
     angles_deg : sequence of float
-        Pinion mean spiral angles β₁ [deg], in (0, 90).
+        Pinion mean spiral angles β₁ [deg], each in the open range
+        :data:`~hypoid_exu.design.validators.SPIRAL_ANGLE_RANGE_DEG`, (0, 80).
 
     Returns
     -------
@@ -156,8 +158,9 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
     freq = np.asarray(freq_hz, dtype=float)
     cases = []
     for beta in angles_deg:
-        if not 0.0 < beta < 90.0:
-            raise DesignError(f"spiral angle = {beta!r}: expected degrees in (0, 90)")
+        if not in_spiral_angle_range(beta):
+            raise DesignError(f"spiral angle {beta!r} (of angles_deg): expected"
+                              f" {SPIRAL_ANGLE_EXPECTED}")
         pc = pitch_cone_from_design(design, pinion_spiral_angle=beta * DEG)
         mp = MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))
         cases.append(_case(design, f"beta1 = {beta:g} deg", mp, freq))

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from ..design.spec import GearMachineSettings, GearSetBlank, GearSetDesign, PinionMachineSettings
+from ..design.spec import GearMachineSettings, GearSetBlank, GeometryDesign, PinionMachineSettings
 from ..errors import DesignError
 from ..geometry.mesh_point import MeshPoint
 from ..geometry.surfaces import TCA_TABLES, pinion_settings_of_side, tooth_surfaces_from_tables
@@ -37,7 +37,7 @@ def _run_cached(gearset: GearSetBlank, gear_machine: GearMachineSettings,
                             reach=reach)
 
 
-def run_tca(design: GearSetDesign, *, side: str | None = None,
+def run_tca(design: GeometryDesign, *, side: str | None = None,
             pinion_settings: PinionMachineSettings | None = None,
             cutter_tilt: float | None = None, steps_per_pitch: int = STEPS_PER_PITCH,
             strict_blank: bool = False, reach: float | None = None) -> TCAResult:
@@ -45,7 +45,7 @@ def run_tca(design: GearSetDesign, *, side: str | None = None,
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs ``[gearset]``, ``[gear_machine]`` and, for drive without
         ``pinion_settings``, ``[pinion_machine]``.
     side : {"drive", "coast"}, optional
@@ -78,7 +78,7 @@ def run_tca(design: GearSetDesign, *, side: str | None = None,
     ConvergenceError, ContactError
         If the contact cannot be solved or lies off the tooth (see run_tca_surfaces).
     """
-    side = design.mesh.side if side is None else side
+    side = design.side if side is None else side
     # coast reads its pinion settings from the caller, drive from [pinion_machine]
     _require_tables(design, TCA_TABLES if side == "drive" else TCA_TABLES[:2], user="TCA")
     gearset, gear_machine = design.gearset, design.gear_machine
@@ -92,7 +92,7 @@ def run_tca(design: GearSetDesign, *, side: str | None = None,
                        bool(strict_blank), None if reach is None else float(reach))
 
 
-def tca_mesh_point(design: GearSetDesign) -> MeshPoint:
+def tca_mesh_point(design: GeometryDesign) -> MeshPoint:
     """The TCA mean contact point and Table-2-sign normal in S_f, as a MeshPoint.
 
     This is the single contact at the mean position (the TE apex), not an average over
@@ -101,7 +101,7 @@ def tca_mesh_point(design: GearSetDesign) -> MeshPoint:
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         As for :func:`run_tca`; ``[mesh] side`` picks the flanks (coast raises
         DesignError: the design has no settings for the pinion convex flank).
 

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import root
 
-from ..design.spec import GearSetDesign
+from ..design.spec import GeometryDesign
 from ..errors import ConvergenceError, DesignError
 from ..geometry.blank import gear_blank
 from ..geometry.gear_surface import FormateGear, formate_gear
@@ -75,12 +75,12 @@ def _solve(f, x: float, start: NDArray[np.float64]) -> NDArray[np.float64] | Non
     return np.asarray(sol.x, float)
 
 
-def conjugate_coast_path(design: GearSetDesign, drive: TCAResult) -> CoastPath:
+def conjugate_coast_path(design: GeometryDesign, drive: TCAResult) -> CoastPath:
     """The coast path of ``design`` on the drive TCA's roll grid (see the module docstring).
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         With ``[gearset]`` and ``[gear_machine]``.
     drive : TCAResult
         The drive-side TCA: its mean position and roll step are used.

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
-from ..design.spec import GearSetDesign
+from ..design.spec import GeometryDesign
 from ..errors import ConvergenceError
 from ..geometry.surfaces import conjugate_tooth_surfaces
 from ..units import ARCSEC, DEG, MM
@@ -63,14 +63,14 @@ class ConjugateCheck:
                 "max_residual": self.max_residual, "u2_mm": self.u2 / MM}
 
 
-def conjugate_self_test(design: GearSetDesign, *, side: str = "drive",
+def conjugate_self_test(design: GeometryDesign, *, side: str = "drive",
                         span: float = 36.0 * DEG, samples: int = 13,
                         u2_offset: float = 0.0) -> ConjugateCheck:
     """Run the conjugate self-test over a span of pinion roll around the cold start.
 
     Parameters
     ----------
-    design : GearSetDesign
+    design : GeometryDesign
         Needs ``[gearset]`` and ``[gear_machine]`` (the pinion is the ideal mate).
     side : {"drive", "coast"}
         Which gear flank and its mate: convex/concave (drive) or concave/convex (coast).

@@ -168,7 +168,8 @@ def test_output_folder_problems_are_output_errors(tmp_path, capsys):
         assert isinstance(info.value, OSError) and isinstance(info.value, HypoidExuError)
         assert not isinstance(info.value, DesignError)
     new = tmp_path / "a" / "b"
-    assert prepare_out_dir(new) == new and new.is_dir()
+    # checked, not made: the writers make it with the files (no empty folder on a refusal)
+    assert prepare_out_dir(new) == new and not (tmp_path / "a").exists()
     assert main(["reproduce", "--out", str(afile)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and err.startswith("hypoid-exu reproduce: error: --out")

@@ -187,7 +187,7 @@ def test_contact_spinning_reports_pair_stiffness_and_coast_note(tmp_path, capsys
 
 
 def test_diverging_run_one_line_no_files(tmp_path, capsys, monkeypatch):
-    """A failed integration: one line with its time, exit 2, nothing in --out."""
+    """A failed integration: one line with its time, exit 2, no --out folder made."""
     import hypoid_exu.studies.spinning as sp
     from hypoid_exu.errors import SimulationError
 
@@ -202,7 +202,7 @@ def test_diverging_run_one_line_no_files(tmp_path, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "failed at t = 0.0655 s" in err
     assert "rerun with --verbose" in err  # the library's verbose= is the flag here
-    assert list(out.iterdir()) == []
+    assert not out.exists()
 
 
 @pytest.fixture(scope="module")

@@ -20,7 +20,7 @@ from hypoid_exu.design import (
     save_design,
 )
 from hypoid_exu.design.spec import file_keys
-from hypoid_exu.errors import DesignError
+from hypoid_exu.errors import DesignError, MissingTablesError
 
 
 def _edit(text: str, old: str, new: str) -> str:
@@ -46,7 +46,7 @@ BAD_CASES = {
     "unknown_key": (("mass_kg = 11.48", "mass_kg = 11.48\nmas_kg = 1.0"),
                     r"\[pinion\] mas_kg = 1\.0: unknown key"),
     "wrong_type": (("mass_kg = 11.48", 'mass_kg = "heavy"'),
-                   r"\[pinion\] mass_kg = 'heavy'.*number"),
+                   r"\[pinion\] mass_kg: expected a number \[kg\], got the text \"heavy\"$"),
     "bad_choice": (('model = "stiffness_proportional"', 'model = "rayleigh"'),
                    r"\[damping\] model = 'rayleigh'.*one of"),
     "unknown_table": (("[engine]", "[engines]\ninertia_kg_m2 = 1\n[engine]"),
@@ -57,21 +57,21 @@ BAD_CASES = {
     "nan_in_vector": (("point_mm = [-40.32, 140.51, 2.702]", "point_mm = [nan, 140.51, 2.702]"),
                       r"\[mesh\] point_mm = \[nan, 140\.51, 2\.702\]: expected 3 finite numbers$"),
     "angle": (("gear_face_angle_rad = 1.2834", "gear_face_angle_rad = 7.0"),
-              r"\[gearset\] gear_face_angle_rad = 7\.0: expected an angle in radians, "
-              r"\|value\| < 2\*pi$"),
+              r"\[gearset\] gear_face_angle_rad = 7\.0: expected an angle in radians "
+              r"between -2π and 2π$"),
     # 114.62 deg -> rad -> deg is not exact in floating point: the message shows the value
     # as typed, and -62.8 mm -> m -> mm likewise
     "spiral_angle": (("spiral_angle_deg = 46.0", "spiral_angle_deg = 114.62"),
                      r"\[gearset\] pinion_mean_spiral_angle_deg = 114\.62: expected a spiral angle"
-                     r" in degrees in \[0, 90\)$"),
+                     r" in degrees, > 0 and < 80$"),
     "length_as_typed": (("face_width_mm = 48.0", "face_width_mm = -62.8"),
                         r"\[gearset\] face_width_mm = -62\.8: expected a finite number > 0$"),
     "whole_number": (("pinion_teeth = 10", "pinion_teeth = 10.5"),
-                     r"\[gearset\] pinion_teeth = 10\.5: expected a whole number >= 1$"),
+                     r"\[gearset\] pinion_teeth = 10\.5: expected a positive whole number$"),
     "nonnegative": (("mean_torque_Nm = 1355.8", "mean_torque_Nm = -1.5"),
                     r"\[load\] mean_torque_Nm = -1\.5: expected a finite number >= 0$"),
     "fraction": (('model = "stiffness_proportional"', 'model = "modal"\nratio = 1.0'),
-                 r"\[damping\] ratio = 1\.0: expected a number in \[0, 1\)$"),
+                 r"\[damping\] ratio = 1\.0: expected a number >= 0 and < 1$"),
     "finite_offset": (("offset_mm = 31.75", "offset_mm = nan"),
                       r"\[gearset\] offset_mm = nan: expected a finite number$"),
     "hand": (('pinion_hand = "left"', 'pinion_hand = "middle"'),
@@ -84,13 +84,14 @@ BAD_CASES = {
     "empty_name": (('name = "cheng-lim-2001"', 'name = ""'),
                    r"name = '': expected a non-empty string$"),
     "source_not_text": (('source = "Cheng & Lim, J. Sound Vib. (2001), Tables 1-3; assumptions'
-                         ' in docs"', "source = 5"), r"^(.*: )?source = 5: expected a string$"),
+                         ' in docs"', "source = 5"),
+                        r"(^|: )source: expected a string, got the number 5$"),
     "missing_in_words": (("face_width_mm = 48.0\n", ""),
                          r"\[gearset\] face_width_mm: missing \(expected a finite number > 0 "
                          r"\[mm\]\)$"),
     "missing_whole_number": (("gear_teeth = 43\n", ""),
-                             r"\[gearset\] gear_teeth: missing \(expected a whole number >= 1 "
-                             r"\[-\]\)$"),
+                             r"\[gearset\] gear_teeth: missing \(expected a positive whole "
+                             r"number\)$"),
 }
 
 
@@ -171,12 +172,13 @@ def test_computed_mesh_sources_need_no_point(source):
 
 #: internal names that must never reach a message (kinds of the old check mini-language)
 _INTERNAL_WORDS = re.compile(r"int_positive|unit_vec3|vec3|spiral_deg|choice:|nonnegative|"
-                             r"fraction|Validator|Number\(|None \[")
+                             r"fraction|Validator|Number\(|None \[|\[-\]|\|n\||\*pi|\bTrue\b|"
+                             r"\bFalse\b")
 
 
 @pytest.mark.parametrize("name", ["cheng-lim-2001", "cheng-lim-2001-tca"])
 def test_messages_use_plain_words(name):
-    """Every key, made bad three ways (wrong type, out of range, missing), gives a message
+    """Every key, made bad four ways (text, out of range, a boolean, missing), gives a message
     that names the key as in the file and uses no internal wording."""
     import copy
     import tomllib
@@ -186,7 +188,7 @@ def test_messages_use_plain_words(name):
         if not isinstance(table, dict):
             continue
         for key in table:
-            for bad in ("x", -1.0e9, None):
+            for bad in ("x", -1.0e9, True, None):
                 data = copy.deepcopy(base)
                 if bad is None:
                     del data[sec][key]
@@ -236,11 +238,19 @@ def test_missing_offset_and_damping_tables():
 
     data = tomllib.loads(BASE)
     del data["gearset"], data["gear_machine"], data["pinion_machine"]
+    with pytest.raises(MissingTablesError) as info:
+        design_from_dict(data)
+    assert str(info.value) == ("design: the dynamic model needs the table [gearset] (missing;"
+                               " [gearset] may hold only offset_mm)")
+    data = tomllib.loads(BASE)
+    data["gearset"] = {}
     with pytest.raises(DesignError, match=r"^\[gearset\] offset_mm: missing, the dynamic model"):
         design_from_dict(data)
     data = tomllib.loads(BASE)
     del data["damping"]
-    with pytest.raises(DesignError, match=r"^\[damping\]: missing table"):
+    with pytest.raises(MissingTablesError, match=r"^design: the dynamic model needs the table"
+                       r" \[damping\] \(missing\); the TCA needs only \[gearset\] and"
+                       r" \[gear_machine\] \(load_geometry\)$"):
         design_from_dict(data)
     data = tomllib.loads(BASE)
     del data["damping"]["beta_s"]

@@ -52,16 +52,18 @@ def test_messages_show_file_units_and_keys(baseline):
     with pytest.raises(DesignError, match=r"^\[mesh\] point_mm = \[0\.0, 100\.0\]: expected a "
                                           r"list of 3 numbers$"):
         replace(baseline.mesh, point=[0.0, 0.1])
-    with pytest.raises(DesignError, match=r"^\[gear\] mass_kg = 'heavy': expected a number$"):
+    with pytest.raises(DesignError, match=r'^\[gear\] mass_kg: expected a number \[kg\], got the'
+                                          r' text "heavy"$'):
         replace(baseline.gear, mass="heavy")
-    with pytest.raises(DesignError, match=r"^\[gearset\] pinion_teeth = 0: expected a whole "
-                                          r"number >= 1$"):
+    with pytest.raises(DesignError, match=r"^\[gearset\] pinion_teeth = 0: expected a positive "
+                                          r"whole number$"):
         replace(baseline.gearset, pinion_teeth=0)
     with pytest.raises(DesignError, match=r"""^\[mesh\] side = 'both': expected one of "drive","""):
         replace(baseline.mesh, side="both")
     with pytest.raises(DesignError, match=r"^name = '': expected a non-empty string$"):
         replace(baseline, name="")
-    with pytest.raises(DesignError, match=r"^\[damping\] ratio = 1\.0: expected a number in"):
+    with pytest.raises(DesignError,
+                       match=r"^\[damping\] ratio = 1\.0: expected a number >= 0 and < 1$"):
         replace(baseline.damping, ratio=1.0)
     with pytest.raises(DesignError, match=r"^\[gearset\] offset_mm = inf: expected a finite"):
         replace(baseline, gearset=None, offset=math.inf)
@@ -72,9 +74,9 @@ def _count_checks(monkeypatch) -> Counter:
     calls: Counter = Counter()
     real = Validator.__call__
 
-    def counting(self, label, value):
+    def counting(self, label, value, unit="-"):
         calls[label] += 1
-        return real(self, label, value)
+        return real(self, label, value, unit)
 
     monkeypatch.setattr(Validator, "__call__", counting)
     return calls

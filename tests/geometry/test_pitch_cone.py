@@ -38,9 +38,12 @@ def test_missing_gear_machine_names_the_table(design):
         pitch_cone_from_design(replace(design, gear_machine=None))
 
 
-@pytest.mark.parametrize("beta", [0.0, 85.0])
+@pytest.mark.parametrize("beta", [0.0, 80.0, 85.0])
 def test_spiral_angle_out_of_range(beta):
-    with pytest.raises(DesignError, match="pinion_spiral_angle"):
+    """The open range of the design file (validators.SPIRAL_ANGLE_RANGE_DEG), 0 and 80
+    excluded."""
+    with pytest.raises(DesignError, match=rf"^pitch cone: pinion spiral angle = {beta:g} deg:"
+                       r" expected a spiral angle in degrees, > 0 and < 80 \("):
         pitch_cone(pinion_teeth=10, gear_teeth=43, offset=31.75 * MM,
                    mean_cone_distance=152.14 * MM, cutter_radius=114.3 * MM,
                    pinion_spiral_angle=beta * DEG)

@@ -131,3 +131,28 @@ def test_a_contact_law_given_with_a_linear_design_gets_the_tooth_pair_paths():
     table = h.kernel.table
     assert table.source == "tca" and not table.drive.periodic
     assert len({pair for flank, pair in h.kernel.rows if flank == "drive"}) >= 2
+
+
+def test_auto_connector_says_why_it_is_not_symbolic(base):
+    """"auto" builds the symbolic form where it can; where it cannot (a TE sampled on the
+    step grid, the contact law) the handles say why, for the run's note."""
+    import dataclasses
+
+    from hypoid_exu.mbs.model import build_model
+    from hypoid_exu.mesh.excitation import HarmonicTE, multisine_te, sampled_on_grid
+
+    harmonic = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
+    model = build_model(base, excitation=harmonic, connector="auto")
+    assert (model.connector, model.handles.mesh.kind_reason) == ("symbolic", "")
+    table = sampled_on_grid(multisine_te(200.0, 400.0, resolution_hz=10.0, rms_m=1e-6),
+                            time_step=1e-4, period=0.1)
+    model = build_model(base, excitation=table, connector="auto")
+    assert model.connector == "python"
+    assert model.handles.mesh.kind_reason == ("the TE is a table sampled on the time-step grid,"
+                                              " which has no symbolic form")
+    model = build_model(base, excitation=table, connector="python")  # asked for: no reason
+    assert model.handles.mesh.kind_reason == ""
+    contact = dataclasses.replace(base, mesh=dataclasses.replace(base.mesh, law="contact"))
+    model = build_model(contact, excitation=harmonic, connector="auto")
+    assert model.connector == "python"
+    assert model.handles.mesh.kind_reason.startswith("the mesh reads all 12 node coordinates")

@@ -23,8 +23,19 @@ def _percent(cell: str) -> float:
 
 
 def test_reproduce_linear_report(tmp_path, monkeypatch, linear_ref):
+    import os
+    import stat
+
     monkeypatch.setattr(rep, "OPTIONAL_SECTIONS", ())
-    report = rep.reproduce(tmp_path / "out")
+    old_mask = os.umask(0o022)
+    try:
+        report = rep.reproduce(tmp_path / "out")
+    finally:
+        os.umask(old_mask)
+    # report.md, CSV and PNG alike: the mode of a plain file (0666 less the umask)
+    modes = {f.name: stat.S_IMODE(f.stat().st_mode) for f in (tmp_path / "out").iterdir()}
+    assert set(modes.values()) == {0o644} and "report.md" in modes, modes
+    assert stat.S_IMODE((tmp_path / "out").stat().st_mode) == 0o755
     text = report.read_text()
     paper = linear_ref["paper_table4"]
     for preset in ("cheng-lim-2001", "cheng-lim-2001-table3"):  # Table 3 taken literally too
