@@ -88,11 +88,33 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 class _SubcommandParser(OneLineParser):
-    """The parser of one subcommand: an argument it does not know is its own error."""
+    """The parser of one subcommand: an argument it does not know is its own error, and
+    its positionals may stand between the flags (``study spiral-angle --out st my.toml``),
+    as argparse's intermixed parsing allows for a parser without subcommands."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("unknown_is_error", True)
         super().__init__(*args, **kwargs)
+        self._intermixed_pass = False
+
+    def _can_intermix(self) -> bool:
+        return not any(isinstance(a, argparse._SubParsersAction)
+                       or a.nargs in (argparse.REMAINDER, argparse.PARSER)
+                       for a in self._actions)
+
+    def parse_known_args(self, args: Any = None, namespace: Any = None
+                         ) -> tuple[Any, list[str]]:
+        if self._intermixed_pass or not self._can_intermix():
+            # the passes of the intermixed parsing, or a parser with subcommands
+            return argparse.ArgumentParser.parse_known_args(self, args, namespace)
+        self._intermixed_pass = True
+        try:
+            ns, extras = self.parse_known_intermixed_args(args, namespace)
+        finally:
+            self._intermixed_pass = False
+        if extras:
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return ns, extras
 
 
 def build_parser() -> argparse.ArgumentParser:

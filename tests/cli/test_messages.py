@@ -96,6 +96,14 @@ def test_study_positional_is_named_study(capsys):
                    " from 'spiral-angle', 'drive-coast') (see hypoid-exu study --help)")
 
 
+def test_design_file_may_follow_the_flags():
+    """``study spiral-angle --out st my.toml``: the file after the flags is the design."""
+    args = build_parser().parse_args(["study", "spiral-angle", "--out", "st", "my.toml",
+                                      "--points", "50"])
+    assert (args.which, args.design, args.out, args.points) == ("spiral-angle", "my.toml",
+                                                                "st", 50)
+
+
 def test_negative_value_of_a_flag_is_a_value(capsys):
     """A value such as -1e3 is the flag's, not an unknown option."""
     args = build_parser().parse_args(["simulate", "--speed-rpm", "2000", "--load-torque-Nm",
