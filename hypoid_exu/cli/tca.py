@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..design.validators import SPIRAL_ANGLE_RANGE_DEG
 from ..errors import DesignError
 from ..progress import report
 from ..report.paper import TABLE2
@@ -40,7 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=("tca", "pitch-cone"), default="tca",
                    help="tca (machine settings) or pitch-cone ([gearset] + gear cutter radius)")
     p.add_argument("--spiral-angle-deg", type=float, default=None, metavar="DEG",
-                   help="override [gearset] pinion_mean_spiral_angle_deg (pitch cone)")
+                   help="override [gearset] pinion_mean_spiral_angle_deg (pitch cone), >"
+                   f" {SPIRAL_ANGLE_RANGE_DEG[0]:g} and < {SPIRAL_ANGLE_RANGE_DEG[1]:g}")
     p.add_argument("--side", choices=("drive", "coast"), default=None,
                    help="flank pair (default: [mesh] side); the coast TCA needs settings"
                    " for the pinion convex flank")
