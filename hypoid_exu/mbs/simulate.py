@@ -103,6 +103,8 @@ class TimeResponse:
     final_state : tuple of numpy.ndarray or None
         (q, q̇) of the 14 model coordinates at the end of the run [m, rad], [m/s, rad/s]
         (the order of the model's ``initial_state``): the start of a continued run.
+    connector_reason : str
+        Why the connector asked as "auto" is the Python one, in words ("" otherwise).
     """
 
     time: NDArray[np.float64]
@@ -135,6 +137,7 @@ class TimeResponse:
 
     speed_ratio: float = 0.0
     final_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+    connector_reason: str = ""
 
     @property
     def gear_lead(self) -> NDArray[np.float64]:
@@ -514,4 +517,5 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
         gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
         speed_ratio=float(speed_ratio), final_state=final_state,
+        connector_reason=model.handles.mesh.kind_reason,
     )
