@@ -1,9 +1,10 @@
 """Load × backlash study: where the jumps of a separating mesh begin.
 
 For every load torque and normal backlash of a grid, a harmonic TE is swept up and down
-through a frequency band with continuation (:func:`~hypoid_exu.studies.continuation.sweep_te_harmonic`,
-``[mesh] law = "contact"``): the AC RMS of the mesh force against frequency, the jumps
-and the band where the two branches differ.  Each (load, backlash, direction) is an
+through a frequency band with continuation
+(:func:`~hypoid_exu.studies.continuation.sweep_te_harmonic`, ``[mesh] law =
+"contact"``): the AC RMS of the mesh force against frequency, the jumps and the band
+where the two branches differ.  Each (load, backlash, direction) is an
 independent case, run through :func:`~hypoid_exu.studies.runner.run_cases` (a local
 process pool, a Dask cluster, the case cache).
 
@@ -150,8 +151,8 @@ def _values(values: Sequence[float], name: str, unit: str, *, positive: bool) ->
 
 
 def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAULT_LOADS_NM,
-                        backlash: Sequence[float] = tuple(b * 1e-6
-                                                          for b in DEFAULT_BACKLASH_UM),
+                        backlash: Sequence[float] = tuple(x * 1e-6
+                                                          for x in DEFAULT_BACKLASH_UM),
                         freqs_hz: Any = None, amplitude: float = DEFAULT_AMPLITUDE,
                         cache_dir: str | Path | None = None,
                         scheduler: str | CasePool | None = None, workers: int | None = None,
