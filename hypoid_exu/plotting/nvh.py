@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from .figure import pyplot, save_figure
 
-__all__ = ["plot_sweep", "plot_runup_orders", "plot_runup_spectrogram"]
+__all__ = ["plot_sweep", "plot_runup_orders", "plot_runup_spectrogram", "plot_load_backlash"]
 
 #: line style of each sweep direction (the nonlinear gear literature's convention:
 #: upward solid with circles, downward dashed with crosses)
@@ -174,5 +174,47 @@ def plot_runup_spectrogram(*, rpm: NDArray[np.float64], freq_hz: NDArray[np.floa
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4,
               facecolor="0.85")
     ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_load_backlash(*, cells: Sequence[Mapping[str, Any]], unit: str, title: str,
+                       path: Path) -> None:
+    """AC RMS of the mesh force against frequency, one panel per load torque, the up
+    and down branches of each backlash value, and Wang & Lim's predicted first loss.
+
+    Parameters
+    ----------
+    cells : sequence of mapping
+        Each: "load" [N m], "backlash_um", "branches" (direction -> (values, AC RMS [N])),
+        "predicted" (first contact loss from the linear FRF [Hz] or None).
+    unit : str
+        Unit of the values.
+    title, path
+        Figure title and file.
+    """
+    plt = pyplot()
+    loads = sorted({float(c["load"]) for c in cells})
+    backlash = sorted({float(c["backlash_um"]) for c in cells})
+    fig, axes = plt.subplots(len(loads), 1, figsize=(8.5, 2.6 * len(loads) + 0.8),
+                             sharex=True, squeeze=False)
+    for c in cells:
+        ax = axes[loads.index(float(c["load"])), 0]
+        color = f"C{backlash.index(float(c['backlash_um']))}"
+        for name, (v, rms) in c["branches"].items():
+            st = _BRANCH_STYLE.get(name, {})
+            ax.plot(v, rms, ls=st.get("ls", "-"), marker=st.get("marker"), ms=3, lw=1.0,
+                    color=color, label=f"backlash {c['backlash_um']:g} um, {name}")
+        if c["predicted"] is not None:
+            ax.axvline(c["predicted"], color="0.4", lw=0.8, ls=":")
+    for i, load in enumerate(loads):
+        ax = axes[i, 0]
+        ax.set_ylabel("AC RMS [N]")
+        ax.set_title(f"load {load:g} N m (dotted: first contact loss predicted from the"
+                     " linear FRF)", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        _legend_outside(ax)
+    axes[-1, 0].set_xlabel("TE frequency [Hz]" if unit == "Hz" else "pinion speed [rpm]")
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)

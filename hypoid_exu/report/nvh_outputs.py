@@ -20,6 +20,11 @@
   the natural frequencies at speed;
 * ``runup.json`` — the run-up's ``to_dict()`` (with the critical speeds in the range)
   and ``"files"``.
+
+``write_load_backlash_outputs``: ``load_backlash.csv`` (one row per cell, branch and
+frequency: load, backlash, branch, frequency, AC RMS, 1st harmonic, contact loss),
+``load_backlash.png`` (one panel per load) and ``load_backlash.json`` (the study's
+``to_dict()`` with ``"files"``).
 """
 
 from __future__ import annotations
@@ -32,10 +37,12 @@ import numpy as np
 from .tables import staged_outputs, write_csv
 from .time_domain_outputs import write_json
 
-__all__ = ["SWEEP_FILES", "RUNUP_FILES", "write_sweep_outputs", "write_runup_outputs"]
+__all__ = ["SWEEP_FILES", "RUNUP_FILES", "LOAD_BACKLASH_FILES", "write_sweep_outputs",
+           "write_runup_outputs", "write_load_backlash_outputs"]
 
 SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.json")
 RUNUP_FILES = ("runup.csv", "runup_orders.png", "runup_spectrogram.png", "runup.json")
+LOAD_BACKLASH_FILES = ("load_backlash.csv", "load_backlash.png", "load_backlash.json")
 
 
 def write_sweep_outputs(sweep: Any, out: Path, *, plots: bool = True) -> list[str]:
@@ -119,4 +126,39 @@ def write_runup_outputs(runup: Any, out: Path, *, plots: bool = True) -> list[st
             files += [orders_png, spec_png]
         files.append(json_name)
         write_json(stage / json_name, {**runup.to_dict(), "files": files})
+        return files
+
+
+def write_load_backlash_outputs(study: Any, out: Path, *, plots: bool = True) -> list[str]:
+    """Write the CSV, PNG and JSON of a
+    :class:`~hypoid_exu.studies.load_backlash.LoadBacklashStudy` into ``out``, all or
+    none; returns the names written."""
+    with staged_outputs(out) as stage:
+        csv_name, png_name, json_name = LOAD_BACKLASH_FILES
+        rows = [(c, b, p) for c in study.cells for b in c.sweep.branches for p in b.points]
+        write_csv(stage / csv_name, {
+            "load_torque_Nm": np.array([c.load_torque for c, _, _ in rows]),
+            "backlash_um": np.array([c.backlash * 1e6 for c, _, _ in rows]),
+            "branch": np.array([0.0 if b.direction == "up" else 1.0 for _, b, _ in rows]),
+            "te_frequency_Hz": np.array([p.value for _, _, p in rows]),
+            "mesh_force_mean_N": np.array([p.mean_force for _, _, p in rows]),
+            "mesh_force_rms_ac_N": np.array([p.rms_ac for _, _, p in rows]),
+            "mesh_force_harmonic1_N": np.array([p.harmonics[0] for _, _, p in rows]),
+            "contact_loss_fraction": np.array([p.contact_loss_fraction for _, _, p in rows]),
+            "linear_harmonic1_N": np.array([p.linear_amplitude for _, _, p in rows]),
+        })
+        files = [csv_name]
+        if plots:
+            from ..plotting.nvh import plot_load_backlash
+
+            cells = [{"load": c.load_torque, "backlash_um": c.backlash * 1e6,
+                      "branches": {b.direction: (b.values, b.rms_ac) for b in c.sweep.branches},
+                      "predicted": c.predicted_first_loss_hz} for c in study.cells]
+            plot_load_backlash(cells=cells, unit="Hz", path=stage / png_name,
+                               title=(f"{study.design_name}: mesh force under a harmonic TE of"
+                                      f" {study.amplitude * 1e6:g} um, up and down sweeps,"
+                                      " loads x backlash"))
+            files.append(png_name)
+        files.append(json_name)
+        write_json(stage / json_name, {**study.to_dict(), "files": files})
         return files
