@@ -65,6 +65,7 @@ _LAZY_NAMES = {
     "OperatingPoint": "mbs",
     "spiral_angle_study": "studies",
     "drive_coast_study": "studies",
+    "sweep_trends": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
     "design_mesh": "mesh",

@@ -30,3 +30,80 @@ def table3():
     from hypoid_exu.design import load_preset
 
     return load_preset("cheng-lim-2001-table3")
+
+
+def _shown_texts(fig) -> list:
+    """The texts a reader needs whole: titles, axis labels, legends, figure texts (tick
+    labels left out: a 3-D axes keeps labels of ticks it does not draw)."""
+    texts = list(fig.texts)
+    if fig.get_suptitle():
+        texts.append(fig._suptitle)
+    for a in fig.axes:
+        texts += [a.title, a._left_title, a._right_title, a.xaxis.label, a.yaxis.label]
+        if a.name == "3d":
+            texts.append(a.zaxis.label)
+    for leg in list(fig.legends) + [a.get_legend() for a in fig.axes if a.get_legend()]:
+        texts += list(leg.get_texts())
+    return [t for t in texts if t.get_visible() and t.get_text().strip()]
+
+
+def _figure_summary(fig, path, *, drawn: bool = False) -> dict:
+    """What a reader sees of a figure: title, texts and legends with their extents in
+    pixels, axes and their lines.  ``drawn``: the figure was just drawn (saved) at its
+    own dpi, so its extents are those of the picture."""
+    if not drawn:
+        fig.canvas.draw()
+    suptitle = fig.get_suptitle()
+    title = suptitle or (fig.axes[0].get_title() if fig.axes else "")
+    texts = [(t.get_text(), t.get_window_extent()) for t in _shown_texts(fig)]
+    legends = list(fig.legends) + [a.get_legend() for a in fig.axes if a.get_legend()]
+    fb = fig.bbox
+    legend_boxes = [(leg, leg.get_window_extent()) for leg in legends]
+    return {
+        "path": Path(path),
+        "title": title,
+        "size_in": tuple(fig.get_size_inches()),
+        "figure_bbox": fig.bbox.frozen(),
+        "texts": texts,
+        "axes": [{"name": a.name, "bbox": a.bbox.frozen(), "title": a.get_title(),
+                  "labels": (a.get_xlabel(), a.get_ylabel()),
+                  "geometry": a.get_subplotspec().get_geometry()
+                  if a.get_subplotspec() else None,
+                  "lines": [(ln.get_label(), ln.get_linestyle()) for ln in a.lines]}
+                 for a in fig.axes],
+        "legends": [{"bbox": lb.frozen(), "labels": [t.get_text() for t in leg.get_texts()]}
+                    for leg, lb in legend_boxes],
+        # legends over an axes' data area, by their labels (1 px of slack for rounding)
+        "legend_overlaps": [[t.get_text() for t in leg.get_texts()]
+                            for leg, lb in legend_boxes for a in fig.axes
+                            if min(lb.x1, a.bbox.x1) - max(lb.x0, a.bbox.x0) > 1.0
+                            and min(lb.y1, a.bbox.y1) - max(lb.y0, a.bbox.y0) > 1.0],
+        # texts reaching past the figure's edge
+        "cut_off": [text for text, bb in texts
+                    if bb.x0 < fb.x0 - 1.0 or bb.x1 > fb.x1 + 1.0 or bb.y0 < fb.y0 - 1.0
+                    or bb.y1 > fb.y1 + 1.0],
+    }
+
+
+@pytest.fixture(scope="session")
+def figure_summary():
+    """:func:`_figure_summary`."""
+    return _figure_summary
+
+
+@pytest.fixture(scope="session")
+def figure_recorder():
+    """A recorder for ``save_figure``: ``figure_recorder(original, records)`` returns a
+    stand-in that saves the figure with ``original`` (at the picture's dpi, so that one
+    drawing serves both) and appends :func:`_figure_summary` of it to ``records``."""
+    from hypoid_exu.plotting.figure import DPI
+
+    def record(original, records):
+        def record_then_save(fig, path):
+            fig.set_dpi(DPI)
+            original(fig, path)
+            fig.set_dpi(DPI)  # closing the figure gave it back its first dpi
+            records.append(_figure_summary(fig, path, drawn=True))
+        return record_then_save
+
+    return record

@@ -1,114 +1,213 @@
-"""Figures of the linear module: FRF curves (Figs 6-8, 9, 13), mode shapes (Fig. 4) and
-modal strain energy bars (Fig. 5).  matplotlib is imported here only, with Agg."""
+"""Figures of the linear module: FRF curves (Figs 6-13), mode shapes (Fig. 4) and modal
+strain energy bars (Fig. 5).  matplotlib is imported here only, with Agg."""
 
 from __future__ import annotations
 
-import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .figure import finish_and_save, pyplot, save_figure
+from .figure import (
+    add_caption,
+    figure_title,
+    finish_and_save,
+    new_figure,
+    pyplot,
+    save_figure,
+    wrap_title,
+)
 
-__all__ = ["plot_frf_curves", "plot_strain_energy", "plot_mode_shapes"]
+__all__ = ["plot_frf_curves", "plot_strain_energy", "plot_mode_shapes", "DEFAULT_STYLES",
+           "MODE_SHAPE_DEFLECTION"]
 
-_GROUP_SHORT = ("p-trans", "g-trans", "p-tors", "g-tors", "p-bend", "g-bend", "mesh")
+#: line styles in curve order where a caption names none: the order of the paper's
+#: captions (——, – – –, – · –, ·····)
+DEFAULT_STYLES: tuple[str, ...] = ("-", "--", "-.", ":")
+#: the paper's strain-energy groups of Fig. 5, by number (its caption's words)
+_GROUPS = "1, 2 pinion, gear translation; 3, 4 pinion, gear torsion; 5, 6 pinion, gear " \
+          "bending; 7 mesh"
+#: largest point deflection drawn in each panel of Fig. 4 [m]
+MODE_SHAPE_DEFLECTION = 0.02
+_HALF_AXIS = 0.04  # [m] drawn half-length of each body's axis
 
 
-
-
+def _panel(k: int) -> str:
+    """Panel tag of the k-th panel (0-based): (a), (b), ..."""
+    return f"({chr(ord('a') + k)})" if k < 26 else f"({k + 1})"
 
 
 def plot_frf_curves(freq_hz: NDArray[np.float64], curves: Mapping[str, NDArray], *,
                     title: str, ylabel: str, path: Path, logy: bool = True,
-                    markers: Sequence[float] = ()) -> None:
-    """Magnitude of each complex curve over frequency [Hz]; dashed lines at ``markers``."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    styles = ("-", "--", "-.", ":")
+                    markers: Sequence[float] = (), labels: Sequence[str] | None = None,
+                    styles: Sequence[Any] | None = None, caption: str | None = None) -> None:
+    """Magnitude of each complex curve over frequency [Hz]; grey lines at ``markers``.
+
+    Parameters
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+    curves : mapping of str to numpy.ndarray
+        Complex curves over ``freq_hz``, keyed by name.
+    title, ylabel : str
+        Figure title (wrapped) and y-axis label.
+    path : pathlib.Path
+        PNG file, written completely or not at all.
+    logy : bool
+        Logarithmic magnitude axis.
+    markers : sequence of float
+        Frequencies marked by thin vertical lines [Hz].
+    labels : sequence of str, optional
+        Legend text per curve, in order; default the keys of ``curves``.
+    styles : sequence, optional
+        matplotlib line style per curve, in order (a figure caption's styles); default
+        :data:`DEFAULT_STYLES` in turn.
+    caption : str, optional
+        Text below the axes (what the curves assume).
+    """
+    fig, ax = new_figure((9.5, 4.6))
+    names = list(curves)
+    shown = list(labels) if labels is not None else names
+    if len(shown) != len(names):
+        raise ValueError(f"labels: {len(shown)} given for {len(names)} curves")
     any_positive = False
-    for i, (label, y) in enumerate(curves.items()):
-        mag = np.abs(y)
+    for i, (name, label) in enumerate(zip(names, shown, strict=True)):
+        ls = styles[i] if styles is not None else DEFAULT_STYLES[i % len(DEFAULT_STYLES)]
+        mag = np.abs(curves[name])
         if logy and not np.any(mag > 0):
-            ax.plot([], [], styles[i % len(styles)], label=f"{label} (identically 0)")
+            ax.plot([], [], ls=ls, label=f"{label} (identically 0)")
             continue
         any_positive = True
-        ax.plot(freq_hz, mag, styles[i % len(styles)], lw=1.2, label=label)
+        ax.plot(freq_hz, mag, ls=ls, lw=1.3, label=label)
     for f in markers:
         ax.axvline(f, color="0.8", lw=0.8, zorder=0)
     if logy and any_positive:
         ax.set_yscale("log")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(ylabel)
-    wrapped = "\n".join(textwrap.fill(line, 95) for line in title.split("\n"))
-    finish_and_save(fig, ax, title=wrapped, path=path, fontsize=9)
+    finish_and_save(fig, ax, title=title, path=path, fontsize=10, caption=caption)
 
 
 def plot_strain_energy(modal, modes: Sequence[int], path: Path,
                        paper_freq: Mapping[int, float] | None = None) -> None:
     """Fig. 5: modal strain-energy fractions of the 7 groups for the given mode numbers."""
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(modes), figsize=(2.6 * len(modes), 3.2), sharey=True)
+    fig, axes = new_figure((2.7 * len(modes) + 0.4, 3.8), ncols=len(modes), sharey=True)
     axes = np.atleast_1d(axes)
-    for ax, r in zip(axes, modes, strict=True):
+    for k, (ax, r) in enumerate(zip(axes, modes, strict=True)):
         e = modal.strain_energy[r - 1]
         ax.bar(np.arange(1, 8), e, color="tab:blue")
         ax.set_xticks(np.arange(1, 8))
         ax.set_xticklabels([str(i) for i in range(1, 8)])
-        ref = f" (paper {paper_freq[r]:.1f})" if paper_freq and r in paper_freq else ""
-        ax.set_title(f"mode {r}: {modal.frequencies_hz[r - 1]:.1f} Hz{ref}", fontsize=8)
+        ref = f"\n(paper {paper_freq[r]:.1f} Hz)" if paper_freq and r in paper_freq else ""
+        ax.set_title(f"{_panel(k)} mode {r}: {modal.frequencies_hz[r - 1]:.1f} Hz{ref}",
+                     fontsize=9)
         ax.set_ylim(0, 1)
+        ax.set_xlabel("group")
         ax.grid(True, axis="y", alpha=0.3)
-    axes[0].set_ylabel("strain energy fraction")
-    fig.text(0.5, 0.01, "groups: " + ", ".join(f"{i + 1} {g}" for i, g in
-                                              enumerate(_GROUP_SHORT)), ha="center", fontsize=7)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    axes[0].set_ylabel("strain energy fraction [-]")
+    fig.suptitle(figure_title("fig5_strain_energy", "Modal strain-energy distribution of the"
+                              f" critical modes ({modal.design_name})"), fontsize=11)
+    add_caption(fig, f"Groups: {_GROUPS} compliances.", fontsize=8)
     save_figure(fig, path)
 
 
-def plot_mode_shapes(system, modal, modes: Sequence[int], path: Path) -> None:
-    """Fig. 4 style: pinion and gear axes and the mesh line, original (solid) and
-    deflected (dashed), for each mode; displacements scaled for visibility.
+def _deflected(centre, frame, q, local):
+    """Points ``local`` of a rigid body (body frame [m]) in S_f, before and after the
+    small displacement ``q`` (3 translations, 3 rotations) [m]."""
+    before = np.array([centre + frame @ p for p in local])
+    moved = np.array([centre + frame @ (p + q[:3] + np.cross(q[3:], p)) for p in local])
+    return before, moved
 
-    ``system`` must be in physical coordinates.
+
+def plot_mode_shapes(system, modal, modes: Sequence[int], path: Path) -> None:
+    """Fig. 4: pinion and gear axes and their arms to the mesh point, original (solid)
+    and deflected (dashed), one panel per mode in a grid of up to three columns.
+
+    The mode shapes are mass-normalised (ΦᵀMΦ = I): a deflection per unit modal
+    coordinate, in m/√kg.  Each panel is magnified so that the largest deflection of its
+    drawn points is :data:`MODE_SHAPE_DEFLECTION`; the panel title gives that largest
+    deflection of the mass-normalised shape.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system, in physical coordinates.
+    modal : ModalResult
+        Its modes.
+    modes : sequence of int
+        1-based mode numbers to draw.
+    path : pathlib.Path
+        PNG file, written completely or not at all.
     """
     plt = pyplot()
+    from matplotlib import ticker
+
     mv = system.mesh
-    fig = plt.figure(figsize=(3.2 * len(modes), 3.4))
-    half = 0.04  # [m] drawn half-length of each body's axis
+    n = len(modes)
+    ncols = min(3, n)
+    nrows = -(-n // ncols)
+    free_cell = n % ncols != 0  # the key goes into the first free cell, else below
+    below = 0.0 if free_cell else 1.3  # [in] kept for the key below the panels
+    height = 4.0 * nrows + 0.9 + below
+    fig = plt.figure(figsize=(4.6 * ncols, height))
+    grid = fig.add_gridspec(nrows, ncols, left=0.02, right=0.98, bottom=0.03 + below / height,
+                            top=1.0 - 0.9 / height, wspace=0.05, hspace=0.18)
+    axis = (np.array([0.0, -_HALF_AXIS, 0.0]), np.array([0.0, _HALF_AXIS, 0.0]))
     for k, r in enumerate(modes):
-        ax = fig.add_subplot(1, len(modes), k + 1, projection="3d")
+        ax = fig.add_subplot(grid[k // ncols, k % ncols], projection="3d")
         phi = modal.modes[:, r - 1]
-        bodies = ((mv.pinion_centroid_f, mv.pinion_frame, phi[1:7]),
-                  (mv.gear_centroid_f, mv.gear_frame, phi[8:14]))
-        # scale: largest point displacement drawn as 15 mm
-        disp: list[float] = []
-        for _c, _lam, q in bodies:
-            for s in (-half, half):
-                p_local = np.array([0.0, s, 0.0])
-                disp.append(float(np.linalg.norm(q[:3] + np.cross(q[3:], p_local))))
-        scale = 0.015 / max(max(disp), 1e-30)
-        spokes = (mv.r1, mv.r2)  # centroid -> mesh point, rigid with the body
-        for (c, lam, q), spoke, color in zip(bodies, spokes, ("tab:red", "tab:blue"),
-                                             strict=True):
-            for seg in ((np.array([0.0, -half, 0.0]), np.array([0.0, half, 0.0])),
-                        (np.zeros(3), spoke)):
-                pts0 = np.array([c + lam @ pl for pl in seg]) * 1e3
-                pts1 = np.array([c + lam @ (pl + scale * (q[:3] + np.cross(q[3:], pl)))
-                                 for pl in seg]) * 1e3
-                ax.plot(*pts0.T, "-", color=color, lw=2)
-                ax.plot(*pts1.T, "--", color=color, lw=1.5)
+        bodies = ((mv.pinion_centroid_f, mv.pinion_frame, phi[1:7], mv.r1, "tab:red"),
+                  (mv.gear_centroid_f, mv.gear_frame, phi[8:14], mv.r2, "tab:blue"))
+        segments = []
+        for centre, frame, q, arm, color in bodies:
+            for seg in (axis, (np.zeros(3), arm)):  # the axis, and centroid -> mesh point
+                unit = _deflected(centre, frame, q, seg)
+                segments.append((unit, color))
+        largest = max(float(np.max(np.linalg.norm(moved - before, axis=1)))
+                      for (before, moved), _ in segments)
+        scale = MODE_SHAPE_DEFLECTION / max(largest, 1e-30)
+        for (before, moved), color in segments:
+            drawn = before + scale * (moved - before)
+            ax.plot(*(before * 1e3).T, "-", color=color, lw=2)
+            ax.plot(*(drawn * 1e3).T, "--", color=color, lw=1.5)
         p = mv.mesh_point.position * 1e3
-        n = mv.mesh_point.normal * 20.0
-        ax.plot(*np.array([p - n, p + n]).T, "-", color="0.3", lw=1)
-        ax.set_title(f"mode {r}: {modal.frequencies_hz[r - 1]:.1f} Hz\n"
-                     f"pinion red, gear blue; dashed deflected", fontsize=8)
-        ax.set_box_aspect((1, 1.6, 0.6))
-        ax.set_xlabel("x_f [mm]", fontsize=7)
-        ax.set_ylabel("y_f [mm]", fontsize=7)
-        ax.set_zlabel("z_f [mm]", fontsize=7)
-        ax.tick_params(labelsize=6)
-    fig.tight_layout()
+        nrm = mv.mesh_point.normal * 20.0
+        ax.plot(*np.array([p - nrm, p + nrm]).T, "-", color="0.35", lw=1)
+        ax.set_title(f"{_panel(k)} mode {r}: {modal.frequencies_hz[r - 1]:.1f} Hz\n"
+                     f"largest deflection {largest * 1e3:.0f} mm/√kg, drawn"
+                     f" {MODE_SHAPE_DEFLECTION * 1e3:.0f} mm", fontsize=9)
+        ax.set_box_aspect((1, 1.6, 0.6), zoom=1.08)
+        ax.view_init(elev=22, azim=-58)
+        ax.zaxis.set_major_locator(ticker.MaxNLocator(4))
+        ax.xaxis.set_major_locator(ticker.MaxNLocator(5))
+        ax.set_xlabel("$x_f$ [mm]", fontsize=8, labelpad=2)
+        ax.set_ylabel("$y_f$ [mm]", fontsize=8, labelpad=2)
+        ax.set_zlabel("$z_f$ [mm]", fontsize=8, labelpad=0)
+        ax.tick_params(labelsize=7, pad=0)
+    fig.suptitle(figure_title("fig4_mode_shapes", "Critical out-of-phase gear-pair torsional"
+                              f" mode shapes ({modal.design_name})"), fontsize=12, y=0.995)
+    handles = [plt.Line2D([], [], color="tab:red", lw=2, label="pinion, original position"),
+               plt.Line2D([], [], color="tab:red", lw=1.5, ls="--",
+                          label="pinion, deflected position"),
+               plt.Line2D([], [], color="tab:blue", lw=2, label="gear, original position"),
+               plt.Line2D([], [], color="tab:blue", lw=1.5, ls="--",
+                          label="gear, deflected position"),
+               plt.Line2D([], [], color="0.35", lw=1, label="line of action (mesh normal)")]
+    key = (f"Each body: its axis (±{_HALF_AXIS * 1e3:.0f} mm) and the arm from its centroid"
+           " to the mesh point. Mode shapes are mass-normalised (ΦᵀMΦ = I): deflection"
+           " per unit modal coordinate, in mm/√kg. Each panel is magnified so that its"
+           f" largest deflection is drawn as {MODE_SHAPE_DEFLECTION * 1e3:.0f} mm.")
+    if free_cell:
+        cell = grid[n // ncols, n % ncols].get_position(fig)
+        fig.legend(handles=handles, loc="upper left", fontsize=9, frameon=False,
+                   bbox_to_anchor=(cell.x0 + 0.02, cell.y1 - 0.02))
+        fig.text(cell.x0 + 0.03, cell.y0 + 0.04, wrap_title(key, 52), fontsize=8.5,
+                 va="bottom", ha="left")
+    else:
+        fig.legend(handles=handles, loc="lower left", ncols=2, fontsize=8, frameon=False,
+                   bbox_to_anchor=(0.02, 0.45 / height))
+        fig.text(0.03, 0.1 / height, wrap_title(key, 40 * ncols), fontsize=8,
+                 va="bottom", ha="left")
     save_figure(fig, path)

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..units import ARCSEC, DEG, MM
-from .figure import pyplot, save_figure
+from .figure import figure_title, legend_outside, new_figure, save_figure, wrap_title
 
 if TYPE_CHECKING:
     from ..geometry.blank import GearBlank
@@ -36,9 +36,8 @@ def plot_te(result: TCAResult, ax: Any = None) -> Any:
     matplotlib Axes
         The axes drawn on.
     """
-    plt = pyplot()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7.0, 4.0))
+        _, ax = new_figure((9.0, 4.2))
     roll = result.te_roll / DEG
     for curve in result.te_pairs:
         ok = np.isfinite(curve)
@@ -52,14 +51,16 @@ def plot_te(result: TCAResult, ax: Any = None) -> Any:
     pp = result.te_peak_to_peak / ARCSEC
     ax.set_xlabel("pinion roll angle from the mean position [deg]")
     ax.set_ylabel("transmission error [deg]")
-    ax.set_title(f"Kinematic transmission error ({result.side}), three mesh cycles"
-                 f" (p-p {pp:.2f} arcsec)", fontsize=10)
+    ax.set_title(wrap_title(figure_title(
+        "tca_te", f"Kinematic transmission error over three mesh cycles ({result.side}),"
+        f" {pp:.2f} arcsec peak-to-peak"), 70), fontsize=10)
     values = np.concatenate([result.te, result.te_strict[np.isfinite(result.te_strict)]])
     lo, hi = float(np.min(values)) / DEG, float(np.max(values)) / DEG
     span = hi - lo if hi > lo else 1.0 / 3600.0
     ax.set_ylim(lo - 0.6 * span, hi + 0.4 * span)
     ax.grid(True, lw=0.3)
-    ax.legend(loc="lower center", fontsize=8)
+    ax.plot([], [], color="0.7", lw=0.8, label="each tooth pair")
+    legend_outside(ax.figure, ax)
     return ax
 
 
@@ -83,9 +84,8 @@ def plot_contact_path(result: TCAResult, blank: GearBlank | None = None, ax: Any
     matplotlib Axes
         The axes drawn on.
     """
-    plt = pyplot()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7.0, 4.0))
+        _, ax = new_figure((9.0, 4.5))
     if blank is not None:
         a = np.linspace(blank.mean_cone_distance - 0.5 * blank.face_width,
                         blank.mean_cone_distance + 0.5 * blank.face_width, 50)
@@ -108,24 +108,23 @@ def plot_contact_path(result: TCAResult, blank: GearBlank | None = None, ax: Any
         ax.set_xlabel("gear cone distance A [mm]")
         ax.set_ylabel("height above the pitch cone h [mm]")
     flank = "convex" if result.side == "drive" else "concave"
-    ax.set_title(f"Path of contact on the gear {flank} flank ({result.side})")
+    ax.set_title(figure_title("tca_contact_path",
+                              f"Path of contact on the gear {flank} flank ({result.side})"),
+                 fontsize=10)
     ax.grid(True, lw=0.3)
-    ax.legend(loc="best", fontsize=7)
+    legend_outside(ax.figure, ax)
     return ax
 
 
 def save_tca_figures(result: TCAResult, out_dir: Path, blank: GearBlank | None = None
                      ) -> dict[str, Path]:
     """Write ``tca_te.png`` (Fig. 2) and ``tca_contact_path.png``; return their paths."""
-    plt = pyplot()
     out = Path(out_dir)
     paths = {"te": out / "tca_te.png", "path": out / "tca_contact_path.png"}
-    fig, ax = plt.subplots(figsize=(7.0, 4.0))
+    fig, ax = new_figure((9.0, 4.2))
     plot_te(result, ax)
-    fig.tight_layout()
     save_figure(fig, paths["te"])
-    fig, ax = plt.subplots(figsize=(7.0, 4.5))
+    fig, ax = new_figure((9.0, 4.5))
     plot_contact_path(result, blank, ax)
-    fig.tight_layout()
     save_figure(fig, paths["path"])
     return paths

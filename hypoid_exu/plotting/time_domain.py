@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from .figure import finish_and_save, pyplot, save_figure
+from .figure import finish_and_save, legend_outside, new_figure, save_figure, wrap_title
 
 __all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison",
            "plot_spinning_run"]
@@ -29,24 +29,24 @@ def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
                       title: str, path: Path) -> None:
     """Top: the mesh force F(t) = −F_δ(t) (compression positive) and ε(t) over the
     analysis window; bottom: its spectrum over |FRF|·|ε| (|F| = |F_δ|)."""
-    plt = pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5))
+    fig, (a1, a2) = new_figure((9.0, 7.0), nrows=2)
     n_show = min(len(time), int(round(6 / (freq_hz * (time[1] - time[0])))) + 1)
-    a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2, label="F = −F_δ (Exudyn) [N]")
+    a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2,
+            label="$F = -F_\\delta$ (Exudyn) [N]")
     a1b = a1.twinx()
     a1b.plot(time[-n_show:] * 1e3, te[-n_show:] * 1e6, "--", color="0.5", lw=1.0,
-             label="ε [µm]")
+             label="$\\varepsilon$ [µm]")
     a1.set_xlabel("time [ms]")
     a1.set_ylabel("mesh force F, compression + [N]")
-    a1b.set_ylabel("ε [µm]")
-    a1.set_title(title, fontsize=10)
+    a1b.set_ylabel("$\\varepsilon$ [µm]")
+    a1.set_title(wrap_title(title), fontsize=10)
     a1.grid(True, alpha=0.3)
-    a1.legend(loc="upper left", fontsize=8)
-    a1b.legend(loc="upper right", fontsize=8)
-    a2.semilogy(frf_freq_hz, frf_amplitude, lw=1.0, label="linear FRF |F_δ/ε|·|ε|")
+    legend_outside(fig, [a1, a1b], where="upper")
+    a2.semilogy(frf_freq_hz, frf_amplitude, lw=1.0,
+                label="linear FRF $|F_\\delta/\\varepsilon|\\cdot|\\varepsilon|$")
     keep = spectrum_amplitude > 1e-12 * max(spectrum_amplitude.max(), 1e-300)
     a2.semilogy(spectrum_freq_hz[keep], spectrum_amplitude[keep], ".", ms=3, color="C1",
-                label="Exudyn spectrum of F_δ")
+                label="Exudyn spectrum of $F_\\delta$")
     a2.plot([freq_hz], [amplitude_frf], "o", mfc="none", color="C0", ms=9)
     a2.plot([freq_hz], [amplitude_td], "x", color="C3", ms=9,
             label=f"{freq_hz:g} Hz: {amplitude_td:.4g} N vs {amplitude_frf:.4g} N")
@@ -54,10 +54,9 @@ def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     a2.set_ylim(max(1e-6 * amplitude_frf, frf_amplitude.min() * 0.5),
                 max(frf_amplitude.max(), amplitude_td) * 2)
     a2.set_xlabel("frequency [Hz]")
-    a2.set_ylabel("|F_δ| [N]")
+    a2.set_ylabel("$|F_\\delta|$ [N]")
     a2.grid(True, which="both", alpha=0.3)
-    a2.legend(fontsize=8)
-    fig.tight_layout()
+    legend_outside(fig, a2, where="below")
     save_figure(fig, path)
 
 
@@ -65,29 +64,27 @@ def plot_frf_estimate(*, freq_hz: NDArray[np.float64], estimate: NDArray[np.comp
                       reference: NDArray[np.complex128], peaks_hz: Sequence[float],
                       title: str, path: Path) -> None:
     """|H1| from the time data over the modal FRF, F_δ per µm TE [N/µm]."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = new_figure((10.0, 4.6))
     ax.semilogy(freq_hz, np.abs(reference) * 1e-6, lw=1.4, label="modal FRF (linear module)")
     ax.semilogy(freq_hz, np.abs(estimate) * 1e-6, "--", lw=1.0,
                 label="H1 from Exudyn time data (scipy csd/welch)")
     for f in peaks_hz:
         ax.axvline(f, color="0.8", lw=0.8, zorder=0)
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("|F_δ| per µm TE [N/µm]")
+    ax.set_ylabel("$|F_\\delta|$ per µm TE [N/µm]")
     finish_and_save(fig, ax, title=title, path=path)
 
 
 def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[np.float64],
                           title: str, path: Path) -> None:
     """Relative deviation of Exudyn's eigenfrequencies from the linear module's (elastic)."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 3.5))
+    fig, ax = new_figure((8.5, 3.6))
     modes = np.arange(2, len(linear_hz) + 1)
     rel = np.abs(exudyn_hz[1:] / linear_hz[1:] - 1.0)
     ax.semilogy(modes, np.maximum(rel, 1e-17), "o-")
     ax.axhline(1e-6, color="C3", ls="--", lw=1, label="tolerance 1e-6")
     ax.set_xlabel("mode")
-    ax.set_ylabel("|f_Exudyn / f_linear − 1|")
+    ax.set_ylabel("$|f_\\mathrm{Exudyn}/f_\\mathrm{linear} - 1|$")
     finish_and_save(fig, ax, title=title, path=path)
 
 
@@ -138,8 +135,7 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     max_order : float
         Right end of the spectrum axis [mesh orders].
     """
-    plt = pyplot()
-    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 9))
+    fig, (a1, a2, a3) = new_figure((10.0, 9.0), nrows=3)
     h = float(time[1] - time[0])
     n_show = min(len(time), int(round(periods_shown / (mesh_frequency_hz * h))) + 1)
     shown = slice(len(time) - n_show, None)
@@ -152,9 +148,9 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
             a1.plot(t_ms, force[shown] * 1e-3, lw=1.0, label=label)
     a1.set_xlabel(f"time from t = {time[shown][0]:.4g} s [ms]")
     a1.set_ylabel("normal tooth force [kN]")
-    a1.set_title(title, fontsize=10)
+    a1.set_title(wrap_title(title), fontsize=10)
     a1.grid(True, alpha=0.3)
-    a1.legend(fontsize=8, loc="upper right")
+    legend_outside(fig, a1, where="upper")
     te = (gear_lead - gear_lead.mean()) * _ARCSEC
     roll_deg = np.degrees(pinion_roll[shown] - pinion_roll[shown][0])
     a2.plot(roll_deg, te[shown], lw=1.2, color="C0")
@@ -177,6 +173,5 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
                   " at the mean speed)")
     a3.set_ylabel("|F| [N]")
     a3.grid(True, which="both", alpha=0.3)
-    a3.legend(fontsize=8)
-    fig.tight_layout()
+    legend_outside(fig, a3, where="below")
     save_figure(fig, path)

@@ -18,19 +18,32 @@ from ..units import UM
 from .paper import TABLE4
 from .tables import curves_to_columns, staged_outputs, write_csv
 
-__all__ = ["write_frf_outputs", "write_modes_outputs", "MESH_FORCE_FILE"]
+__all__ = ["write_frf_outputs", "write_modes_outputs", "MESH_FORCE_FILE", "CAPTION_STYLES"]
 
 #: file stem of the F_δ / bearing-force set, shown per µm TE
 MESH_FORCE_FILE = "mesh_force_per_um_te"
+#: line styles of the paper's captions, in curve order: Fig. 6 (——, – – –, – · –, ·····)
+#: and Fig. 7 (——, – – –, ·····); the styles of Fig. 8's caption are unreadable in the
+#: text, so Fig. 8 is drawn as Fig. 7
+CAPTION_STYLES: dict[str, tuple[str, ...]] = {
+    "fig6_G1_per_torsional_te": ("-", "--", "-.", ":"),
+    **{key: ("-", "--", ":") for key in ("fig7a_R11_x", "fig7b_R11_y", "fig7c_R11_z",
+                                          "fig8a_R11_wx", "fig8b_R11_wy", "fig8c_R11_wz")},
+}
+
+
+_MARKER_CAPTION = "Grey vertical lines: the paper's natural frequencies of the critical modes" \
+    " (Table 4)."
 
 
 def _per_um(fc: FigureCurves) -> FigureCurves:
     """The F_δ / bearing-force set per µm of TE [N/µm] instead of per metre [N/m]."""
     return FigureCurves(
         key=MESH_FORCE_FILE,
-        title="Dynamic mesh force along the line of action per µm TE (eq. 31)",
-        ylabel="|F_delta| per µm TE [N]", freq_hz=fc.freq_hz,
-        curves={label: y * UM for label, y in fc.curves.items()})
+        title="Dynamic mesh force along the line of action and pinion axial bearing force"
+              " per µm TE (eq. 31)",
+        ylabel="force per µm TE [N]", freq_hz=fc.freq_hz,
+        curves={label: y * UM for label, y in fc.curves.items()}, legend=fc.legend)
 
 
 def write_frf_outputs(study: FRFStudy, out: Path, *, with_paper: bool = False,
@@ -70,10 +83,14 @@ def _write_frf(study: FRFStudy, out: Path, *, with_paper: bool, plots: bool,
         write_csv(out / f"{fc.key}.csv", curves_to_columns(fc.freq_hz, fc.curves))
         files.append(f"{fc.key}.csv")
         if plots:
+            from ..plotting.figure import figure_title
             from ..plotting.linear import plot_frf_curves
 
-            plot_frf_curves(fc.freq_hz, fc.curves, title=f"{study.design_name}: {fc.title}",
-                            ylabel=fc.ylabel, path=out / f"{fc.key}.png", markers=markers)
+            plot_frf_curves(fc.freq_hz, fc.curves,
+                            title=figure_title(fc.key, f"{fc.title} ({study.design_name})"),
+                            ylabel=fc.ylabel, path=out / f"{fc.key}.png", markers=markers,
+                            labels=fc.legend or None, styles=CAPTION_STYLES.get(fc.key),
+                            caption=_MARKER_CAPTION if markers else None)
             files.append(f"{fc.key}.png")
         report(progress, (i + 1) / len(study.sets))
     return files

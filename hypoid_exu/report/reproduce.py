@@ -23,6 +23,7 @@ from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outp
 from .paper import TABLE4, has_paper_reference
 from .sweep_outputs import write_sweep_outputs
 from .tables import write_text_atomic
+from .trend_text import trend_lines
 
 __all__ = ["reproduce", "linear_section", "studies_section", "OPTIONAL_SECTIONS"]
 
@@ -83,7 +84,9 @@ def linear_section(out: Path, *, progress: Progress | None = None) -> str:
               "### Figs 6-8 — transfer functions (R-scaled, normalised to K_m)", "",
               "Damping: stiffness-proportional, β = 4.48e-6 s (2 % at 1419.7 Hz); the paper"
               " gives no damping value, so peak heights are ours, peak frequencies are the"
-              " model's.", "",
+              " model's. Line styles as the paper's captions (Fig. 6: solid, dashed,"
+              " dash-dot, dotted; Fig. 7: solid, dashed, dotted); Fig. 8's caption is"
+              " unreadable in the text, so it is drawn as Fig. 7.", "",
               "| F_δ peak [Hz] | |F_δ| per µm TE [N] |", "|---|---|"]
     lines += [f"| {f:.1f} | {a * UM:.1f} |" for f, a in zip(frf.mesh_force_peaks_hz,
                                                            frf.mesh_force_peaks_per_te,
@@ -112,11 +115,11 @@ def studies_section(out: Path, *, progress: Progress | None = None) -> str:
                          + " / ".join(f"{f:.1f}" for f in c.critical_freq_hz) + " | "
                          + " / ".join(f"{t:.3f}" for t in c.critical_modal_index)
                          + f" | {abs(c.mesh_force_per_te * UM).max():.0f} |")
-        lines += [""] + [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
-    lines += ["The paper reports the critical modes lowered by about 10 % per 5° of β₁ and,"
-              " for drive, a higher F_δ peak at the highest resonance but lower peaks at the"
-              " other resonances than coast. Compare with the table above; the coast mesh"
-              " is an approximation (A9).", ""]
+        lines += [""] + trend_lines(result, result.trends())
+        lines += [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
+    lines += ["Figs 9-12 draw 41° dotted, 46° solid, 51° dashed and Fig. 13 drive solid,"
+              " coast dashed, as the paper's captions; the coast mesh is an approximation"
+              " (A9).", ""]
     return "\n".join(lines)
 
 
@@ -144,7 +147,8 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
-                 "Paper values beside ours. Assumptions: docs/assumptions.md.", ""]
+                 "Paper values beside ours. Assumptions: docs/assumptions.md. Figures carry"
+                 " the paper's numbers; Figs S1-S5 are ours, not in the paper.", ""]
         sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
         report(progress, 0.0)
         for i, section in enumerate(sections):

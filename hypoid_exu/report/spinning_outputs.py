@@ -148,6 +148,7 @@ def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
     write_csv(out / csv_name, cols)
     files = [csv_name]
     if plots:
+        from ..plotting.figure import figure_title
         from ..plotting.time_domain import plot_spinning_run
 
         rows = run.response.mesh_rows
@@ -159,9 +160,11 @@ def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
             pinion_roll=cols["pinion_roll_rad"], gear_lead=cols["gear_lead_rad"],
             mesh_frequency_hz=run.mesh_frequency_hz, spectrum_order=orders,
             spectrum_amplitude=amplitude, order_amplitudes=run.mesh_force_order_amplitudes,
-            title=(f"{run.design_name}: {run.pinion_speed_rpm:g} rpm,"
-                   f" {run.load_torque:g} N m, law {run.law}; mean force"
-                   f" {run.mesh_force_mean:.5g} N, AC RMS {run.mesh_force_rms_ac:.4g} N"),
+            title=figure_title(
+                "simulate_spinning",
+                f"Spinning run at {run.pinion_speed_rpm:g} rpm and {run.load_torque:g} N m,"
+                f" mesh law {run.law}: mean force {run.mesh_force_mean:.5g} N, AC RMS"
+                f" {run.mesh_force_rms_ac:.4g} N ({run.design_name})"),
             path=out / png_name)
         files.append(png_name)
     files.append(json_name)

@@ -3,28 +3,68 @@ PNG per figure.  Forces per unit TE are shown per µm of TE, as the paper plots 
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from ..progress import Progress, report
 from ..studies.sweeps import SweepResult
-from ..units import UM
+from ..units import DEG, UM
 from .tables import curves_to_columns, staged_outputs, write_csv
 
-__all__ = ["SWEEP_FIGURES", "PAPER_FIGURE", "write_sweep_outputs"]
+__all__ = ["SWEEP_FIGURES", "PAPER_FIGURE", "ANGLE_STYLES", "SIDE_STYLES", "plain_note",
+           "case_legend", "write_sweep_outputs"]
 
 #: figure file -> (SweepCase field, factor to the shown unit, title, y label)
 SWEEP_FIGURES: dict[str, tuple[str, float | None, str, str]] = {
-    "mesh_force": ("mesh_force_per_te", UM, "dynamic mesh force along the line of action",
-                   "|F_delta| per µm TE [N]"),
+    "mesh_force": ("mesh_force_per_te", UM, "dynamic mesh force along the line of action"
+                   " per µm TE", "$|F_\\delta|$ per µm TE [N]"),
     "pinion_axial_bearing_force": ("pinion_axial_bearing_force_per_te", UM,
-                                   "pinion axial bearing force", "|F_b,y1| per µm TE [N]"),
-    "G1_x-wy": ("g1_x_wy", None, "G(1)_{x-wy}/K_m (R-scaled)", "|G(1)_x-wy| / K_m [-]"),
-    "G1_y-wy": ("g1_y_wy", None, "G(1)_{y-wy}/K_m (R-scaled)", "|G(1)_y-wy| / K_m [-]"),
+                                   "pinion axial bearing force per µm TE",
+                                   "$|F_{b,y1}|$ per µm TE [N]"),
+    "G1_x-wy": ("g1_x_wy", None, "lateral mesh force on the pinion per torsional TE,"
+                " $G^{(1)}_{x\\text{-}w_y}/K_m$", "$|G^{(1)}_{x\\text{-}w_y}|/K_m$ [-]"),
+    "G1_y-wy": ("g1_y_wy", None, "axial mesh force on the pinion per torsional TE,"
+                " $G^{(1)}_{y\\text{-}w_y}/K_m$", "$|G^{(1)}_{y\\text{-}w_y}|/K_m$ [-]"),
 }
 #: (study, figure) -> the paper's figure number, prefixed to the file name
 PAPER_FIGURE = {("spiral_angle", "mesh_force"): "fig9", ("spiral_angle",
                 "pinion_axial_bearing_force"): "fig10", ("spiral_angle", "G1_x-wy"): "fig11",
                 ("spiral_angle", "G1_y-wy"): "fig12", ("drive_coast", "mesh_force"): "fig13"}
+#: how each study's figures are titled
+_STUDY_TITLES = {"spiral_angle": "Effect of the pinion spiral angle $\\beta_1$ on the {}",
+                 "drive_coast": "Total mesh force spectra of forward drive and coast: {}"}
+#: line styles of the paper's captions: Figs 9-12 (·····, 41°; ——, 46°; – – –, 51°) and
+#: Fig. 13 (——, drive; – – –, coast)
+ANGLE_STYLES: dict[float, str] = {41.0: ":", 46.0: "-", 51.0: "--"}
+SIDE_STYLES: dict[str, str] = {"drive": "-", "coast": "--"}
+#: an assumption code in a note, e.g. " (T12)": in the report, not in the figures
+_CODE = re.compile(r"\s*\((?:[A-Z]\d+)(?:[,;]\s*[A-Z]\d+)*\)")
+
+
+def plain_note(note: str) -> str:
+    """A study's note without its assumption codes, for a figure caption."""
+    text = _CODE.sub("", note)
+    return text[:1].upper() + text[1:] + "."
+
+
+def case_legend(result: SweepResult) -> tuple[list[str], list[str] | None]:
+    """Legend texts and line styles of a study's cases, as the paper's captions have them.
+
+    Spiral angles in degrees (``β₁ = 41°``); the captions' styles where every angle is
+    one of the paper's (else None: the default order) and for drive and coast.
+    """
+    labels, styles = [], []
+    for c in result.cases:
+        if c.pinion_spiral_angle is not None:
+            deg = round(c.pinion_spiral_angle / DEG, 6)
+            labels.append(f"$\\beta_1$ = {deg:g}°")
+            styles.append(ANGLE_STYLES.get(deg))
+        else:
+            labels.append(c.label)
+            styles.append(SIDE_STYLES.get(c.label))
+    if any(st is None for st in styles) or len(set(styles)) != len(styles):
+        return labels, None
+    return labels, [st for st in styles if st is not None]
 
 
 def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True,
@@ -66,9 +106,13 @@ def _write_sweep(result: SweepResult, out: Path, *, plots: bool,
         write_csv(out / f"{stem}.csv", curves_to_columns(result.freq_hz, curves))
         files.append(f"{stem}.csv")
         if plots:
+            from ..plotting.figure import figure_title
             from ..plotting.linear import plot_frf_curves
 
-            plot_frf_curves(result.freq_hz, curves, title=f"{result.name}: {title}\n"
-                            f"{result.note}", ylabel=ylabel, path=out / f"{stem}.png")
+            labels, styles = case_legend(result)
+            words = _STUDY_TITLES.get(result.name, result.name + ": {}").format(title)
+            plot_frf_curves(result.freq_hz, curves, title=figure_title(stem, words),
+                            ylabel=ylabel, path=out / f"{stem}.png", labels=labels,
+                            styles=styles, caption=plain_note(result.note))
             files.append(f"{stem}.png")
     return files

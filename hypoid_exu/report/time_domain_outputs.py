@@ -63,7 +63,8 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
     fmax = max(r.comparison.freq_hz for r in study.runs)
     fgrid = np.linspace(10.0, max(4000.0, 1.3 * fmax), 3000)
     frf_curve = np.abs(frequency_response(system, fgrid).mesh_force_per_te)
-    for run in study.runs:
+    several = len(study.runs) > 1
+    for i, run in enumerate(study.runs):
         c, resp, plan = run.comparison, run.response, run.plan
         n = plan.window_periods * plan.steps_per_period
         cols = {k: v[-n:] for k, v in resp.to_columns().items()}
@@ -71,6 +72,7 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
         _write_csv(out / f"{name}.csv", cols)
         files.append(f"{name}.csv")
         if plots:
+            from ..plotting.figure import figure_title
             from ..plotting.time_domain import plot_harmonic_run
 
             spec = amplitude_spectrum(cols["time_s"], cols["mesh_force_N"], window="rect")
@@ -80,8 +82,11 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
                 spectrum_freq_hz=spec.freq_hz, spectrum_amplitude=spec.amplitude,
                 frf_freq_hz=fgrid, frf_amplitude=frf_curve * c.te_amplitude,
                 freq_hz=c.freq_hz, amplitude_td=mf.amplitude, amplitude_frf=mf.amplitude_frf,
-                title=(f"{study.design_name}: TE {c.te_amplitude * 1e6:g} µm at {c.freq_hz:g}"
-                       f" Hz, {_versus_frf(mf, contact=run.contact is not None)}"),
+                title=figure_title(
+                    "simulate_harmonic",
+                    f"Exudyn time domain, TE {c.te_amplitude * 1e6:g} µm at {c.freq_hz:g} Hz,"
+                    f" {_versus_frf(mf, contact=run.contact is not None)}"
+                    f" ({study.design_name})", suffix=chr(ord("a") + i) if several else ""),
                 path=out / f"{name}.png")
             files.append(f"{name}.png")
     summary: dict[str, list[float]] = {"freq_hz": []}
@@ -146,13 +151,16 @@ def _write_broadband(run: Any, design_name: str, out: Path, *, plots: bool) -> l
     })
     files = ["simulate_broadband.csv"]
     if plots:
+        from ..plotting.figure import figure_title
         from ..plotting.time_domain import plot_frf_estimate
 
         plot_frf_estimate(freq_hz=est.freq_hz, estimate=est.h1, reference=run.reference,
                           peaks_hz=[p["peak_hz"] for p in run.peaks],
-                          title=(f"{design_name}: broadband TE {run.band_hz[0]:g}-"
-                                 f"{run.band_hz[1]:g} Hz, max peak error"
-                                 f" {100 * run.max_peak_error():.2f} %"),
+                          title=figure_title(
+                              "simulate_broadband",
+                              f"Mesh force per unit TE from Exudyn time data, broadband TE"
+                              f" {run.band_hz[0]:g}-{run.band_hz[1]:g} Hz, max peak error"
+                              f" {100 * run.max_peak_error():.2f} % ({design_name})"),
                           path=out / "simulate_broadband.png")
         files.append("simulate_broadband.png")
     files.append("simulate_broadband.json")

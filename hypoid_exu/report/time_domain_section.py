@@ -30,6 +30,7 @@ def time_domain_section(out_dir: Path, *, progress: Progress | None = None) -> s
     from ..linear import build_linear_system, modal_analysis
     from ..mbs import build_model, linearize
     from ..mesh.excitation import HarmonicTE
+    from ..plotting.figure import figure_title
     from ..plotting.time_domain import plot_eigen_comparison
     from ..studies.harmonic import run_harmonic_study
     from .time_domain_outputs import write_harmonic_outputs
@@ -44,7 +45,8 @@ def time_domain_section(out_dir: Path, *, progress: Progress | None = None) -> s
     f_exu = linearize(model).frequencies_hz
     rel = np.abs(f_exu[1:] / f_lin[1:] - 1.0)
     plot_eigen_comparison(linear_hz=f_lin, exudyn_hz=f_exu,
-                          title=f"{design.name}: Exudyn vs linear eigenfrequencies",
+                          title=figure_title("exudyn_eigenfrequencies", "Exudyn vs linear"
+                                             f" module eigenfrequencies ({design.name})"),
                           path=out_dir / "exudyn_eigenfrequencies.png")
     study = run_harmonic_study(design, QUICK_FREQUENCIES_HZ, amplitude=1e-6,
                                progress=progress)

@@ -27,8 +27,10 @@ from .sweeps import (
     run_study,
     spiral_angle_study,
 )
+from .trends import Trend, TrendValue, sweep_trends
 
 __all__ = ["DEFAULT_ANGLES_DEG", "FIGURE_SETS", "MAX_POINTS", "MESH_FORCE_SET", "STUDIES",
            "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase", "SweepResult",
            "drive_coast_study", "frequency_grid", "frf_study", "mode_shape_study",
-           "paper_frf_curves", "run_study", "spiral_angle_study"]
+           "paper_frf_curves", "run_study", "spiral_angle_study", "Trend", "TrendValue",
+           "sweep_trends"]

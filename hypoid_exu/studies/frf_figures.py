@@ -55,29 +55,31 @@ def frequency_grid(fmin: float, fmax: float, points: int) -> NDArray[np.float64]
                           " 14x14 complex matrices per frequency)")
     return np.linspace(fmin, fmax, points)
 
-#: figure key -> (title, y label, [(matrix, body, out, in, source)])
+#: figure key -> (title, y label, [(matrix, body, out, in, source)]); plain words and
+#: mathtext, the figure number is added where the figure is drawn
+_R11_LOAD = "per external load fluctuation on the pinion, $|R^{(11)}|$"
 FIGURE_SETS: dict[str, tuple[str, str, list[tuple[str, int, str, str, int]]]] = {
     "fig6_G1_per_torsional_te": (
-        "Fig. 6: mesh-related pinion load per unit torsional TE, G(1)/K_m",
-        "|G(1)| / K_m [-]",
+        "Mesh-related pinion load per unit torsional TE, $|G^{(1)}|/K_m$",
+        "$|G^{(1)}|/K_m$ [-]",
         [("g", 1, "x", "wy", 1), ("g", 1, "y", "wy", 1), ("g", 1, "wx", "wy", 1),
          ("g", 1, "wy", "wy", 1)],
     ),
-    "fig7a_R11_x": ("Fig. 7a: R(11), lateral mesh force on the pinion", "|R(11)| [-]",
+    "fig7a_R11_x": (f"Lateral (x) mesh force on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                     [("r", 1, "x", "x", 1), ("r", 1, "x", "wx", 1), ("r", 1, "x", "wy", 1)]),
-    "fig7b_R11_y": ("Fig. 7b: R(11), axial mesh force on the pinion", "|R(11)| [-]",
+    "fig7b_R11_y": (f"Axial (y) mesh force on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                     [("r", 1, "y", "y", 1), ("r", 1, "y", "wx", 1), ("r", 1, "y", "wy", 1)]),
-    "fig7c_R11_z": ("Fig. 7c: R(11), vertical mesh force on the pinion", "|R(11)| [-]",
+    "fig7c_R11_z": (f"Vertical (z) mesh force on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                     [("r", 1, "z", "z", 1), ("r", 1, "z", "wx", 1), ("r", 1, "z", "wy", 1)]),
-    "fig8a_R11_wx": ("Fig. 8a: R(11), mesh moment about x on the pinion", "|R(11)| [-]",
+    "fig8a_R11_wx": (f"Mesh moment about x on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                      [("r", 1, "wx", "wx", 1), ("r", 1, "wx", "wy", 1), ("r", 1, "wx", "wz", 1)]),
-    "fig8b_R11_wy": ("Fig. 8b: R(11), mesh torque on the pinion", "|R(11)| [-]",
+    "fig8b_R11_wy": (f"Mesh torque (about y) on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                      [("r", 1, "wy", "wx", 1), ("r", 1, "wy", "wy", 1), ("r", 1, "wy", "wz", 1)]),
-    "fig8c_R11_wz": ("Fig. 8c: R(11), mesh moment about z on the pinion", "|R(11)| [-]",
+    "fig8c_R11_wz": (f"Mesh moment about z on the pinion {_R11_LOAD}", "$|R^{(11)}|$ [-]",
                      [("r", 1, "wz", "wx", 1), ("r", 1, "wz", "wy", 1), ("r", 1, "wz", "wz", 1)]),
     "pinion_axial_bearing_force": (
-        "Pinion axial bearing force G_b(1)_{y-wy}/K_m per unit torsional TE",
-        "|G_b(1)| / K_m [-]",
+        "Pinion axial bearing load per unit torsional TE, $|G^{(1)}_{b,y\\text{-}w_y}|/K_m$",
+        "$|G^{(1)}_b|/K_m$ [-]",
         [("gb", 1, "y", "wy", 1)],
     ),
 }
@@ -97,6 +99,10 @@ class FigureCurves:
         Frequencies [Hz].
     curves : dict of str to numpy.ndarray
         Complex curves over ``freq_hz``; [-] for G/K_m and R, [N/m] for forces per TE.
+        The keys name the table columns (``G(1)_x-wy``).
+    legend : tuple of str
+        The curves' names for a legend, in order (mathtext, ``$G^{(1)}_{x\\text{-}w_y}$``);
+        empty: the keys of ``curves``.
     """
 
     key: str
@@ -104,12 +110,26 @@ class FigureCurves:
     ylabel: str
     freq_hz: NDArray[np.float64]
     curves: dict[str, NDArray[np.complex128]]
+    legend: tuple[str, ...] = ()
 
 
 def _label(name: str, body: int, out: str, inp: str, source: int) -> str:
     sym = {"g": f"G({body})", "gb": f"Gb({body})", "r": f"R({body}{source})",
            "rb": f"Rb({body}{source})"}[name]
     return f"{sym}_{out}-{inp}"
+
+
+def _coordinate(name: str) -> str:
+    """Mathtext of a coordinate name: ``wx`` -> ``w_x``."""
+    return f"w_{name[1]}" if name.startswith("w") else name
+
+
+def _math_label(name: str, body: int, out: str, inp: str, source: int) -> str:
+    """Legend text of one transfer function, as the paper writes it: $G^{(1)}_{x-w_y}$."""
+    sub = f"{_coordinate(out)}\\text{{-}}{_coordinate(inp)}"
+    sym = {"g": (f"G^{{({body})}}", ""), "gb": (f"G^{{({body})}}", "b,"),
+           "r": (f"R^{{({body}{source})}}", ""), "rb": (f"R^{{({body}{source})}}", "b,")}[name]
+    return f"${sym[0]}_{{{sym[1]}{sub}}}$"
 
 
 def paper_frf_curves(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
@@ -143,12 +163,12 @@ def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
     """The figure sets and the modal result of the physical system."""
     phys = (system if system is not None else build_linear_system(design)).physical()
     phys_modal = modal_analysis(phys)
-    coords = "R-scaled"
+    coords = "scaled coordinates of eq. 19"
     if phys.can_scale:
         shown = phys.scaled()
     else:
         shown = phys
-        coords = "physical coordinates (a rotational radius is 0, no R-scaling)"
+        coords = "physical coordinates (a rotational radius is 0, no scaling)"
     modal = modal_analysis(shown) if shown is not phys else phys_modal
     frf = frequency_response(shown, freq_hz, modal=modal)
     tm = transfer_matrices(shown, freq_hz, h=frf.compliance)
@@ -159,17 +179,19 @@ def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
         for comp in comps:
             y = tm.component(*comp)
             curves[_label(*comp)] = y / km if comp[0] in ("g", "gb") else y
-        out[key] = FigureCurves(key=key, title=f"{title} [{coords}]", ylabel=ylabel,
-                                freq_hz=tm.freq_hz, curves=curves)
+        out[key] = FigureCurves(key=key, title=f"{title}, {coords}", ylabel=ylabel,
+                                freq_hz=tm.freq_hz, curves=curves,
+                                legend=tuple(_math_label(*comp) for comp in comps))
     # forces per unit TE do not depend on the coordinates; the bearing force row of the
     # physical system is a force [N/m of TE]
     bearing = frequency_response(phys, freq_hz, modal=phys_modal).bearing_force_per_te[2]
     out[MESH_FORCE_SET] = FigureCurves(
         key=MESH_FORCE_SET,
         title="Dynamic mesh force along the line of action per unit TE (eq. 31)",
-        ylabel="|F_delta| / TE [N/m]",
+        ylabel="$|F_\\delta|$ per unit TE [N/m]",
         freq_hz=frf.freq_hz,
         curves={"F_delta": frf.mesh_force_per_te, AXIAL_BEARING_CURVE: bearing},
+        legend=("dynamic mesh force $F_\\delta$", "pinion axial bearing force $F_{b,y1}$"),
     )
     return out, phys_modal
 

@@ -57,6 +57,9 @@ class SweepCase:
         Pinion axial bearing force F_b,y1/ε [N/m] (Fig. 10).
     g1_x_wy, g1_y_wy : numpy.ndarray
         G(1)_{x-wy}/K_m and G(1)_{y-wy}/K_m [-], R-scaled if possible (Figs 11, 12; C25).
+    pinion_spiral_angle : float or None
+        Pinion mean spiral angle β₁ of the case [rad]; None where it is not the swept
+        parameter (drive vs coast).
     """
 
     label: str
@@ -68,6 +71,7 @@ class SweepCase:
     pinion_axial_bearing_force_per_te: NDArray[np.complex128]
     g1_x_wy: NDArray[np.complex128]
     g1_y_wy: NDArray[np.complex128]
+    pinion_spiral_angle: float | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -107,9 +111,18 @@ class SweepResult:
             } for c in self.cases],
         }
 
+    def trends(self) -> tuple[Any, ...]:
+        """The paper's claims on this study checked on its numbers: a tuple of
+        :class:`~hypoid_exu.studies.trends.Trend` (:func:`~hypoid_exu.studies.trends.
+        sweep_trends`)."""
+        from .trends import sweep_trends
+
+        return sweep_trends(self)
+
 
 def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
-          freq_hz: NDArray[np.float64]) -> SweepCase:
+          freq_hz: NDArray[np.float64], *, pinion_spiral_angle: float | None = None
+          ) -> SweepCase:
     scaled = build_linear_system(design, mesh_point=mesh_point)
     if scaled.can_scale:
         scaled = scaled.scaled()  # G/K_m as in the paper; F_δ and F_b do not depend on it
@@ -130,6 +143,7 @@ def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
         pinion_axial_bearing_force_per_te=frf.bearing_force_per_te[2],
         g1_x_wy=tm.component("g", 1, "x", "wy") / km,
         g1_y_wy=tm.component("g", 1, "y", "wy") / km,
+        pinion_spiral_angle=pinion_spiral_angle,
     )
 
 
@@ -160,7 +174,8 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
             raise DesignError(f"spiral angle = {beta!r}: expected degrees in (0, 90)")
         pc = pitch_cone_from_design(design, pinion_spiral_angle=beta * DEG)
         mp = MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))
-        cases.append(_case(design, f"beta1 = {beta:g} deg", mp, freq))
+        cases.append(_case(design, f"beta1 = {beta:g} deg", mp, freq,
+                           pinion_spiral_angle=beta * DEG))
     return SweepResult(name="spiral_angle", freq_hz=freq, cases=tuple(cases),
                        note="pitch-cone mesh point and normal at every angle (T12); mean"
                             " cone distance and cutter radius fixed")

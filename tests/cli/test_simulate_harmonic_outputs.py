@@ -84,8 +84,10 @@ def test_linear_files_json_and_error_label(linear_study, tmp_path, monkeypatch):
     assert "mesh_force_mean_N" not in s and "harmonic1_N" not in s  # linear: no contact
     rel = linear_study.runs[0].comparison.mesh_force.relative_error
     assert abs(rel) < 0.01  # the linear check: within 1 % of the FRF (measured +0.2 %)
-    assert titles == [f"cheng-lim-2001: TE 1 µm at 1100 Hz, error {100 * rel:+.3f} %,"
-                      f" {linear_study.runs[0].comparison.mesh_force.phase_error_deg:+.3f}°"]
+    assert titles == [f"Fig. S5: Exudyn time domain, TE 1 µm at 1100 Hz, error"
+                      f" {100 * rel:+.3f} %,"
+                      f" {linear_study.runs[0].comparison.mesh_force.phase_error_deg:+.3f}°"
+                      " (cheng-lim-2001)"]
 
 
 def test_contact_summary_columns_and_nonlinear_label(contact_study, tmp_path, monkeypatch):
@@ -118,8 +120,9 @@ def test_contact_summary_columns_and_nonlinear_label(contact_study, tmp_path, mo
     # the nonlinear effect, not an error: the 1st harmonic is well below the linear FRF
     # (measured −29.4 %)
     assert -0.4 < mf.relative_error < -0.2
-    assert titles == [f"cheng-lim-2001: TE 1 µm at 1419.7 Hz, 1st harmonic vs linear FRF"
-                      f" {100 * mf.relative_error:+.1f} %, phase {mf.phase_error_deg:+.1f}°"]
+    assert titles == [f"Fig. S5: Exudyn time domain, TE 1 µm at 1419.7 Hz, 1st harmonic vs"
+                      f" linear FRF {100 * mf.relative_error:+.1f} %, phase"
+                      f" {mf.phase_error_deg:+.1f}° (cheng-lim-2001)"]
     assert "error" not in titles[0]
 
 

@@ -70,6 +70,93 @@ def test_mode_shapes(tmp_path, saved, system):
     assert len(axes) == 3 and all(a["name"] == "3d" and a["lines"] == 9 for a in axes)
 
 
+def _rigid_displacements(frame, q, local):
+    """Independent of the plotting code: small-motion displacement u = t + θ × p of the
+    body points ``local`` (body frame), in S_f [per unit modal coordinate]."""
+    return np.array([frame @ (q[:3] + np.cross(q[3:], p)) for p in local])
+
+
+def test_mode_shape_deflection_scale(tmp_path, monkeypatch, system):
+    """Fig. 4: a 2 x 3 grid for the five critical modes; in each panel the largest drawn
+    deflection is 20 mm, and the title gives the mass-normalised shape's largest
+    deflection, computed here from the mode vector and the drawn points."""
+    figs = []
+    real_save = linear.save_figure
+
+    def keep(fig, path):
+        figs.append(fig)
+        real_save(fig, path)
+
+    monkeypatch.setattr(linear, "save_figure", keep)
+    modal = modal_analysis(system)
+    modes = [2, 4, 8, 12, 14]
+    linear.plot_mode_shapes(system, modal, modes, tmp_path / "modes.png")
+    (fig,) = figs
+    panels = [a for a in fig.axes if a.name == "3d"]
+    assert [a.get_subplotspec().get_geometry()[:2] for a in panels] == [(2, 3)] * 5
+    assert tuple(fig.get_size_inches()) == pytest.approx((13.8, 8.9))  # 4.6 x 4 in a panel
+    mv = system.mesh
+    local = [np.array([0.0, -0.04, 0.0]), np.array([0.0, 0.04, 0.0]), np.zeros(3)]
+    for ax, r, tag in zip(panels, modes, "abcde", strict=True):
+        phi = modal.modes[:, r - 1]
+        largest = 0.0
+        for frame, q, arm in ((mv.pinion_frame, phi[1:7], mv.r1),
+                              (mv.gear_frame, phi[8:14], mv.r2)):
+            u = _rigid_displacements(frame, q, [*local, arm])
+            largest = max(largest, float(np.linalg.norm(u, axis=1).max()))
+        title = ax.get_title()
+        assert title.startswith(f"({tag}) mode {r}: {modal.frequencies_hz[r - 1]:.1f} Hz")
+        # the title's number is the shape's largest deflection [mm/√kg], printed to 1
+        shown = float(title.split("largest deflection ")[1].split(" mm")[0])
+        assert shown == pytest.approx(largest * 1e3, abs=0.5)
+        # drawn: solid (original) and dashed (deflected) lines pair up; the largest gap
+        # between them is the stated 20 mm
+        solid = [ln for ln in ax.lines if ln.get_linestyle() == "-" and ln.get_linewidth() == 2]
+        dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--"]
+        gaps = [np.linalg.norm(np.array(d.get_data_3d()) - np.array(s.get_data_3d()), axis=0)
+                for s, d in zip(solid, dashed, strict=True)]
+        assert len(gaps) == 4 and max(g.max() for g in gaps) == pytest.approx(20.0, rel=1e-9)
+
+
+def test_legend_and_cut_off_checks_can_fail(tmp_path, figure_summary):
+    """The checks of the report's figures find a legend over the data and a cut text."""
+    plt = figure.pyplot()
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot([0, 1], [0, 1], label="inside")
+    ax.legend(loc="center")
+    fig.text(0.9, 0.5, "a caption running past the right edge")
+    s = figure_summary(fig, tmp_path / "x.png")
+    plt.close(fig)
+    assert s["legend_overlaps"] == [["inside"]]
+    assert s["cut_off"] == ["a caption running past the right edge"]
+
+
+def test_time_domain_legends_outside(tmp_path, monkeypatch, figure_recorder):
+    """The time-domain figures put their legends outside: the time history's right of
+    it (clear of the twin axis of ε(t)), the spectrum's below it."""
+    records: list[dict] = []
+    record = figure_recorder(figure.save_figure, records)
+    for module in (figure, time_domain):
+        monkeypatch.setattr(module, "save_figure", record)
+    f0, h = 800.0, 1.0 / (800.0 * 40)
+    t = h * np.arange(40 * 20)
+    time_domain.plot_harmonic_run(
+        time=t, mesh_force=1500.0 * np.sin(2 * np.pi * f0 * t), te=1e-6 * np.sin(2 * np.pi
+                                                                                 * f0 * t),
+        spectrum_freq_hz=np.fft.rfftfreq(t.size, h), spectrum_amplitude=np.ones(t.size // 2
+                                                                                + 1),
+        frf_freq_hz=np.linspace(10.0, 4000.0, 300), frf_amplitude=np.linspace(1e3, 5e3, 300),
+        freq_hz=f0, amplitude_td=1500.0, amplitude_frf=1501.0,
+        title="Fig. S5: a harmonic run", path=tmp_path / "run.png")
+    time_domain.plot_eigen_comparison(linear_hz=np.arange(1.0, 15.0),
+                                      exudyn_hz=np.arange(1.0, 15.0) * (1 + 1e-14),
+                                      title="Fig. S4: eig", path=tmp_path / "eig.png")
+    run, eig = records
+    assert len(run["legends"]) == 2 and len(eig["legends"]) == 1
+    for r in records:
+        assert r["legend_overlaps"] == [] and r["cut_off"] == [], r["path"].name
+
+
 def test_harmonic_run(tmp_path, saved):
     f0, h = 800.0, 1.0 / (800.0 * 40)
     t = h * np.arange(40 * 20)
