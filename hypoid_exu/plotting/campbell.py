@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .figure import pyplot, save_figure
+from .figure import figure_title, pyplot, save_figure
 
 __all__ = ["plot_campbell", "TITLE"]
 
@@ -66,7 +66,8 @@ def plot_campbell(result: Any, path: Path) -> None:
     ax.set_ylim(0.0, _TOP * float(freq.max()))
     ax.set_xlabel("pinion speed [rpm]")
     ax.set_ylabel("natural frequency [Hz]")
-    ax.set_title(f"{TITLE}\n{result.design_name}: undamped, with the gyroscopic terms",
+    ax.set_title(figure_title("campbell", f"{TITLE}\n{result.design_name}: undamped, with"
+                             " the gyroscopic terms"),
                  fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(handles=entries, loc="upper left", bbox_to_anchor=(1.02, 1.0),

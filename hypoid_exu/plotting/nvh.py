@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .figure import pyplot, save_figure
+from .figure import figure_title, pyplot, save_figure, wrap_title
 
 __all__ = ["plot_sweep", "plot_runup_orders", "plot_runup_spectrogram", "plot_load_backlash"]
 
@@ -67,7 +67,7 @@ def plot_sweep(*, branches: Mapping[str, tuple[NDArray[np.float64], NDArray[np.f
     for a in (ax, ax2):
         a.grid(True, alpha=0.3)
     _legend_outside(ax)
-    ax.set_title(title, fontsize=10)
+    ax.set_title(wrap_title(figure_title("sweep", title)), fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -121,7 +121,7 @@ def plot_runup_orders(*, rpm: NDArray[np.float64], orders: Sequence[int],
     for a in axes:
         a.grid(True, which="both", alpha=0.3)
         _legend_outside(a)
-    axes[0].set_title(title, fontsize=10)
+    axes[0].set_title(wrap_title(figure_title("runup_orders", title)), fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -173,7 +173,7 @@ def plot_runup_spectrogram(*, rpm: NDArray[np.float64], freq_hz: NDArray[np.floa
     ax.set_ylabel("frequency [Hz]")
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4,
               facecolor="0.85")
-    ax.set_title(title, fontsize=10)
+    ax.set_title(wrap_title(figure_title("runup_spectrogram", title)), fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -215,6 +215,6 @@ def plot_load_backlash(*, cells: Sequence[Mapping[str, Any]], unit: str, title: 
         ax.grid(True, alpha=0.3)
         _legend_outside(ax)
     axes[-1, 0].set_xlabel("TE frequency [Hz]" if unit == "Hz" else "pinion speed [rpm]")
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(wrap_title(figure_title("load_backlash", title)), fontsize=10)
     fig.tight_layout()
     save_figure(fig, path)
