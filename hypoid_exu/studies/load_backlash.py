@@ -48,6 +48,8 @@ DEFAULT_LOADS_NM = (50.0, 100.0, 200.0)
 #: and fly free at the large one (the response scales with the TE, the load and the
 #: backlash together: the contact law is piecewise linear)
 DEFAULT_BACKLASH_UM = (0.1, 50.0)
+#: the same in metres
+DEFAULT_BACKLASH = tuple(b * 1e-6 for b in DEFAULT_BACKLASH_UM)
 #: frequency band and step [Hz]: through the 1420 Hz mode (largest modal index)
 DEFAULT_BAND_HZ = (1150.0, 1450.0, 25.0)
 #: TE amplitude [m]
@@ -151,8 +153,7 @@ def _values(values: Sequence[float], name: str, unit: str, *, positive: bool) ->
 
 
 def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAULT_LOADS_NM,
-                        backlash: Sequence[float] = tuple(x * 1e-6
-                                                          for x in DEFAULT_BACKLASH_UM),
+                        backlash: Sequence[float] = DEFAULT_BACKLASH,
                         freqs_hz: Any = None, amplitude: float = DEFAULT_AMPLITUDE,
                         cache_dir: str | Path | None = None,
                         scheduler: str | CasePool | None = None, workers: int | None = None,

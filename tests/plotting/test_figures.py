@@ -246,8 +246,8 @@ def test_campbell_diagram(tmp_path, monkeypatch, baseline):
     dashed = [ln for ln in seen["lines"] if ln.get_label().startswith("mesh order")]
     assert len(dashed) == 3 and all(ln.get_linestyle() == "--" for ln in dashed)
     assert len(seen["texts"]) == len(result.critical_speeds) == 12  # each one labelled
-    assert seen["title"].startswith("Campbell diagram: natural frequencies against pinion"
-                                    " speed")
+    assert seen["title"].startswith("Fig. S8: Campbell diagram: natural frequencies against"
+                                    " pinion speed")
     assert seen["xlabel"] == "pinion speed [rpm]" and seen["ylabel"] == "natural frequency [Hz]"
     # one entry per critical mode, one for the other modes, one per order, the markers
     assert len(seen["legend"]) == 5 + 1 + 3 + 1 and seen["legend"][5] == "other modes"
