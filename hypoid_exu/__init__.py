@@ -9,6 +9,7 @@ design -> geometry -> tca -> mesh -> linear / mbs -> post -> studies -> plotting
 from typing import TYPE_CHECKING
 
 from .errors import (
+    ClusterError,
     ContactError,
     ConvergenceError,
     DesignError,
@@ -82,6 +83,7 @@ def __getattr__(name: str):
 
 __all__ = [
     "DEFAULT_PRESET",
+    "ClusterError",
     "ContactError",
     "ConvergenceError",
     "DesignError",

@@ -13,6 +13,7 @@ __all__ = [
     "ContactError",
     "SimulationError",
     "OutputError",
+    "ClusterError",
 ]
 
 
@@ -39,3 +40,8 @@ class SimulationError(HypoidExuError, RuntimeError):
 class OutputError(HypoidExuError, OSError):
     """An output file or folder cannot be created or written (exists as a file, no
     permission, ...)."""
+
+
+class ClusterError(HypoidExuError, RuntimeError):
+    """The processes that run independent cases cannot be had or were lost: a bad worker
+    count, a dask scheduler that does not answer, a case whose workers kept dying."""

@@ -11,7 +11,13 @@ from typing import Any
 from ..design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset
 from ..errors import DesignError, OutputError
 
-__all__ = ["add_design_arguments", "design_from_args", "print_json", "prepare_out_dir"]
+__all__ = ["add_design_arguments", "design_from_args", "print_json", "prepare_out_dir",
+           "add_case_arguments", "case_pool", "case_cache", "CASE_CACHE", "CASE_FLAGS"]
+
+#: folder of the case cache inside the output folder (docs/running.md)
+CASE_CACHE = "cases"
+#: library parameter -> flag of the case arguments, for error messages
+CASE_FLAGS = {"workers": "--workers", "scheduler": "--scheduler"}
 
 
 def add_design_arguments(parser: argparse.ArgumentParser) -> None:
@@ -50,3 +56,30 @@ def prepare_out_dir(path: str | Path) -> Path:
     if not os.access(out, os.W_OK):
         raise OutputError(f"--out {str(out)!r}: the folder is not writable")
     return out
+
+
+def add_case_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--workers N``, ``--scheduler ADDRESS`` and ``--no-cache``: where the independent
+    cases of a run go and whether ``OUT/cases/`` keeps them (docs/running.md)."""
+    parser.add_argument("--workers", type=int, metavar="N",
+                        help="worker processes of the local pool (default: all cores;"
+                             " 1: compute in this process)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="address of a running dask.distributed scheduler, e.g."
+                             " tcp://HOST:8786 (default: a local pool of --workers processes)")
+    parser.add_argument("--no-cache", action="store_true",
+                        help=f"compute every case anew (default: reuse the finished cases"
+                             f" kept in OUT/{CASE_CACHE}/)")
+
+
+def case_pool(args: argparse.Namespace) -> Any:
+    """The :class:`~hypoid_exu.studies.runner.CasePool` the case arguments name (a
+    context manager; bad values raise ClusterError)."""
+    from ..studies.runner import CasePool
+
+    return CasePool(args.scheduler, workers=args.workers)
+
+
+def case_cache(args: argparse.Namespace, out: Path) -> Path | None:
+    """The case cache folder ``OUT/cases`` (None with ``--no-cache``)."""
+    return None if args.no_cache else Path(out) / CASE_CACHE

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from ..report.reproduce import reproduce
-from .common import prepare_out_dir
+from .common import CASE_FLAGS, add_case_arguments, case_cache, case_pool, prepare_out_dir
+from .flags import flag_errors
 from .progress_bar import progress_bar
 
 
@@ -15,12 +16,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output folder (default reproduce-out)")
     p.add_argument("--quiet", action="store_true",
                    help="no progress bar (drawn on a terminal)")
+    add_case_arguments(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    prepare_out_dir(args.out)  # a bad folder fails before the stages run
-    with progress_bar("reproduce", quiet=args.quiet) as bar:
-        report = reproduce(args.out, progress=bar)
+    out = prepare_out_dir(args.out)  # a bad folder fails before the stages run
+    with progress_bar("reproduce", quiet=args.quiet) as bar, flag_errors(CASE_FLAGS), \
+            case_pool(args) as pool:
+        report = reproduce(out, progress=bar, scheduler=pool, cache_dir=case_cache(args, out))
     print(f"wrote {report} and its figures")
     return 0

@@ -6,13 +6,22 @@ import argparse
 
 from ..errors import DesignError
 from ..progress import report, span
-from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+from .common import (
+    CASE_FLAGS,
+    add_case_arguments,
+    add_design_arguments,
+    case_cache,
+    case_pool,
+    design_from_args,
+    prepare_out_dir,
+    print_json,
+)
 from .flags import flag_errors
 from .frf import FLAGS as FRF_FLAGS
 from .progress_bar import progress_bar
 
 #: library parameter -> flag, for error messages
-FLAGS = {**FRF_FLAGS, "angles_deg": "--angles"}
+FLAGS = {**FRF_FLAGS, "angles_deg": "--angles", **CASE_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--points", type=int, default=3981)
     p.add_argument("--json", action="store_true")
     p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
+    add_case_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -51,8 +61,10 @@ def run(args: argparse.Namespace) -> int:
     out = prepare_out_dir(args.out)  # before computing: a bad folder fails at once
     with progress_bar(f"study {args.which}", quiet=args.quiet) as bar:
         report(bar, 0.0)
-        with flag_errors(FLAGS):
-            result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles)
+        with flag_errors(FLAGS), case_pool(args) as pool:
+            result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles,
+                               scheduler=pool, cache_dir=case_cache(args, out),
+                               progress=span(bar, 0.0, 0.5))
         report(bar, 0.5)
         files = write_sweep_outputs(result, out, progress=span(bar, 0.5, 1.0))
         report(bar, 1.0)

@@ -3,21 +3,28 @@ the paper's values beside ours in ``report.md``.
 
 Stages are sections; each writes its figures and tables into the output folder and
 returns Markdown.  The folder is filled completely or not at all: everything is built in
-a temporary sibling folder and moved in at the end.
+a temporary sibling folder and moved in at the end.  The heavy independent parts (the
+Exudyn runs of the time-domain section) are cases of :mod:`hypoid_exu.studies.runner`,
+run on a pool of processes if one is given and kept in a case cache; the linear, study
+and TCA computations take well under a second each and run in this process (the
+studies' cases cached too).
 """
 
 from __future__ import annotations
 
 import importlib
+import inspect
 import shutil
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from ..progress import Progress, report, span
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
+from ..studies.runner import CasePool
 from ..units import UM
 from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
 from .paper import TABLE4, has_paper_reference
@@ -95,14 +102,19 @@ def linear_section(out: Path, *, progress: Progress | None = None) -> str:
     return "\n".join(lines)
 
 
-def studies_section(out: Path, *, progress: Progress | None = None) -> str:
-    """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
+def studies_section(out: Path, *, progress: Progress | None = None,
+                    cache_dir: str | Path | None = None) -> str:
+    """Figs 9-13: spiral-angle and drive/coast studies on the baseline.
+
+    Their five cases take a fraction of a second each: they run in this process, kept
+    in ``cache_dir`` if given.
+    """
     design = load_preset("cheng-lim-2001")
     freq = frequency_grid(20.0, 4000.0, 3981)
     lines = ["## Parametric studies (Figs 9-13)", ""]
     for which, title in (("spiral_angle", "Pinion spiral angle β₁ (Figs 9-12)"),
                          ("drive_coast", "Drive vs coast (Fig. 13)")):
-        result = run_study(design, which, freq)
+        result = run_study(design, which, freq, cache_dir=cache_dir)
         files = write_sweep_outputs(result, out)
         lines += [f"### {title}", "", result.note + ".", "",
                   "| case | critical modes | f [Hz] | T_r | peak F_δ per µm [N] |",
@@ -133,23 +145,56 @@ def _optional_sections() -> list[tuple[str, Callable[..., str]]]:
     return found
 
 
-def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
+def _run_options(section: Callable[..., str], pool: CasePool,
+                 cache_dir: str | Path | None) -> dict[str, Any]:
+    """The keywords ``scheduler`` and ``cache_dir`` for a section that takes them."""
+    try:
+        takes = inspect.signature(section).parameters
+    except (TypeError, ValueError):  # no signature to read: give it none
+        return {}
+    options: dict[str, Any] = {"scheduler": pool, "cache_dir": cache_dir}
+    return {k: v for k, v in options.items() if k in takes}
+
+
+def reproduce(out_dir: str | Path, *, progress: Progress | None = None,
+              scheduler: str | CasePool | None = "serial",
+              cache_dir: str | Path | None = None) -> Path:
     """Run every stage on the baseline; write figures, CSV and ``report.md`` into out_dir.
 
-    ``progress`` (:mod:`hypoid_exu.progress`) is called with the share of the stages
-    done.
+    Parameters
+    ----------
+    out_dir : str or Path
+        Output folder, filled completely or not at all (the case cache aside).
+    progress : callable, optional
+        Called with the share of the stages done (:mod:`hypoid_exu.progress`).
+    scheduler : str, CasePool or None
+        Where the heavy cases (the Exudyn runs) go, as for
+        :func:`hypoid_exu.studies.runner.run_cases`; default this process.  A local pool
+        starts at once, so that its processes are up when the first Exudyn run comes.
+    cache_dir : str or Path, optional
+        Folder of the case cache; None: no cache.  Sections that take a ``scheduler`` or
+        ``cache_dir`` keyword get them.
+
+    Returns
+    -------
+    Path
+        ``report.md`` in ``out_dir``.
     """
     out = Path(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
+    pool = scheduler if isinstance(scheduler, CasePool) else CasePool(scheduler)
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
                  "Paper values beside ours. Assumptions: docs/assumptions.md.", ""]
         sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
         report(progress, 0.0)
+        if any("scheduler" in _run_options(f, pool, cache_dir) for f in sections):
+            pool.start()
         for i, section in enumerate(sections):
             parts.append(section(work, progress=span(progress, i / len(sections),
-                                                     (i + 1) / len(sections))))
+                                                     (i + 1) / len(sections)),
+                                 **_run_options(section, pool, cache_dir)))
             report(progress, (i + 1) / len(sections))
         write_text_atomic(work / "report.md", "\n".join(parts))
         out.mkdir(parents=True, exist_ok=True)
@@ -160,6 +205,8 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
             item.replace(target)
     finally:
         shutil.rmtree(work, ignore_errors=True)
+        if pool is not scheduler:
+            pool.close()
     return out / "report.md"
 
 

@@ -1,17 +1,22 @@
 """Report section of ``hypoid-exu reproduce``: the Exudyn model against the linear module.
 
-Runs (about 15 s) the eigenfrequency comparison and a quick harmonic check at three
-critical modes on the default preset, writes its PNG files into ``out_dir`` and returns
-a Markdown section with the tables.
+Runs the eigenfrequency comparison and a quick harmonic check at three critical modes on
+the default preset (three Exudyn runs of 3-6 s each, cases of the runner: in parallel on
+a pool of processes), writes its PNG files into ``out_dir`` and returns a Markdown
+section with the tables.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..progress import Progress
+
+if TYPE_CHECKING:
+    from ..studies.runner import CasePool
 
 __all__ = ["time_domain_section", "QUICK_FREQUENCIES_HZ"]
 
@@ -24,8 +29,14 @@ _EIGEN_TOL = 1e-6
 _AMP_TOL, _PHASE_TOL = 0.01, 2.0
 
 
-def time_domain_section(out_dir: Path, *, progress: Progress | None = None) -> str:
-    """Markdown section "Exudyn time domain"; PNGs written into ``out_dir``."""
+def time_domain_section(out_dir: Path, *, progress: Progress | None = None,
+                        scheduler: str | CasePool | None = "serial",
+                        cache_dir: str | Path | None = None) -> str:
+    """Markdown section "Exudyn time domain"; PNGs written into ``out_dir``.
+
+    The harmonic runs are cases of :func:`hypoid_exu.studies.runner.run_cases`, run where
+    ``scheduler`` says (default this process), kept in ``cache_dir`` if given.
+    """
     from ..design import DEFAULT_PRESET, load_preset
     from ..linear import build_linear_system, modal_analysis
     from ..mbs import build_model, linearize
@@ -47,7 +58,7 @@ def time_domain_section(out_dir: Path, *, progress: Progress | None = None) -> s
                           title=f"{design.name}: Exudyn vs linear eigenfrequencies",
                           path=out_dir / "exudyn_eigenfrequencies.png")
     study = run_harmonic_study(design, QUICK_FREQUENCIES_HZ, amplitude=1e-6,
-                               progress=progress)
+                               scheduler=scheduler, cache_dir=cache_dir, progress=progress)
     files = write_harmonic_outputs(study, system, out_dir)
     lines = [
         "## Exudyn time domain",

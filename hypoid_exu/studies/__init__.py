@@ -1,5 +1,6 @@
 """Studies built on the stages: the paper's FRF figure sets, mode shapes, parameter sweeps,
-and the time-domain checks of the Exudyn model against the linear module.
+and the time-domain checks of the Exudyn model against the linear module; the runner of
+their independent cases (:mod:`.runner`: local pool, cluster, case cache).
 
 The time-domain studies import exudyn and are therefore not imported here: use
 :mod:`hypoid_exu.studies.harmonic` (``run_harmonic``, ``run_harmonic_study``),
@@ -18,6 +19,7 @@ from .frf_figures import (
     paper_frf_curves,
 )
 from .mode_shapes import ModeShapeStudy, mode_shape_study
+from .runner import Case, CasePool, run_cases
 from .sweeps import (
     DEFAULT_ANGLES_DEG,
     STUDIES,
@@ -29,6 +31,7 @@ from .sweeps import (
 )
 
 __all__ = ["DEFAULT_ANGLES_DEG", "FIGURE_SETS", "MAX_POINTS", "MESH_FORCE_SET", "STUDIES",
-           "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase", "SweepResult",
-           "drive_coast_study", "frequency_grid", "frf_study", "mode_shape_study",
-           "paper_frf_curves", "run_study", "spiral_angle_study"]
+           "Case", "CasePool", "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase",
+           "SweepResult", "drive_coast_study", "frequency_grid", "frf_study",
+           "mode_shape_study", "paper_frf_curves", "run_cases", "run_study",
+           "spiral_angle_study"]

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,11 +41,17 @@ from ..post.planning import (
     plan_harmonic,
 )
 from ..post.spectrum import harmonic_phasor
-from ..progress import Progress, span
+from ..progress import Progress
+from .runner import Case, CasePool, run_cases
 
 __all__ = ["ContactSummary", "HarmonicRun", "HarmonicStudy", "contact_summary",
-           "run_harmonic", "run_harmonic_study", "STEADY_TOL"]
+           "harmonic_case", "run_harmonic", "run_harmonic_study", "STEADY_TOL", "CASE_VERSION"]
 
+#: version of the HarmonicRun result format in the case cache (:class:`~.runner.Case`)
+CASE_VERSION = "1"
+#: compute time of one step of a run [s] (measured 1.3e-5 to 2.3e-5 s, symbolic
+#: connector, one core): the runs' estimates for a pool of processes
+_STEP_S = 2e-5
 STEADY_TOL = 0.01  # RMS residual of F_δ beyond its line / amplitude: above = not steady
 
 
@@ -302,12 +309,37 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                         load_torque=load_torque, progress=progress)
 
 
+def harmonic_case(design: GearSetDesign, plan: HarmonicPlan, *, amplitude: float,
+                  connector: str, load_torque: float, verbose: bool = False,
+                  progress: Progress | None = None) -> HarmonicRun:
+    """One planned run of :func:`run_harmonic_study`: a case of :mod:`.runner`.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design.
+    plan : HarmonicPlan
+        Its plan (:func:`hypoid_exu.post.planning.plan_harmonic`).
+    amplitude, connector, load_torque, verbose, progress
+        As for :func:`run_harmonic`.
+
+    Returns
+    -------
+    HarmonicRun
+    """
+    system = build_linear_system(design)
+    return _run_planned(design, system, modal_analysis(system), plan, amplitude=amplitude,
+                        connector=connector, check_steady=True, verbose=verbose,
+                        load_torque=load_torque, progress=progress)
+
+
 def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float,
                        connector: str = "auto", step: float | None = None,
                        duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                        transient_tol: float = DEFAULT_TRANSIENT_TOL,
                        max_steps: int = DEFAULT_MAX_STEPS, load_torque: float = 0.0,
-                       verbose: bool = False,
+                       verbose: bool = False, scheduler: str | CasePool | None = "serial",
+                       cache_dir: str | Path | None = None,
                        progress: Progress | None = None) -> HarmonicStudy:
     """:func:`run_harmonic` for each frequency, every run planned before the first starts.
 
@@ -326,8 +358,14 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
         before any run).
     load_torque : float
         Static preload of every run [N m].
+    scheduler : str, CasePool or None
+        Where the runs go, one case each (:func:`~.runner.run_cases`, longest first);
+        default this process.
+    cache_dir : str or Path, optional
+        Folder of the case cache (:func:`~.runner.run_cases`); None: no cache.
     progress : callable, optional
-        Called with the fraction done over all runs, by their steps.
+        Called with the fraction done over all runs (in this process also inside each
+        run).
 
     Returns
     -------
@@ -345,13 +383,16 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     plans = [plan_harmonic(system, float(fi), step=step, duration=duration,
                            step_tol=step_tol, transient_tol=transient_tol,
                            max_steps=max_steps, modal=modal) for fi in f]
-    weights = np.cumsum([0.0] + [plan.duration_s / plan.step for plan in plans])
-    weights /= weights[-1]
-    runs = tuple(_run_planned(design, system, modal, plan, amplitude=amplitude,
-                              connector=connector, check_steady=True, verbose=verbose,
-                              load_torque=load_torque,
-                              progress=span(progress, weights[i], weights[i + 1]))
-                 for i, plan in enumerate(plans))
+    inputs = {"design": design, "amplitude": float(amplitude), "connector": connector,
+              "load_torque": float(load_torque), "verbose": verbose}
+    cases = [Case(harmonic_case, {**inputs, "plan": plan}, label=f"{plan.freq_hz:g} Hz",
+                  version=CASE_VERSION, progress_keyword="progress",
+                  estimate_s=_STEP_S * plan.steps) for plan in plans]
+    # the longest first: a pool of processes then finishes soonest
+    order = sorted(range(len(cases)), key=lambda i: -plans[i].steps)
+    done = run_cases([cases[i] for i in order], scheduler=scheduler, cache_dir=cache_dir,
+                     progress=progress)
+    runs = tuple(done[order.index(i)] for i in range(len(cases)))
     return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
                          connector=runs[0].response.connector, runs=runs,
                          load_torque=float(load_torque), law=design.mesh.law)

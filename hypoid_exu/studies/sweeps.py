@@ -8,12 +8,16 @@
   does not give.  With ``[mesh] source = "pitch_cone"`` the coast normal is the pitch
   cone's; otherwise the drive normal mirrored about the pitch plane at the same point
   (assumption A9) — an approximation, labelled as such in every output.
+
+Each mesh is one case of :mod:`.runner` (:func:`sweep_case`): in this process by default,
+or on a pool of processes or a cluster, with an optional case cache.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -26,13 +30,20 @@ from ..linear.modal import critical_modes, modal_analysis
 from ..linear.system import build_linear_system
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, mirrored_coast_normal
+from ..progress import Progress
 from ..units import UM
+from .runner import Case, CasePool, run_cases
 
 __all__ = ["SweepCase", "SweepResult", "spiral_angle_study", "drive_coast_study",
-           "STUDIES", "run_study", "DEFAULT_ANGLES_DEG"]
+           "STUDIES", "run_study", "sweep_case", "DEFAULT_ANGLES_DEG", "CASE_VERSION"]
 
 #: pinion mean spiral angles of Figs 9-12 [deg]
 DEFAULT_ANGLES_DEG = (41.0, 46.0, 51.0)
+#: version of the SweepCase result format in the case cache (:class:`~.runner.Case`)
+CASE_VERSION = "1"
+#: compute time of a case [s] and its share per frequency [s] (measured 0.07 s at 3981
+#: frequencies on one core): a default pool does not start for a few cases
+_CASE_S, _CASE_S_PER_FREQ = 0.01, 2e-5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -108,8 +119,25 @@ class SweepResult:
         }
 
 
-def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
-          freq_hz: NDArray[np.float64]) -> SweepCase:
+def sweep_case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
+               freq_hz: NDArray[np.float64]) -> SweepCase:
+    """One case of a study: the linear model of ``design`` on ``mesh_point``.
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        The design (its own mesh point is replaced by ``mesh_point``).
+    label : str
+        Name of the case.
+    mesh_point : MeshPoint
+        Mesh point [m] and unit normal in S_f.
+    freq_hz : numpy.ndarray
+        Frequencies [Hz].
+
+    Returns
+    -------
+    SweepCase
+    """
     scaled = build_linear_system(design, mesh_point=mesh_point)
     if scaled.can_scale:
         scaled = scaled.scaled()  # G/K_m as in the paper; F_δ and F_b do not depend on it
@@ -133,8 +161,23 @@ def _case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
     )
 
 
+def _run(design: GearSetDesign, meshes: Sequence[tuple[str, MeshPoint]],
+         freq: NDArray[np.float64], *, scheduler: str | CasePool | None,
+         cache_dir: str | Path | None, progress: Progress | None) -> tuple[SweepCase, ...]:
+    """:func:`sweep_case` of each (label, mesh point), through :func:`~.runner.run_cases`."""
+    estimate = _CASE_S + _CASE_S_PER_FREQ * freq.size
+    cases = [Case(sweep_case, {"design": design, "label": label, "mesh_point": mp,
+                               "freq_hz": freq}, label=label, version=CASE_VERSION,
+                  estimate_s=estimate) for label, mp in meshes]
+    return tuple(run_cases(cases, scheduler=scheduler, cache_dir=cache_dir,
+                           progress=progress))
+
+
 def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
-                       angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG) -> SweepResult:
+                       angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG,
+                       scheduler: str | CasePool | None = "serial",
+                       cache_dir: str | Path | None = None,
+                       progress: Progress | None = None) -> SweepResult:
     """Figs 9-12: the pitch-cone mesh at each pinion mean spiral angle β₁.
 
     Parameters
@@ -145,6 +188,13 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
         Frequencies [Hz].
     angles_deg : sequence of float
         Pinion mean spiral angles β₁ [deg], in (0, 90).
+    scheduler : str, CasePool or None
+        Where the cases (one per angle) run, as for :func:`~.runner.run_cases`; default
+        this process (a case takes a fraction of a second).
+    cache_dir : str or Path, optional
+        Folder of the case cache (:func:`~.runner.run_cases`); None: no cache.
+    progress : callable, optional
+        Called with the share of the cases done (:mod:`hypoid_exu.progress`).
 
     Returns
     -------
@@ -154,19 +204,24 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
     from ..units import DEG
 
     freq = np.asarray(freq_hz, dtype=float)
-    cases = []
+    meshes = []
     for beta in angles_deg:
         if not 0.0 < beta < 90.0:
             raise DesignError(f"spiral angle = {beta!r}: expected degrees in (0, 90)")
         pc = pitch_cone_from_design(design, pinion_spiral_angle=beta * DEG)
         mp = MeshPoint.from_values(pc.point, pc.normal(design.mesh.side))
-        cases.append(_case(design, f"beta1 = {beta:g} deg", mp, freq))
-    return SweepResult(name="spiral_angle", freq_hz=freq, cases=tuple(cases),
+        meshes.append((f"beta1 = {beta:g} deg", mp))
+    cases = _run(design, meshes, freq, scheduler=scheduler, cache_dir=cache_dir,
+                 progress=progress)
+    return SweepResult(name="spiral_angle", freq_hz=freq, cases=cases,
                        note="pitch-cone mesh point and normal at every angle (T12); mean"
                             " cone distance and cutter radius fixed")
 
 
-def drive_coast_study(design: GearSetDesign, freq_hz: Any) -> SweepResult:
+def drive_coast_study(design: GearSetDesign, freq_hz: Any, *,
+                      scheduler: str | CasePool | None = "serial",
+                      cache_dir: str | Path | None = None,
+                      progress: Progress | None = None) -> SweepResult:
     """Fig. 13: the drive mesh of the design and its coast counterpart.
 
     Parameters
@@ -175,6 +230,8 @@ def drive_coast_study(design: GearSetDesign, freq_hz: Any) -> SweepResult:
         The design.
     freq_hz : array_like
         Frequencies [Hz].
+    scheduler, cache_dir, progress
+        As for :func:`spiral_angle_study`.
 
     Returns
     -------
@@ -198,7 +255,8 @@ def drive_coast_study(design: GearSetDesign, freq_hz: Any) -> SweepResult:
             drive, coast = other, given
             note = ("drive: APPROXIMATION - the design's coast normal mirrored about the"
                     " pitch plane at the same point (A9)")
-    cases = (_case(design, "drive", drive, freq), _case(design, "coast", coast, freq))
+    cases = _run(design, [("drive", drive), ("coast", coast)], freq, scheduler=scheduler,
+                 cache_dir=cache_dir, progress=progress)
     return SweepResult(name="drive_coast", freq_hz=freq, cases=cases, note=note)
 
 
@@ -210,7 +268,10 @@ STUDIES: dict[str, Callable[..., SweepResult]] = {
 
 
 def run_study(design: GearSetDesign, name: str, freq_hz: Any, *,
-              angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG) -> SweepResult:
+              angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG,
+              scheduler: str | CasePool | None = "serial",
+              cache_dir: str | Path | None = None,
+              progress: Progress | None = None) -> SweepResult:
     """Run the study ``name`` of :data:`STUDIES` on ``design``.
 
     Parameters
@@ -223,6 +284,8 @@ def run_study(design: GearSetDesign, name: str, freq_hz: Any, *,
         Frequencies [Hz].
     angles_deg : sequence of float
         Pinion mean spiral angles [deg] of the spiral-angle study.
+    scheduler, cache_dir, progress
+        As for :func:`spiral_angle_study`.
 
     Returns
     -------
@@ -231,5 +294,7 @@ def run_study(design: GearSetDesign, name: str, freq_hz: Any, *,
     if name not in STUDIES:
         raise DesignError(f"study={name!r}: expected one of {', '.join(STUDIES)}")
     if name == "spiral_angle":
-        return spiral_angle_study(design, freq_hz, angles_deg=angles_deg)
-    return drive_coast_study(design, freq_hz)
+        return spiral_angle_study(design, freq_hz, angles_deg=angles_deg,
+                                  scheduler=scheduler, cache_dir=cache_dir, progress=progress)
+    return drive_coast_study(design, freq_hz, scheduler=scheduler, cache_dir=cache_dir,
+                             progress=progress)
