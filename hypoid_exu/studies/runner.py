@@ -30,10 +30,14 @@ import functools
 import hashlib
 import json
 import logging
+import multiprocessing
+import multiprocessing.forkserver
 import os
 import pickle
+import signal
 import sys
 import tempfile
+import threading
 import uuid
 from collections.abc import Callable, Iterable, Mapping
 from importlib import metadata
@@ -295,6 +299,17 @@ def _call(func: Callable[..., Any], inputs: Mapping[str, Any]) -> Any:
     return func(**inputs)
 
 
+def dask_setup(worker: Any) -> None:
+    """Set-up of each worker process of a local pool (a dask preload, run as it starts).
+
+    Ctrl-C at a terminal reaches every process of the foreground group: the pool's own
+    process takes it (it closes the pool and the run ends with one line), its workers
+    ignore it rather than each print a traceback.  Preloading this module also imports
+    the numeric core while the worker starts.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def default_workers() -> int:
     """Worker processes of the local pool by default: the cores this process may use."""
     try:
@@ -356,6 +371,7 @@ class CasePool:
         self.workers = workers
         self._client: Client | None = None
         self._cluster: LocalCluster | None = None
+        self._config: Any = None  # the dask configuration of the local pool, while it runs
 
     @property
     def in_process(self) -> bool:
@@ -396,32 +412,41 @@ class CasePool:
         if self.scheduler is not None:
             self._client = _connect(self.scheduler)
             return
+        import dask
         from distributed import Client, LocalCluster
 
         n_workers = self.workers or default_workers()
         if n_cases is not None:
             n_workers = max(1, min(n_workers, n_cases))
+        if "forkserver" in multiprocessing.get_all_start_methods():
+            self._config = dask.config.set(
+                {"distributed.worker.multiprocessing-method": "forkserver"})
+            _start_forkserver()
         # the workers' logs (a failed case, a worker restarted after a crash, the
         # shutdown) would break the command line's one-line messages: every failure is
         # raised here instead; the pool's HTTP server takes any free local port (its
         # default, 8787, may belong to another pool and bring a warning)
         cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True,
                                dashboard_address="127.0.0.1:0",
-                               silence_logs=logging.CRITICAL)
+                               silence_logs=logging.CRITICAL, preload=[__name__])
         self._cluster = cluster
         self._client = Client(cluster.scheduler_address, set_as_default=False)
         cluster.scale(n_workers)  # returns at once
 
     def close(self) -> None:
         """Close the client and the local pool (a running cluster stays up)."""
-        client, cluster = self._client, self._cluster
-        self._client = self._cluster = None
+        client, cluster, config = self._client, self._cluster, self._config
+        self._client = self._cluster = self._config = None
         try:
             if client is not None:
                 client.close()
         finally:
-            if cluster is not None:
-                cluster.close()
+            try:
+                if cluster is not None:
+                    cluster.close()
+            finally:
+                if config is not None:
+                    config.__exit__(None, None, None)
 
     def __enter__(self) -> CasePool:
         return self
@@ -429,6 +454,32 @@ class CasePool:
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
         self.close()
+
+
+def _start_forkserver() -> None:
+    """Start multiprocessing's fork server, from which the local pool forks its workers.
+
+    It starts with Ctrl-C ignored, and so do the workers it forks (the workers restarted
+    after a crash too): Ctrl-C at a terminal reaches every process of the foreground
+    group, and only this process should take it (it closes the pool; the run ends with
+    one line).  It imports dask.distributed, numpy, scipy and this package once, with
+    the environment a dask worker gets (one BLAS thread), so that a worker is up in a
+    fraction of a second.  Nothing changes if it runs already.
+    """
+    import dask
+    from distributed.utils import get_mp_context
+
+    get_mp_context().set_forkserver_preload(["distributed", __name__])
+    env = dask.config.get("distributed.nanny.pre-spawn-environ")
+    os.environ.update({k: str(v) for k, v in env.items()})  # as a dask nanny does
+    if threading.current_thread() is not threading.main_thread():
+        multiprocessing.forkserver.ensure_running()
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # inherited by the server
+    try:
+        multiprocessing.forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _connect(address: str) -> Client:

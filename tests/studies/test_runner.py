@@ -303,11 +303,12 @@ def test_ctrl_c_closes_the_local_pool(tmp_path):
         run_cases(cases, cache_dir=cache, workers=2, progress=_ctrl_c_after_the_first)
     assert len(list(cache.glob("*.pkl"))) == 1
     # the pool's processes are gone (closing waits for them; allow the OS a moment);
-    # multiprocessing's resource tracker stays, as after any use of multiprocessing
+    # multiprocessing's resource tracker and fork server stay, for this process's life
     def alive(p: psutil.Process) -> bool:
         try:
-            return (p.status() != psutil.STATUS_ZOMBIE
-                    and "resource_tracker" not in " ".join(p.cmdline()))
+            command = " ".join(p.cmdline())
+            return (p.status() != psutil.STATUS_ZOMBIE and "resource_tracker" not in command
+                    and "forkserver" not in command)
         except psutil.NoSuchProcess:
             return False
 
