@@ -1,4 +1,5 @@
-"""``hypoid-exu study spiral-angle | drive-coast``: the paper's Figs 9-13."""
+"""``hypoid-exu study spiral-angle | drive-coast | load-backlash``: the paper's Figs 9-13,
+and the nonlinear load × backlash study (up/down sweeps of a separating mesh)."""
 
 from __future__ import annotations
 
@@ -31,23 +32,41 @@ FLAGS = {**FRF_FLAGS, "angles_deg": "--angles", **CASE_FLAGS}
 
 #: the studies, with what each one is (help text of STUDY)
 STUDIES = {"spiral-angle": "the pitch-cone mesh at each of --angles (Figs 9-12)",
-           "drive-coast": "the drive mesh and its coast counterpart (Fig. 13)"}
+           "drive-coast": "the drive mesh and its coast counterpart (Fig. 13)",
+           "load-backlash": "up/down sweeps of a harmonic TE with the contact law at each"
+                            " of --loads-Nm x --backlash-um (where the jumps begin)"}
+#: defaults of the linear studies' frequency grid
+_LINEAR_GRID = (20.0, 4000.0, 3981)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("study", help="parametric studies: spiral angle (Figs 9-12), drive vs"
-                                     " coast (Fig. 13)")
+                                     " coast (Fig. 13), load x backlash (nonlinear)")
     p.add_argument("which", metavar="STUDY", choices=tuple(STUDIES),
                    help="; ".join(f"{k}: {v}" for k, v in STUDIES.items()))
     add_design_arguments(p)
     p.add_argument("--out", required=True, metavar="DIR", help="folder for CSV and PNG files")
-    p.add_argument("--angles", default="41,46,51", metavar="DEG,DEG,...",
+    p.add_argument("--angles", default=None, metavar="DEG,DEG,...",
                    help="pinion mean spiral angles [deg] of spiral-angle, each > "
                    f"{SPIRAL_ANGLE_RANGE_DEG[0]:g} and < {SPIRAL_ANGLE_RANGE_DEG[1]:g}"
-                   " (a leading minus is read as part of the value)")
-    p.add_argument("--fmin", type=float, default=20.0, help="lowest frequency [Hz]")
-    p.add_argument("--fmax", type=float, default=4000.0, help="highest frequency [Hz]")
-    p.add_argument("--points", type=int, default=3981, help="number of frequencies")
+                   " (a leading minus is read as part of the value; default 41,46,51)")
+    p.add_argument("--fmin", type=float, default=None,
+                   help=f"lowest frequency [Hz] of spiral-angle and drive-coast (default"
+                   f" {_LINEAR_GRID[0]:g})")
+    p.add_argument("--fmax", type=float, default=None,
+                   help=f"highest frequency [Hz] of spiral-angle and drive-coast (default"
+                   f" {_LINEAR_GRID[1]:g})")
+    p.add_argument("--points", type=int, default=None,
+                   help=f"number of frequencies of spiral-angle and drive-coast (default"
+                   f" {_LINEAR_GRID[2]})")
+    p.add_argument("--loads-Nm", default=None, metavar="T,T,...",
+                   help="load-backlash: load torques [N m] (default 50,100,200)")
+    p.add_argument("--backlash-um", default=None, metavar="B,B,...",
+                   help="load-backlash: normal backlash values [um] (default 0.1,50)")
+    p.add_argument("--te-harmonic", default=None, metavar="A:B:STEP",
+                   help="load-backlash: TE frequencies [Hz] (default 1150:1450:25)")
+    p.add_argument("--amplitude-um", default=None, metavar="A",
+                   help="load-backlash: TE amplitude [um] (default 0.3)")
     p.add_argument("--json", action="store_true",
                    help="print the cases and the files written as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar (drawn on a terminal)")
@@ -71,13 +90,43 @@ def parse_angles(text: str) -> tuple[float, ...]:
     return angles
 
 
+def _numbers(flag: str, text: str, unit: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(t) for t in text.split(",") if t.strip())
+    except ValueError:
+        values = ()
+    if not values:
+        raise DesignError(f"{flag} {text!r}: expected comma-separated numbers [{unit}]")
+    return values
+
+
+def _refuse_foreign(args: argparse.Namespace) -> None:
+    """Flags of the other kind of study are refused: nothing is silently ignored."""
+    nonlinear = args.which == "load-backlash"
+    given = {"--angles": args.angles, "--fmin": args.fmin, "--fmax": args.fmax,
+             "--points": args.points} if nonlinear else {
+        "--loads-Nm": args.loads_Nm, "--backlash-um": args.backlash_um,
+        "--te-harmonic": args.te_harmonic, "--amplitude-um": args.amplitude_um}
+    if not nonlinear and args.which == "drive-coast":
+        given["--angles"] = args.angles
+    for flag, value in given.items():
+        if value is not None:
+            raise DesignError(f"{flag} does not apply to study {args.which}")
+
+
 def run(args: argparse.Namespace) -> int:
+    _refuse_foreign(args)
+    if args.which == "load-backlash":
+        return _load_backlash(args)
     from ..report.sweep_outputs import write_sweep_outputs
     from ..studies import frequency_grid, run_study
 
+    fmin = _LINEAR_GRID[0] if args.fmin is None else args.fmin
+    fmax = _LINEAR_GRID[1] if args.fmax is None else args.fmax
+    points = _LINEAR_GRID[2] if args.points is None else args.points
     with flag_errors(FLAGS):  # every flag before the design is read and anything written
-        freq = frequency_grid(args.fmin, args.fmax, args.points)
-    angles = parse_angles(args.angles)
+        freq = frequency_grid(fmin, fmax, points)
+    angles = parse_angles(args.angles if args.angles is not None else "41,46,51")
     out = prepare_out_dir(args.out)  # before computing: a bad folder fails at once
     design = design_from_args(args)
     with progress_bar(f"study {args.which}", quiet=args.quiet) as bar:
@@ -97,4 +146,58 @@ def run(args: argparse.Namespace) -> int:
             fr = " / ".join(f"{f:.1f}" for f in c.critical_freq_hz)
             print(f"  {c.label:>16}: critical modes {list(c.critical_modes)} at {fr} Hz")
         print(f"  wrote {len(files)} files to {out}")
+    return 0
+
+
+def _load_backlash(args: argparse.Namespace) -> int:
+    from ..report.nvh_outputs import write_load_backlash_outputs
+    from ..studies.load_backlash import (
+        DEFAULT_AMPLITUDE,
+        DEFAULT_BACKLASH_UM,
+        DEFAULT_BAND_HZ,
+        DEFAULT_LOADS_NM,
+        load_backlash_study,
+    )
+    from .ranges import parse_grid, parse_number
+
+    loads = (_numbers("--loads-Nm", args.loads_Nm, "N m") if args.loads_Nm is not None
+             else DEFAULT_LOADS_NM)
+    backlash = (_numbers("--backlash-um", args.backlash_um, "um")
+                if args.backlash_um is not None else DEFAULT_BACKLASH_UM)
+    if any(not b > 0.0 for b in backlash):
+        raise DesignError(f"--backlash-um {args.backlash_um}: expected values > 0 [um]")
+    lo, hi, step = DEFAULT_BAND_HZ
+    freqs = parse_grid("--te-harmonic", args.te_harmonic or f"{lo:g}:{hi:g}:{step:g}", "Hz",
+                       "1150:1450:25")
+    amp = parse_number("--amplitude-um", args.amplitude_um, unit="um", low=0.0)
+    amplitude = DEFAULT_AMPLITUDE if amp is None else amp * 1e-6
+    out = prepare_out_dir(args.out)
+    design = design_from_args(args)
+    with progress_bar("study load-backlash", quiet=args.quiet) as bar:
+        with flag_errors({**FLAGS, "loads": "--loads-Nm", "backlash": "--backlash-um"}), \
+                case_pool(args) as pool:
+            result = load_backlash_study(design, loads=loads,
+                                         backlash=[b * 1e-6 for b in backlash],
+                                         freqs_hz=freqs, amplitude=amplitude,
+                                         scheduler=pool, cache_dir=case_cache(args, out),
+                                         progress=span(bar, 0.0, 0.95))
+        files = write_load_backlash_outputs(result, out)
+        report(bar, 1.0)
+    if args.json:
+        print_json({**result.to_dict(), "files": files})
+        return 0
+    print(f"load-backlash on {design.name}: TE {amplitude * 1e6:g} um, up and down sweeps"
+          f" {freqs[0]:g}-{freqs[-1]:g} Hz")
+    for c in result.cells:
+        pred = (f"{c.predicted_first_loss_hz:.1f} Hz" if c.predicted_first_loss_hz is not None
+                else "none in the band")
+        seen = f"{c.first_loss_hz:g} Hz" if c.first_loss_hz is not None else "none"
+        band = c.sweep.hysteresis()
+        loop = (f"branches differ {band[0]:g}-{band[1]:g} Hz" if band is not None
+                else "branches agree")
+        jumps = ", ".join(f"{j.kind} on {j.direction} at {j.value:g} Hz"
+                          for j in c.sweep.jumps) or "no jumps"
+        print(f"  {c.load_torque:g} N m, backlash {c.backlash * 1e6:g} um: first contact"
+              f" loss {seen} (linear FRF predicts {pred}); {jumps}; {loop}")
+    print(f"  wrote {len(files)} files to {out}")
     return 0

@@ -93,7 +93,8 @@ def test_study_positional_is_named_study(capsys):
     assert "spiral-angle: the pitch-cone mesh at each of --angles" in " ".join(text.split())
     err = _one_line_error(["study", "spiral", "--out", "x"], capsys)
     assert err == ("hypoid-exu study: error: argument STUDY: invalid choice: 'spiral' (choose"
-                   " from 'spiral-angle', 'drive-coast') (see hypoid-exu study --help)")
+                   " from 'spiral-angle', 'drive-coast', 'load-backlash') (see hypoid-exu study"
+                   " --help)")
 
 
 def test_design_file_may_follow_the_flags():
@@ -142,11 +143,14 @@ def test_every_flag_of_every_subcommand_has_help():
 
 
 def test_help_shows_the_defaults(capsys):
-    for command in ("frf", "study"):
-        assert main([command, "--help"]) == 0
-        text = " ".join(capsys.readouterr().out.split())
-        assert "highest frequency [Hz] (default: 4000.0)" in text
-        assert "number of frequencies (default: 3981)" in text
+    assert main(["frf", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "highest frequency [Hz] (default: 4000.0)" in text
+    assert "number of frequencies (default: 3981)" in text
+    assert main(["study", "--help"]) == 0  # the linear studies' grid, not load-backlash's
+    text = " ".join(capsys.readouterr().out.split())
+    assert "highest frequency [Hz] of spiral-angle and drive-coast (default 4000)" in text
+    assert "number of frequencies of spiral-angle and drive-coast (default 3981)" in text
     assert main(["simulate", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "(default: None)" not in text and "(default: False)" not in text
