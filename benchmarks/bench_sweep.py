@@ -34,12 +34,20 @@ def _run(**where):
     return time.perf_counter() - t0, study
 
 
+def _numbers(obj):
+    """The results without the wall times (which differ between any two runs)."""
+    if isinstance(obj, dict):
+        return {k: _numbers(v) for k, v in obj.items() if k != "wall_s"}
+    if isinstance(obj, list):
+        return [_numbers(v) for v in obj]
+    return obj
+
+
 def main() -> None:
     workers = os.cpu_count() or 1
     t_serial, serial = _run(scheduler="serial")
     t_pool, pool = _run(workers=workers)
-    same = json.dumps(serial.to_dict()["cells"], sort_keys=True) == json.dumps(
-        pool.to_dict()["cells"], sort_keys=True)
+    same = _numbers(serial.to_dict()) == _numbers(pool.to_dict())
     ratio = t_serial / t_pool
     print(f"serial {t_serial:.1f} s, pool of {workers} {t_pool:.1f} s, same results: {same}")
     print(json.dumps({"ratio": round(ratio, 3), "serial_s": round(t_serial, 2),

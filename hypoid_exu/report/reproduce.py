@@ -41,6 +41,7 @@ __all__ = ["reproduce", "linear_section", "campbell_section", "studies_section",
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
     ("hypoid_exu.report.tca_section", "tca_section"),
     ("hypoid_exu.report.time_domain_section", "time_domain_section"),
+    ("hypoid_exu.report.sweep_section", "sweep_section"),
 )
 
 
@@ -214,7 +215,7 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None,
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
                  "Paper values beside ours. Assumptions: docs/assumptions.md. Figures carry"
-                 " the paper's numbers; Figs S1-S8 are ours, not in the paper.", ""]
+                 " the paper's numbers; Figs S1-S9 are ours, not in the paper.", ""]
         sections = ([linear_section, campbell_section, studies_section]
                     + [f for _, f in _optional_sections()])
         report(progress, 0.0)

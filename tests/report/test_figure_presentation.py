@@ -70,6 +70,9 @@ def reproduced(tmp_path_factory, figure_recorder):
         mp.setattr(rep, "frequency_grid", lambda lo, hi, n: real_grid(lo, hi, 400))
         mp.setattr(harmonic, "run_harmonic_study",
                    lambda design, freqs, **kw: _fake_harmonic_study(design.name, freqs, **kw))
+        # the nonlinear sweep's figure is checked on its own (tests/plotting/test_nvh.py)
+        mp.setattr(rep, "OPTIONAL_SECTIONS", tuple(
+            s for s in rep.OPTIONAL_SECTIONS if s[1] != "sweep_section"))
         rep.reproduce(out)
     return records, out
 

@@ -1,0 +1,44 @@
+"""Figures of the speed studies: numbered plain-words titles, legends outside the data,
+no text cut off, the line styles of the branches (upward solid, downward dashed)."""
+
+import numpy as np
+
+from hypoid_exu.plotting import figure, nvh
+
+
+def _records(monkeypatch, figure_recorder):
+    records: list[dict] = []
+    record = figure_recorder(figure.save_figure, records)
+    for module in (figure, nvh):
+        monkeypatch.setattr(module, "save_figure", record)
+    return records
+
+
+def test_speed_study_figures_are_numbered_with_legends_outside(tmp_path, monkeypatch,
+                                                               figure_recorder):
+    records = _records(monkeypatch, figure_recorder)
+    v = np.arange(1150.0, 1451.0, 25.0)
+    up, down = 100 + 0 * v, 100 + 300 * (v > 1220)
+    nvh.plot_sweep(branches={"up": (v, up, 0 * v), "down": (v[::-1], down[::-1], 0 * v)},
+                   linear=(v, 120 + 0 * v), jumps=[(1335.0, "up", "up")], unit="Hz",
+                   title="baseline: up and down sweep", path=tmp_path / "sweep.png")
+    rpm = np.linspace(4200.0, 9000.0, 50)
+    nvh.plot_runup_orders(rpm=rpm, orders=(1, 2, 3), mesh_force=np.ones((3, 50)),
+                          bearing=np.ones((3, 3, 50)), linear=np.ones(50),
+                          critical=[(4800.0, 1, 8)], title="run-up", path=tmp_path / "o.png")
+    nvh.plot_runup_spectrogram(rpm=rpm, freq_hz=np.linspace(0.0, 5000.0, 60),
+                               amplitude=np.ones((60, 50)), pinion_teeth=10,
+                               orders=(1, 2, 3), campbell_rpm=rpm[::10],
+                               campbell_hz=np.tile([800.0, 1419.0], (5, 1)),
+                               title="run-up", path=tmp_path / "s.png")
+    nvh.plot_load_backlash(cells=[{"load": 50.0, "backlash_um": 0.1, "predicted": 1335.0,
+                                   "branches": {"up": (v, up), "down": (v[::-1], down)}},
+                                  {"load": 200.0, "backlash_um": 0.1, "predicted": None,
+                                   "branches": {"up": (v, up)}}],
+                           unit="Hz", title="loads x backlash", path=tmp_path / "lb.png")
+    titles = [r["title"] for r in records]
+    assert [t.split(":")[0] for t in titles] == ["Fig. S9", "Fig. S10", "Fig. S11",
+                                                 "Fig. S12"]
+    for r in records:
+        assert r["legends"] and r["legend_overlaps"] == [] and r["cut_off"] == [], \
+            r["path"].name
