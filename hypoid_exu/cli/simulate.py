@@ -272,10 +272,18 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
           f" {res.response.steps} steps of {res.response.step:.3g} s,"
           f" {res.response.wall_s:.1f} s wall, connector {res.response.connector}")
     _connector_note(args, res.response.connector, res.response.connector_reason)
+    print(f"  H1 exists on lines {res.resolution_hz:g} Hz apart; each mode is compared at the"
+          " line nearest to it, with the modal FRF there, and the resonance's own top is"
+          " given beside it")
     for pk in res.peaks:
-        print(f"  peak {pk['peak_hz']:8.1f} Hz: |H1| {pk['estimate_abs'] * 1e-6:9.3f}"
-              f" vs modal {pk['reference_abs'] * 1e-6:9.3f} N/um"
-              f" ({100 * pk['relative_error']:+.3f} %)")
+        top = ""
+        if "resonance_abs" in pk:
+            top = (f"; the resonance tops {pk['resonance_abs'] * 1e-6:.3f} N/um at"
+                   f" {pk['resonance_hz']:.2f} Hz, the line is"
+                   f" {-100 * pk['line_below_resonance']:.1f} % below it")
+        print(f"  mode at {pk['peak_hz']:8.2f} Hz, line {pk['line_hz']:8.2f} Hz: |H1|"
+              f" {pk['estimate_abs'] * 1e-6:9.3f} vs modal {pk['reference_abs'] * 1e-6:9.3f}"
+              f" N/um ({100 * pk['relative_error']:+.3f} %){top}")
     return 0
 
 

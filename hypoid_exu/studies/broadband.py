@@ -6,7 +6,11 @@ periodic with T = 1/resolution.  The run waits until every elastic mode has deca
 step, rounded up to whole periods; :func:`hypoid_exu.post.planning.plan_broadband`), then
 records ``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
 segments) estimates F_δ/ε, which is compared with the linear module's modal FRF at the
-lines nearest the resonance peaks.  Imports exudyn (through :mod:`hypoid_exu.mbs`).
+lines nearest the resonance peaks.  The estimate exists only on the lines: each peak also
+reports the resonance's own top (the modal FRF maximized between the lines,
+:func:`hypoid_exu.post.peaks.refine_peaks`) and how far below it the nearest line lies, so
+that a coarse line spacing is not read as a low resonance.  Imports exudyn (through
+:mod:`hypoid_exu.mbs`).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from ..mbs.model import build_model
 from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
+from ..post.peaks import refine_peaks
 from ..post.planning import DEFAULT_MAX_STEPS, DEFAULT_TRANSIENT_TOL, plan_broadband
 from ..progress import Progress
 
@@ -47,7 +52,9 @@ class BroadbandRun:
     reference : numpy.ndarray
         Modal FRF F_δ/ε at ``estimate.freq_hz`` [N/m].
     peaks : list of dict
-        :func:`~hypoid_exu.post.frf_estimate.peak_comparison` at the critical modes.
+        :func:`~hypoid_exu.post.frf_estimate.peak_comparison` at the critical modes, with
+        ``resonance_hz`` and ``resonance_abs`` (the modal FRF's top near the mode) and
+        ``line_below_resonance`` (reference at the line over the top, minus 1) [-].
     response : TimeResponse
         The recorded time histories.
     band_hz : tuple of float
@@ -144,7 +151,19 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     ref = frequency_response(system, est.freq_hz, modal=modal).mesh_force_per_te
     peaks_hz = modal.frequencies_hz[np.array(CRITICAL_MODES) - 1]
     peaks_hz = peaks_hz[(peaks_hz >= band_hz[0]) & (peaks_hz <= band_hz[1])]
-    return BroadbandRun(estimate=est, reference=ref,
-                        peaks=peak_comparison(est, ref, peaks_hz), response=resp,
+    peaks = peak_comparison(est, ref, peaks_hz)
+    for pk in peaks:  # what the line spacing cannot show: the resonance's own top
+        f0 = pk["peak_hz"]
+        lo, hi = f0 * 0.98, f0 * 1.02
+        grid = np.linspace(lo, hi, 41)
+        mag = np.abs(frequency_response(system, grid, modal=modal).mesh_force_per_te)
+        top_hz, top = refine_peaks(
+            lambda f: float(np.abs(frequency_response(system, [f], modal=modal)
+                                   .mesh_force_per_te[0])), grid, mag, candidates_hz=[f0])
+        if top.size:
+            k = int(np.argmin(np.abs(top_hz - f0)))
+            pk["resonance_hz"], pk["resonance_abs"] = float(top_hz[k]), float(top[k])
+            pk["line_below_resonance"] = float(pk["reference_abs"] / top[k] - 1.0)
+    return BroadbandRun(estimate=est, reference=ref, peaks=peaks, response=resp,
                         band_hz=band_hz, resolution_hz=resolution_hz, rms_m=rms,
                         settle_s=settle)

@@ -262,10 +262,18 @@ def test_simulate_says_when_auto_is_not_symbolic(monkeypatch, capsys):
     response = SimpleNamespace(connector="python", steps=10, step=1e-5, wall_s=0.1,
                                connector_reason="the TE is a table sampled on the time-step"
                                " grid, which has no symbolic form")
-    run = SimpleNamespace(response=response, peaks=[], to_dict=lambda: {"connector": "python"})
+    peak = {"peak_hz": 206.517, "line_hz": 207.0, "estimate_abs": 1.5778e9,
+            "reference_abs": 1.5777e9, "relative_error": 6e-5, "resonance_hz": 206.513,
+            "resonance_abs": 2.0348e9, "line_below_resonance": 1.5777 / 2.0348 - 1.0}
+    run = SimpleNamespace(response=response, peaks=[peak], resolution_hz=1.0,
+                          to_dict=lambda: {"connector": "python"})
     monkeypatch.setattr(bb, "run_broadband", lambda *a, **k: run)
     assert main(["simulate", "--te-broadband", "200:400", "--quiet"]) == 0
     lines = capsys.readouterr().out.splitlines()
+    # the estimate's lines said for what they are: the line below the resonance's top
+    assert lines[-1] == ("  mode at   206.52 Hz, line   207.00 Hz: |H1|  1577.800 vs modal"
+                         "  1577.700 N/um (+0.006 %); the resonance tops 2034.800 N/um at"
+                         " 206.51 Hz, the line is 22.5 % below it")
     assert lines[1] == ("  note: mesh connector python, not the faster symbolic one that"
                         " --connector auto prefers: the TE is a table sampled on the time-step"
                         " grid, which has no symbolic form")

@@ -244,10 +244,16 @@ def test_harmonic_critical_and_between_frequencies():
 @pytest.mark.slow
 def test_broadband_estimate_at_peaks():
     """H1 within 3 % of the modal FRF at the five resonance peaks (leakage-free periodic
-    estimate; measured ≤ 0.3 %)."""
+    estimate; measured ≤ 0.3 %); each peak also names the resonance's own top, which the
+    1 Hz lines miss: mode 2's top is 2034.8 N/um at 206.51 Hz (the FRF command's refined
+    peak), 22 % above the line at 207 Hz."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.broadband import run_broadband
 
     res = run_broadband(load_preset("cheng-lim-2001"), (50.0, 4000.0))
     assert len(res.peaks) == 5
     assert res.max_peak_error() < 0.03
+    mode2 = res.peaks[0]
+    assert mode2["resonance_hz"] == pytest.approx(206.513, abs=0.01)
+    assert mode2["resonance_abs"] * 1e-6 == pytest.approx(2034.8, rel=1e-3)
+    assert mode2["line_below_resonance"] == pytest.approx(-0.22, abs=0.02)
