@@ -62,8 +62,9 @@ def add_case_arguments(parser: argparse.ArgumentParser) -> None:
     """``--workers N``, ``--scheduler ADDRESS`` and ``--no-cache``: where the independent
     cases of a run go and whether ``OUT/cases/`` keeps them (docs/running.md)."""
     parser.add_argument("--workers", type=int, metavar="N",
-                        help="worker processes of the local pool (default: all cores;"
-                             " 1: compute in this process)")
+                        help="worker processes of the local pool (default: all cores, if"
+                             " the cases' estimated work pays for starting them; 1: compute"
+                             " in this process)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="address of a running dask.distributed scheduler, e.g."
                              " tcp://HOST:8786 (default: a local pool of --workers processes)")

@@ -5,7 +5,8 @@ keyword inputs: a :class:`Case`.  :func:`run_cases` runs them
 
 * in this process (``scheduler="serial"`` or ``workers=1``),
 * on a pool of local worker processes started for the call and closed after it (the
-  default; a dask.distributed ``LocalCluster``, one thread per process), or
+  default, where the cases' estimated work pays for the pool's start; a dask.distributed
+  ``LocalCluster``, one thread per process), or
 * on a running dask.distributed cluster (``scheduler="tcp://HOST:PORT"``),
 
 and returns the results in the order of the cases.  A :class:`CasePool` keeps one pool
@@ -304,8 +305,9 @@ def dask_setup(worker: Any) -> None:
 
     Ctrl-C at a terminal reaches every process of the foreground group: the pool's own
     process takes it (it closes the pool and the run ends with one line), its workers
-    ignore it rather than each print a traceback.  Preloading this module also imports
-    the numeric core while the worker starts.
+    ignore it rather than each print a traceback.  Workers forked from the fork server
+    of :func:`_start_forkserver` ignore it from their start; this covers the others (no
+    fork server on the platform, or one started before the pool).
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -398,14 +400,13 @@ class CasePool:
 
     def start(self, n_cases: int | None = None) -> None:
         """Start the pool now: its worker processes come up in the background while this
-        process goes on, and cases submitted meanwhile wait for them.
+        process goes on, and cases submitted meanwhile wait for them.  Nothing is done if
+        the pool runs already or the cases run in this process.
 
         Parameters
         ----------
         n_cases : int, optional
             Cases the local pool is started for: it gets no more workers than that.
-
-        Nothing is done if the pool runs already or the cases run in this process.
         """
         if self.in_process or self._client is not None:
             return
