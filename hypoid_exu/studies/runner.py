@@ -333,8 +333,7 @@ def _check_scheduler(scheduler: Any, workers: int | None) -> None:
     if not isinstance(scheduler, str) or not scheduler.strip() or any(
             c.isspace() for c in scheduler):
         raise ClusterError(f"scheduler={scheduler!r}: expected the address of a running dask"
-                           " scheduler (like tcp://HOST:8786), 'serial' or None (a local"
-                           " pool)")
+                           " scheduler (like tcp://HOST:8786) or 'serial'")
     if workers is not None:
         raise ClusterError(f"workers={workers} with scheduler={scheduler}: the cluster's"
                            " own workers run the cases, give one of the two")
