@@ -373,6 +373,8 @@ class CasePool:
         self._client: Client | None = None
         self._cluster: LocalCluster | None = None
         self._config: Any = None  # the dask configuration of the local pool, while it runs
+        #: cases handed to the cluster at a time at least (the local pool's workers)
+        self.least_slots = 1
 
     @property
     def in_process(self) -> bool:
@@ -418,6 +420,7 @@ class CasePool:
         n_workers = self.workers or default_workers()
         if n_cases is not None:
             n_workers = max(1, min(n_workers, n_cases))
+        self.least_slots = n_workers
         if "forkserver" in multiprocessing.get_all_start_methods():
             self._config = dask.config.set(
                 {"distributed.worker.multiprocessing-method": "forkserver"})
@@ -493,6 +496,12 @@ def _connect(address: str) -> Client:
                            " `dask scheduler` prints, like tcp://HOST:8786") from None
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 class _CaseFiles:
     """The case cache: one file ``<key>.pkl`` per finished case in ``folder``.
 
@@ -543,6 +552,7 @@ class _CaseFiles:
             raise OutputError(f"case cache {str(self.folder)!r}: cannot write"
                               f" ({exc.strerror})") from None
         try:
+            os.fchmod(fd, 0o666 & ~_umask())  # a plain file's mode, not mkstemp's 0600
             with os.fdopen(fd, "wb") as fh:
                 fh.write(_MAGIC + digest + b"\n" + payload)
             os.replace(tmp, self.path(case.key))
@@ -582,16 +592,35 @@ def _run_here(cases: list[Case], finished: Callable[[Case, Any], None],
         finished(case, result)
 
 
-def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], None]) -> None:
-    """Submit every case, collect each result as it arrives; on a failure or Ctrl-C the
-    cases not yet collected are cancelled."""
+def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], None],
+            least_slots: int) -> None:
+    """Hand the cases to the cluster in order, no more at a time than it has threads (at
+    least ``least_slots``: the workers of a local pool that is still starting), and
+    collect each result as it arrives; on a failure or Ctrl-C the cases handed out and
+    not yet collected are cancelled.
+
+    Handing out one case per free thread, rather than all at once, keeps a case from
+    waiting behind a long one on a busy worker while another worker is idle.
+    """
     from distributed import KilledWorker, as_completed
 
     tag = uuid.uuid4().hex[:8]
-    waiting = {client.submit(_call, c.func, c.inputs, key=f"{c.func.__name__}-{c.key}-{tag}",
-                             pure=False): c for c in cases}
+    queue = list(cases)
+    waiting: dict[Any, Case] = {}
+    arrived = as_completed(loop=client.loop)
+
+    def hand_out() -> None:
+        slots = max(least_slots, sum(client.nthreads().values()))
+        while queue and len(waiting) < slots:
+            case = queue.pop(0)
+            future = client.submit(_call, case.func, case.inputs, pure=False,
+                                   key=f"{case.func.__name__}-{case.key}-{tag}")
+            waiting[future] = case
+            arrived.add(future)
+
     try:
-        for future in as_completed(list(waiting), loop=client.loop):
+        hand_out()
+        for future in arrived:
             case = waiting.pop(future)
             try:
                 result = future.result()
@@ -603,6 +632,7 @@ def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], N
                 _raise_named(case, exc)
             finished(case, result)
             future.release()
+            hand_out()
     finally:
         if waiting:
             client.cancel(list(waiting))
@@ -710,4 +740,4 @@ def _run_pending(pool: CasePool, pending: list[Case], finished: Callable[[Case, 
     if client is None:
         _run_here(pending, finished, part)
     else:
-        _run_on(client, pending, finished)
+        _run_on(client, pending, finished, pool.least_slots)
