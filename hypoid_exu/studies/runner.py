@@ -5,7 +5,8 @@ keyword inputs: a :class:`Case`.  :func:`run_cases` runs them
 
 * in this process (``scheduler="serial"`` or ``workers=1``),
 * on a pool of local worker processes started for the call and closed after it (the
-  default; a dask.distributed ``LocalCluster``, one thread per process), or
+  default, where the cases' estimated work pays for the pool's start; a dask.distributed
+  ``LocalCluster``, one thread per process), or
 * on a running dask.distributed cluster (``scheduler="tcp://HOST:PORT"``),
 
 and returns the results in the order of the cases.  A :class:`CasePool` keeps one pool
@@ -304,8 +305,9 @@ def dask_setup(worker: Any) -> None:
 
     Ctrl-C at a terminal reaches every process of the foreground group: the pool's own
     process takes it (it closes the pool and the run ends with one line), its workers
-    ignore it rather than each print a traceback.  Preloading this module also imports
-    the numeric core while the worker starts.
+    ignore it rather than each print a traceback.  Workers forked from the fork server
+    of :func:`_start_forkserver` ignore it from their start; this covers the others (no
+    fork server on the platform, or one started before the pool).
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -331,8 +333,7 @@ def _check_scheduler(scheduler: Any, workers: int | None) -> None:
     if not isinstance(scheduler, str) or not scheduler.strip() or any(
             c.isspace() for c in scheduler):
         raise ClusterError(f"scheduler={scheduler!r}: expected the address of a running dask"
-                           " scheduler (like tcp://HOST:8786), 'serial' or None (a local"
-                           " pool)")
+                           " scheduler (like tcp://HOST:8786) or 'serial'")
     if workers is not None:
         raise ClusterError(f"workers={workers} with scheduler={scheduler}: the cluster's"
                            " own workers run the cases, give one of the two")
@@ -372,6 +373,8 @@ class CasePool:
         self._client: Client | None = None
         self._cluster: LocalCluster | None = None
         self._config: Any = None  # the dask configuration of the local pool, while it runs
+        #: cases handed to the cluster at a time at least (the local pool's workers)
+        self.least_slots = 1
 
     @property
     def in_process(self) -> bool:
@@ -398,14 +401,13 @@ class CasePool:
 
     def start(self, n_cases: int | None = None) -> None:
         """Start the pool now: its worker processes come up in the background while this
-        process goes on, and cases submitted meanwhile wait for them.
+        process goes on, and cases submitted meanwhile wait for them.  Nothing is done if
+        the pool runs already or the cases run in this process.
 
         Parameters
         ----------
         n_cases : int, optional
             Cases the local pool is started for: it gets no more workers than that.
-
-        Nothing is done if the pool runs already or the cases run in this process.
         """
         if self.in_process or self._client is not None:
             return
@@ -418,6 +420,7 @@ class CasePool:
         n_workers = self.workers or default_workers()
         if n_cases is not None:
             n_workers = max(1, min(n_workers, n_cases))
+        self.least_slots = n_workers
         if "forkserver" in multiprocessing.get_all_start_methods():
             self._config = dask.config.set(
                 {"distributed.worker.multiprocessing-method": "forkserver"})
@@ -493,6 +496,12 @@ def _connect(address: str) -> Client:
                            " `dask scheduler` prints, like tcp://HOST:8786") from None
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 class _CaseFiles:
     """The case cache: one file ``<key>.pkl`` per finished case in ``folder``.
 
@@ -543,6 +552,7 @@ class _CaseFiles:
             raise OutputError(f"case cache {str(self.folder)!r}: cannot write"
                               f" ({exc.strerror})") from None
         try:
+            os.fchmod(fd, 0o666 & ~_umask())  # a plain file's mode, not mkstemp's 0600
             with os.fdopen(fd, "wb") as fh:
                 fh.write(_MAGIC + digest + b"\n" + payload)
             os.replace(tmp, self.path(case.key))
@@ -582,16 +592,35 @@ def _run_here(cases: list[Case], finished: Callable[[Case, Any], None],
         finished(case, result)
 
 
-def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], None]) -> None:
-    """Submit every case, collect each result as it arrives; on a failure or Ctrl-C the
-    cases not yet collected are cancelled."""
+def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], None],
+            least_slots: int) -> None:
+    """Hand the cases to the cluster in order, no more at a time than it has threads (at
+    least ``least_slots``: the workers of a local pool that is still starting), and
+    collect each result as it arrives; on a failure or Ctrl-C the cases handed out and
+    not yet collected are cancelled.
+
+    Handing out one case per free thread, rather than all at once, keeps a case from
+    waiting behind a long one on a busy worker while another worker is idle.
+    """
     from distributed import KilledWorker, as_completed
 
     tag = uuid.uuid4().hex[:8]
-    waiting = {client.submit(_call, c.func, c.inputs, key=f"{c.func.__name__}-{c.key}-{tag}",
-                             pure=False): c for c in cases}
+    queue = list(cases)
+    waiting: dict[Any, Case] = {}
+    arrived = as_completed(loop=client.loop)
+
+    def hand_out() -> None:
+        slots = max(least_slots, sum(client.nthreads().values()))
+        while queue and len(waiting) < slots:
+            case = queue.pop(0)
+            future = client.submit(_call, case.func, case.inputs, pure=False,
+                                   key=f"{case.func.__name__}-{case.key}-{tag}")
+            waiting[future] = case
+            arrived.add(future)
+
     try:
-        for future in as_completed(list(waiting), loop=client.loop):
+        hand_out()
+        for future in arrived:
             case = waiting.pop(future)
             try:
                 result = future.result()
@@ -603,6 +632,7 @@ def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], N
                 _raise_named(case, exc)
             finished(case, result)
             future.release()
+            hand_out()
     finally:
         if waiting:
             client.cancel(list(waiting))
@@ -710,4 +740,4 @@ def _run_pending(pool: CasePool, pending: list[Case], finished: Callable[[Case, 
     if client is None:
         _run_here(pending, finished, part)
     else:
-        _run_on(client, pending, finished)
+        _run_on(client, pending, finished, pool.least_slots)
