@@ -32,7 +32,6 @@ import hashlib
 import json
 import logging
 import multiprocessing
-import multiprocessing.forkserver
 import os
 import pickle
 import signal
@@ -65,9 +64,9 @@ KEY_LENGTH = 20
 _MAGIC = b"hypoid-exu case file 1\n"
 #: seconds to wait for a dask scheduler to answer
 _CONNECT_TIMEOUT_S = 10
-#: least estimated work [s] for which a default local pool starts: about twice what the
-#: pool costs to start and to close (2-3 s measured on 2 busy cores, most of it the
-#: workers importing numpy, scipy and the package)
+#: least estimated work [s] for which a default local pool starts: a few times what the
+#: pool costs to start (1.1-1.9 s measured for two workers on 2 cores, most of it the
+#: fork server importing numpy, scipy and the package; closing takes 0.05 s)
 POOL_PAYS_S = 5.0
 
 
@@ -469,6 +468,8 @@ def _start_forkserver() -> None:
     the environment a dask worker gets (one BLAS thread), so that a worker is up in a
     fraction of a second.  Nothing changes if it runs already.
     """
+    import multiprocessing.forkserver
+
     import dask
     from distributed.utils import get_mp_context
 
