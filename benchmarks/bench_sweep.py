@@ -2,10 +2,12 @@
 computed one after the other in this process (the reference), no case cache.
 
 The cases are the up and down sweeps of a harmonic TE of 0.3 um through the 1420 Hz mode
-(5 frequencies, contact law) at 2 loads x 2 backlash values: 8 independent Exudyn
-integrations of about 15 s each.  The pool starts one worker per core; the ratio is
-serial wall time over pool wall time (>= 1.7 expected on 2 cores: start-up and the
-longest case bound it below 2).  Both runs must give the same numbers.
+(4 frequencies, contact law) at 3 loads x 2 backlash values: 12 independent Exudyn
+integrations of 10-25 s each (a sweep that jumps settles again after the jump).  The pool
+starts one worker per core; the ratio is serial wall time over pool wall time (>= 1.7
+expected on 2 cores: the workers' start, two integrations sharing the memory bus
+(each about 10 % slower than alone) and the last case bound it below 2).  Both runs must
+give the same numbers.
 Last line: JSON with the ratio.
 
 Run:  python benchmarks/bench_sweep.py
@@ -22,8 +24,8 @@ import numpy as np
 from hypoid_exu.design import load_preset
 from hypoid_exu.studies.load_backlash import load_backlash_study
 
-FREQS_HZ = np.array([1200.0, 1280.0, 1340.0, 1380.0, 1420.0])
-LOADS_NM = (50.0, 200.0)
+FREQS_HZ = np.array([1200.0, 1300.0, 1360.0, 1420.0])
+LOADS_NM = (50.0, 100.0, 200.0)
 BACKLASH_M = (0.1e-6, 50e-6)
 
 
@@ -51,7 +53,8 @@ def main() -> None:
     ratio = t_serial / t_pool
     print(f"serial {t_serial:.1f} s, pool of {workers} {t_pool:.1f} s, same results: {same}")
     print(json.dumps({"ratio": round(ratio, 3), "serial_s": round(t_serial, 2),
-                      "pool_s": round(t_pool, 2), "workers": workers, "cases": 8,
+                      "pool_s": round(t_pool, 2), "workers": workers,
+                      "cases": 2 * len(LOADS_NM) * len(BACKLASH_M),
                       "same_results": same}))
 
 

@@ -593,6 +593,24 @@ def _run_here(cases: list[Case], finished: Callable[[Case, Any], None],
         finished(case, result)
 
 
+#: how long a run waits for the first worker of a pool or cluster before it says why [s]
+WORKER_START_S = 60.0
+
+
+def _wait_for_a_worker(client: Client) -> None:
+    """Wait until the cluster has a worker; a pool whose workers never come up is an
+    error that says the likely reasons, not a run that waits forever."""
+    try:
+        client.wait_for_workers(1, timeout=WORKER_START_S)
+    except (TimeoutError, OSError) as exc:
+        raise ClusterError(
+            f"no worker process came up within {WORKER_START_S:g} s: a Python script that"
+            " runs cases on a local pool must do so under `if __name__ == \"__main__\":`"
+            " (each worker imports the script, and an unguarded script starts a pool"
+            " again), or the machine is out of memory; a cluster given by its address has"
+            " no workers (start one with `dask worker ADDRESS`)") from exc
+
+
 def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], None],
             least_slots: int) -> None:
     """Hand the cases to the cluster in order, no more at a time than it has threads (at
@@ -619,6 +637,8 @@ def _run_on(client: Client, cases: list[Case], finished: Callable[[Case, Any], N
             waiting[future] = case
             arrived.add(future)
 
+    if not client.nthreads():
+        _wait_for_a_worker(client)
     try:
         hand_out()
         for future in arrived:

@@ -376,3 +376,26 @@ def test_study_flags_of_the_runner(tmp_path, capsys, monkeypatch):
     capsys.readouterr()
     assert main(["study", "drive-coast", "--out", str(tmp_path), "--points", "50"]) == 130
     assert capsys.readouterr().err == "hypoid-exu study: interrupted\n"
+
+
+@pytest.mark.slow
+def test_an_unguarded_script_is_told_why_its_pool_never_starts(tmp_path):
+    """A script that starts a local pool at its top level, without
+    ``if __name__ == "__main__":``: each worker imports the script and fails, so no worker
+    ever comes up; the run ends with a ClusterError that says why, instead of waiting."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "import hypoid_exu.studies.runner as r\n"
+        "from hypoid_exu.design import load_preset\n"
+        "from hypoid_exu.studies.runner import Case, run_cases\n"
+        "r.WORKER_START_S = 10.0\n"
+        "run_cases([Case(func=load_preset, inputs={'name': n}) for n in"
+        " ('cheng-lim-2001', 'cheng-lim-2001-tca')], workers=2)\n")
+    proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode != 0
+    assert "no worker process came up within 10 s" in proc.stderr
+    assert 'if __name__ == "__main__":' in proc.stderr
