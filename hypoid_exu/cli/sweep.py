@@ -121,5 +121,7 @@ def summary_lines(sweep: Any) -> list[str]:
         lines.append("  no jumps")
     band = sweep.hysteresis()
     if band is not None:
-        lines.append(f"  up and down branches differ from {band[0]:g} to {band[1]:g} {u}")
+        where = (f"at {band[0]:g} {u}" if band[0] == band[1]
+                 else f"from {band[0]:g} to {band[1]:g} {u}")
+        lines.append(f"  up and down branches differ {where}")
     return lines

@@ -79,7 +79,12 @@ def sweep_section(out_dir: Path, *, progress: Progress | None = None,
     for j in sweep.jumps:
         lines.append(f"- jump {j.kind} on the {j.direction} sweep between {j.from_value:g} and"
                      f" {j.to_value:g} Hz (AC RMS {j.rms_before:.0f} -> {j.rms_after:.0f} N)")
-    lines += ["", ("The branches differ from " f"{band[0]:g} to {band[1]:g} Hz (hysteresis)"
-                   if band is not None else "The branches agree at every point") + ".", "",
+    if band is None:
+        differ = "The branches agree at every point."
+    elif band[0] == band[1]:
+        differ = f"The branches differ at {band[0]:g} Hz (hysteresis)."
+    else:
+        differ = f"The branches differ from {band[0]:g} to {band[1]:g} Hz (hysteresis)."
+    lines += ["", differ, "",
               f"![Fig. S9](sweep/{files[1]})" if len(files) > 2 else "", ""]
     return "\n".join(lines)

@@ -389,8 +389,9 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     f_mid = n1 * 0.5 * (w0 + w1) / (2.0 * math.pi)
     nper = int(2 ** round(math.log2(max(64.0, SPECTROGRAM_PERIODS * fs_d / f_mid))))
     nper = min(nper, x.size)
+    # each segment's linear trend removed: the mean force follows the acceleration torque
     f_s, t_s, z = sps.stft(x, fs=fs_d, window="hann", nperseg=nper, noverlap=nper * 3 // 4,
-                           boundary=None, padded=False)
+                           detrend="linear", boundary=None, padded=False)
     amp = np.abs(z) * 2.0  # single-sided amplitude of a sine under the scaled Hann window
     t_abs = resp.time[0] + t_s
     rpm_t = np.interp(t_abs, t[1:], np.diff(phi1) / np.diff(t) * 30.0 / math.pi)
