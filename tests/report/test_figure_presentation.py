@@ -58,13 +58,13 @@ def _fake_harmonic_study(design_name, freqs_hz, amplitude=1e-6, **kwargs):
 def reproduced(tmp_path_factory, figure_recorder):
     """Summaries of every figure that ``reproduce`` saved, and the output folder."""
     import hypoid_exu.studies.harmonic as harmonic
-    from hypoid_exu.plotting import figure, linear, tca, time_domain
+    from hypoid_exu.plotting import campbell, figure, linear, nvh, tca, time_domain
 
     out = tmp_path_factory.mktemp("presentation") / "out"
     records: list[dict] = []
     record_then_save = figure_recorder(figure.save_figure, records)
     with pytest.MonkeyPatch.context() as mp:
-        for module in (figure, linear, tca, time_domain):
+        for module in (figure, linear, tca, time_domain, campbell, nvh):
             mp.setattr(module, "save_figure", record_then_save)
         real_grid = rep.frequency_grid
         mp.setattr(rep, "frequency_grid", lambda lo, hi, n: real_grid(lo, hi, 400))
