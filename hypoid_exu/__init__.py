@@ -9,16 +9,26 @@ design -> geometry -> tca -> mesh -> linear / mbs -> post -> studies -> plotting
 from typing import TYPE_CHECKING
 
 from .errors import (
+    ClusterError,
     ContactError,
     ConvergenceError,
     DesignError,
     HypoidExuError,
+    MissingTablesError,
     OutputError,
     SimulationError,
 )
 
 if TYPE_CHECKING:  # the names below are imported on first use (see _LAZY_NAMES)
-    from .design import DEFAULT_PRESET, GearSetDesign, load_design, load_preset, preset_names
+    from .design import (
+        DEFAULT_PRESET,
+        GearSetDesign,
+        GeometryDesign,
+        load_design,
+        load_geometry,
+        load_preset,
+        preset_names,
+    )
     from .linear import (
         FRFResult,
         LinearSystem,
@@ -41,7 +51,9 @@ _LAZY_STAGES = ("design", "geometry", "tca", "mesh", "linear", "mbs", "post", "s
 _LAZY_NAMES = {
     "DEFAULT_PRESET": "design",
     "GearSetDesign": "design",
+    "GeometryDesign": "design",
     "load_design": "design",
+    "load_geometry": "design",
     "load_preset": "design",
     "preset_names": "design",
     "FRFResult": "linear",
@@ -65,8 +77,10 @@ _LAZY_NAMES = {
     "OperatingPoint": "mbs",
     "spiral_angle_study": "studies",
     "drive_coast_study": "studies",
+    "sweep_trends": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
+    "campbell": "studies.campbell",
     "design_mesh": "mesh",
 }
 
@@ -82,13 +96,16 @@ def __getattr__(name: str):
 
 __all__ = [
     "DEFAULT_PRESET",
+    "ClusterError",
     "ContactError",
     "ConvergenceError",
     "DesignError",
     "FRFResult",
     "GearSetDesign",
+    "GeometryDesign",
     "HypoidExuError",
     "LinearSystem",
+    "MissingTablesError",
     "MeshPoint",
     "MeshVectors",
     "ModalResult",
@@ -98,6 +115,7 @@ __all__ = [
     "dynamic_compliance",
     "frequency_response",
     "load_design",
+    "load_geometry",
     "load_preset",
     "mesh_vectors",
     "modal_analysis",

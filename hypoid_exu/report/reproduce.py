@@ -3,33 +3,45 @@ the paper's values beside ours in ``report.md``.
 
 Stages are sections; each writes its figures and tables into the output folder and
 returns Markdown.  The folder is filled completely or not at all: everything is built in
-a temporary sibling folder and moved in at the end.
+a temporary sibling folder and moved in at the end.  The heavy independent parts (the
+Exudyn runs of the time-domain section) are cases of :mod:`hypoid_exu.studies.runner`,
+run on a pool of processes if one is given and kept in a case cache; the linear, study
+and TCA computations take well under a second each and run in this process (the
+studies' cases cached too).
 """
 
 from __future__ import annotations
 
 import importlib
+import inspect
 import shutil
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from ..progress import Progress, report, span
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
+from ..studies.campbell import campbell, rpm_grid
+from ..studies.runner import CasePool
 from ..units import UM
+from .campbell_outputs import write_campbell_outputs
 from .linear_outputs import MESH_FORCE_FILE, write_frf_outputs, write_modes_outputs
 from .paper import TABLE4, has_paper_reference
 from .sweep_outputs import write_sweep_outputs
 from .tables import write_text_atomic
+from .trend_text import trend_lines
 
-__all__ = ["reproduce", "linear_section", "studies_section", "OPTIONAL_SECTIONS"]
+__all__ = ["reproduce", "linear_section", "campbell_section", "studies_section",
+           "OPTIONAL_SECTIONS"]
 
 #: sections contributed by other stages: (module, function), skipped if not installed
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
     ("hypoid_exu.report.tca_section", "tca_section"),
     ("hypoid_exu.report.time_domain_section", "time_domain_section"),
+    ("hypoid_exu.report.sweep_section", "sweep_section"),
 )
 
 
@@ -83,7 +95,9 @@ def linear_section(out: Path, *, progress: Progress | None = None) -> str:
               "### Figs 6-8 — transfer functions (R-scaled, normalised to K_m)", "",
               "Damping: stiffness-proportional, β = 4.48e-6 s (2 % at 1419.7 Hz); the paper"
               " gives no damping value, so peak heights are ours, peak frequencies are the"
-              " model's.", "",
+              " model's. Line styles as the paper's captions (Fig. 6: solid, dashed,"
+              " dash-dot, dotted; Fig. 7: solid, dashed, dotted); Fig. 8's caption is"
+              " unreadable in the text, so it is drawn as Fig. 7.", "",
               "| F_δ peak [Hz] | |F_δ| per µm TE [N] |", "|---|---|"]
     lines += [f"| {f:.1f} | {a * UM:.1f} |" for f, a in zip(frf.mesh_force_peaks_hz,
                                                            frf.mesh_force_peaks_per_te,
@@ -95,14 +109,40 @@ def linear_section(out: Path, *, progress: Progress | None = None) -> str:
     return "\n".join(lines)
 
 
-def studies_section(out: Path, *, progress: Progress | None = None) -> str:
-    """Figs 9-13: spiral-angle and drive/coast studies on the baseline."""
+def campbell_section(out: Path, *, progress: Progress | None = None) -> str:
+    """Campbell diagram of the baseline, 0 to 8000 rpm, and its critical speeds."""
+    design = load_preset("cheng-lim-2001")
+    result = campbell(design, rpm_grid(0.0, 8000.0, 81), progress=span(progress, 0.0, 0.3))
+    write_campbell_outputs(result, out, progress=span(progress, 0.3, 1.0))
+    lines = ["## Campbell diagram (the model at speed; not in the paper)", "",
+             "Natural frequencies of the undamped driveline with the gyroscopic terms of the"
+             " spinning pinion and gear (docs/linear.md), against pinion speed; dashed: the"
+             f" mesh orders k·N₁·rpm/60 (N₁ = {result.pinion_teeth}). Critical speeds: an"
+             " order line meets a mode of the critical class (largest T_r at rest:"
+             f" {', '.join(map(str, result.critical_modes))}). Modes are numbered in sorted"
+             " order.", "",
+             "| order | mode | speed [rpm] | f [Hz] | whirl |", "|---|---|---|---|---|"]
+    lines += [f"| {c.order} | {c.mode} | {c.speed_rpm:.1f} | {c.frequency_hz:.2f} |"
+              f" {c.whirl_direction} |" for c in result.critical_speeds]
+    lines += [""] + [f"Modes {', '.join(map(str, m.modes))} cross between {m.speed_rpm[0]:g}"
+                     f" and {m.speed_rpm[1]:g} rpm." for m in result.mode_swaps]
+    lines += ["![Campbell diagram](campbell.png)", ""]
+    return "\n".join(lines)
+
+
+def studies_section(out: Path, *, progress: Progress | None = None,
+                    cache_dir: str | Path | None = None) -> str:
+    """Figs 9-13: spiral-angle and drive/coast studies on the baseline.
+
+    Their five cases take a fraction of a second each: they run in this process, kept
+    in ``cache_dir`` if given.
+    """
     design = load_preset("cheng-lim-2001")
     freq = frequency_grid(20.0, 4000.0, 3981)
     lines = ["## Parametric studies (Figs 9-13)", ""]
     for which, title in (("spiral_angle", "Pinion spiral angle β₁ (Figs 9-12)"),
                          ("drive_coast", "Drive vs coast (Fig. 13)")):
-        result = run_study(design, which, freq)
+        result = run_study(design, which, freq, cache_dir=cache_dir)
         files = write_sweep_outputs(result, out)
         lines += [f"### {title}", "", result.note + ".", "",
                   "| case | critical modes | f [Hz] | T_r | peak F_δ per µm [N] |",
@@ -112,11 +152,11 @@ def studies_section(out: Path, *, progress: Progress | None = None) -> str:
                          + " / ".join(f"{f:.1f}" for f in c.critical_freq_hz) + " | "
                          + " / ".join(f"{t:.3f}" for t in c.critical_modal_index)
                          + f" | {abs(c.mesh_force_per_te * UM).max():.0f} |")
-        lines += [""] + [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
-    lines += ["The paper reports the critical modes lowered by about 10 % per 5° of β₁ and,"
-              " for drive, a higher F_δ peak at the highest resonance but lower peaks at the"
-              " other resonances than coast. Compare with the table above; the coast mesh"
-              " is an approximation (A9).", ""]
+        lines += [""] + trend_lines(result, result.trends())
+        lines += [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
+    lines += ["Figs 9-12 draw 41° dotted, 46° solid, 51° dashed and Fig. 13 drive solid,"
+              " coast dashed, as the paper's captions; the coast mesh is an approximation"
+              " (A9).", ""]
     return "\n".join(lines)
 
 
@@ -133,23 +173,58 @@ def _optional_sections() -> list[tuple[str, Callable[..., str]]]:
     return found
 
 
-def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
+def _run_options(section: Callable[..., str], pool: CasePool,
+                 cache_dir: str | Path | None) -> dict[str, Any]:
+    """The keywords ``scheduler`` and ``cache_dir`` for a section that takes them."""
+    try:
+        takes = inspect.signature(section).parameters
+    except (TypeError, ValueError):  # no signature to read: give it none
+        return {}
+    options: dict[str, Any] = {"scheduler": pool, "cache_dir": cache_dir}
+    return {k: v for k, v in options.items() if k in takes}
+
+
+def reproduce(out_dir: str | Path, *, progress: Progress | None = None,
+              scheduler: str | CasePool | None = "serial",
+              cache_dir: str | Path | None = None) -> Path:
     """Run every stage on the baseline; write figures, CSV and ``report.md`` into out_dir.
 
-    ``progress`` (:mod:`hypoid_exu.progress`) is called with the share of the stages
-    done.
+    Parameters
+    ----------
+    out_dir : str or Path
+        Output folder, filled completely or not at all (the case cache aside).
+    progress : callable, optional
+        Called with the share of the stages done (:mod:`hypoid_exu.progress`).
+    scheduler : str, CasePool or None
+        Where the heavy cases (the Exudyn runs) go, as for
+        :func:`hypoid_exu.studies.runner.run_cases`; default this process.  A local pool
+        starts at once, so that its processes are up when the first Exudyn run comes.
+    cache_dir : str or Path, optional
+        Folder of the case cache; None: no cache.  Sections that take a ``scheduler`` or
+        ``cache_dir`` keyword get them.
+
+    Returns
+    -------
+    Path
+        ``report.md`` in ``out_dir``.
     """
     out = Path(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
+    pool = scheduler if isinstance(scheduler, CasePool) else CasePool(scheduler)
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
     try:
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
-                 "Paper values beside ours. Assumptions: docs/assumptions.md.", ""]
-        sections = [linear_section, studies_section] + [f for _, f in _optional_sections()]
+                 "Paper values beside ours. Assumptions: docs/assumptions.md. Figures carry"
+                 " the paper's numbers; Figs S1-S9 are ours, not in the paper.", ""]
+        sections = ([linear_section, campbell_section, studies_section]
+                    + [f for _, f in _optional_sections()])
         report(progress, 0.0)
+        if any("scheduler" in _run_options(f, pool, cache_dir) for f in sections):
+            pool.start()
         for i, section in enumerate(sections):
             parts.append(section(work, progress=span(progress, i / len(sections),
-                                                     (i + 1) / len(sections))))
+                                                     (i + 1) / len(sections)),
+                                 **_run_options(section, pool, cache_dir)))
             report(progress, (i + 1) / len(sections))
         write_text_atomic(work / "report.md", "\n".join(parts))
         out.mkdir(parents=True, exist_ok=True)
@@ -160,6 +235,8 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None) -> Path:
             item.replace(target)
     finally:
         shutil.rmtree(work, ignore_errors=True)
+        if pool is not scheduler:
+            pool.close()
     return out / "report.md"
 
 

@@ -23,8 +23,19 @@ def _percent(cell: str) -> float:
 
 
 def test_reproduce_linear_report(tmp_path, monkeypatch, linear_ref):
+    import os
+    import stat
+
     monkeypatch.setattr(rep, "OPTIONAL_SECTIONS", ())
-    report = rep.reproduce(tmp_path / "out")
+    old_mask = os.umask(0o022)
+    try:
+        report = rep.reproduce(tmp_path / "out")
+    finally:
+        os.umask(old_mask)
+    # report.md, CSV and PNG alike: the mode of a plain file (0666 less the umask)
+    modes = {f.name: stat.S_IMODE(f.stat().st_mode) for f in (tmp_path / "out").iterdir()}
+    assert set(modes.values()) == {0o644} and "report.md" in modes, modes
+    assert stat.S_IMODE((tmp_path / "out").stat().st_mode) == 0o755
     text = report.read_text()
     paper = linear_ref["paper_table4"]
     for preset in ("cheng-lim-2001", "cheng-lim-2001-table3"):  # Table 3 taken literally too
@@ -55,6 +66,14 @@ def test_reproduce_linear_report(tmp_path, monkeypatch, linear_ref):
                  "fig7a_R11_x.png", "fig8c_R11_wz.png", "mesh_force_per_um_te.csv"):
         assert (tmp_path / "out" / name).is_file(), name
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out-")]  # no leftovers
+    # the Campbell section: figure, files and the twelve critical speeds of orders 1-3
+    section = text.split("## Campbell diagram", 1)[1].split("\n## ", 1)[0]
+    assert "![Campbell diagram](campbell.png)" in section
+    rows = [line for line in section.splitlines() if line.startswith("| ") and
+            line[2].isdigit()]
+    assert len(rows) == 12 and rows[0].startswith("| 1 | 2 | 1239.1 | 206.52 |")
+    for name in ("campbell.png", "campbell.csv", "campbell.json"):
+        assert (tmp_path / "out" / name).is_file(), name
 
 
 def test_reproduce_writes_nothing_when_a_stage_fails(tmp_path, monkeypatch):
