@@ -60,7 +60,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"number of frequencies of spiral-angle and drive-coast (default"
                    f" {_LINEAR_GRID[2]})")
     p.add_argument("--loads-Nm", default=None, metavar="T,T,...",
-                   help="load-backlash: load torques [N m] (default 50,100,200)")
+                   help="load-backlash: load torques [N m], > 0 (the drive flanks; default"
+                   " 50,100,200)")
     p.add_argument("--backlash-um", default=None, metavar="B,B,...",
                    help="load-backlash: normal backlash values [um] (default 0.1,50)")
     p.add_argument("--te-harmonic", default=None, metavar="A:B:STEP",
@@ -195,9 +196,13 @@ def _load_backlash(args: argparse.Namespace) -> int:
         band = c.sweep.hysteresis()
         loop = (f"branches differ {band[0]:g}-{band[1]:g} Hz" if band is not None
                 else "branches agree")
-        jumps = ", ".join(f"{j.kind} on {j.direction} at {j.value:g} Hz"
+        jumps = ", ".join(f"jump {j.kind} on the {j.direction} sweep between"
+                          f" {j.from_value:g} and {j.to_value:g} Hz"
                           for j in c.sweep.jumps) or "no jumps"
+        if band is not None and band[0] == band[1]:
+            loop = f"branches differ at {band[0]:g} Hz"
         print(f"  {c.load_torque:g} N m, backlash {c.backlash * 1e6:g} um: first contact"
-              f" loss {seen} (linear FRF predicts {pred}); {jumps}; {loop}")
+              f" loss on the up sweep {seen} (the linear FRF reaches the mean force at"
+              f" {pred}); {jumps}; {loop}")
     print(f"  wrote {len(files)} files to {out}")
     return 0

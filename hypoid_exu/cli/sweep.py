@@ -42,8 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--amplitude-um", metavar="A", default=None,
                    help=f"TE amplitude of --te-harmonic [um] (default {_DEFAULT_AMPLITUDE_UM:g})")
     p.add_argument("--load-torque-Nm", metavar="T", default=None,
-                   help="torque on the load [N m] (default: 0 for --te-harmonic, [load]"
-                   " mean_torque_Nm for --rpm)")
+                   help="torque on the load [N m] (default: 0 for --te-harmonic, >= 0 there;"
+                   " [load] mean_torque_Nm for --rpm); the force law and backlash are the"
+                   " design file's [mesh] law and backlash_um")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="folder for sweep.csv, sweep.png and sweep.json")
     p.add_argument("--no-plots", action="store_true", help="no PNG file")

@@ -2,7 +2,7 @@
 
 ``write_sweep_outputs``:
 
-* ``sweep.csv`` — one row per point and branch: ``branch``, the sweep value
+* ``sweep.csv`` — one row per point and branch: ``branch`` (0 up, 1 down), the sweep value
   (``te_frequency_Hz`` or ``pinion_speed_rpm``), excitation frequency, mean and AC RMS of
   the mesh force, its 1st-3rd harmonics, contact-loss and coast-contact fractions and the
   linear model's 1st harmonic;
@@ -22,7 +22,7 @@
   and ``"files"``.
 
 ``write_load_backlash_outputs``: ``load_backlash.csv`` (one row per cell, branch and
-frequency: load, backlash, branch, frequency, AC RMS, 1st harmonic, contact loss),
+frequency: load, backlash, branch (0 up, 1 down), frequency, AC RMS, 1st harmonic, contact loss),
 ``load_backlash.png`` (one panel per load) and ``load_backlash.json`` (the study's
 ``to_dict()`` with ``"files"``).
 """

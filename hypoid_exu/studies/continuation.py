@@ -397,7 +397,8 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
     amplitude : float
         TE amplitude [m] > 0.
     load_torque : float
-        Preload on the load [N m] (> 0 presses the drive flanks).
+        Preload on the load [N m] >= 0 (it presses the drive flanks; a coast preload is
+        refused: the linear reference is the drive flank's).
     direction : str
         "up", "down" or "both" (up first, then down from the top).
     settle_periods, window_periods : int
@@ -421,6 +422,11 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
     if isinstance(load_torque, bool) or not isinstance(load_torque, (int, float)) or not (
             math.isfinite(load_torque)):
         raise DesignError(f"load torque = {load_torque!r}: expected a finite number [N m]")
+    if load_torque < 0.0:
+        raise DesignError(f"load torque = {load_torque!r}: a coast preload is not supported"
+                          " by the sweeps (their linear reference, and so the jumps and"
+                          " Wang & Lim's prediction, are the drive flank's); expected a"
+                          " torque >= 0 [N m]")
     for name, n in (("settle_periods", settle_periods), ("window_periods", window_periods)):
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise DesignError(f"{name}={n!r}: expected a whole number >= 1 [periods]")
@@ -465,8 +471,8 @@ def _speed_linear_amplitude(design: GearSetDesign, run: SpinningRun,
                             system: LinearSystem | None) -> float:
     """|F_δ/ε|(f_m)·ε₁ at the run's speed (gyroscopic FRF), NaN without a TE harmonic."""
     m = design.mesh
-    if system is None or 1 not in m.te_orders:
-        return math.nan
+    if system is None or 1 not in m.te_orders or run.load_torque < 0.0:
+        return math.nan  # no harmonic to predict from, or the coast flank's (no reference)
     eps1 = float(m.te_amplitudes[m.te_orders.index(1)])
     frf = frequency_response(system, [run.mesh_frequency_hz], pinion_speed=run.pinion_speed)
     return abs(complex(frf.mesh_force_per_te[0])) * eps1

@@ -112,7 +112,8 @@ class LoadBacklashCell:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""
-        return {"load_torque_Nm": self.load_torque, "backlash_um": self.backlash * 1e6,
+        return {"load_torque_Nm": self.load_torque,
+                "backlash_um": round(self.backlash * 1e6, 9),
                 "mesh_force_mean_N": self.mean_force,
                 "predicted_first_loss_hz": self.predicted_first_loss_hz,
                 "first_loss_hz": self.first_loss_hz, **self.sweep.to_dict()}
@@ -165,7 +166,8 @@ def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAU
     design : GearSetDesign
         The design; its mesh gets the contact law and each backlash.
     loads : sequence of float
-        Load torques [N m] (> 0 presses the drive flanks).
+        Load torques [N m] > 0 (they press the drive flanks; the study's linear reference
+        and Wang & Lim's prediction are the drive flank's).
     backlash : sequence of float
         Normal backlash values [m] > 0.
     freqs_hz : array_like, optional
@@ -181,7 +183,7 @@ def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAU
     -------
     LoadBacklashStudy
     """
-    ts = _values(loads, "loads", "N m", positive=False)
+    ts = _values(loads, "loads", "N m", positive=True)
     bs = _values(backlash, "backlash", "m", positive=True)
     if freqs_hz is None:
         lo, hi, step = DEFAULT_BAND_HZ

@@ -40,7 +40,7 @@ from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import critical_modes, modal_analysis
 from ..linear.system import build_linear_system
-from ..mbs.governor import SpeedGovernor, SpeedRamp
+from ..mbs.governor import FILTER_FACTOR, SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import simulate
 from ..mesh.design_mesh import design_mesh, tooth_numbers
@@ -254,7 +254,9 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     rpm_start, rpm_end : float
         Pinion speeds [rpm] > 0 (``rpm_end < rpm_start`` is a run-down).
     duration : float
-        Length of the ramp [s] > 0.
+        Length of the ramp [s] > 0; the record goes on until the smoothed set point has
+        reached the end speed (four of the governor filter's time constants, ~0.13 s) and
+        one more block of mesh periods at it.
     load_torque : float, optional
         Load torque [N m]; default ``[load] mean_torque_Nm``.
     settle_s : float, optional
@@ -330,14 +332,19 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     write_every = max(1, int(period_top / (SAMPLES_PER_PERIOD * h)))
     n_settle = int(math.ceil(settle_s / h))
     # the record holds whole write intervals (Exudyn also writes the last step)
-    n_ramp = write_every * int(math.ceil(duration / (h * write_every)))
+    # the record goes on past the ramp until the smoothed set point has reached the end
+    # speed (four filter time constants) and one more block at it
+    gov_settings = governor or SpeedGovernor()
+    slowest_hz = n1 * min(w0, w1) / (2.0 * math.pi)
+    tau = 1.0 / (FILTER_FACTOR * 2.0 * math.pi * gov_settings.bandwidth(slowest_hz))
+    tail = 4.0 * tau + block_periods * 2.0 * math.pi / (n1 * w1)
+    n_ramp = write_every * int(math.ceil((duration + tail) / (h * write_every)))
     check_run_length(n_settle + n_ramp, what="run-up", max_steps=max_steps,
                      hint="shorten duration= or settle_s=, or raise max_steps=",
                      steps_per_second=STEPS_PER_SECOND_PYTHON)
     ramp = SpeedRamp(end_speed=w1, start=n_settle * h, duration=float(duration))
     model = build_model(design, kinematics="spinning", mesh=dm, operating=OperatingPoint(
-        pinion_speed=w0, load_torque=torque, governor=governor or SpeedGovernor(),
-        ramp=ramp))
+        pinion_speed=w0, load_torque=torque, governor=gov_settings, ramp=ramp))
     resp = simulate(model, step=h, end_time=(n_settle + n_ramp) * h, record_from=n_settle * h,
                     write_every=write_every, progress=progress)
     phi1 = resp.pinion_roll

@@ -65,6 +65,9 @@ def test_bad_sweeps_are_refused_by_name():
                           direction="sideways")
     with pytest.raises(DesignError, match="TE amplitude"):
         sweep_te_harmonic(d, [1200.0, 1300.0], amplitude=-1.0, load_torque=1.0)
+    # the linear reference (jumps, Wang & Lim) is the drive flank's: no coast preloads
+    with pytest.raises(DesignError, match="coast preload is not supported"):
+        sweep_te_harmonic(d, [1200.0, 1300.0], amplitude=TE, load_torque=-50.0)
 
 
 def _contact(design):

@@ -59,7 +59,8 @@ def test_a_run_up_between_resonances_follows_the_ramp_and_the_linear_frf():
     governor's filter, every block's speed is the set point's within 0.5 % (measured
     0.1 %), and once the onset of the acceleration torque has rung down (it rings modes
     10 and 11 at 883 and 916 Hz by a few per cent of the order-1 force for ~0.1 s) the
-    order-1 amplitude is the linear FRF's within 3 % (measured 1.1 %)."""
+    order-1 amplitude is the linear FRF's within 3 % (measured 1.1 %) up to the end of
+    the ramp."""
     pytest.importorskip("exudyn")
     run = run_runup(_linear_te(), rpm_start=5600.0, rpm_end=6400.0, duration=0.2,
                     load_torque=LOAD, settle_s=0.3)
@@ -68,7 +69,8 @@ def test_a_run_up_between_resonances_follows_the_ramp_and_the_linear_frf():
     assert np.all(run.block_set_rpm <= straight + 1e-9)
     assert np.max(np.abs(run.block_set_rpm[3:] / straight[3:] - 1.0)) < lag
     assert np.max(np.abs(run.block_rpm / run.block_set_rpm - 1.0)) < 5e-3
-    late = run.block_time - run.settle_s > 0.1
+    in_ramp = run.block_time - run.settle_s
+    late = (in_ramp > 0.1) & (in_ramp < 0.18)  # the end of the ramp rings them again
     assert late.sum() >= 4
     err = run.mesh_force_orders[0, late] / run.linear_order1[late] - 1.0
     assert np.max(np.abs(err)) < 0.03
