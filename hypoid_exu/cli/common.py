@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -119,12 +121,32 @@ def add_case_arguments(parser: argparse.ArgumentParser) -> None:
                              f" kept in OUT/{CASE_CACHE}/)")
 
 
-def case_pool(args: argparse.Namespace) -> Any:
-    """The :class:`~hypoid_exu.studies.runner.CasePool` the case arguments name (a
-    context manager; bad values raise ClusterError)."""
+@contextmanager
+def case_pool(args: argparse.Namespace, out: str | Path | None = None) -> Iterator[Any]:
+    """The :class:`~hypoid_exu.studies.runner.CasePool` the case arguments name, open for
+    the ``with`` block (bad values raise ClusterError).  With ``out``: a case cache
+    ``OUT/cases/`` left empty (a run stopped before its first case finished) is removed
+    at the end, and so is ``OUT`` if this run created it and it is empty."""
     from ..studies.runner import CasePool
 
-    return CasePool(args.scheduler, workers=args.workers)
+    folder = None if out is None else Path(out)
+    existed = folder is not None and folder.exists()
+    try:
+        with CasePool(args.scheduler, workers=args.workers) as pool:
+            yield pool
+    finally:
+        if folder is not None:
+            _remove_if_empty(folder / CASE_CACHE)
+            if not existed:
+                _remove_if_empty(folder)
+
+
+def _remove_if_empty(folder: Path) -> None:
+    try:
+        if folder.is_dir() and not any(folder.iterdir()):
+            folder.rmdir()
+    except OSError:  # not ours to clean, or raced by another process: leave it
+        pass
 
 
 def case_cache(args: argparse.Namespace, out: Path) -> Path | None:
