@@ -58,10 +58,20 @@ def plot_campbell(result: Any, path: Path) -> None:
         entries += ax.plot(x, y, "o", ms=6, mfc="none", mec="tab:red", mew=1.4, zorder=4,
                            label="critical speed, labelled in rpm\n(order line meets a"
                                  " critical mode)")
-        for s in result.critical_speeds:
-            ax.annotate(f"{s.speed_rpm:.0f}", (s.speed_rpm, s.frequency_hz), xytext=(0, 6),
-                        textcoords="offset points", fontsize=7, color="tab:red",
-                        rotation=90, ha="center", va="bottom", zorder=5)
+        # horizontal labels, alternately below and above the markers along each mode: the
+        # critical speeds of one mode lie on one frequency (upright labels ran into the
+        # next mode's markers, side by side ones into each other at low speed)
+        for r in sorted({s.mode for s in result.critical_speeds}):
+            row = sorted((s for s in result.critical_speeds if s.mode == r),
+                         key=lambda s: s.speed_rpm)
+            for j, s in enumerate(row):
+                below = j % 2 == 0
+                ax.annotate(f"{s.speed_rpm:.0f}", (s.speed_rpm, s.frequency_hz),
+                            xytext=(0, -6 if below else 6), textcoords="offset points",
+                            fontsize=6.5, color="tab:red", ha="center",
+                            va="top" if below else "bottom", zorder=5,
+                            bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none",
+                                      alpha=0.8))
     ax.set_xlim(rpm[0], rpm[-1])
     ax.set_ylim(0.0, _TOP * float(freq.max()))
     ax.set_xlabel("pinion speed [rpm]")
