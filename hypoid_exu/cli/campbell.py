@@ -8,7 +8,13 @@ import math
 
 from ..errors import DesignError
 from ..progress import report, span
-from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+from .common import (
+    add_design_arguments,
+    add_output_arguments,
+    design_from_args,
+    prepare_out_dir,
+    print_json,
+)
 from .flags import flag_errors
 from .progress_bar import progress_bar
 
@@ -32,12 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--spin-consistent", action="store_true",
                    help="the mesh coupling of the spinning Exudyn model (pinion spin coupled"
                    " by N1/N2 times the gear lever arm) instead of the paper's mean point")
-    p.add_argument("--out", metavar="DIR",
-                   help="write campbell.csv, campbell.png and campbell.json into DIR")
-    p.add_argument("--no-plots", action="store_true", help="with --out: no PNG file")
-    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress bar (drawn on a terminal for runs over a second)")
+    add_output_arguments(p, "campbell.csv, campbell.png and campbell.json")
     p.set_defaults(func=run)
 
 
@@ -91,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     orders = parse_orders(args.orders)
     with flag_errors(FLAGS):
         grid = rpm_grid(lo, hi, args.points)
-    out = prepare_out_dir(args.out) if args.out else None  # a bad folder fails at once
+    out = prepare_out_dir(args.out) if args.out is not None else None  # a bad folder fails at once
     files: list[str] = []
     with progress_bar("campbell", quiet=args.quiet) as bar:
         report(bar, 0.0)

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +18,8 @@ from ..design import (
 )
 from ..errors import DesignError, MissingTablesError, OutputError
 
-__all__ = ["add_design_arguments", "design_from_args", "geometry_from_args", "print_json",
+__all__ = ["add_design_arguments", "add_output_arguments", "design_from_args",
+           "geometry_from_args", "print_json",
            "prepare_out_dir", "add_case_arguments", "case_pool", "case_cache", "CASE_CACHE",
            "CASE_FLAGS"]
 
@@ -72,6 +71,16 @@ def geometry_from_args(args: argparse.Namespace) -> GeometryDesign:
     return load_preset(args.preset or DEFAULT_PRESET)
 
 
+def add_output_arguments(parser: argparse.ArgumentParser, files: str) -> None:
+    """``--out DIR`` (optional, for ``files``), ``--no-plots``, ``--json`` and
+    ``--quiet``: the output flags of a command whose result prints as text or JSON."""
+    parser.add_argument("--out", metavar="DIR", default=None, help=f"folder for {files}")
+    parser.add_argument("--no-plots", action="store_true", help="with --out: no PNG files")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bar (drawn on a terminal)")
+
+
 def print_json(obj: Any) -> None:
     """One JSON object on stdout."""
     print(json.dumps(obj, indent=1, allow_nan=False))
@@ -85,7 +94,7 @@ def prepare_out_dir(path: str | Path) -> Path:
     no empty folder behind.  A path that cannot be a folder raises OutputError (one
     clear error line).
     """
-    if str(path) == "":
+    if not str(path).strip():
         raise OutputError("--out: expected a folder name, got an empty string")
     out = Path(path)
     if out.exists():
@@ -121,32 +130,12 @@ def add_case_arguments(parser: argparse.ArgumentParser) -> None:
                              f" kept in OUT/{CASE_CACHE}/)")
 
 
-@contextmanager
-def case_pool(args: argparse.Namespace, out: str | Path | None = None) -> Iterator[Any]:
-    """The :class:`~hypoid_exu.studies.runner.CasePool` the case arguments name, open for
-    the ``with`` block (bad values raise ClusterError).  With ``out``: a case cache
-    ``OUT/cases/`` left empty (a run stopped before its first case finished) is removed
-    at the end, and so is ``OUT`` if this run created it and it is empty."""
+def case_pool(args: argparse.Namespace) -> Any:
+    """The :class:`~hypoid_exu.studies.runner.CasePool` the case arguments name (a
+    context manager; bad values raise ClusterError)."""
     from ..studies.runner import CasePool
 
-    folder = None if out is None else Path(out)
-    existed = folder is not None and folder.exists()
-    try:
-        with CasePool(args.scheduler, workers=args.workers) as pool:
-            yield pool
-    finally:
-        if folder is not None:
-            _remove_if_empty(folder / CASE_CACHE)
-            if not existed:
-                _remove_if_empty(folder)
-
-
-def _remove_if_empty(folder: Path) -> None:
-    try:
-        if folder.is_dir() and not any(folder.iterdir()):
-            folder.rmdir()
-    except OSError:  # not ours to clean, or raced by another process: leave it
-        pass
+    return CasePool(args.scheduler, workers=args.workers)
 
 
 def case_cache(args: argparse.Namespace, out: Path) -> Path | None:

@@ -23,7 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     out = prepare_out_dir(args.out)  # a bad folder fails before the stages run
     with progress_bar("reproduce", quiet=args.quiet) as bar, flag_errors(CASE_FLAGS), \
-            case_pool(args, out) as pool:
+            case_pool(args) as pool:
         report = reproduce(out, progress=bar, scheduler=pool, cache_dir=case_cache(args, out))
     print(f"wrote {report} and its figures")
     return 0

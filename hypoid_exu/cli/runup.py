@@ -8,7 +8,13 @@ import argparse
 import math
 
 from ..errors import DesignError
-from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+from .common import (
+    add_design_arguments,
+    add_output_arguments,
+    design_from_args,
+    prepare_out_dir,
+    print_json,
+)
 from .flags import flag_errors
 from .progress_bar import progress_bar
 from .ranges import parse_number, parse_orders, parse_span
@@ -43,12 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-steps", metavar="N", default=str(_DEFAULT_MAX_STEPS),
                    help="refuse a longer run before it starts (default 5e6 steps, about 6"
                    " min with the spinning mesh)")
-    p.add_argument("--out", metavar="DIR", default=None,
-                   help="folder for runup.csv, runup_orders.png, runup_spectrogram.png,"
-                   " runup.json")
-    p.add_argument("--no-plots", action="store_true", help="no PNG files")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_output_arguments(p, "runup.csv, runup_orders.png, runup_spectrogram.png, runup.json")
     p.set_defaults(func=run)
 
 
@@ -64,10 +65,8 @@ def run(args: argparse.Namespace) -> int:
         assert duration is not None and max_steps is not None
         if max_steps != int(max_steps):
             raise DesignError(f"--max-steps {args.max_steps!r}: expected a whole number")
-        if args.out is not None and not args.out.strip():
-            raise DesignError("--out: expected a folder name, got an empty string")
         design = design_from_args(args)
-        out = prepare_out_dir(args.out) if args.out else None
+        out = prepare_out_dir(args.out) if args.out is not None else None
         from ..studies.runup import run_runup
 
         with progress_bar(f"runup {a:g}-{b:g} rpm", quiet=args.quiet) as bar:

@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     with progress_bar(f"study {args.which}", quiet=args.quiet) as bar:
         report(bar, 0.0)
-        with flag_errors(FLAGS), case_pool(args, out) as pool:
+        with flag_errors(FLAGS), case_pool(args) as pool:
             result = run_study(design, args.which.replace("-", "_"), freq, angles_deg=angles,
                                scheduler=pool, cache_dir=case_cache(args, out),
                                progress=span(bar, 0.0, 0.5))
@@ -176,7 +176,7 @@ def _load_backlash(args: argparse.Namespace) -> int:
     design = design_from_args(args)
     with progress_bar("study load-backlash", quiet=args.quiet) as bar:
         with flag_errors({**FLAGS, "loads": "--loads-Nm", "backlash": "--backlash-um"}), \
-                case_pool(args, out) as pool:
+                case_pool(args) as pool:
             result = load_backlash_study(design, loads=loads,
                                          backlash=[b * 1e-6 for b in backlash],
                                          freqs_hz=freqs, amplitude=amplitude,

@@ -11,7 +11,13 @@ import argparse
 from typing import Any
 
 from ..errors import DesignError
-from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
+from .common import (
+    add_design_arguments,
+    add_output_arguments,
+    design_from_args,
+    prepare_out_dir,
+    print_json,
+)
 from .flags import flag_errors
 from .progress_bar import progress_bar
 from .ranges import parse_grid, parse_number
@@ -45,11 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="torque on the load [N m] (default: 0 for --te-harmonic, >= 0 there;"
                    " [load] mean_torque_Nm for --rpm); the force law and backlash are the"
                    " design file's [mesh] law and backlash_um")
-    p.add_argument("--out", metavar="DIR", default=None,
-                   help="folder for sweep.csv, sweep.png and sweep.json")
-    p.add_argument("--no-plots", action="store_true", help="no PNG file")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_output_arguments(p, "sweep.csv, sweep.png and sweep.json")
     p.set_defaults(func=run)
 
 
@@ -64,10 +66,8 @@ def run(args: argparse.Namespace) -> int:
                                   " spinning driveline is excited by the design's own TE)")
         amp = parse_number("--amplitude-um", args.amplitude_um, unit="um", low=0.0)
         torque = parse_number("--load-torque-Nm", args.load_torque_Nm, unit="N m")
-        if args.out is not None and not args.out.strip():
-            raise DesignError("--out: expected a folder name, got an empty string")
         design = design_from_args(args)
-        out = prepare_out_dir(args.out) if args.out else None
+        out = prepare_out_dir(args.out) if args.out is not None else None
         from ..studies.continuation import sweep_speed, sweep_te_harmonic
 
         n = len(values) * (2 if args.direction == "both" else 1)

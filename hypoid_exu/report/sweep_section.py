@@ -9,7 +9,6 @@ the case runner (they run side by side on a local pool).
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +33,7 @@ def sweep_section(out_dir: Path, *, progress: Progress | None = None,
                   scheduler: str | CasePool | None = "serial",
                   cache_dir: str | Path | None = None) -> str:
     """Markdown section with the up/down sweep; its CSV, PNG and JSON in ``out_dir``."""
-    from ..studies.continuation import ContinuationSweep, find_jumps
+    from ..studies.continuation import join_sweeps
     from ..studies.load_backlash import branch_case, predicted_first_loss
     from .nvh_outputs import write_sweep_outputs
 
@@ -46,10 +45,8 @@ def sweep_section(out_dir: Path, *, progress: Progress | None = None,
                           "backlash": SWEEP_BACKLASH_M, "direction": d, "freqs_hz": freqs,
                           "amplitude": SWEEP_TE_M}) for d in ("up", "down")]
     up, down = run_cases(cases, scheduler=scheduler, cache_dir=cache_dir, progress=progress)
-    branches = (*up.branches, *down.branches)
-    sweep: ContinuationSweep = replace(up, branches=branches,
-                                       jumps=tuple(j for b in branches for j in find_jumps(b)),
-                                       wall_s=up.wall_s + down.wall_s)
+    sweep = join_sweeps(up, down)
+    branches = sweep.branches
     out = Path(out_dir) / "sweep"
     files = write_sweep_outputs(sweep, out)
     ub, db = branches

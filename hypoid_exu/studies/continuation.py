@@ -62,7 +62,8 @@ from .harmonic import contact_summary
 from .spinning import SpinningRun, run_spinning
 
 __all__ = ["SweepPoint", "SweepBranch", "Jump", "ContinuationSweep", "sweep_te_harmonic",
-           "sweep_speed", "find_jumps", "DIRECTIONS", "JUMP_FACTOR", "LOSS_JUMP", "SETTLE_PERIODS",
+           "sweep_speed", "find_jumps", "join_sweeps", "DIRECTIONS", "JUMP_FACTOR", "LOSS_JUMP",
+           "SETTLE_PERIODS",
            "WINDOW_PERIODS", "continued_settle_time"]
 
 DIRECTIONS = ("up", "down", "both")
@@ -278,6 +279,15 @@ class ContinuationSweep:
                 "jumps": [j.to_dict() for j in self.jumps],
                 "hysteresis": None if band is None else {"from": band[0], "to": band[1]},
                 "wall_s": self.wall_s}
+
+
+def join_sweeps(first: ContinuationSweep, second: ContinuationSweep) -> ContinuationSweep:
+    """One sweep of the branches of ``first`` then ``second`` (e.g. an up and a down
+    branch computed as separate cases), with their jumps and summed wall time."""
+    branches = (*first.branches, *second.branches)
+    return replace(first, branches=branches,
+                   jumps=tuple(j for b in branches for j in find_jumps(b)),
+                   wall_s=first.wall_s + second.wall_s)
 
 
 def find_jumps(branch: SweepBranch, factor: float = JUMP_FACTOR,

@@ -29,10 +29,10 @@ from numpy.typing import NDArray
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from ..linear.frf import frequency_response
-from ..linear.modal import modal_analysis
-from ..linear.system import build_linear_system
+from ..linear.modal import ModalResult, modal_analysis
+from ..linear.system import LinearSystem, build_linear_system
 from ..progress import Progress
-from .continuation import ContinuationSweep, SweepBranch, find_jumps, sweep_te_harmonic
+from .continuation import ContinuationSweep, join_sweeps, sweep_te_harmonic
 from .runner import Case, CasePool, run_cases
 
 __all__ = ["LoadBacklashCell", "LoadBacklashStudy", "load_backlash_study", "branch_case",
@@ -69,11 +69,13 @@ def branch_case(design: GearSetDesign, load_torque: float, backlash: float, dire
 
 def predicted_first_loss(design: GearSetDesign, freqs_hz: NDArray[np.float64],
                          amplitude: float, mean_force: float,
-                         resolution_hz: float = 0.5) -> float | None:
+                         resolution_hz: float = 0.5, *, system: LinearSystem | None = None,
+                         modal: ModalResult | None = None) -> float | None:
     """Lowest frequency of the band where the linear |F_δ| = |F_δ/ε|·ε reaches
-    ``mean_force`` (to ``resolution_hz``), or None if it stays below [Hz]."""
-    system = build_linear_system(design)
-    modal = modal_analysis(system)
+    ``mean_force`` (to ``resolution_hz``), or None if it stays below [Hz]; ``system``
+    and ``modal`` of ``design`` if already built."""
+    system = build_linear_system(design) if system is None else system
+    modal = modal_analysis(system) if modal is None else modal
     f = np.arange(float(freqs_hz[0]), float(freqs_hz[-1]) + resolution_hz, resolution_hz)
     amp = np.abs(frequency_response(system, f, modal=modal).mesh_force_per_te) * amplitude
     over = np.nonzero(amp >= abs(mean_force))[0]
@@ -199,17 +201,16 @@ def load_backlash_study(design: GearSetDesign, *, loads: Sequence[float] = DEFAU
     results = run_cases(cases, cache_dir=cache_dir, scheduler=scheduler, workers=workers,
                         progress=progress)
     by_key = {(t, b, d): r for (t, b, d), r in zip(combos, results, strict=True)}
+    system = build_linear_system(design)
+    modal = modal_analysis(system)
     cells = []
     for t in ts:
         for b in bs:
-            up, down = by_key[t, b, "up"], by_key[t, b, "down"]
-            branches: tuple[SweepBranch, ...] = (*up.branches, *down.branches)
-            sweep = replace(up, branches=branches,
-                            jumps=tuple(j for br in branches for j in find_jumps(br)),
-                            wall_s=up.wall_s + down.wall_s)
-            mean = branches[0].points[0].mean_force
+            sweep = join_sweeps(by_key[t, b, "up"], by_key[t, b, "down"])
+            mean = sweep.branches[0].points[0].mean_force
             cells.append(LoadBacklashCell(
                 load_torque=t, backlash=b, sweep=sweep, mean_force=mean,
-                predicted_first_loss_hz=predicted_first_loss(design, f, amplitude, mean)))
+                predicted_first_loss_hz=predicted_first_loss(design, f, amplitude, mean,
+                                                             system=system, modal=modal)))
     return LoadBacklashStudy(design_name=design.name, freqs_hz=f, amplitude=float(amplitude),
                              cells=tuple(cells))

@@ -511,12 +511,8 @@ class _CaseFiles:
     """
 
     def __init__(self, folder: str | Path) -> None:
-        self.folder = Path(folder)
-        try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise OutputError(f"case cache {str(self.folder)!r}: cannot create the folder"
-                              f" ({exc.strerror})") from None
+        self.folder = Path(folder)  # made with the first finished case: a run stopped
+        # before it leaves no empty folder behind
 
     def path(self, key: str) -> Path:
         return self.folder / f"{key}.pkl"
@@ -547,6 +543,11 @@ class _CaseFiles:
         payload = pickle.dumps({"key": case.key, "case": case.name, "result": result},
                                protocol=pickle.HIGHEST_PROTOCOL)
         digest = hashlib.sha256(payload).hexdigest().encode()
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputError(f"case cache {str(self.folder)!r}: cannot create the folder"
+                              f" ({exc.strerror})") from None
         try:
             fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=f".{case.key}-", suffix=".tmp")
         except OSError as exc:
