@@ -44,7 +44,6 @@ from ..mbs.governor import FILTER_FACTOR, SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import simulate
 from ..mesh.design_mesh import design_mesh, tooth_numbers
-from ..mesh.kernel import EDGE_RELIEF_ROLL
 from ..post.orders import order_spectrum
 from ..post.planning import (
     DEFAULT_MAX_STEPS,
@@ -54,6 +53,7 @@ from ..post.planning import (
 )
 from ..progress import Progress
 from .campbell import campbell
+from .spinning import MIN_STEPS_PER_PERIOD, largest_step
 
 __all__ = ["RunUp", "run_runup", "sweep_rate_ratio", "BLOCK_PERIODS", "ORDERS"]
 
@@ -61,8 +61,6 @@ __all__ = ["RunUp", "run_runup", "sweep_rate_ratio", "BLOCK_PERIODS", "ORDERS"]
 BLOCK_PERIODS = 20
 #: tracked mesh orders
 ORDERS = (1, 2, 3)
-#: largest step [s] (as for a spinning run at one speed)
-MAX_STEP = 1e-5
 #: at least this many recorded samples per mesh period at the top speed
 SAMPLES_PER_PERIOD = 32
 #: the spectrogram shows frequencies up to this multiple of the top mesh frequency ...
@@ -306,22 +304,9 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     dm = design_mesh(design, pinion_teeth=n1, gear_teeth=n2, load_torque=torque)
     edges = not dm.law.two_sided and not dm.table.drive.periodic
     period_top = 2.0 * math.pi / (n1 * w_top)
-    h_max = MAX_STEP if step is None else step
-    if isinstance(h_max, bool) or not isinstance(h_max, (int, float)) or not (
-            math.isfinite(h_max) and h_max > 0.0):
-        raise DesignError(f"step={step!r}: expected a finite number > 0 [s]")
-    if edges:
-        edge_step = EDGE_RELIEF_ROLL / (4.0 * w_top)
-        if step is not None and h_max > edge_step * (1.0 + 1e-9):
-            raise DesignError(f"step={h_max:.3g} s: the contact law on a table with flank"
-                              f" edges needs step <= {edge_step:.3g} s at {max(a, b):g} rpm")
-        h_max = min(h_max, edge_step)
-    if h_max > period_top / 8.0 * (1.0 + 1e-9):
-        if step is not None:
-            raise DesignError(f"step={h_max:.3g} s: a mesh period at {max(a, b):g} rpm needs"
-                              f" 8 steps; expected step <= {period_top / 8.0:.3g} s")
-        h_max = period_top / 8.0
-    h = float(h_max)
+    h = largest_step(n1, w_top, step=step, edges=edges)
+    if step is None:
+        h = min(h, period_top / MIN_STEPS_PER_PERIOD)
     modal = modal_analysis(build_linear_system(design))
     if settle_s is None:
         settle_s = max(decay_settling_time(modal, step=h, transient_tol=_SETTLE_TOL),

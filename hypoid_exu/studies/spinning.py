@@ -46,7 +46,7 @@ from ..post.planning import (
 from ..progress import Progress
 from ..units import ARCSEC, UM
 
-__all__ = ["SpinningRun", "run_spinning", "DEFAULT_CYCLES", "MAX_STEP"]
+__all__ = ["SpinningRun", "run_spinning", "largest_step", "DEFAULT_CYCLES", "MAX_STEP"]
 
 DEFAULT_CYCLES = 100  # mesh periods in the analysis window (ratio to 1e-6, drift)
 MAX_STEP = 1e-5  # [s]: resolves the highest elastic mode (3.1 kHz, ω·h = 0.2) and order 3
@@ -217,17 +217,16 @@ def _check_speed(speed_rpm: float) -> float:
     return float(speed_rpm) * math.pi / 30.0
 
 
-def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
-          settle_s: float | None, cycles: int, max_steps: int,
-          edges: bool) -> tuple[float, int, int]:
-    """(step, settle steps, window steps), whole steps per mesh period.
+def largest_step(n1: int, omega: float, *, step: float | None, edges: bool) -> float:
+    """The largest time step [s] at pinion speed ``omega`` [rad/s]: ``step`` if given and
+    fine enough, else the default.
 
-    The default step also resolves a pair that engages or leaves at a flank edge
-    (``edges``): its load passes within the edge relief's roll, which
-    :data:`STEPS_PER_EDGE` steps must span (at 6000 rpm 3.5 µs).
+    The default is :data:`MAX_STEP`, and with flank edges (``edges``: the contact law on
+    a table whose pairs engage or leave at an edge) also a quarter of the time the pinion
+    rolls through the edge relief, within which a pair takes its load (at 6000 rpm
+    3.5 µs).  A given step must resolve that too, and give at least
+    :data:`MIN_STEPS_PER_PERIOD` steps per mesh period.
     """
-    if not (isinstance(cycles, int) and not isinstance(cycles, bool) and cycles >= 2):
-        raise DesignError(f"cycles={cycles!r}: expected a whole number >= 2 [mesh periods]")
     period = 2.0 * math.pi / (n1 * omega)
     if step is None:
         h_max = MAX_STEP
@@ -245,15 +244,27 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
             f" takes its load within the 0.5° edge relief, {EDGE_RELIEF_ROLL / omega:.3g} s"
             f" at {omega * 30.0 / math.pi:.6g} rpm, which {STEPS_PER_EDGE} steps must"
             f" resolve; expected step <= {edge_step:.3g} s")
-    per_period = max(1, math.ceil(period / h_max))
-    if step is None:
-        per_period = max(per_period, MIN_STEPS_PER_PERIOD)
-    if per_period < MIN_STEPS_PER_PERIOD:
+    if step is not None and max(1, math.ceil(period / h_max)) < MIN_STEPS_PER_PERIOD:
         raise DesignError(
             f"step={h_max:.3g} s: a mesh period at {omega * 30.0 / math.pi:.6g} rpm lasts"
             f" {period:.3g} s and needs at least {MIN_STEPS_PER_PERIOD} steps (mesh order"
             f" {max(ORDERS)} and its neighbours); expected step <="
             f" {period / MIN_STEPS_PER_PERIOD:.3g} s")
+    return float(h_max)
+
+
+def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
+          settle_s: float | None, cycles: int, max_steps: int,
+          edges: bool) -> tuple[float, int, int]:
+    """(step, settle steps, window steps), whole steps per mesh period
+    (:func:`largest_step`)."""
+    if not (isinstance(cycles, int) and not isinstance(cycles, bool) and cycles >= 2):
+        raise DesignError(f"cycles={cycles!r}: expected a whole number >= 2 [mesh periods]")
+    period = 2.0 * math.pi / (n1 * omega)
+    h_max = largest_step(n1, omega, step=step, edges=edges)
+    per_period = max(1, math.ceil(period / h_max))
+    if step is None:
+        per_period = max(per_period, MIN_STEPS_PER_PERIOD)
     h = period / per_period
     if settle_s is None:
         modal = modal_analysis(build_linear_system(design))
