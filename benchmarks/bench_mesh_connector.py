@@ -54,7 +54,7 @@ from reference_connector import build_reference_model
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.mbs import ExudynModel, OperatingPoint, build_model
-from hypoid_exu.mbs.simulate import newton_relative_tolerance, solver_settings
+from hypoid_exu.mbs.simulation import newton_relative_tolerance, solver_settings
 from hypoid_exu.mesh.design_mesh import design_mesh
 from hypoid_exu.mesh.excitation import HarmonicTE
 

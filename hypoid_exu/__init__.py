@@ -81,7 +81,7 @@ _LAZY_NAMES = {
     "sweep_trends": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
-    "campbell": "studies.campbell",
+    "campbell": "studies.campbell_diagram",
     "design_mesh": "mesh",
 }
 

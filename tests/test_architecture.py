@@ -24,9 +24,10 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "hypoid_exu"
 ROOT = "hypoid_exu"
 
-#: stage -> rank; equal ranks are siblings that must not import each other
-STAGE_RANK: dict[str, int] = {
-    "errors": 0, "units": 0, "progress": 0,
+#: stage -> rank; equal ranks are siblings that must not import each other; the result
+#: base (save/load of every result) raises the errors of the base, so it ranks just above
+STAGE_RANK: dict[str, float] = {
+    "errors": 0, "units": 0, "progress": 0, "results": 0.5,
     "design": 1, "geometry": 2, "tca": 3, "ltca": 4, "mesh": 5,
     "linear": 6, "mbs": 6,
     "post": 7, "studies": 8, "plotting": 9, "report": 10, "cli": 11,
@@ -154,8 +155,8 @@ def test_known_exceptions_still_occur():
     ("import importlib\nimportlib.import_module('hypoid_exu.studies')\n",
      "hypoid_exu.post.fake", False, "(post) imports the later stage 'hypoid_exu.studies'"),
     # post works on time data and the linear module only (no Exudyn model)
-    ("from ..mbs.simulate import TimeResponse\n", "hypoid_exu.post.fake", False,
-     "(post) imports 'hypoid_exu.mbs.simulate'"),
+    ("from ..mbs.simulation import TimeResponse\n", "hypoid_exu.post.fake", False,
+     "(post) imports 'hypoid_exu.mbs.simulation'"),
     # the facade re-exports every stage
     ("import hypoid_exu\n", "hypoid_exu.design.fake", False, "imports the package facade"),
 ])
@@ -236,3 +237,45 @@ def test_tests_do_not_skip_on_a_required_dependency():
             if name.split(".")[0] in required:
                 offenders.append(f"{path.name}: {name}")
     assert offenders == []
+
+
+def shadowed_modules(root: Path = PACKAGE) -> list[str]:
+    """Submodules of a package whose name the package's ``__init__`` binds to something else
+    (a function or class imported from a sibling module): ``package.name`` would then mean
+    the object, while ``import package.name`` means the module."""
+    out = []
+    for init in sorted(root.rglob("__init__.py")):
+        submodules = {p.stem for p in init.parent.glob("*.py") if p.name != "__init__.py"}
+        submodules |= {p.name for p in init.parent.iterdir() if (p / "__init__.py").is_file()}
+        for node in ast.walk(ast.parse(init.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module:
+                bound = {a.asname or a.name for a in node.names}
+            elif isinstance(node, ast.FunctionDef | ast.ClassDef):
+                bound = {node.name}
+            else:
+                continue
+            out += [f"{module_name(init, root)}.{name}" for name in sorted(bound & submodules)]
+    return out
+
+
+#: modules whose package still re-exports a function of the same name
+KNOWN_SHADOWS = {"hypoid_exu.geometry.pitch_cone", "hypoid_exu.mesh.design_mesh"}
+
+
+def test_no_function_shadows_its_module():
+    """``hypoid_exu.mbs.simulate`` is the function; its module has another name."""
+    found = shadowed_modules()
+    assert set(found) - KNOWN_SHADOWS == set()
+    assert KNOWN_SHADOWS <= set(found)  # a renamed one leaves the list
+
+
+def test_shadow_checker_on_a_temporary_package(tmp_path):
+    for rel, text in (("__init__.py", ""),
+                      ("mbs/__init__.py", "from .simulate import simulate\n"
+                                          "from .simulation import run\n"),
+                      ("mbs/simulate.py", "def simulate(): pass\n"),
+                      ("mbs/simulation.py", "def run(): pass\n")):
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    assert shadowed_modules(tmp_path) == ["hypoid_exu.mbs.simulate"]

@@ -85,7 +85,7 @@ def format_table(result) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..report.campbell_outputs import campbell_summary, write_campbell_outputs
-    from ..studies.campbell import campbell, rpm_grid
+    from ..studies.campbell_diagram import campbell, rpm_grid
 
     design = design_from_args(args)
     lo, hi = parse_rpm(args.rpm)

@@ -22,7 +22,7 @@ from .connector import (
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
 from .governor import GovernorState, SpeedGovernor, SpeedRamp, add_speed_governor
-from .linearize import LinearizedModel, linearize
+from .linearization import LinearizedModel, linearize
 from .model import (
     BodyHandles,
     ExudynModel,
@@ -34,7 +34,7 @@ from .model import (
     create_hypoid_transmission,
     quasi_static_state,
 )
-from .simulate import TimeResponse, simulate
+from .simulation import TimeResponse, simulate
 
 __all__ = [
     "BodyHandles",

@@ -437,7 +437,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         Mesh table and law of the spinning mesh; default
         :func:`~hypoid_exu.mesh.design_mesh.design_mesh` at the operating load.
     sensors : bool
-        Add the sensors that :func:`~hypoid_exu.mbs.simulate.simulate` reads.
+        Add the sensors that :func:`~hypoid_exu.mbs.simulation.simulate` reads.
     graphics : bool
         Attach cone graphics to the bodies and draw the contacts.
     mesh_builder : callable, optional

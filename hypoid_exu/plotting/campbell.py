@@ -65,7 +65,7 @@ def plot_campbell(result: Any, path: Path) -> None:
     Parameters
     ----------
     result : CampbellResult
-        Result of :func:`hypoid_exu.studies.campbell.campbell`.
+        Result of :func:`hypoid_exu.studies.campbell_diagram.campbell`.
     path : Path
         PNG file to write.
     """

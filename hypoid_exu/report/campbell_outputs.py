@@ -7,7 +7,7 @@
 * ``campbell.json`` — the result's ``to_dict()`` with ``"files"``, the names written (the
   ``campbell --json`` object).
 
-The numbers come from :mod:`hypoid_exu.studies.campbell`; this module only writes them.
+The numbers come from :mod:`hypoid_exu.studies.campbell_diagram`; this module only writes them.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..progress import Progress, report
-from ..studies.campbell import CampbellResult
+from ..studies.campbell_diagram import CampbellResult
 from .tables import staged_outputs, write_csv
 from .time_domain_outputs import write_json
 
@@ -67,7 +67,7 @@ def write_campbell_outputs(result: CampbellResult, out: Path, *, plots: bool = T
     Parameters
     ----------
     result : CampbellResult
-        Result of :func:`hypoid_exu.studies.campbell.campbell`.
+        Result of :func:`hypoid_exu.studies.campbell_diagram.campbell`.
     out : Path
         Output folder (created if needed).
     plots : bool

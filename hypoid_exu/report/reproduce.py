@@ -26,7 +26,7 @@ from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from ..progress import Progress, estimate, report, span, stage
 from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
-from ..studies.campbell import campbell, rpm_grid
+from ..studies.campbell_diagram import campbell, rpm_grid
 from ..studies.runner import CasePool
 from ..units import UM
 from .campbell_outputs import write_campbell_outputs

@@ -1,5 +1,5 @@
 """Studies built on the stages: the paper's FRF figure sets, mode shapes, parameter sweeps,
-the Campbell diagram (:mod:`hypoid_exu.studies.campbell`, ``campbell``), and the
+the Campbell diagram (:mod:`hypoid_exu.studies.campbell_diagram`, ``campbell``), and the
 time-domain checks of the Exudyn model against the linear module; the runner of their
 independent cases (:mod:`.runner`: local pool, cluster, case cache).
 

@@ -28,7 +28,7 @@ from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
 from ..mbs.connector import fixed_law
 from ..mbs.model import build_model
-from ..mbs.simulate import TimeResponse, simulate
+from ..mbs.simulation import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
 from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
 from ..post.peaks import refine_peaks

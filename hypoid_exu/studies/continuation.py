@@ -383,7 +383,7 @@ def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalRes
     """One point: from ``start`` (continued, short settling) or, with ``start`` None, with
     the full settling from the static state or from ``resume``."""
     from ..mbs.model import OperatingPoint, build_model  # exudyn: time-domain points only
-    from ..mbs.simulate import simulate
+    from ..mbs.simulation import simulate
     from .harmonic import contact_summary
 
     plan = plan_harmonic(system, freq, modal=modal, max_steps=max_steps)

@@ -30,7 +30,7 @@ from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..mbs.connector import fixed_law
 from ..mbs.model import OperatingPoint, build_model
-from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
+from ..mbs.simulation import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
 from ..post.compare import HarmonicComparison, compare_harmonic
 from ..post.planning import (

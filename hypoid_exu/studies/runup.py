@@ -42,7 +42,7 @@ from ..linear.modal import critical_modes, modal_analysis
 from ..linear.system import build_linear_system
 from ..mbs.governor import FILTER_FACTOR, SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
-from ..mbs.simulate import simulate
+from ..mbs.simulation import simulate
 from ..mesh.design_mesh import design_mesh, tooth_numbers
 from ..post.orders import order_spectrum
 from ..post.planning import (
@@ -53,7 +53,7 @@ from ..post.planning import (
 )
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate, report, span, stage
-from .campbell import campbell
+from .campbell_diagram import campbell
 from .prechecks import check_run
 from .spinning import MIN_STEPS_PER_PERIOD, largest_step
 
@@ -122,7 +122,7 @@ class RunUp:
         Speeds of the natural-frequency lines [rpm].
     campbell_hz : numpy.ndarray
         (n_speeds, n_elastic) natural frequencies at those speeds [Hz]
-        (:func:`~hypoid_exu.studies.campbell.campbell`, with the spinning mesh's spin
+        (:func:`~hypoid_exu.studies.campbell_diagram.campbell`, with the spinning mesh's spin
         coupling).
     critical_speeds : tuple of dict
         Critical speeds in the range: {"order", "mode", "rpm", "frequency_hz", ...}.

@@ -33,7 +33,7 @@ from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
 from ..mbs.governor import GovernorState, SpeedGovernor
 from ..mbs.model import OperatingPoint, build_model
-from ..mbs.simulate import SPINNING_MAX_STEP, STEPS_PER_EDGE, TimeResponse, simulate
+from ..mbs.simulation import SPINNING_MAX_STEP, STEPS_PER_EDGE, TimeResponse, simulate
 from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
 from ..post.orders import order_spectrum

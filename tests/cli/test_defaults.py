@@ -47,7 +47,7 @@ def test_broadband_resolution_is_the_library_default():
 
 
 @pytest.mark.parametrize("command, func_path", [
-    ("campbell", "hypoid_exu.studies.campbell:campbell"),
+    ("campbell", "hypoid_exu.studies.campbell_diagram:campbell"),
     ("runup", "hypoid_exu.studies.runup:run_runup"),
 ])
 def test_mesh_orders_are_the_library_default(command, func_path):

@@ -156,7 +156,7 @@ def test_user_functions_allocate_nothing_and_the_jacobian_update_rule(update):
     costs 0.15 iterations per step); "contact" renews it after a pair entered or left
     contact (5000 steps at 2000 rpm: 17 mesh periods, at least two changes each)."""
     from hypoid_exu.mbs import OperatingPoint, build_model
-    from hypoid_exu.mbs.simulate import _set_initial_state, solver_settings
+    from hypoid_exu.mbs.simulation import _set_initial_state, solver_settings
 
     model = build_model(_contact(), kinematics="spinning", sensors=False,
                         operating=OperatingPoint(pinion_speed=2000 * np.pi / 30,
@@ -195,7 +195,7 @@ def test_a_solver_failure_names_the_time_the_mesh_state_and_the_admissible_step(
     (1e-5 s at 2000 rpm: the 3.1 kHz mode; the edge relief allows 1.04e-5 s)."""
     from hypoid_exu.errors import SimulationError
     from hypoid_exu.mbs import OperatingPoint, build_model
-    from hypoid_exu.mbs.simulate import admissible_step, simulate
+    from hypoid_exu.mbs.simulation import admissible_step, simulate
 
     model = build_model(_contact(), kinematics="spinning",
                         operating=OperatingPoint(pinion_speed=2000 * np.pi / 30,

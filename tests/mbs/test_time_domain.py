@@ -167,7 +167,7 @@ def test_quasi_static_frequency():
 
 
 def test_fixed_step_solver_settings():
-    from hypoid_exu.mbs.simulate import solver_settings
+    from hypoid_exu.mbs.simulation import solver_settings
 
     ti = solver_settings(step=1e-4, start=0.0, end=1.0, write_period=1e-4).timeIntegration
     assert ti.adaptiveStep is False and ti.numberOfSteps == 10000
@@ -185,7 +185,7 @@ def test_newton_failure_is_reported_with_time(monkeypatch):
     from hypoid_exu.mbs import build_model
     from hypoid_exu.mesh.excitation import HarmonicTE
 
-    sim = importlib.import_module("hypoid_exu.mbs.simulate")  # the module, not the function
+    sim = importlib.import_module("hypoid_exu.mbs.simulation")  # the module, not the function
     model = build_model(load_preset("cheng-lim-2001"),
                         excitation=HarmonicTE(frequencies_hz=(50.0,), amplitudes_m=(1e-6,)))
     assert sim.newton_absolute_tolerance(model) > 1e-8  # above the floor (≈1e-9 N)

@@ -243,7 +243,7 @@ def test_eigen_comparison(tmp_path, saved, system):
 
 def test_campbell_diagram(tmp_path, monkeypatch, baseline):
     from hypoid_exu.plotting import campbell as campbell_plot
-    from hypoid_exu.studies.campbell import campbell
+    from hypoid_exu.studies.campbell_diagram import campbell
 
     seen = {}
     original = campbell_plot.save_figure

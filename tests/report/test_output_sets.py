@@ -64,7 +64,7 @@ def test_sweep_set_is_all_or_none(design, tmp_path, monkeypatch):
 def test_campbell_set_is_all_or_none(design, tmp_path, monkeypatch):
     from hypoid_exu.plotting import campbell as campbell_plot
     from hypoid_exu.report.campbell_outputs import write_campbell_outputs
-    from hypoid_exu.studies.campbell import campbell
+    from hypoid_exu.studies.campbell_diagram import campbell
 
     result = campbell(design, [0.0, 2000.0, 4000.0])
     seen = []

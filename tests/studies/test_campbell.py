@@ -13,7 +13,7 @@ import pytest
 from hypoid_exu.design.spec import DampingSpec
 from hypoid_exu.errors import DesignError
 from hypoid_exu.linear import build_linear_system, modal_analysis, modal_analysis_at_speed
-from hypoid_exu.studies.campbell import campbell, rpm_grid
+from hypoid_exu.studies.campbell_diagram import campbell, rpm_grid
 
 N1 = 10  # Table 1
 

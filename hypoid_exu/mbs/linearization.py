@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from ..errors import SimulationError
 from .model import ExudynModel
-from .simulate import _set_initial_state
+from .simulation import _set_initial_state
 
 __all__ = ["LinearizedModel", "linearize"]
 
