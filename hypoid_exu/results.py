@@ -81,12 +81,12 @@ def encode(value: Any, where: str = "result") -> Any:
     OutputError
         A value of a type that cannot be rebuilt (a function, an open file, ...).
     """
+    if isinstance(value, enum.Enum):  # before str and int: an enum may derive from them
+        return {"__enum__": _class_name(type(value)), "name": value.name}
     if value is None or isinstance(value, (bool, str)):
         return value
     if isinstance(value, np.generic):
         return {**_array(np.asarray(value), where), "scalar": True}
-    if isinstance(value, enum.Enum):
-        return {"__enum__": _class_name(type(value)), "name": value.name}
     if isinstance(value, int):
         return int(value)
     if isinstance(value, float):

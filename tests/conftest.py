@@ -120,3 +120,44 @@ def figure_recorder():
         return record_then_save
 
     return record
+
+
+def _same(a, b) -> None:
+    """``a`` and ``b`` are equal field for field: arrays bit for bit with dtype and shape,
+    NaN equal to NaN, the same types throughout."""
+    assert type(a) is type(b), (type(a), type(b))
+    if isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape
+        assert a.tobytes() == b.tobytes()  # bit for bit
+    elif isinstance(a, float) and np.isnan(a):
+        assert np.isnan(b)
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b)
+        for x, y in zip(a, b, strict=True):
+            _same(x, y)
+    elif isinstance(a, dict):
+        assert list(a) == list(b)
+        for k in a:
+            _same(a[k], b[k])
+    elif hasattr(a, "__dataclass_fields__"):
+        for name in a.__dataclass_fields__:
+            _same(getattr(a, name), getattr(b, name))
+    else:
+        assert a == b
+
+
+@pytest.fixture
+def same_result():
+    """Assert two results (or fields) equal field for field, bit for bit."""
+    return _same
+
+
+@pytest.fixture
+def round_trip(tmp_path, same_result):
+    """Save a result, load it back with its class, and assert it is the same."""
+    def check(result):
+        back = type(result).load(result.save(tmp_path / "result.json"))
+        same_result(result, back)
+        return back
+
+    return check

@@ -1,9 +1,12 @@
 """Layout rules of the package (docs/conventions.md, house style):
 
-* stage order design -> geometry -> tca -> ltca -> mesh -> linear | mbs -> post -> studies ->
-  plotting -> report -> cli, with errors/units/progress as the base: a module imports only its
+* stage order design -> geometry -> tca -> ltca -> mesh -> response -> linear | mbs -> post ->
+  studies -> plotting -> report -> cli, with errors/units/progress (and results above them)
+  as the base: a module imports only its
   own stage or earlier ones, and linear and mbs (one rank) never import each other;
-* exudyn only in mbs/, matplotlib only in plotting/ (lazily).
+* exudyn only in mbs/, matplotlib only in plotting/ (lazily);
+* one exception to the order: a result's ``plot(ax=None)`` method may import
+  ``hypoid_exu.plotting`` lazily, in its own body (every result plots itself).
 
 Imports are read with ``ast`` from every module, at any depth (lazy imports inside
 functions count), relative ones resolved against the module's package, plus
@@ -29,6 +32,8 @@ ROOT = "hypoid_exu"
 STAGE_RANK: dict[str, float] = {
     "errors": 0, "units": 0, "progress": 0, "results": 0.5,
     "design": 1, "geometry": 2, "tca": 3, "ltca": 4, "mesh": 5,
+    # the recorded time response: data written by mbs, read by post and later, no exudyn
+    "response": 5.5,
     "linear": 6, "mbs": 6,
     "post": 7, "studies": 8, "plotting": 9, "report": 10, "cli": 11,
 }
@@ -50,30 +55,58 @@ def module_name(path: Path, root: Path = PACKAGE) -> str:
     return ".".join([ROOT, *parts])
 
 
-def imported_modules(source: str, module: str, *, is_package: bool = False) -> set[str]:
-    """Absolute names of every module ``source`` (module ``module``) imports."""
+def _targets(node: ast.AST, package: str) -> set[str]:
+    """Absolute names of the modules one import node (or importlib call) imports."""
+    if isinstance(node, ast.Import):
+        return {a.name for a in node.names}
+    if isinstance(node, ast.ImportFrom):
+        if node.level:
+            base = package.split(".")
+            base = base[:len(base) - (node.level - 1)]
+            target = ".".join(base + ([node.module] if node.module else []))
+        else:
+            target = node.module or ""
+        if target == ROOT:  # ``from .. import units``: the names are submodules
+            return {f"{ROOT}.{a.name}" for a in node.names}
+        return {target}
+    if (isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(
+            node.func, "id", None)) == "import_module" and node.args
+            and isinstance(node.args[0], ast.Constant)
+            and isinstance(node.args[0].value, str)
+            and not node.args[0].value.startswith(".")):
+        return {node.args[0].value}
+    return set()
+
+
+#: the one function name in which an earlier stage may import the plots: a result's
+#: ``plot(ax=None)`` method, a lazy import that runs only when a picture is asked for
+PLOT_HOOK = "plot"
+
+
+def _plot_hook_imports(tree: ast.AST, package: str) -> set[int]:
+    """Import nodes of ``hypoid_exu.plotting`` directly inside a function named
+    :data:`PLOT_HOOK` (not in a function nested in it)."""
+    out = set()
+    for fn in ast.walk(tree):
+        if isinstance(fn, ast.FunctionDef) and fn.name == PLOT_HOOK:
+            for node in fn.body:
+                names = _targets(node, package)
+                if names and all(stage_of(n) == "plotting" for n in names):
+                    out.add(id(node))
+    return out
+
+
+def imported_modules(source: str, module: str, *, is_package: bool = False,
+                     plot_hooks: bool = True) -> set[str]:
+    """Absolute names of every module ``source`` (module ``module``) imports; with
+    ``plot_hooks=False`` without the plotting imports of ``plot`` methods."""
     package = module if is_package else module.rpartition(".")[0]
+    tree = ast.parse(source)
+    skip = set() if plot_hooks else _plot_hook_imports(tree, package)
     names: set[str] = set()
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, ast.Import):
-            names |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[:len(base) - (node.level - 1)]
-                target = ".".join(base + ([node.module] if node.module else []))
-            else:
-                target = node.module or ""
-            if target == ROOT:  # ``from .. import units``: the names are submodules
-                names |= {f"{ROOT}.{a.name}" for a in node.names}
-            else:
-                names.add(target)
-        elif (isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(
-                node.func, "id", None)) == "import_module" and node.args
-              and isinstance(node.args[0], ast.Constant)
-              and isinstance(node.args[0].value, str)
-              and not node.args[0].value.startswith(".")):
-            names.add(node.args[0].value)
+    for node in ast.walk(tree):
+        if id(node) not in skip:
+            names |= _targets(node, package)
     return names
 
 
@@ -94,7 +127,8 @@ def stage_violations(source: str, module: str, *, is_package: bool = False,
     if own is None or own == FACADE:
         return []
     out = []
-    for target in sorted(imported_modules(source, module, is_package=is_package)):
+    for target in sorted(imported_modules(source, module, is_package=is_package,
+                                          plot_hooks=False)):
         other = stage_of(target)
         if other is None or other == own or (module, target) in exceptions:
             continue
@@ -175,6 +209,25 @@ def test_checker_accepts_allowed_imports():
     assert stage_violations("from .cli import main\n", "hypoid_exu", is_package=True) == []
 
 
+def test_a_plot_method_may_import_the_plots_lazily():
+    hook = ("class R:\n    def plot(self, ax=None):\n"
+            "        from ..plotting.results import plot_r\n        return plot_r(self, ax)\n")
+    assert stage_violations(hook, "hypoid_exu.linear.fake") == []
+    # the same import anywhere else, or to another later stage, is still reported
+    for source, target in (
+            (hook.replace("def plot(", "def draw("), "hypoid_exu.plotting.results"),
+            ("def plot():\n    from ..plotting import figure\n", None),
+            ("def plot():\n    from ..report import tables\n", "hypoid_exu.report"),
+            ("def plot():\n    def inner():\n        from ..plotting import figure\n",
+             "hypoid_exu.plotting"),
+            ("from ..plotting import figure\n", "hypoid_exu.plotting")):
+        found = stage_violations(source, "hypoid_exu.linear.fake")
+        if target is None:
+            assert found == [], source
+        else:
+            assert len(found) == 1 and f"later stage '{target}" in found[0], (source, found)
+
+
 def test_checker_on_a_temporary_package(tmp_path):
     """The whole walk on a small package tree with one upward import."""
     for rel, text in (("__init__.py", "from .mesh import x\n"),
@@ -210,6 +263,7 @@ def test_numeric_core_imports_without_exudyn_or_matplotlib():
     code = ("import sys, hypoid_exu as hx; d = hx.load_preset('cheng-lim-2001');"
             " hx.modal_analysis(hx.build_linear_system(d)); import hypoid_exu.tca;"
             " import hypoid_exu.studies; import hypoid_exu.post; import hypoid_exu.report;"
+            " import hypoid_exu.response; import hypoid_exu.results;"
             " print('exudyn' in sys.modules, 'matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()

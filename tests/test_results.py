@@ -54,33 +54,11 @@ def _outer() -> _Outer:
                   table={(1, 2): "pair", "x": [1, (2, 3)]}, seq=[None, 0.1])
 
 
-def _same(a, b) -> None:
-    assert type(a) is type(b)
-    if isinstance(a, np.ndarray):
-        assert a.dtype == b.dtype and a.shape == b.shape
-        assert a.tobytes() == b.tobytes()  # bit for bit
-    elif isinstance(a, float) and np.isnan(a):
-        assert np.isnan(b)
-    elif isinstance(a, (tuple, list)):
-        assert len(a) == len(b)
-        for x, y in zip(a, b, strict=True):
-            _same(x, y)
-    elif isinstance(a, dict):
-        assert list(a) == list(b)
-        for k in a:
-            _same(a[k], b[k])
-    elif hasattr(a, "__dataclass_fields__"):
-        for name in a.__dataclass_fields__:
-            _same(getattr(a, name), getattr(b, name))
-    else:
-        assert a == b
-
-
-def test_round_trip_is_exact(tmp_path):
+def test_round_trip_is_exact(tmp_path, same_result):
     res = _outer()
     path = res.save(tmp_path / "r.json")
     back = _Outer.load(path)
-    _same(res, back)
+    same_result(res, back)
     assert back.derived == res.derived  # recomputed by the constructor, not stored
     assert "derived" not in json.loads(path.read_text())["result"]["fields"]
     assert back.real.flags.writeable

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..progress import report, span
+from ..units import UM
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
 from .progress_bar import progress_bar
@@ -48,9 +49,8 @@ def run(args: argparse.Namespace) -> int:
         print_json(summary)
     else:
         print(f"design {design.name}: wrote {len(files)} files to {out}")
-        for f, a in zip(summary["mesh_force_peaks_hz"], summary["mesh_force_peaks_N_per_um"],
-                        strict=True):
-            print(f"  F_delta peak {a:8.3f} N/um at {f:8.2f} Hz")
+        for f, a in zip(study.mesh_force_peaks_hz, study.mesh_force_peaks_per_te, strict=True):
+            print(f"  F_delta peak {a * UM:8.3f} N/um at {f:8.2f} Hz")
         for note in study.notes:
             print(f"  note: {note}")
     return 0

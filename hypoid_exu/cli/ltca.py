@@ -84,10 +84,10 @@ def _print(name: str, results, hertz) -> None:
     print(f"{'torque [N m]':>12} {'TE p-p [arcsec]':>15} {'TE p-p [µm]':>11}"
           f" {'k mean [N/m]':>12} {'pairs':>5} {'p max [MPa]':>11}  edge")
     for r in results:
-        d = r.to_dict()
-        print(f"{r.torque:12.1f} {d['loaded_te_pp_arcsec']:15.2f} {d['loaded_te_pp_um']:11.2f}"
+        te = r.loaded_te_peak_to_peak
+        print(f"{r.torque:12.1f} {te / ARCSEC:15.2f} {te * r.reference_lever_arm / UM:11.2f}"
               f" {r.mean_stiffness:12.4g} {r.mean_pairs_in_contact:5.2f}"
-              f" {d['max_pressure_MPa']:11.0f}  {'yes' if r.edge_contact else 'no'}")
+              f" {r.max_pressure / 1e6:11.0f}  {'yes' if r.edge_contact else 'no'}")
     h = hertz.hertz
     print(f"  Hertz check at {h.load:.0f} N (mean-point curvatures {h.kappa_a:.4g},"
           f" {h.kappa_b:.4g} 1/m): semi-axes {hertz.semi_axes[0] * 1e3:.3f} x"

@@ -13,13 +13,16 @@ import argparse
 import math
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import DesignError
 from ..progress import span, stage
 from .common import add_design_arguments, design_from_args, prepare_out_dir, print_json
 from .flags import flag_errors
 from .progress_bar import progress_bar
+
+if TYPE_CHECKING:  # the study imports exudyn: the CLI imports it only when it runs
+    from ..studies.spinning import SpinningRun
 
 #: default of --max-steps (hypoid_exu.post.planning.DEFAULT_MAX_STEPS, not imported here to
 #: keep ``hypoid-exu --help`` light)
@@ -368,53 +371,57 @@ def _spinning(args: argparse.Namespace, design: Any, out: Path | None, *, speed:
     if args.json:
         print_json({**res.to_dict(), "files": files})
         return 0
-    for line in _spinning_text(res.to_dict(), cycles=round(res.window_s
-                                                           * res.mesh_frequency_hz)):
+    for line in _spinning_text(res, cycles=round(res.window_s * res.mesh_frequency_hz)):
         print(line)
     if files:
         print(f"wrote {len(files)} files to {args.out}")
     return 0
 
 
-def _spinning_text(d: dict[str, Any], *, cycles: int) -> list[str]:
-    """Lines for people from the ``to_dict()`` of a spinning run."""
-    kin = d["kinematic_ratio"]
-    ratio = d["mean_speed_ratio"]
-    tb = d["torque_balance"]
+def _spinning_text(run: SpinningRun, *, cycles: int) -> list[str]:
+    """Lines for people from a spinning run (rpm, arcsec and µm at this edge)."""
+    from ..units import ARCSEC, UM
+
+    table = run.mesh.table
+    kin = table.gear_teeth / table.pinion_teeth
+    ratio = run.mean_speed_ratio
+    rpm_mean = run.pinion_speed_mean * 30.0 / math.pi
+    governed = math.isfinite(run.governor_torque)
     orders = "   ".join(f"{k}: {a:.4g} N" for k, a in enumerate(
-        d["mesh_force_order_amplitudes_N"], start=1))
-    k_p = d["pair_stiffness_N_per_m"]
+        run.mesh_force_order_amplitudes, start=1))
+    spectrum = run.mesh_force_orders
+    largest = 1 + max(range(len(spectrum)), key=spectrum.__getitem__)
+    k_p = run.pair_stiffness
     lines = [
-        f"design {d['design']}: spinning at {d['pinion_speed_rpm']:g} rpm (mean"
-        f" {d['pinion_speed_rpm_mean']:.6g} rpm, mesh frequency {d['mesh_frequency_hz']:.5g} Hz"
-        f" at the mean), load {d['load_torque_Nm']:g} N m, law {d['law']}",
-        f"  speed           mean {d['pinion_speed_rpm_mean']:.6g} rpm, "
-        + (f"held by the governor ({d['governor_torque_Nm']:.3g} N m on the engine,"
-           f" {d['dissipated_power_W']:.3g} W dissipated)"
-           if d["speed_control"] == "governor" else "constant torques"),
+        f"design {run.design_name}: spinning at {run.pinion_speed_rpm:g} rpm (mean"
+        f" {rpm_mean:.6g} rpm, mesh frequency {run.mesh_frequency_hz:.5g} Hz"
+        f" at the mean), load {run.load_torque:g} N m, law {run.law}",
+        f"  speed           mean {rpm_mean:.6g} rpm, "
+        + (f"held by the governor ({run.governor_torque:.3g} N m on the engine,"
+           f" {run.governor_torque * run.pinion_speed_mean:.3g} W dissipated)"
+           if governed else "constant torques"),
         f"  speed ratio     {ratio:.8f}  (N2/N1 = {kin:.8f}, relative error"
         f" {ratio / kin - 1:+.2e})",
-        f"  tooth drift     {d['tooth_drift_pitches']:+.2e} gear pitches over {cycles} tooth"
-        f" passes ({d['window_s']:.4g} s)",
-        f"  mesh force      mean {d['mesh_force_mean_N']:.6g} N, AC RMS"
-        f" {d['mesh_force_rms_ac_N']:.4g} N"
-        + ("" if tb is None else f"; torque balance mean F·λ2 / T_L = {tb:.5f}"),
-        f"  mesh orders     {orders}  ({100 * d['mesh_order_power_fraction']:.2f} % of the AC"
+        f"  tooth drift     {run.tooth_drift_pitches:+.2e} gear pitches over {cycles} tooth"
+        f" passes ({run.window_s:.4g} s)",
+        f"  mesh force      mean {run.tooth_force_mean:.6g} N, AC RMS"
+        f" {run.mesh_force_rms_ac:.4g} N"
+        + ("" if math.isnan(run.torque_balance)
+           else f"; torque balance mean F·λ2 / T_L = {run.torque_balance:.5f}"),
+        f"  mesh orders     {orders}  ({100 * run.mesh_order_power_fraction:.2f} % of the AC"
         " power on whole mesh orders)",
-        f"  largest order   {d['largest_mesh_order']}:"
-        f" {d['mesh_force_orders_N'][d['largest_mesh_order'] - 1]:.4g} N (orders 1-"
-        f"{len(d['mesh_force_orders_N'])}: "
-        + ", ".join(f"{a:.3g}" for a in d["mesh_force_orders_N"]) + " N)",
-        f"  loaded TE       {d['loaded_te_pp_arcsec']:.4g} arcsec p-p"
-        f" ({d['loaded_te_pp_um']:.4g} um along the normal)",
-        f"  contact         loss {d['contact_loss_fraction']:.4f}, coast"
-        f" {d['coast_contact_fraction']:.4f}, pairs in contact {d['pairs_in_contact_mean']:.3f},"
-        f" loaded past the blank edge {d['edge_loaded_fraction']:.4f} (fractions of the"
+        f"  largest order   {largest}: {spectrum[largest - 1]:.4g} N (orders 1-"
+        f"{len(spectrum)}: " + ", ".join(f"{a:.3g}" for a in spectrum) + " N)",
+        f"  loaded TE       {run.loaded_te_pp / ARCSEC:.4g} arcsec p-p"
+        f" ({run.loaded_te_pp_normal / UM:.4g} um along the normal)",
+        f"  contact         loss {run.contact_loss_fraction:.4f}, coast"
+        f" {run.coast_contact_fraction:.4f}, pairs in contact {run.pairs_in_contact_mean:.3f},"
+        f" loaded past the blank edge {run.edge_loaded_fraction:.4f} (fractions of the"
         " window)",
         "  pair stiffness  " + ("- (linear law: K_m at the mean point)" if k_p is None
                                 else f"{k_p:.4g} N/m"),
-        f"  run             {d['steps']} steps of {d['step_s']:.3g} s, settle"
-        f" {d['settle_s']:.4g} s, window {d['window_s']:.4g} s, {d['wall_s']:.1f} s wall",
+        f"  run             {run.steps} steps of {run.step:.3g} s, settle"
+        f" {run.settle_s:.4g} s, window {run.window_s:.4g} s, {run.wall_s:.1f} s wall",
     ]
-    lines += [f"  note: {n}" for n in d["notes"]]
+    lines += [f"  note: {n}" for n in run.notes]
     return lines

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import DesignError
+from ..results import Axes, Result
 from .modal import ModalResult, modal_analysis
 from .system import LinearSystem, gyroscopic_matrix
 
@@ -249,7 +250,7 @@ def transfer_matrices(system: LinearSystem, freq_hz: Any, *,
 
 
 @dataclass(frozen=True, kw_only=True)
-class FRFResult:
+class FRFResult(Result):
     """Response to a transmission-error excitation ε(ω) of unit amplitude.
 
     Parameters
@@ -298,6 +299,12 @@ class FRFResult:
             "mesh_force_per_te_phase_deg": np.degrees(np.angle(self.mesh_force_per_te)).tolist(),
             "dte_per_te_abs": np.abs(self.dte_per_te).tolist(),
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """|F_δ| per µm of TE over frequency."""
+        from ..plotting.results import plot_frf
+
+        return plot_frf(self, ax=ax)
 
 
 def kinematic_te_motion(system: LinearSystem) -> NDArray[np.float64]:

@@ -10,6 +10,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from ..errors import ConvergenceError
+from ..results import Axes, Result
 from .describe import describe_mode
 from .system import ENERGY_GROUPS, LinearSystem
 
@@ -24,7 +25,7 @@ _MAX_RIGID = 2
 
 
 @dataclass(frozen=True, kw_only=True)
-class ModalResult:
+class ModalResult(Result):
     """Undamped modes of a :class:`LinearSystem` (columns mass-normalised, ΦᵀMΦ = I).
 
     Parameters
@@ -84,6 +85,12 @@ class ModalResult:
             "strain_energy": [[float(e) for e in row] for row in self.strain_energy],
             "descriptions": list(self.descriptions),
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Modal index of every elastic mode at its natural frequency."""
+        from ..plotting.results import plot_modal
+
+        return plot_modal(self, ax=ax)
 
 
 def _strain_energy_fractions(system: LinearSystem, phi: NDArray[np.float64],

@@ -19,6 +19,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from ..errors import ConvergenceError
+from ..results import Axes, Result
 from .modal import ModalResult, modal_analysis
 from .system import LinearSystem, gyroscopic_matrix
 
@@ -35,7 +36,7 @@ _MIN_TILT_SHARE = 1e-12
 
 
 @dataclass(frozen=True, kw_only=True)
-class SpeedModalResult:
+class SpeedModalResult(Result):
     """Modes of a :class:`LinearSystem` spinning at a pinion speed Ω₁.
 
     Parameters
@@ -106,6 +107,12 @@ class SpeedModalResult:
             "whirl": [float(w) for w in self.whirl],
             "whirl_direction": list(self.whirl_direction),
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Natural frequencies at speed, by whirl direction."""
+        from ..plotting.results import plot_speed_modal
+
+        return plot_speed_modal(self, ax=ax)
 
 
 def _whirl(u_phys: NDArray[np.complex128], inertia: NDArray[np.float64],

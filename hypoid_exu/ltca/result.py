@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..results import Axes, Result
 from ..units import ARCSEC, DEG, MM, UM
 
 __all__ = ["LTCAResult", "LoadedPair", "LoadedRoll"]
@@ -164,7 +165,7 @@ class LoadedRoll:
 
 
 @dataclass(frozen=True, kw_only=True)
-class LTCAResult:
+class LTCAResult(Result):
     """A loaded tooth contact analysis over one mesh cycle at one torque (SI).
 
     Attributes
@@ -331,3 +332,9 @@ class LTCAResult:
         point, normal, k = r.effective_mesh(self.reference_lever_arm)
         return {"point_mm": [float(v) / MM for v in point],
                 "normal": [float(v) for v in normal], "stiffness_N_per_m": k}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The loaded TE over one mesh cycle."""
+        from ..plotting.results import plot_ltca
+
+        return plot_ltca(self, ax=ax)

@@ -27,7 +27,6 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
 from typing import Any
 
 import exudyn as exu
@@ -35,8 +34,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
-from ..mesh.kernel import EDGE_RELIEF_ROLL, MeshRows, SpinningMeshKernel
+from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
 from ..progress import Progress, report
+from ..response.time_response import TimeResponse
 from .frames import LOCAL_FROM_PAPER
 from .model import ExudynModel, SensorHandles
 
@@ -55,112 +55,6 @@ SPINNING_RELATIVE_TOLERANCE = 1e-6
 #: round-off floor for stiffnesses ≤ 1e9 N/m at ≤ 0.5 m from the origin
 DEFAULT_NEWTON_ABSOLUTE_TOLERANCE = 1e-5
 _ROUND_OFF_FACTOR = 100.0  # absolute tolerance / round-off floor of the residual
-
-
-@dataclass(frozen=True, kw_only=True)
-class TimeResponse:
-    """Recorded time histories of one run, in the paper's coordinates (physical, SI).
-
-    Arrays are (n_samples,) or (n_rows, n_samples).  ``coordinates`` rows follow
-    ``hypoid_exu.linear.DOF_LABELS``.  Bearing forces are the forces of the supports on
-    the body in the body frame S_l (x, y, z) [N], as ``FRFResult.bearing_force_per_te``.
-
-    Parameters
-    ----------
-    time : numpy.ndarray
-        Sample times [s].
-    coordinates, velocities : numpy.ndarray
-        q and q̇ (14, n) [m, rad] and [m/s, rad/s].
-    te, te_rate : numpy.ndarray
-        ε [m] and ε̇ [m/s] of the TE in time (zeros without one).
-    mesh_force : numpy.ndarray
-        Net normal tooth force [N]: Σ F of the drive-flank pairs minus Σ F of the
-        coast-flank pairs, positive when the drive flanks are pressed, from
-        the mesh kernel at the recorded states (the paper's F_δ is −mesh_force:
-        :attr:`dynamic_mesh_force`).
-    dte : numpy.ndarray
-        δ_d = vᵀq [m] (the paper's mesh deflection at the mean point).
-    pinion_bearing_force, gear_bearing_force : numpy.ndarray
-        (3, n) support forces on the body in S_1, S_2 [N].
-    pinion_displacement, gear_displacement : numpy.ndarray
-        (3, n) centroid displacements in S_1, S_2 [m].
-    step : float
-        Time step [s].
-    steps : int
-        Total steps, both phases.
-    record_from : float
-        Start of the recording [s].
-    wall_s : float
-        Solver wall time, both phases [s].
-    connector : str
-        Mesh user-function form.
-    solver : str
-        Time integrator.
-    mesh_rows : MeshRows
-        Approach, force and contact state of every pair and flank (rows × samples).
-    pinion_roll, gear_roll : numpy.ndarray
-        Drive-sense rolls φ₁′, φ₂′ from the mean position [rad] (unwrapped).
-    kinematics : str
-        "fixed" or "spinning".
-    model_coordinates : numpy.ndarray
-        The 14 model coordinates (14, n) as Exudyn integrates them [m, rad].
-    speed_ratio : float
-        dφ₂′/dφ₁′ = Ω₂/Ω₁ of the rigid motion: N₁/N₂ when spinning, λ₁/λ₂ of the mean
-        point for the fixed mesh [-].
-    final_state : tuple of numpy.ndarray or None
-        (q, q̇) of the 14 model coordinates at the end of the run [m, rad], [m/s, rad/s]
-        (the order of the model's ``initial_state``): the start of a continued run.
-    connector_reason : str
-        Why the connector asked as "auto" is the Python one, in words ("" otherwise).
-    """
-
-    time: NDArray[np.float64]
-    coordinates: NDArray[np.float64]
-    velocities: NDArray[np.float64]
-    te: NDArray[np.float64]
-    te_rate: NDArray[np.float64]
-    mesh_force: NDArray[np.float64]
-    dte: NDArray[np.float64]
-    pinion_bearing_force: NDArray[np.float64]
-    gear_bearing_force: NDArray[np.float64]
-    pinion_displacement: NDArray[np.float64]
-    gear_displacement: NDArray[np.float64]
-    step: float
-    steps: int
-    record_from: float
-    wall_s: float
-    connector: str
-    solver: str
-    mesh_rows: MeshRows
-    pinion_roll: NDArray[np.float64]
-    gear_roll: NDArray[np.float64]
-    kinematics: str
-    model_coordinates: NDArray[np.float64]
-
-    @property
-    def dynamic_mesh_force(self) -> NDArray[np.float64]:
-        """F_δ of eq. 31 (tension positive, the linear module's sign) = −mesh_force [N]."""
-        return -self.mesh_force
-
-    speed_ratio: float = 0.0
-    final_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
-    connector_reason: str = ""
-
-    @property
-    def gear_lead(self) -> NDArray[np.float64]:
-        """d = φ₂′ − speed_ratio·φ₁′ [rad]: the gear ahead of its kinematic position (negative
-        when it lags under a drive load); its variation is the loaded TE."""
-        return self.gear_roll - self.speed_ratio * self.pinion_roll
-
-    def to_columns(self) -> dict[str, NDArray[np.float64]]:
-        """Named columns for CSV output (SI units in the names)."""
-        cols = {"time_s": self.time, "te_m": self.te, "mesh_force_N": self.mesh_force,
-                "dte_m": self.dte}
-        for i, c in enumerate("xyz"):
-            cols[f"pinion_bearing_force_{c}_N"] = self.pinion_bearing_force[i]
-        for i, c in enumerate("xyz"):
-            cols[f"gear_bearing_force_{c}_N"] = self.gear_bearing_force[i]
-        return cols
 
 
 def newton_absolute_tolerance(model: ExudynModel) -> float:
@@ -564,7 +458,7 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
     kernel = model.kernel
     nodes = np.r_[1:7, 8:14]
     rows = kernel.states(q_model[nodes], v_model[nodes], t)
-    force = rows.total_force()
+    mesh_force = -rows.total_force()  # F_δ: the net tooth force (compression) is −F_δ
     bc = h.body_coordinates
     phi1 = bc["pinion"].spin_sign * (q_model[6] + bc["pinion"].spin_mixing @ q_model[4:6])
     phi2 = bc["gear"].spin_sign * (q_model[13] + bc["gear"].spin_mixing @ q_model[11:13])
@@ -587,7 +481,7 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         return GLOBAL_FROM_SF.T
 
     return TimeResponse(
-        time=t, coordinates=q, velocities=qd, te=te, te_rate=te_rate, mesh_force=force,
+        time=t, coordinates=q, velocities=qd, te=te, te_rate=te_rate, mesh_force=mesh_force,
         dte=dte,
         pinion_bearing_force=bearing(sh.pinion_bearing_force, mv.pinion_frame),
         gear_bearing_force=bearing(sh.gear_bearing_force, mv.gear_frame),

@@ -21,23 +21,23 @@ __all__ = ["plot_harmonic_run", "plot_frf_estimate", "plot_eigen_comparison",
 _ARCSEC = 3600.0 * 180.0 / np.pi  # arcsec per rad
 
 
-def plot_harmonic_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float64],
+def plot_harmonic_run(*, time: NDArray[np.float64], tooth_force: NDArray[np.float64],
                       te: NDArray[np.float64], spectrum_freq_hz: NDArray[np.float64],
                       spectrum_amplitude: NDArray[np.float64],
                       frf_freq_hz: NDArray[np.float64], frf_amplitude: NDArray[np.float64],
                       freq_hz: float, amplitude_td: float, amplitude_frf: float,
                       title: str, path: Path) -> None:
-    """Top: the mesh force F(t) = −F_δ(t) (compression positive) and ε(t) over the
+    """Top: the tooth force F(t) = −F_δ(t) (compression positive) and ε(t) over the
     analysis window; bottom: its spectrum over |FRF|·|ε| (|F| = |F_δ|)."""
     fig, (a1, a2) = new_figure((9.0, 7.0), nrows=2)
     n_show = min(len(time), int(round(6 / (freq_hz * (time[1] - time[0])))) + 1)
-    a1.plot(time[-n_show:] * 1e3, mesh_force[-n_show:], lw=1.2,
+    a1.plot(time[-n_show:] * 1e3, tooth_force[-n_show:], lw=1.2,
             label="$F = -F_\\delta$ (Exudyn) [N]")
     a1b = a1.twinx()
     a1b.plot(time[-n_show:] * 1e3, te[-n_show:] * 1e6, "--", color="0.5", lw=1.0,
              label="$\\varepsilon$ [µm]")
     a1.set_xlabel("time [ms]")
-    a1.set_ylabel("mesh force F, compression + [N]")
+    a1.set_ylabel("tooth force F, compression + [N]")
     a1b.set_ylabel("$\\varepsilon$ [µm]")
     a1.set_title(wrap_title(title), fontsize=10)
     a1.grid(True, alpha=0.3)
@@ -88,7 +88,7 @@ def plot_eigen_comparison(*, linear_hz: NDArray[np.float64], exudyn_hz: NDArray[
     finish_and_save(fig, ax, title=title, path=path)
 
 
-def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float64],
+def plot_spinning_run(*, time: NDArray[np.float64], tooth_force: NDArray[np.float64],
                       pair_forces: Mapping[str, NDArray[np.float64]],
                       pinion_roll: NDArray[np.float64], gear_lead: NDArray[np.float64],
                       mesh_frequency_hz: float, spectrum_order: NDArray[np.float64],
@@ -107,7 +107,7 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     ----------
     time : numpy.ndarray
         Sample times of the analysis window [s], uniform.
-    mesh_force : numpy.ndarray
+    tooth_force : numpy.ndarray
         Total normal tooth force [N], compression positive.
     pair_forces : mapping of str to numpy.ndarray
         Label (e.g. ``"drive pair -1"``) -> force of that pair and flank [N].
@@ -140,9 +140,9 @@ def plot_spinning_run(*, time: NDArray[np.float64], mesh_force: NDArray[np.float
     n_show = min(len(time), int(round(periods_shown / (mesh_frequency_hz * h))) + 1)
     shown = slice(len(time) - n_show, None)
     t_ms = (time[shown] - time[shown][0]) * 1e3
-    a1.plot(t_ms, mesh_force[shown] * 1e-3, color="k", lw=1.4, label="total")
+    a1.plot(t_ms, tooth_force[shown] * 1e-3, color="k", lw=1.4, label="total")
     # pairs that carry load in the shown span (more than 0.1 % of the largest total)
-    floor_force = 1e-3 * max(float(np.max(np.abs(mesh_force[shown]))), 1e-300)
+    floor_force = 1e-3 * max(float(np.max(np.abs(tooth_force[shown]))), 1e-300)
     for label, force in pair_forces.items():
         if np.max(np.abs(force[shown])) > floor_force:
             a1.plot(t_ms, force[shown] * 1e-3, lw=1.0, label=label)

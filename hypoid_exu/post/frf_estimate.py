@@ -15,12 +15,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
+from ..results import Axes, Result
 
 __all__ = ["FRFEstimate", "estimate_frf", "peak_comparison"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class FRFEstimate:
+class FRFEstimate(Result):
     """H1 estimate of y/x at the excitation lines.
 
     Parameters
@@ -47,6 +48,12 @@ class FRFEstimate:
         """JSON form: frequencies, |H1|, coherence, segments."""
         return {"freq_hz": self.freq_hz.tolist(), "h1_abs": np.abs(self.h1).tolist(),
                 "coherence": self.coherence.tolist(), "n_segments": self.n_segments}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """|H1| over frequency."""
+        from ..plotting.results import plot_frf_estimate_result
+
+        return plot_frf_estimate_result(self, ax=ax)
 
 
 def estimate_frf(time: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[np.float64],

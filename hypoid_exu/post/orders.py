@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
 from ..errors import SimulationError
+from ..results import Axes, Result
 
 __all__ = ["OrderSpectrum", "order_spectrum"]
 
@@ -25,7 +26,7 @@ MAX_GAP = 0.05
 
 
 @dataclass(frozen=True, kw_only=True)
-class OrderSpectrum:
+class OrderSpectrum(Result):
     """Single-sided amplitude spectrum over a roll angle.
 
     Attributes
@@ -49,6 +50,12 @@ class OrderSpectrum:
     def to_dict(self) -> dict[str, Any]:
         return {"orders": self.orders.tolist(), "amplitude": self.amplitude.tolist(),
                 "cycles": self.cycles}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The amplitude spectrum over mesh orders."""
+        from ..plotting.results import plot_order_spectrum
+
+        return plot_order_spectrum(self, ax=ax)
 
 
 def order_spectrum(roll: NDArray[np.float64], signal: NDArray[np.float64], *,

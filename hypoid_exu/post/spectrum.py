@@ -17,12 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
+from ..results import Axes, Result
 
 __all__ = ["Spectrum", "amplitude_spectrum", "harmonic_phasor", "steady_residual"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class Spectrum:
+class Spectrum(Result):
     """Single-sided amplitude spectrum: x(t) ≈ Σ |X_k| cos(2π f_k t + arg X_k).
 
     Parameters
@@ -48,6 +49,12 @@ class Spectrum:
         """JSON form: frequencies, amplitudes, window."""
         return {"freq_hz": self.freq_hz.tolist(), "amplitude": self.amplitude.tolist(),
                 "window": self.window}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The amplitude spectrum."""
+        from ..plotting.results import plot_spectrum
+
+        return plot_spectrum(self, ax=ax)
 
 
 def _uniform(t: NDArray[np.float64]) -> float:

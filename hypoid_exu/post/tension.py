@@ -1,8 +1,9 @@
-"""Tension in a linear mesh: the share of a window in which the mesh force pulls.
+"""Tension in a linear mesh: the share of a window in which the teeth pull on each other.
 
 The paper's linear mesh is a two-sided spring: it carries a negative normal force (the
 teeth pulling on each other) as readily as a positive one.  Real teeth separate instead,
-so a linear run whose mesh force drops below zero is outside the model's validity there,
+so a linear run whose tooth force (compression positive, −F_δ: docs/conventions.md)
+drops below zero is outside the model's validity there,
 however regular its numbers look (a 1st harmonic larger than the mean force with contact
 loss 0).  Every linear run and sweep reports the share of its analysis window with
 tension and, when there is any, a note that says so (:func:`tension_note`).
@@ -17,13 +18,14 @@ __all__ = ["tension_fraction", "tension_note"]
 
 
 def tension_fraction(force: ArrayLike) -> float:
-    """Share of the samples of ``force`` [N] below zero [-] (0 for an empty window)."""
+    """Share of the samples of the tooth force ``force`` [N] (compression positive, e.g.
+    ``TimeResponse.tooth_force``) below zero [-] (0 for an empty window)."""
     f = np.asarray(force, dtype=float)
     return float(np.mean(f < 0.0)) if f.size else 0.0
 
 
 def tension_note(fraction: float, where: str = "the analysis window") -> str:
-    """The note of a linear-law result whose mesh force is below zero over ``fraction``
+    """The note of a linear-law result whose tooth force is below zero over ``fraction``
     of ``where`` ("" when it never is)."""
     if not fraction > 0.0:
         return ""

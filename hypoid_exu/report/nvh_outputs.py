@@ -30,12 +30,18 @@ frequency: load, backlash, branch (0 up, 1 down), frequency, AC RMS, 1st harmoni
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from .tables import staged_outputs, write_csv
 from .time_domain_outputs import write_json
+
+if TYPE_CHECKING:  # the studies import exudyn; the report imports them only to type
+    from ..studies.continuation import ContinuationSweep
+    from ..studies.hb_sweep import HBSweep
+    from ..studies.load_backlash import LoadBacklashStudy
+    from ..studies.runup import RunUp
 
 __all__ = ["SWEEP_FILES", "RUNUP_FILES", "LOAD_BACKLASH_FILES", "write_sweep_outputs",
            "write_runup_outputs", "write_load_backlash_outputs"]
@@ -45,13 +51,13 @@ RUNUP_FILES = ("runup.csv", "runup_orders.png", "runup_spectrogram.png", "runup.
 LOAD_BACKLASH_FILES = ("load_backlash.csv", "load_backlash.png", "load_backlash.json")
 
 
-def write_sweep_outputs(result: Any, out: Path, *, plots: bool = True,
+def write_sweep_outputs(result: ContinuationSweep | HBSweep, out: Path, *, plots: bool = True,
                         time_points: Any = None) -> list[str]:
     """Write the CSV, PNG and JSON of a :class:`~hypoid_exu.studies.continuation.ContinuationSweep`
     or of a harmonic-balance :class:`~hypoid_exu.studies.hb_sweep.HBSweep` (its points'
     stability in the CSV, its curve in the figure; ``time_points`` (values, AC RMS [N])
     of time-domain runs on it) into ``out``, all or none; returns the names written."""
-    sweep = getattr(result, "sweep", result)
+    sweep = cast("ContinuationSweep", getattr(result, "sweep", result))  # HBSweep.sweep
     curve = getattr(result, "curve", None)
     with staged_outputs(out) as stage:
         csv_name, png_name, json_name = SWEEP_FILES
@@ -101,13 +107,13 @@ def write_sweep_outputs(result: Any, out: Path, *, plots: bool = True,
         return files
 
 
-def write_runup_outputs(runup: Any, out: Path, *, plots: bool = True) -> list[str]:
+def write_runup_outputs(runup: RunUp, out: Path, *, plots: bool = True) -> list[str]:
     """Write the CSV, PNGs and JSON of a :class:`~hypoid_exu.studies.runup.RunUp` into
     ``out``, all or none; returns the names written."""
     with staged_outputs(out) as stage:
         csv_name, orders_png, spec_png, json_name = RUNUP_FILES
         cols: dict[str, Any] = {"pinion_speed_rpm": runup.block_rpm,
-                                "mesh_force_mean_N": runup.mesh_force_mean}
+                                "mesh_force_mean_N": runup.tooth_force_mean}
         for i, k in enumerate(runup.orders):
             cols[f"mesh_force_order{k}_N"] = runup.mesh_force_orders[i]
         for j, c in enumerate("xyz"):
@@ -141,7 +147,8 @@ def write_runup_outputs(runup: Any, out: Path, *, plots: bool = True) -> list[st
         return files
 
 
-def write_load_backlash_outputs(study: Any, out: Path, *, plots: bool = True) -> list[str]:
+def write_load_backlash_outputs(study: LoadBacklashStudy, out: Path, *,
+                                plots: bool = True) -> list[str]:
     """Write the CSV, PNG and JSON of a
     :class:`~hypoid_exu.studies.load_backlash.LoadBacklashStudy` into ``out``, all or
     none; returns the names written."""

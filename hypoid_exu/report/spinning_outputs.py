@@ -19,7 +19,7 @@ this module only arranges and writes them.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,6 +28,9 @@ from ..post.orders import order_spectrum
 from .tables import write_csv
 from .time_domain_outputs import staged_outputs, write_json
 
+if TYPE_CHECKING:  # the studies import exudyn; the report imports them only to type
+    from ..studies.spinning import SpinningRun
+
 __all__ = ["SPINNING_FILES", "pair_label", "spinning_columns", "mesh_order_spectrum",
            "write_spinning_outputs"]
 
@@ -35,7 +38,7 @@ __all__ = ["SPINNING_FILES", "pair_label", "spinning_columns", "mesh_order_spect
 SPINNING_FILES = ("simulate_spinning.csv", "simulate_spinning.png", "simulate_spinning.json")
 
 
-def _window(run: Any) -> slice:
+def _window(run: SpinningRun) -> slice:
     """The analysis window of ``run``: its last ``window_s / step`` samples."""
     n = int(round(run.window_s / run.step))
     return slice(len(run.response.time) - n, None)
@@ -59,7 +62,7 @@ def pair_label(flank: str, pair: int) -> str:
     return f"force_{flank}_pair{pair}"
 
 
-def spinning_columns(run: Any) -> dict[str, NDArray[np.float64]]:
+def spinning_columns(run: SpinningRun) -> dict[str, NDArray[np.float64]]:
     """Time series of the analysis window of a spinning run, SI units in the names.
 
     Parameters
@@ -72,7 +75,7 @@ def spinning_columns(run: Any) -> dict[str, NDArray[np.float64]]:
     dict of str to numpy.ndarray
         Equal-length columns: ``time_s`` [s]; ``pinion_roll_rad``, ``gear_roll_rad``
         (drive-sense rolls from the mean position) and ``gear_lead_rad`` (φ₂′ −
-        (N₁/N₂)φ₁′, the loaded TE) [rad]; ``mesh_force_N`` (total normal tooth force,
+        (N₁/N₂)φ₁′, the loaded TE) [rad]; ``tooth_force_N`` (total normal tooth force,
         compression positive) and one ``force_<flank>_pair<j>_N`` per tooth pair and
         flank [N]; ``pinion_bearing_force_{x,y,z}_N``, ``gear_bearing_force_{x,y,z}_N``
         (support forces on the body in its frame) [N].
@@ -83,7 +86,7 @@ def spinning_columns(run: Any) -> dict[str, NDArray[np.float64]]:
         "pinion_roll_rad": resp.pinion_roll[sl],
         "gear_roll_rad": resp.gear_roll[sl],
         "gear_lead_rad": resp.gear_lead[sl],
-        "mesh_force_N": resp.mesh_force[sl],
+        "tooth_force_N": resp.tooth_force[sl],
     }
     rows = resp.mesh_rows
     for i, (flank, pair) in enumerate(zip(rows.flank, rows.pair, strict=True)):
@@ -95,7 +98,7 @@ def spinning_columns(run: Any) -> dict[str, NDArray[np.float64]]:
     return cols
 
 
-def mesh_order_spectrum(run: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def mesh_order_spectrum(run: SpinningRun) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Amplitude spectrum of the total mesh force over the window, in mesh orders.
 
     Order tracking (:func:`hypoid_exu.post.orders.order_spectrum`): the force is resampled
@@ -121,7 +124,7 @@ def mesh_order_spectrum(run: Any) -> tuple[NDArray[np.float64], NDArray[np.float
     return spec.orders, amplitude
 
 
-def write_spinning_outputs(run: Any, out: Path, *, plots: bool = True) -> list[str]:
+def write_spinning_outputs(run: SpinningRun, out: Path, *, plots: bool = True) -> list[str]:
     """Write the CSV, PNG and JSON of a spinning run into ``out``, all or none.
 
     Parameters
@@ -142,7 +145,7 @@ def write_spinning_outputs(run: Any, out: Path, *, plots: bool = True) -> list[s
         return _write(run, stage, plots=plots)
 
 
-def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
+def _write(run: SpinningRun, out: Path, *, plots: bool) -> list[str]:
     csv_name, png_name, json_name = SPINNING_FILES
     cols = spinning_columns(run)
     write_csv(out / csv_name, cols)
@@ -154,7 +157,7 @@ def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
         rows = run.response.mesh_rows
         orders, amplitude = mesh_order_spectrum(run)
         plot_spinning_run(
-            time=cols["time_s"], mesh_force=cols["mesh_force_N"],
+            time=cols["time_s"], tooth_force=cols["tooth_force_N"],
             pair_forces={f"{flank} pair {pair}": cols[f"{pair_label(flank, pair)}_N"]
                          for flank, pair in zip(rows.flank, rows.pair, strict=True)},
             pinion_roll=cols["pinion_roll_rad"], gear_lead=cols["gear_lead_rad"],
@@ -163,7 +166,7 @@ def _write(run: Any, out: Path, *, plots: bool) -> list[str]:
             title=figure_title(
                 "simulate_spinning",
                 f"Spinning run at {run.pinion_speed_rpm:g} rpm and {run.load_torque:g} N m,"
-                f" mesh law {run.law}: mean force {run.mesh_force_mean:.5g} N, AC RMS"
+                f" mesh law {run.law}: mean force {run.tooth_force_mean:.5g} N, AC RMS"
                 f" {run.mesh_force_rms_ac:.4g} N ({run.design_name})"),
             path=out / png_name)
         files.append(png_name)

@@ -10,8 +10,9 @@ only writes them.)
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +20,11 @@ from ..linear.frf import frequency_response
 from ..linear.system import LinearSystem
 from ..post.spectrum import amplitude_spectrum
 from .tables import staged_outputs, write_csv, write_text_atomic
+
+if TYPE_CHECKING:  # the studies import exudyn; the report imports them only to type
+    from ..post.compare import OutputComparison
+    from ..studies.broadband import BroadbandRun
+    from ..studies.harmonic import HarmonicRun, HarmonicStudy
 
 __all__ = ["write_harmonic_outputs", "write_broadband_outputs", "write_json",
            "staged_outputs"]
@@ -37,7 +43,7 @@ def _tag(freq_hz: float) -> str:
     return f"{freq_hz:.1f}".replace(".", "p") + "Hz"
 
 
-def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
+def write_harmonic_outputs(study: HarmonicStudy, system: LinearSystem, out: Path, *,
                            plots: bool = True) -> list[str]:
     """Per frequency: ``simulate_<f>Hz.csv`` (window time history) and ``.png``; plus
     ``simulate_summary.csv`` (one row per frequency; with the contact law also the mean
@@ -49,7 +55,7 @@ def write_harmonic_outputs(study: Any, system: LinearSystem, out: Path, *,
         return _write_harmonic(study, system, stage, plots=plots)
 
 
-def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
+def write_broadband_outputs(run: BroadbandRun, design_name: str, out: Path, *,
                             plots: bool = True) -> list[str]:
     """``simulate_broadband.csv`` (H1 vs modal FRF per line), ``.png`` and ``.json``
     (the ``simulate --json`` object, with ``"files"``; all or none).  Returns the names."""
@@ -57,7 +63,7 @@ def write_broadband_outputs(run: Any, design_name: str, out: Path, *,
         return _write_broadband(run, design_name, stage, plots=plots)
 
 
-def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
+def _write_harmonic(study: HarmonicStudy, system: LinearSystem, out: Path, *,
                     plots: bool) -> list[str]:
     files: list[str] = []
     fmax = max(r.comparison.freq_hz for r in study.runs)
@@ -75,10 +81,10 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
             from ..plotting.figure import figure_title
             from ..plotting.time_domain import plot_harmonic_run
 
-            spec = amplitude_spectrum(cols["time_s"], cols["mesh_force_N"], window="rect")
+            spec = amplitude_spectrum(cols["time_s"], cols["tooth_force_N"], window="rect")
             mf = c.mesh_force
             plot_harmonic_run(
-                time=cols["time_s"], mesh_force=cols["mesh_force_N"], te=cols["te_m"],
+                time=cols["time_s"], tooth_force=cols["tooth_force_N"], te=cols["te_m"],
                 spectrum_freq_hz=spec.freq_hz, spectrum_amplitude=spec.amplitude,
                 frf_freq_hz=fgrid, frf_amplitude=frf_curve * c.te_amplitude,
                 freq_hz=c.freq_hz, amplitude_td=mf.amplitude, amplitude_frf=mf.amplitude_frf,
@@ -109,7 +115,7 @@ def _write_harmonic(study: Any, system: LinearSystem, out: Path, *,
     return files
 
 
-def _versus_frf(mf: Any, *, contact: bool) -> str:
+def _versus_frf(mf: OutputComparison, *, contact: bool) -> str:
     """How a run's mesh force compares with the linear FRF, for the figure title.
 
     A linear-law run must match the FRF: the difference is its verification ``error``.
@@ -122,24 +128,25 @@ def _versus_frf(mf: Any, *, contact: bool) -> str:
     return f"error {100 * mf.relative_error:+.3f} %, {mf.phase_error_deg:+.3f}°"
 
 
-def _contact_columns(runs: Any) -> dict[str, list[float]]:
+def _contact_columns(runs: Sequence[HarmonicRun]) -> dict[str, list[float]]:
     """The contact-law summary of every run (:class:`~hypoid_exu.studies.harmonic.
     ContactSummary`, the keys of its JSON), or no columns if the runs have none."""
-    if not runs or any(r.contact is None for r in runs):
+    contacts = [r.contact for r in runs if r.contact is not None]
+    if not runs or len(contacts) < len(runs):
         return {}
     cols: dict[str, list[float]] = {
         "load_torque_Nm": [r.load_torque for r in runs],
-        "mesh_force_mean_N": [r.contact.mean for r in runs],
-        "mesh_force_rms_ac_N": [r.contact.rms_ac for r in runs],
-        "contact_loss_fraction": [r.contact.contact_loss_fraction for r in runs],
-        "coast_contact_fraction": [r.contact.coast_contact_fraction for r in runs],
+        "mesh_force_mean_N": [c.mean for c in contacts],
+        "mesh_force_rms_ac_N": [c.rms_ac for c in contacts],
+        "contact_loss_fraction": [c.contact_loss_fraction for c in contacts],
+        "coast_contact_fraction": [c.coast_contact_fraction for c in contacts],
     }
-    for k in range(len(runs[0].contact.harmonics)):
-        cols[f"harmonic{k + 1}_N"] = [r.contact.harmonics[k] for r in runs]
+    for k in range(len(contacts[0].harmonics)):
+        cols[f"harmonic{k + 1}_N"] = [c.harmonics[k] for c in contacts]
     return cols
 
 
-def _write_broadband(run: Any, design_name: str, out: Path, *, plots: bool) -> list[str]:
+def _write_broadband(run: BroadbandRun, design_name: str, out: Path, *, plots: bool) -> list[str]:
     est = run.estimate
     _write_csv(out / "simulate_broadband.csv", {
         "freq_hz": est.freq_hz,

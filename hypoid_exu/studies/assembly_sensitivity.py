@@ -38,6 +38,7 @@ from ..geometry.assembly import member_placement
 from ..geometry.mesh_point import MeshPoint
 from ..geometry.pitch_cone import pitch_cone_from_design
 from ..progress import Progress, report, span
+from ..results import Axes, Result
 from ..tca.api import run_tca
 from ..tca.pattern import PAINT_THICKNESS, ContactPattern, contact_pattern
 from ..tca.result import TCAResult
@@ -130,7 +131,7 @@ class SensitivityRow:
 
 
 @dataclass(frozen=True, kw_only=True)
-class AssemblySensitivity:
+class AssemblySensitivity(Result):
     """The V-H table: one :class:`SensitivityRow` per assembly error, and the base.
 
     Attributes
@@ -175,6 +176,12 @@ class AssemblySensitivity:
             },
             "rows": [r.to_dict() for r in self.rows],
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Pattern centroid shift per unit of each error."""
+        from ..plotting.results import plot_assembly_sensitivity
+
+        return plot_assembly_sensitivity(self, ax=ax)
 
 
 def _contact_ratio(res: TCAResult) -> float:

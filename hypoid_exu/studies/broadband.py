@@ -39,6 +39,7 @@ from ..post.planning import (
     plan_broadband,
 )
 from ..progress import Progress, estimate, report, span, stage
+from ..results import Axes, Result
 from .prechecks import check_run
 
 __all__ = ["BroadbandRun", "run_broadband", "CRITICAL_MODES"]
@@ -50,7 +51,7 @@ CRITICAL_MODES = (2, 4, 8, 12, 14)
 _INTEGRATION_SHARE = 0.8
 
 @dataclass(frozen=True, kw_only=True)
-class BroadbandRun:
+class BroadbandRun(Result):
     """One broadband run and its FRF estimate.
 
     Parameters
@@ -96,6 +97,12 @@ class BroadbandRun:
                 "max_peak_relative_error": self.max_peak_error(),
                 "steps": self.response.steps, "step_s": self.response.step,
                 "wall_s": self.response.wall_s, "connector": self.response.connector}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The H1 estimate over the modal FRF."""
+        from ..plotting.results import plot_broadband
+
+        return plot_broadband(self, ax=ax)
 
 
 def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
@@ -165,7 +172,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     te = table.value(resp.time)
     report(progress, _INTEGRATION_SHARE + 0.4 * (1.0 - _INTEGRATION_SHARE))
     stage(progress, "H1 estimate")
-    est = estimate_frf(resp.time, te, resp.dynamic_mesh_force, segment_s=period,
+    est = estimate_frf(resp.time, te, resp.mesh_force, segment_s=period,
                        lines_hz=np.asarray(exc.frequencies_hz))
     report(progress, _INTEGRATION_SHARE + 0.7 * (1.0 - _INTEGRATION_SHARE))
     stage(progress, "modal FRF at the lines")

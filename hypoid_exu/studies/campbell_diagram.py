@@ -32,6 +32,7 @@ from ..linear.modal import ModalResult, critical_modes, modal_analysis
 from ..linear.speed import SpeedModalResult, modal_analysis_at_speed
 from ..linear.system import LinearSystem, build_linear_system
 from ..progress import Progress, report
+from ..results import Axes, Result
 
 __all__ = ["CampbellResult", "CriticalSpeed", "ModeSwap", "campbell", "rpm_grid",
            "DEFAULT_ORDERS", "MAX_POINTS"]
@@ -111,7 +112,7 @@ class ModeSwap:
 
 
 @dataclass(frozen=True, kw_only=True)
-class CampbellResult:
+class CampbellResult(Result):
     """Natural frequencies over pinion speed and the critical speeds of a design.
 
     Parameters
@@ -182,6 +183,12 @@ class CampbellResult:
             "mode_swaps": [s.to_dict() for s in self.mode_swaps],
             "spin_consistent": self.spin_consistent,
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Natural frequencies against speed, with the mesh orders."""
+        from ..plotting.results import plot_campbell_result
+
+        return plot_campbell_result(self, ax=ax)
 
 
 def rpm_grid(rpm_min: float, rpm_max: float, points: int) -> NDArray[np.float64]:

@@ -57,6 +57,7 @@ from ..mesh.excitation import HarmonicTE
 from ..post.planning import DEFAULT_MAX_STEPS, discrete_decay_rate, plan_harmonic
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate, span
+from ..results import Axes, Result
 from .prechecks import check_run
 
 if TYPE_CHECKING:
@@ -221,7 +222,7 @@ class SweepBranch:
 
 
 @dataclass(frozen=True, kw_only=True)
-class ContinuationSweep:
+class ContinuationSweep(Result):
     """An up, down or up-and-down sweep with its jumps.
 
     Parameters
@@ -301,6 +302,12 @@ class ContinuationSweep:
                 "jumps": [j.to_dict() for j in self.jumps],
                 "hysteresis": None if band is None else {"from": band[0], "to": band[1]},
                 "notes": self.notes, "wall_s": self.wall_s}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """AC RMS of the mesh force along the up and down branches."""
+        from ..plotting.results import plot_continuation
+
+        return plot_continuation(self, ax=ax)
 
 
 def join_sweeps(first: ContinuationSweep, second: ContinuationSweep) -> ContinuationSweep:
@@ -407,7 +414,7 @@ def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalRes
                        contact_loss_fraction=c.contact_loss_fraction,
                        coast_contact_fraction=c.coast_contact_fraction,
                        linear_amplitude=lin * amplitude, continued=start is not None,
-                       tension_fraction=(tension_fraction(resp.mesh_force[sl])
+                       tension_fraction=(tension_fraction(resp.tooth_force[sl])
                                          if design.mesh.law == "linear" else 0.0))
     return point, resp.final_state, resp.wall_s
 
@@ -625,7 +632,7 @@ def sweep_speed(design: GearSetDesign, rpm: Sequence[float] | Any, *,
                                progress=clock.part(done))
             points.append(SweepPoint(
                 value=float(r), excitation_hz=run.mesh_frequency_hz,
-                mean_force=run.mesh_force_mean, rms_ac=run.mesh_force_rms_ac,
+                mean_force=run.tooth_force_mean, rms_ac=run.mesh_force_rms_ac,
                 harmonics=tuple(run.mesh_force_order_amplitudes),
                 contact_loss_fraction=run.contact_loss_fraction,
                 coast_contact_fraction=run.coast_contact_fraction,

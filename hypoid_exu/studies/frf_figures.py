@@ -21,6 +21,7 @@ from ..linear.frf import frequency_response, transfer_matrices
 from ..linear.modal import modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..post.peaks import refine_peaks
+from ..results import Axes, Result
 from ..units import UM
 
 __all__ = ["FigureCurves", "FIGURE_SETS", "MESH_FORCE_SET", "MAX_POINTS", "FRFStudy",
@@ -197,7 +198,7 @@ def _figure_sets(design: GearSetDesign, freq_hz: NDArray[np.float64], *,
 
 
 @dataclass(frozen=True, kw_only=True)
-class FRFStudy:
+class FRFStudy(Result):
     """The figure sets of Figs 6-8 and the resonance peaks of F_δ and F_b,y1.
 
     Parameters
@@ -247,6 +248,12 @@ class FRFStudy:
             "natural_frequencies_hz": [float(f) for f in self.natural_frequencies_hz],
             "notes": list(self.notes),
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The mesh-force curves of the figure set."""
+        from ..plotting.results import plot_frf_study
+
+        return plot_frf_study(self, ax=ax)
 
 
 def grid_notes(freq_hz: NDArray[np.float64], frequencies_hz: NDArray[np.float64],

@@ -43,6 +43,7 @@ from ..post.planning import (
 from ..post.spectrum import harmonic_phasor
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress
+from ..results import Axes, Result
 from .prechecks import check_run
 from .runner import Case, CasePool, run_cases
 
@@ -139,7 +140,7 @@ def contact_summary(resp: TimeResponse, sl: slice, freq_hz: float) -> ContactSum
     -------
     ContactSummary
     """
-    t, force = resp.time[sl], resp.mesh_force[sl]
+    t, force = resp.time[sl], resp.tooth_force[sl]
     rows = resp.mesh_rows
     on = rows.in_contact[:, sl]
     coast = np.array([f == "coast" for f in rows.flank])[:, None]
@@ -151,7 +152,7 @@ def contact_summary(resp: TimeResponse, sl: slice, freq_hz: float) -> ContactSum
 
 
 @dataclass(frozen=True, kw_only=True)
-class HarmonicStudy:
+class HarmonicStudy(Result):
     """Harmonic runs of one design at several frequencies.
 
     Parameters
@@ -196,6 +197,12 @@ class HarmonicStudy:
             "wall_s": float(sum(r.response.wall_s for r in self.runs)),
         }
 
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """|F_δ| of each run against the linear FRF."""
+        from ..plotting.results import plot_harmonic_study
+
+        return plot_harmonic_study(self, ax=ax)
+
 
 def _check_torque(load_torque: float) -> None:
     if isinstance(load_torque, bool) or not isinstance(load_torque, (int, float)) or not (
@@ -213,7 +220,7 @@ def _window_signals(resp: TimeResponse, n: int) -> tuple[slice, dict[str, NDArra
     """The last ``n`` samples (the analysis window) of every compared output."""
     sl = slice(len(resp.time) - n, None)
     # compared with the FRF of F_δ (eq. 31, tension positive): −(normal tooth force)
-    signals = {"mesh_force": resp.dynamic_mesh_force[sl], "dte": resp.dte[sl]}
+    signals = {"mesh_force": resp.mesh_force[sl], "dte": resp.dte[sl]}
     for i, c in enumerate("xyz"):
         signals[f"pinion_bearing_{c}"] = resp.pinion_bearing_force[i, sl]
     return sl, signals
@@ -249,7 +256,7 @@ def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult
                             freq_hz=freq_hz)
     contact, tension = None, 0.0
     if design.mesh.law == "linear":
-        tension = tension_fraction(resp.mesh_force[sl])
+        tension = tension_fraction(resp.tooth_force[sl])
     if design.mesh.law == "contact":
         # harmonics of a separating mesh are physics, not an unsettled transient
         contact = contact_summary(resp, sl, freq_hz)

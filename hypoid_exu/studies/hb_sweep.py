@@ -42,6 +42,7 @@ from ..design.spec import GearSetDesign
 from ..errors import ConvergenceError, DesignError, HypoidExuError
 from ..linear.frf import frequency_response
 from ..progress import Progress
+from ..results import Axes, Result
 from .arclength import ArclengthResult, continue_curve
 from .continuation import ContinuationSweep, Jump, SweepBranch, SweepPoint
 from .hb import HBProblem, HBSolution, build_hb_problem, solve_hb
@@ -338,7 +339,7 @@ def _harmonics_check(prob: HBProblem, segs: list[Any]) -> dict[str, Any]:
 
 
 @dataclass(frozen=True, kw_only=True)
-class HBSweep:
+class HBSweep(Result):
     """An up/down sweep by harmonic balance: the branches a stepped sweep on the grid
     would follow (``sweep``, points carrying "stable"), the whole curve and the points
     whose corrector failed."""
@@ -354,6 +355,12 @@ class HBSweep:
                 "bifurcations": [b.to_dict() for b in c.bifurcations],
                 "harmonics_used": c.harmonics_used, "harmonics_check": c.harmonics_check,
                 "failures": [{"value": f, "message": m} for f, m in self.failures]}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The harmonic-balance curve over the stepped sweep."""
+        from ..plotting.results import plot_hb_sweep
+
+        return plot_hb_sweep(self, ax=ax)
 
 
 def _runs(curve: HBCurve) -> list[list[CurvePoint]]:

@@ -32,6 +32,7 @@ from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..progress import Progress
+from ..results import Axes, Result
 from .continuation import ContinuationSweep, join_sweeps, sweep_te_harmonic
 from .runner import Case, CasePool, run_cases
 
@@ -122,7 +123,7 @@ class LoadBacklashCell:
 
 
 @dataclass(frozen=True, kw_only=True)
-class LoadBacklashStudy:
+class LoadBacklashStudy(Result):
     """The grid of :class:`LoadBacklashCell`, loads × backlash values."""
 
     design_name: str
@@ -142,6 +143,12 @@ class LoadBacklashStudy:
         return {"design": self.design_name, "study": "load_backlash",
                 "te_amplitude_um": self.amplitude * 1e6, "freq_hz": self.freqs_hz.tolist(),
                 "cells": [c.to_dict() for c in self.cells]}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """First contact loss over load and backlash."""
+        from ..plotting.results import plot_load_backlash_study
+
+        return plot_load_backlash_study(self, ax=ax)
 
 
 def _values(values: Sequence[float], name: str, unit: str, *, positive: bool) -> list[float]:

@@ -53,6 +53,7 @@ from ..post.planning import (
 )
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate, report, span, stage
+from ..results import Axes, Result
 from .campbell_diagram import campbell
 from .prechecks import check_run
 from .spinning import MIN_STEPS_PER_PERIOD, largest_step
@@ -77,7 +78,7 @@ _SETTLE_TOL = 0.02
 _INTEGRATION_SHARE = 0.95
 
 @dataclass(frozen=True, kw_only=True)
-class RunUp:
+class RunUp(Result):
     """Results of a run-up (SI inside; ``to_dict`` gives the JSON keys).
 
     Parameters
@@ -104,8 +105,8 @@ class RunUp:
         The governor's set point at each block's middle [rpm].
     mesh_force_orders : numpy.ndarray
         (n_orders, n_blocks) amplitudes of the mesh force at the mesh orders [N].
-    mesh_force_mean : numpy.ndarray
-        Mean mesh force of each block [N].
+    tooth_force_mean : numpy.ndarray
+        Mean normal tooth force of each block, compression positive (−F_δ) [N].
     bearing_force_orders : numpy.ndarray
         (3, n_orders, n_blocks) amplitudes of the pinion bearing force components x, y, z
         (frame S_1) at the mesh orders [N].
@@ -153,7 +154,7 @@ class RunUp:
     block_time: NDArray[np.float64]
     block_set_rpm: NDArray[np.float64]
     mesh_force_orders: NDArray[np.float64]
-    mesh_force_mean: NDArray[np.float64]
+    tooth_force_mean: NDArray[np.float64]
     bearing_force_orders: NDArray[np.float64]
     linear_order1: NDArray[np.float64] | None
     spectrogram_time: NDArray[np.float64]
@@ -190,7 +191,7 @@ class RunUp:
             "set_rpm": self.block_set_rpm.tolist(),
             "mesh_force_orders_N": {str(k): self.mesh_force_orders[i].tolist()
                                     for i, k in enumerate(self.orders)},
-            "mesh_force_mean_N": self.mesh_force_mean.tolist(),
+            "mesh_force_mean_N": self.tooth_force_mean.tolist(),
             "pinion_bearing_force_orders_N": {
                 c: {str(k): self.bearing_force_orders[j, i].tolist()
                     for i, k in enumerate(self.orders)} for j, c in enumerate(comps)},
@@ -204,6 +205,12 @@ class RunUp:
             "wall_s": self.wall_s, "notes": list(self.notes),
         }
         return d
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Mesh-order amplitudes against speed."""
+        from ..plotting.results import plot_runup
+
+        return plot_runup(self, ax=ax)
 
 
 def _check_rpm(value: float, name: str) -> float:
@@ -376,7 +383,7 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     t = resp.time
     rpm_b = np.array([(phi1[s][-1] - phi1[s][0]) / (t[s][-1] - t[s][0]) * 30.0 / math.pi
                       for s in blocks])
-    force = resp.mesh_force
+    force = resp.tooth_force
 
     def track(x: NDArray[np.float64]) -> NDArray[np.float64]:
         out = np.empty((len(ords), len(blocks)))
@@ -436,7 +443,7 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
         load_torque=float(torque), law=design.mesh.law, pinion_teeth=n1, orders=ords,
         block_rpm=rpm_b, block_time=t_mid,
         block_set_rpm=np.array([gov.set_speed(float(x)) for x in t_mid]) * 30.0 / math.pi,
-        mesh_force_orders=mesh_orders, mesh_force_mean=means,
+        mesh_force_orders=mesh_orders, tooth_force_mean=means,
         bearing_force_orders=bearing, linear_order1=linear, spectrogram_time=t_abs,
         spectrogram_hz=f_s[keep], spectrogram=amp[keep], spectrogram_rpm=rpm_t,
         campbell_rpm=crpm, campbell_hz=chz,

@@ -45,6 +45,7 @@ from ..post.planning import (
 )
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate
+from ..results import Axes, Result
 from ..units import ARCSEC, UM
 from .prechecks import check_run
 
@@ -66,7 +67,7 @@ HOLD_SPEED = SpeedGovernor()
 
 
 @dataclass(frozen=True, kw_only=True)
-class SpinningRun:
+class SpinningRun(Result):
     """Results of one operating run (SI inside; ``to_dict`` gives the JSON keys).
 
     Attributes
@@ -86,8 +87,10 @@ class SpinningRun:
         Ω₁/Ω₂ over the window [-] (N₂/N₁ for a driveline that does not slip a tooth).
     tooth_drift_pitches : float
         Change of the gear lead over the window in gear pitches [-].
-    mesh_force_mean, mesh_force_rms_ac : float
-        Mean and AC RMS of the total normal tooth force [N].
+    tooth_force_mean : float
+        Mean of the total normal tooth force, compression positive (−F_δ) [N].
+    mesh_force_rms_ac : float
+        AC RMS of the mesh force [N].
     mesh_force_order_amplitudes : tuple of float
         Amplitudes at mesh orders 1, 2, 3 [N] (order tracking over the pinion roll).
     mesh_force_orders : tuple of float
@@ -135,7 +138,7 @@ class SpinningRun:
     mesh_frequency_hz: float
     mean_speed_ratio: float
     tooth_drift_pitches: float
-    mesh_force_mean: float
+    tooth_force_mean: float
     mesh_force_rms_ac: float
     mesh_force_order_amplitudes: tuple[float, ...]
     mesh_force_orders: tuple[float, ...]
@@ -183,7 +186,7 @@ class SpinningRun:
             "kinematic_ratio": t.gear_teeth / t.pinion_teeth,
             "mean_speed_ratio": self.mean_speed_ratio,
             "tooth_drift_pitches": self.tooth_drift_pitches,
-            "mesh_force_mean_N": self.mesh_force_mean,
+            "mesh_force_mean_N": self.tooth_force_mean,
             "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
             "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
             "mesh_force_orders_N": list(self.mesh_force_orders),
@@ -215,6 +218,12 @@ class SpinningRun:
             "window_s": self.window_s,
             "wall_s": self.wall_s,
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Mesh-order amplitudes of the window."""
+        from ..plotting.results import plot_spinning
+
+        return plot_spinning(self, ax=ax)
 
 
 def _slope(t: NDArray[np.float64], y: NDArray[np.float64]) -> float:
@@ -421,7 +430,7 @@ def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega
     om1, om2 = _slope(t, phi1), _slope(t, phi2)
     lead = phi2 - (n1 / n2) * phi1
     span = float(t[-1] - t[0])
-    force = resp.mesh_force[sl]
+    force = resp.tooth_force[sl]
     spec = order_spectrum(phi1, force, period=2.0 * math.pi / n1)
     orders = tuple(spec.at(k) for k in ORDERS)
     resolved = (spec.amplitude.size - 1) // spec.cycles
@@ -438,7 +447,7 @@ def _analyse(design: GearSetDesign, dm: DesignMesh, resp: TimeResponse, *, omega
         load_torque=float(torque),
         mesh_frequency_hz=n1 * om1 / (2.0 * math.pi), mean_speed_ratio=om1 / om2,
         tooth_drift_pitches=_slope(t, lead) * span / (2.0 * math.pi / n2),
-        mesh_force_mean=float(force.mean()), mesh_force_rms_ac=float(force.std()),
+        tooth_force_mean=float(force.mean()), mesh_force_rms_ac=float(force.std()),
         mesh_force_order_amplitudes=orders, mesh_force_orders=spectrum,
         mesh_order_power_fraction=on_orders,
         governor_torque=correction,

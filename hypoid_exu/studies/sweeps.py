@@ -32,6 +32,7 @@ from ..linear.system import build_linear_system
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, mirrored_coast_normal
 from ..progress import Progress
+from ..results import Axes, Result
 from ..units import UM
 from .runner import Case, CasePool, run_cases
 
@@ -87,7 +88,7 @@ class SweepCase:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SweepResult:
+class SweepResult(Result):
     """A study: the cases over a common frequency grid, and what was approximated.
 
     Parameters
@@ -130,6 +131,12 @@ class SweepResult:
         from .trends import sweep_trends
 
         return sweep_trends(self)
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """|F_δ| per µm TE of every case."""
+        from ..plotting.results import plot_parametric_sweep
+
+        return plot_parametric_sweep(self, ax=ax)
 
 
 def sweep_case(design: GearSetDesign, label: str, mesh_point: MeshPoint,

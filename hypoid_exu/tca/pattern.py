@@ -41,6 +41,7 @@ from ..geometry.arrays import read_only
 from ..geometry.blank import GearBlank
 from ..geometry.surfaces import tooth_surfaces
 from ..progress import Progress, report
+from ..results import Axes, Result
 from ..units import DEG, MM, UM
 from .api import run_tca
 from .gap import GapField, RelativeCurvature, gap_field, relative_curvature
@@ -101,7 +102,7 @@ class MeanEllipse:
 
 
 @dataclass(frozen=True, kw_only=True)
-class ContactPattern:
+class ContactPattern(Result):
     """Unloaded contact pattern of a paint layer on the gear tooth projection.
 
     Attributes
@@ -173,6 +174,12 @@ class ContactPattern:
 
 
 # -- projection on the gear tooth --------------------------------------------------------
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The paint-marked pattern on the gear tooth."""
+        from ..plotting.results import plot_pattern
+
+        return plot_pattern(self, ax=ax)
 
 def _project(blank: GearBlank, points: NDArray[np.float64]) -> NDArray[np.float64]:
     """(m, 2) [%]: toe -> heel and root -> top of points (m, 3) in S_f [m]."""

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..geometry.blank import OffTooth
+from ..results import Axes, Result
 from ..units import ARCSEC, DEG, MM
 from .on_tooth import OnToothBoundary
 from .solve import ContactPoint
@@ -36,7 +37,7 @@ class OffToothPoint(OffTooth):
 
 
 @dataclass(frozen=True, kw_only=True)
-class TCAResult:
+class TCAResult(Result):
     """Result of a TCA (SI; rolls relative to the mean position unless named otherwise).
 
     The arrays are read-only: results are cached and shared (:func:`run_tca`).
@@ -243,3 +244,9 @@ class TCAResult:
             "max_residual": self.max_residual,
             "max_normal_relative_velocity_m_per_rad": self.max_normal_relative_velocity,
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The TE envelope and each pair's curve (Fig. 2)."""
+        from ..plotting.results import plot_tca
+
+        return plot_tca(self, ax=ax)

@@ -155,7 +155,7 @@ def test_short_spinning_run_json_and_files(tmp_path, capsys):
         rows = list(csv.reader(fh))
     head = rows[0]
     assert head[:5] == ["time_s", "pinion_roll_rad", "gear_roll_rad", "gear_lead_rad",
-                        "mesh_force_N"]
+                        "tooth_force_N"]
     assert "force_drive_pair0_N" in head
     assert {f"{b}_bearing_force_{c}_N" for b in ("pinion", "gear") for c in "xyz"} <= set(head)
     # the analysis window: whole steps per mesh period, 4 periods

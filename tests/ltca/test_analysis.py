@@ -43,6 +43,16 @@ def test_bad_input_is_refused(design):
         run_ltca(design, 100.0, cells=(40, 21))
 
 
+def test_the_result_saves_loads_and_plots_itself(light, round_trip):
+    """Field for field through its JSON file (tests/test_result_round_trips.py)."""
+    import matplotlib.pyplot as plt
+
+    back = round_trip(light)
+    assert back.summary() == light.to_dict()
+    assert back.plot().has_data()
+    plt.close("all")
+
+
 def test_light_load_te_is_the_unloaded_te(light):
     """At 1 % of the design torque the loaded TE p-p is the TCA's unloaded TE under the
     same (strict) blank rule within 2 % (the task's bound; measured 0.4 %: the elastic

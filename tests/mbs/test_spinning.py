@@ -44,7 +44,7 @@ def test_speed_ratio_drift_and_torque_balance(preset, rpm, law):
     run = run_spinning(_with(load_preset(preset), law=law), speed_rpm=rpm, settle_s=0.05)
     _check_invariants(run)
     if law == "linear":  # one effective mesh, no TE: steady to round-off
-        assert run.mesh_force_rms_ac < 1e-6 * run.mesh_force_mean
+        assert run.mesh_force_rms_ac < 1e-6 * run.tooth_force_mean
 
 
 @pytest.mark.slow
@@ -189,7 +189,7 @@ def test_coast_load_starts_from_the_coast_contact_across_the_backlash():
     design = _with(load_preset("cheng-lim-2001"), law="contact", backlash=40e-6)
     run = run_spinning(design, speed_rpm=2000.0, load_torque=-500.0, cycles=20, settle_s=0.2)
     assert run.coast_contact_fraction == 1.0 and run.contact_loss_fraction == 0.0
-    assert run.mesh_force_mean < 0.0  # the net force: coast pairs push the other way
+    assert run.tooth_force_mean < 0.0  # the net force: coast pairs push the other way
     assert run.torque_balance == pytest.approx(1.0, abs=5e-3)
     assert run.mean_speed_ratio == pytest.approx(4.3, rel=1e-6)
 

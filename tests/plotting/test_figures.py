@@ -163,7 +163,7 @@ def test_time_domain_legends_outside(tmp_path, monkeypatch, figure_recorder):
     f0, h = 800.0, 1.0 / (800.0 * 40)
     t = h * np.arange(40 * 20)
     time_domain.plot_harmonic_run(
-        time=t, mesh_force=1500.0 * np.sin(2 * np.pi * f0 * t), te=1e-6 * np.sin(2 * np.pi
+        time=t, tooth_force=1500.0 * np.sin(2 * np.pi * f0 * t), te=1e-6 * np.sin(2 * np.pi
                                                                                  * f0 * t),
         spectrum_freq_hz=np.fft.rfftfreq(t.size, h), spectrum_amplitude=np.ones(t.size // 2
                                                                                 + 1),
@@ -188,7 +188,7 @@ def test_harmonic_run(tmp_path, saved):
     spec_a = np.abs(np.fft.rfft(force)) * 2 / t.size
     frf_f = np.linspace(10.0, 4000.0, 300)
     time_domain.plot_harmonic_run(
-        time=t, mesh_force=force, te=te, spectrum_freq_hz=spec_f, spectrum_amplitude=spec_a,
+        time=t, tooth_force=force, te=te, spectrum_freq_hz=spec_f, spectrum_amplitude=spec_a,
         frf_freq_hz=frf_f, frf_amplitude=1e3 + frf_f, freq_hz=f0, amplitude_td=1500.0,
         amplitude_frf=1501.0, title="run", path=tmp_path / "run.png")
     _check_png(tmp_path / "run.png")
@@ -211,7 +211,7 @@ def test_spinning_run(tmp_path, saved):
     spec = np.abs(np.fft.rfft(total - total.mean())) * 2 / t.size
     orders = np.fft.rfftfreq(t.size, t[1]) / f_m
     time_domain.plot_spinning_run(
-        time=t, mesh_force=total, pair_forces=pairs, pinion_roll=x / 10,
+        time=t, tooth_force=total, pair_forces=pairs, pinion_roll=x / 10,
         gear_lead=1e-5 * np.sin(x), mesh_frequency_hz=f_m, spectrum_order=orders,
         spectrum_amplitude=spec, order_amplitudes=spec[[cycles, 2 * cycles, 3 * cycles]],
         title="spin", path=tmp_path / "spin.png")

@@ -39,7 +39,7 @@ def _fake_harmonic_study(design_name, freqs_hz, amplitude=1e-6, **kwargs):
         a = abs(hf) * amplitude
         mf = SimpleNamespace(unit="N", amplitude=a * (1 + 1e-5), amplitude_frf=a,
                              relative_error=1e-5, phase_error_deg=-0.1)
-        cols = {"time_s": t, "mesh_force_N": a * np.sin(2 * np.pi * f * t + 0.3),
+        cols = {"time_s": t, "tooth_force_N": a * np.sin(2 * np.pi * f * t + 0.3),
                 "te_m": amplitude * np.sin(2 * np.pi * f * t)}
         runs.append(SimpleNamespace(
             comparison=SimpleNamespace(freq_hz=f, te_amplitude=amplitude, mesh_force=mf,

@@ -32,7 +32,7 @@ def test_columns(run):
     n = round(run.window_s / run.step)
     assert {len(v) for v in cols.values()} == {n}
     assert list(cols)[:5] == ["time_s", "pinion_roll_rad", "gear_roll_rad", "gear_lead_rad",
-                              "mesh_force_N"]
+                              "tooth_force_N"]
     rows = run.response.mesh_rows
     pairs = [f"force_{f}_pair{j}_N" for f, j in zip(rows.flank, rows.pair, strict=True)]
     assert "force_drive_pair-1_N" in pairs and "force_coast_pair0_N" in pairs
@@ -40,7 +40,7 @@ def test_columns(run):
     # the net force: drive pairs minus coast pairs (same samples, round-off only)
     net = sum(cols[p] for p in pairs if "_drive_" in p) - sum(cols[p] for p in pairs
                                                               if "_coast_" in p)
-    np.testing.assert_allclose(net, cols["mesh_force_N"], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(net, cols["tooth_force_N"], rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(np.diff(cols["time_s"]), run.step, rtol=1e-9)
     for body in ("pinion", "gear"):
         assert all(f"{body}_bearing_force_{c}_N" in cols for c in "xyz")

@@ -25,7 +25,7 @@ def test_unknown_keys_are_refused(design):
         assembly_sensitivity(design, keys=("offset_mm",))
 
 
-def test_gear_axial_row(design):
+def test_gear_axial_row(design, round_trip):
     """ΔG: out of mesh opens the backlash by about 2 tan α sin Γ2 per unit (the rule of
     thumb of the normal backlash, 7.4 µm per 0.01 mm here; measured 6.79 µm: the two
     flanks' normals are not the pitch-cone one)."""
@@ -43,6 +43,8 @@ def test_gear_axial_row(design):
     d = table.to_dict()
     assert d["rows"][0]["key"] == "gear_axial_error_mm" and d["rows"][0]["per"] == "0.01 mm"
     assert d["rows"][0]["backlash_normal_um"] == pytest.approx(row.backlash_normal / UM)
+    # the table saves and loads itself field for field (tests/test_result_round_trips.py)
+    assert round_trip(table).summary() == d
 
 
 def test_pitch_cone_has_no_sensitivity(capsys):

@@ -92,3 +92,13 @@ def test_to_dict_and_plot(pattern, tmp_path):
 
     path = save_pattern_figure(pattern, tmp_path / "pattern.png")
     assert path.stat().st_size > 0
+
+
+def test_the_pattern_saves_loads_and_plots_itself(pattern, round_trip):
+    """Field for field through its JSON file (tests/test_result_round_trips.py)."""
+    import matplotlib.pyplot as plt
+
+    back = round_trip(pattern)
+    assert back.summary() == pattern.to_dict()
+    assert back.plot().has_data()
+    plt.close("all")
