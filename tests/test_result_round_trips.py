@@ -135,6 +135,12 @@ def _time_response():
     return simulate(model, step=2e-5, end_time=4e-3, record_from=2e-3)
 
 
+def _linearized():
+    from hypoid_exu.mbs import build_model, linearize
+
+    return linearize(build_model(_design()))
+
+
 @functools.cache
 def _spinning():
     from hypoid_exu.studies.spinning import run_spinning
@@ -196,7 +202,8 @@ RESULTS = {
     "TCAResult": _tca, "ContactPattern": _pattern, "LTCAResult": _ltca,
     "Spectrum": _spectrum, "OrderSpectrum": _order_spectrum, "FRFEstimate": _frf_estimate,
     "CampbellResult": _campbell, "SweepResult": _parametric, "FRFStudy": _frf_study,
-    "TimeResponse": _time_response, "SpinningRun": _spinning, "HarmonicStudy": _harmonic,
+    "TimeResponse": _time_response, "LinearizedModel": _linearized, "SpinningRun": _spinning,
+    "HarmonicStudy": _harmonic,
     "BroadbandRun": _broadband, "ContinuationSweep": _continuation, "HBSweep": _hb,
     "RunUp": _runup, "AssemblySensitivity": _assembly, "LoadBacklashStudy": _load_backlash,
 }

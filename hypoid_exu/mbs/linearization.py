@@ -16,12 +16,14 @@ terms), besides the element damping.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import exudyn as exu
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
+from ..results import Axes, Result
 from .model import ExudynModel
 from .simulation import _set_initial_state
 
@@ -29,7 +31,7 @@ __all__ = ["LinearizedModel", "linearize"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class LinearizedModel:
+class LinearizedModel(Result):
     """M, K, D of the Exudyn model in the paper's physical coordinates (DOF_LABELS).
 
     Parameters
@@ -65,6 +67,18 @@ class LinearizedModel:
     def damped_frequencies_hz(self) -> NDArray[np.float64]:
         """(14,) |Im λ|/2π of :attr:`eigenvalues` [Hz], ascending."""
         return np.abs(self.eigenvalues.imag) / (2.0 * np.pi)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Eigenfrequencies [Hz] undamped and damped, the rigid modes, the state."""
+        return {"frequencies_hz": self.frequencies_hz.tolist(),
+                "damped_frequencies_hz": self.damped_frequencies_hz.tolist(),
+                "n_rigid": self.n_rigid, "at_speed": self.at_speed}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """Undamped and damped eigenfrequencies of Exudyn's linearization."""
+        from ..plotting.results import plot_linearized
+
+        return plot_linearized(self, ax=ax)
 
 
 def linearize(model: ExudynModel, *, at_speed: bool = False) -> LinearizedModel:

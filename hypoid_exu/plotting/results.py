@@ -20,6 +20,7 @@ if TYPE_CHECKING:  # the types only; the time-domain studies import exudyn
     from ..linear.modal import ModalResult
     from ..linear.speed import SpeedModalResult
     from ..ltca.result import LTCAResult
+    from ..mbs.linearization import LinearizedModel
     from ..post.frf_estimate import FRFEstimate
     from ..post.orders import OrderSpectrum
     from ..post.spectrum import Spectrum
@@ -43,7 +44,7 @@ __all__ = ["plot_modal", "plot_frf", "plot_speed_modal", "plot_tca", "plot_patte
            "plot_broadband", "plot_campbell_result", "plot_parametric_sweep",
            "plot_frf_study", "plot_continuation", "plot_hb_sweep", "plot_runup",
            "plot_assembly_sensitivity", "plot_load_backlash_study", "plot_spectrum",
-           "plot_order_spectrum", "plot_frf_estimate_result"]
+           "plot_order_spectrum", "plot_frf_estimate_result", "plot_linearized"]
 
 
 def _axes(ax: Any, size: tuple[float, float] = (7.5, 4.2)) -> Any:
@@ -284,3 +285,13 @@ def plot_frf_estimate_result(result: FRFEstimate, ax: Any = None) -> Any:
     return _finish(ax, "frequency [Hz]", "|H1| per µm TE [N]",
                    f"FRF estimate from {result.n_segments} segments", legend=True)
 
+
+
+def plot_linearized(result: LinearizedModel, ax: Any = None) -> Any:
+    """Eigenfrequencies of Exudyn's linearization, undamped and damped, per mode."""
+    ax = _axes(ax)
+    modes = np.arange(1, result.frequencies_hz.size + 1)
+    ax.plot(modes, result.frequencies_hz, "o", label="undamped (M, K)")
+    ax.plot(np.arange(1, result.eigenvalues.size + 1), result.damped_frequencies_hz, "x",
+            label="with D" + (" (at speed)" if result.at_speed else ""))
+    return _finish(ax, "mode", "frequency [Hz]", "Exudyn linearization", legend=True)
