@@ -316,7 +316,7 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
         _connector_note(args, study.connector, reason)
         print_json({**study.to_dict(), "files": files})
         return 0
-    contact = study.law == "contact"
+    contact = any(r.contact is not None for r in study.runs)  # a one-sided law's runs
     print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
           f" {study.law}, preload {study.load_torque:g} N m")
     _connector_note(args, study.connector, reason)

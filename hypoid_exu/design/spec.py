@@ -83,7 +83,7 @@ MeshSource = Literal["explicit", "tca", "pitch_cone"]
 MeshSide = Literal["drive", "coast"]
 DampingModel = Literal["stiffness_proportional", "modal"]
 PinionHand = Literal["left", "right"]
-MeshLaw = Literal["linear", "contact"]
+MeshLaw = Literal["linear", "contact", "hertz"]  # one entry each in mesh/laws.py
 BlankRule = Literal["strict", "extend"]
 StiffnessSource = Literal["given", "ltca"]
 
@@ -263,10 +263,11 @@ class MeshSpec(_Spec):
         ``source = "explicit"``.
     side : {"drive", "coast"}
         Flank pair in contact (``side``).
-    law : {"linear", "contact"}
+    law : {"linear", "contact", "hertz"}
         Mesh force law of the time-domain model (``law``, default ``"linear"``): the
         paper's two-sided spring on one effective mesh, or one-sided contact per tooth
-        pair and flank (docs/nonlinear.md).
+        pair and flank, with a power-law spring or Hertzian (docs/nonlinear.md;
+        ``hypoid_exu.mesh.laws`` is the registry).
     backlash : float
         Normal backlash B_n [m] (``backlash_um``, default 0), >= 0; contact law only.
     pair_stiffness : float or None

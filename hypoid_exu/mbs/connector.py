@@ -55,6 +55,7 @@ from ..mesh.kernel import (
     body_coordinates,
     fixed_mesh_vector,
 )
+from ..mesh.laws import DEFAULT_LAW, as_law, from_design, law_entry
 from ..mesh.table import MeshTable
 from .frames import GLOBAL_FROM_SF
 
@@ -544,11 +545,9 @@ def fixed_kernel(*, point: NDArray[np.float64], normal: NDArray[np.float64],
 
 
 def fixed_law(design: GearSetDesign) -> MeshForceLaw:
-    """Force law of the paper's fixed mesh: :func:`hypoid_exu.mesh.design_mesh.fixed_mesh_law`
+    """Force law of the paper's fixed mesh: :func:`hypoid_exu.mesh.laws.from_design`
     (kept here for the callers of the Exudyn stage)."""
-    from ..mesh.design_mesh import fixed_mesh_law
-
-    return fixed_mesh_law(design)
+    return from_design(design)
 
 
 def _nodes_of(mbs: Any, body_numbers: Any, node_numbers: Any) -> tuple[Any, Any]:
@@ -851,11 +850,12 @@ def _kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
         from ..mesh.design_mesh import design_mesh
 
         if law is not None:
-            # the table follows the law given: tooth-pair paths for a one-sided law (the
-            # design's [mesh] law = "contact"), the one effective mesh for a two-sided one
-            if design.mesh.law != ("linear" if law.two_sided else "contact"):
+            # the table follows the law given: tooth-pair paths for a one-sided law, the
+            # one effective mesh for a two-sided one (the registry's sidedness)
+            law = as_law(law, "CreateHypoidGearMesh")
+            if law_entry(design.mesh.law).two_sided != law.two_sided:
                 design = dataclasses.replace(design, mesh=dataclasses.replace(
-                    design.mesh, law="linear" if law.two_sided else "contact"))
+                    design.mesh, law=DEFAULT_LAW[law.two_sided]))
         dm = design_mesh(design, load_torque=load_torque)
         if dm.pair_stiffness_calibrated and load_torque is None and law is None:
             import warnings

@@ -14,8 +14,9 @@ from .excitation import (
     multisine_te,
     sampled_on_grid,
 )
-from .force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
+from .force_law import CompiledMeshLaw, ContactLaw, LinearMeshLaw, MeshForceLaw
 from .kernel import BodyCoordinates, FixedMeshKernel, MeshRows, SpinningMeshKernel
+from .laws import LAWS, LawEntry, as_law, from_design, law_entry
 from .loaded import LoadedMeshCycle, calibrate_pair_stiffness, loaded_mesh_cycle
 from .loaded_contact import LTCA_COMPLIANCE, ltca_cell_coupling, uses_ltca_stiffness
 from .resolve import resolve_mesh_point
@@ -37,17 +38,23 @@ __all__ = [
     "MeshOrderTE",
     "BodyCoordinates",
     "CellCoupling",
+    "CompiledMeshLaw",
     "ContactLaw",
     "DesignMesh",
     "FixedMeshKernel",
     "FlankTable",
+    "LAWS",
+    "LawEntry",
     "LinearMeshLaw",
     "LoadedMeshCycle",
     "MeshForceLaw",
     "MeshRows",
     "MeshTable",
     "SpinningMeshKernel",
+    "as_law",
     "calibrate_pair_stiffness",
+    "from_design",
+    "law_entry",
     "cell_coupling",
     "cell_mesh_vectors",
     "design_mesh",

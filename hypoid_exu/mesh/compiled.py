@@ -1,10 +1,16 @@
-"""The spinning mesh kernel's pair loop compiled with numba, for the shipped force laws.
+"""The spinning mesh kernel's pair loop compiled with numba, for any law with a compiled form.
 
 :class:`~hypoid_exu.mesh.kernel.SpinningMeshKernel` evaluates its pairs here when its law
-is exactly a :class:`~hypoid_exu.mesh.force_law.LinearMeshLaw` or
-:class:`~hypoid_exu.mesh.force_law.ContactLaw` (any other law object, e.g. one that
-varies in time, runs the kernel's Python loop).  The formulas are those of the Python
-loop line by line (docs/nonlinear.md); the tests check both against each other.
+offers a compiled form (:class:`~hypoid_exu.mesh.force_law.CompiledMeshLaw`; any other
+law object, e.g. one that varies in time, runs the kernel's Python loop).  The loop is
+generic in the law: :func:`evaluate` takes the law's numba-compiled scalar function
+``pair(p, c, ċ) -> (F, ∂F/∂c, ∂F/∂ċ)`` as an argument, and each law supplies a small
+compiled entry ``entry(blob, mode) = evaluate(*unpack(blob) with mode, pair)`` at
+module level (numba inlines the loop into the entry, so that the law's function is a
+constant of the entry and the entry's machine code is cached like any other compiled
+function; the shipped ones are in :mod:`hypoid_exu.mesh.compiled_laws`).  The formulas
+are those of the Python loop line by line (docs/nonlinear.md); the tests check both
+against each other.
 
 numba is the field's standard for compiled numerical kernels in Python; it turns the
 loop over pairs, the cubic cell evaluation and the contact law into machine code, which
@@ -12,7 +18,8 @@ the time integration calls at every Newton iteration.  Everything is packed into
 preallocated float array (:func:`blob`), so that one call allocates nothing and numba's
 dispatcher checks two arguments; its parts are:
 
-* ``data`` (1-D): the kinematics, the law and one block of :data:`FLANK_SLOTS` numbers
+* ``data`` (1-D): the kinematics, the law's parameters (:data:`LAW_SLOTS`), the
+  approach below which the law is zero, and one block of :data:`FLANK_SLOTS` numbers
   per flank (:func:`pack`);
 * ``cells`` (n_cells, 4, n_columns): the cubic coefficients of every grid cell of every
   flank, highest power first.  The first :data:`BASE_COLUMNS` columns are
@@ -36,39 +43,32 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from .force_law import ContactLaw, LinearMeshLaw, contact_force
-
-__all__ = ["BASE_COLUMNS", "FLANK_SLOTS", "MAX_PAIRS", "MODE_FORCE", "MODE_JACOBIAN",
-           "MODE_ROWS", "blob", "evaluate", "evaluate_blob", "law_parameters", "pack"]
+__all__ = ["BASE_COLUMNS", "FLANK_SLOTS", "LAW_SLOTS", "MAX_PAIRS", "MODE_FORCE",
+           "MODE_JACOBIAN", "MODE_ROWS", "blob", "evaluate", "pack", "unpack"]
 
 BASE_COLUMNS = 12  # [gu1(3) gt1(2) gu2(3) gt2(2) λ₂ Δφ₂]
 MAX_PAIRS = 8  # pairs per flank the packed layout holds
-_HEAD = 16  # geometry (9) + law (6) + number of flanks (1)
+LAW_SLOTS = 6  # parameters a law's scalar function receives
+_LAW = 9  # first slot of the law's parameters in ``data``
+_HEAD = _LAW + LAW_SLOTS + 1  # geometry (9) + law + number of flanks (1)
 FLANK_SLOTS = 9 + MAX_PAIRS  # x0 step inv_step last lo hi offset first_cell n_pairs pairs…
 MODE_FORCE, MODE_JACOBIAN, MODE_ROWS = 0, 1, 2
-_LAW_LINEAR, _LAW_CONTACT = 0.0, 1.0
-
-
-def law_parameters(law: Any) -> NDArray[np.float64] | None:
-    """[kind, k, c, e, s, d] of a shipped law (exact type), None for any other law."""
-    if type(law) is LinearMeshLaw:
-        return np.array([_LAW_LINEAR, law.stiffness, law.damping, 1.0, 0.0, 0.0])
-    if type(law) is ContactLaw:
-        return np.array([_LAW_CONTACT, law.pair_stiffness, law.pair_damping, law.exponent,
-                         law.smoothing, law.damping_depth])
-    return None
 
 
 def pack(*, signs: tuple[float, float], speed_ratio: float, pitch: float,
          mixing: Sequence[float], skip_below: float,
          law: NDArray[np.float64], flanks: list[dict[str, Any]]
          ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(data, cells) of a kernel; ``flanks``: dicts with x0, step, lo, hi, offset, pairs
-    and cells (n_cells, 4, n_columns)."""
+    """(data, cells) of a kernel; ``law``: the law's parameters (at most :data:`LAW_SLOTS`);
+    ``skip_below``: the approach below which the law is zero (the law's ``zero_below``);
+    ``flanks``: dicts with x0, step, lo, hi, offset, pairs and cells (n_cells, 4,
+    n_columns)."""
+    if len(law) > LAW_SLOTS:
+        raise ValueError(f"{len(law)} law parameters, the compiled kernel holds {LAW_SLOTS}")
     data = np.zeros(_HEAD + FLANK_SLOTS * len(flanks))
     data[0:9] = [signs[0], signs[1], speed_ratio, pitch, *mixing, skip_below]
-    data[9:15] = law
-    data[15] = len(flanks)
+    data[_LAW:_LAW + len(law)] = law
+    data[_HEAD - 1] = len(flanks)
     first = 0
     for i, fl in enumerate(flanks):
         pairs = list(fl["pairs"])
@@ -83,17 +83,6 @@ def pack(*, signs: tuple[float, float], speed_ratio: float, pitch: float,
         first += n_cells
     cells = np.ascontiguousarray(np.concatenate([fl["cells"] for fl in flanks], axis=0))
     return data, cells
-
-
-_contact = numba.njit(cache=True)(contact_force)
-
-
-@numba.njit(cache=True)
-def _law(p: NDArray[np.float64], c: float, cd: float) -> tuple[float, float, float]:
-    """(F, ∂F/∂c, ∂F/∂ċ) of the law at data[9:15]."""
-    if p[9] == _LAW_LINEAR:
-        return p[10] * c + p[11] * cd, p[10], p[11]
-    return _contact(p[10], p[11], p[12], p[13], p[14], c, cd)
 
 
 _LAYOUT = 16  # slots of the blob's layout header (offsets and sizes)
@@ -131,8 +120,12 @@ def blob(data: NDArray[np.float64], cells: NDArray[np.float64], n_rows: int,
 
 
 @numba.njit(cache=True)
-def evaluate_blob(b: NDArray[np.float64], mode: int) -> int:
-    """:func:`evaluate` on the arrays packed by :func:`blob`."""
+def unpack(b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                            NDArray[np.float64], NDArray[np.float64],
+                                            NDArray[np.float64], NDArray[np.float64],
+                                            NDArray[np.float64], NDArray[np.float64]]:
+    """(inp, data, cells, force, jac, rows, work, relief): the views of a blob packed by
+    :func:`blob`, the arguments of :func:`evaluate` after ``mode``."""
     o_inp, o_data, n_data = int(b[0]), int(b[1]), int(b[2])
     o_cells, n_cells, n_col = int(b[3]), int(b[4]), int(b[5])
     o_force, o_jac, o_rows, n_rows = int(b[6]), int(b[7]), int(b[8]), int(b[9])
@@ -141,24 +134,26 @@ def evaluate_blob(b: NDArray[np.float64], mode: int) -> int:
     jac = b[o_jac:o_jac + 144].reshape((12, 12))
     rows = b[o_rows:o_rows + 6 * n_rows].reshape((n_rows, 6))
     work = b[o_work:o_work + 3 * n_work].reshape((3, n_work))
-    return evaluate(b[o_inp:o_inp + 28], mode, b[o_data:o_data + n_data], cells,
-                    b[o_force:o_force + 12], jac, rows, work, b[o_relief:o_relief + 2])
+    return (b[o_inp:o_inp + 28], b[o_data:o_data + n_data], cells, b[o_force:o_force + 12],
+            jac, rows, work, b[o_relief:o_relief + 2])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def evaluate(inp: NDArray[np.float64], mode: int, data: NDArray[np.float64],
              cells: NDArray[np.float64], force: NDArray[np.float64],
              jac: NDArray[np.float64], rows: NDArray[np.float64],
-             work: NDArray[np.float64], relief: NDArray[np.float64]) -> int:
+             work: NDArray[np.float64], relief: NDArray[np.float64], law: Any) -> int:
     """One evaluation of the spinning mesh (see the module docstring); ``relief`` holds
-    [κ, EDGE_RELIEF_MAX] of the edge relief."""
+    [κ, EDGE_RELIEF_MAX] of the edge relief, ``law(p, c, ċ) -> (F, ∂F/∂c, ∂F/∂ċ)`` is
+    the law's compiled scalar function with p its parameters.  A pair below the law's
+    zero bound (``skip_below``) is skipped, except for the rows."""
     q = inp[0:12]
     qd = inp[12:24]
     te_angle, te_rate, fk, fd = inp[24], inp[25], inp[26], inp[27]
     s1, s2, rho, pitch = data[0], data[1], data[2], data[3]
     w10, w11, w20, w21, skip_below = data[4], data[5], data[6], data[7], data[8]
     kappa, relief_max = relief[0], relief[1]
-    one_sided = data[9] != _LAW_LINEAR
+    p_law = data[_LAW:_LAW + LAW_SLOTS]
     phi1 = s1 * (q[5] + w10 * q[3] + w11 * q[4])
     phi2 = s2 * (q[11] + w20 * q[9] + w21 * q[10])
     d = phi2 - rho * phi1
@@ -174,7 +169,7 @@ def evaluate(inp: NDArray[np.float64], mode: int, data: NDArray[np.float64],
         jac[:, :] = 0.0
     mask = 0
     row = -1
-    for fi in range(int(data[15])):
+    for fi in range(int(data[_HEAD - 1])):
         b = _HEAD + FLANK_SLOTS * fi
         x0, step, inv_step, last = data[b], data[b + 1], data[b + 2], int(data[b + 3])
         lo, hi, offset, first = data[b + 4], data[b + 5], data[b + 6], int(data[b + 7])
@@ -206,7 +201,7 @@ def evaluate(inp: NDArray[np.float64], mode: int, data: NDArray[np.float64],
                      - v[5] * q[6] - v[6] * q[7] - v[7] * q[8] - v[8] * q[9]
                      - v[9] * q[10])
             c_app = lam2 * (te + te_angle - d) + small - offset - rel
-            if one_sided and c_app < skip_below and mode != MODE_ROWS:
+            if c_app < skip_below and mode != MODE_ROWS:
                 continue
             dsmall = (dv[0] * q[0] + dv[1] * q[1] + dv[2] * q[2] + dv[3] * q[3]
                       + dv[4] * q[4] - dv[5] * q[6] - dv[6] * q[7] - dv[7] * q[8]
@@ -226,7 +221,7 @@ def evaluate(inp: NDArray[np.float64], mode: int, data: NDArray[np.float64],
                 c_rate += g[m] * qd[m]
             if c_app > 0.0:
                 mask |= 1 << row
-            f_pair, kt, dt = _law(data, c_app, c_rate)
+            f_pair, kt, dt = law(p_law, c_app, c_rate)
             if mode == MODE_ROWS:
                 rows[row, 0], rows[row, 1], rows[row, 2] = x, c_app, c_rate
                 rows[row, 3], rows[row, 4], rows[row, 5] = f_pair, zone, lam2

@@ -3,7 +3,9 @@
 * ``[mesh] law = "linear"`` — the paper's model: one effective mesh at the mean point
   (explicit, TCA or pitch cone), two-sided, stiffness K_m; the TE is the design's
   mesh-order TE (``te_orders``) or, for ``source = "tca"``, the TCA's unloaded TE.
-* ``[mesh] law = "contact"`` — one-sided contact per tooth pair and flank.  With
+* a one-sided law (``[mesh] law = "contact"`` or ``"hertz"``; the registry
+  :mod:`hypoid_exu.mesh.laws` says which laws are one-sided) — contact per tooth pair
+  and flank.  With
   ``source = "tca"`` the tooth pairs follow the TCA path of the drive flank over its whole
   on-tooth range; the coast flank is the TCA of ``[pinion_machine_coast]`` when given,
   else the exact conjugate of the gear's concave flank.  Explicit and pitch-cone designs
@@ -24,7 +26,8 @@ import numpy as np
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .excitation import MeshOrderTE
-from .force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
+from .force_law import MeshForceLaw
+from .laws import from_design, law_entry, mesh_damping_factor, pair_law, unused_key_notes
 from .loaded import calibrate_pair_stiffness
 from .resolve import resolve_mesh_point
 from .table import FlankTable, MeshTable, flank_table_from_tca, mean_point_table
@@ -65,8 +68,12 @@ class DesignMesh:
 
     @property
     def pair_stiffness(self) -> float | None:
-        """k_p of the contact law [N/m], None for the linear law."""
-        return self.law.pair_stiffness if isinstance(self.law, ContactLaw) else None
+        """k_p of a one-sided law [N/m^e] (its ``pair_stiffness``), None for a two-sided
+        law (one effective mesh of stiffness K_m)."""
+        if self.law.two_sided:
+            return None
+        k = getattr(self.law, "pair_stiffness", None)  # a law of your own may not name one
+        return None if k is None else float(k)
 
 
 def tooth_numbers(design: GearSetDesign, pinion_teeth: int | None = None,
@@ -99,35 +106,10 @@ def refuse_cell_mesh(design: GearSetDesign) -> None:
                           ' or tooth-pair contacts: use stiffness_source = "given" for them')
 
 
-def mesh_damping_factor(design: GearSetDesign) -> float:
-    """β [s] of the design's stiffness-proportional damping (refuses modal damping)."""
-    if design.damping.model != "stiffness_proportional":
-        raise DesignError(
-            f'[damping] model = "{design.damping.model}": the time-domain model needs element'
-            ' damping; use model = "stiffness_proportional" with beta_s (modal damping is'
-            " linear-module only)")
-    return design.damping.beta
-
-
 def fixed_mesh_law(design: GearSetDesign) -> MeshForceLaw:
-    """Force law of the paper's fixed mesh (one pair): K_m two-sided for ``law = "linear"``,
-    one-sided with the pair stiffness (default K_m) and c_p = βk_p for ``law = "contact"``.
-
-    Parameters
-    ----------
-    design : GearSetDesign
-        The design (stiffness-proportional damping).
-
-    Returns
-    -------
-    MeshForceLaw
+    """Force law of the paper's fixed mesh (one pair): :func:`hypoid_exu.mesh.laws.from_design`.
     """
-    beta = mesh_damping_factor(design)
-    m = design.mesh
-    if m.law == "linear":
-        return LinearMeshLaw(stiffness=m.stiffness, damping=beta * m.stiffness)
-    k = m.stiffness if m.pair_stiffness is None else m.pair_stiffness
-    return ContactLaw(pair_stiffness=k, pair_damping=beta * k, exponent=m.contact_exponent)
+    return from_design(design)
 
 
 def _tca_envelope_te(result, pitch: float) -> tuple[np.ndarray, np.ndarray]:
@@ -222,22 +204,6 @@ def _coast_from_tca(drive, coast_result, offset: float, blank_rule: str) -> Flan
                       te=te - first, on_tooth=own.on_tooth, offset=offset, on_tooth_span=span)
 
 
-def _linear_law_notes(design: GearSetDesign) -> list[str]:
-    """What a user of the linear law should know: contact keys it does not use, and a
-    mesh without excitation."""
-    m = design.mesh
-    unused = [key for key, given in (("backlash_um", m.backlash != 0.0),
-                                     ("pair_stiffness_N_per_m", m.pair_stiffness is not None),
-                                     ("contact_exponent", m.contact_exponent != 1.0))
-              if given]
-    notes = []
-    if unused:
-        notes.append(f"[mesh] {', '.join(unused)}: not used by law = \"linear\" (the paper's"
-                     ' two-sided mesh spring); law = "contact" uses them')
-    notes.extend(_no_excitation_note(design))
-    return notes
-
-
 def _no_excitation_note(design: GearSetDesign) -> list[str]:
     """A one-row mesh without te_orders has nothing that excites it."""
     m = design.mesh
@@ -248,14 +214,14 @@ def _no_excitation_note(design: GearSetDesign) -> list[str]:
 
 
 def check_contact_side(design: GearSetDesign) -> None:
-    """Refuse ``[mesh] side = "coast"`` with ``law = "contact"`` (docs/design-file.md): the
-    contact law models both flanks, so a coast run is a drive design under a negative
-    load torque.  Every time-domain run checks this before it starts."""
+    """Refuse ``[mesh] side = "coast"`` with a one-sided law (docs/design-file.md): such a
+    law models both flanks, so a coast run is a drive design under a negative load
+    torque.  Every time-domain run checks this before it starts."""
     m = design.mesh
-    if m.side != "drive" and m.law == "contact":
-        raise DesignError('[mesh] side = "coast" with law = "contact": the contact law models'
-                          " both flanks; keep side = \"drive\" and reverse the load torque"
-                          " for coast operation")
+    if m.side != "drive" and not law_entry(m.law).two_sided:
+        raise DesignError(f'[mesh] side = "coast" with law = "{m.law}": the {m.law} law'
+                          " models both flanks; keep side = \"drive\" and reverse the load"
+                          " torque for coast operation")
 
 
 def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
@@ -282,34 +248,36 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
     m = design.mesh
     check_contact_side(design)
-    if m.law == "linear":
+    entry = law_entry(m.law)
+    if entry.two_sided:
         table, notes = _mean_point_table(design, n1, n2, with_coast=False,
                                          te_from_tca=m.source == "tca")
-        law: MeshForceLaw = LinearMeshLaw(stiffness=m.stiffness, damping=beta * m.stiffness)
-        notes.extend(_linear_law_notes(design))
-        return DesignMesh(table=table, law=law, backlash=0.0,
+        notes.extend(unused_key_notes(design))
+        notes.extend(_no_excitation_note(design))
+        return DesignMesh(table=table, law=pair_law(design), backlash=0.0,
                           pair_stiffness_calibrated=False, notes=tuple(notes))
     if m.source == "tca":
         table, notes = _tca_table(design, n1, n2)
     else:
         table, notes = _mean_point_table(design, n1, n2, with_coast=True, te_from_tca=False)
+    notes.extend(unused_key_notes(design))
     torque = design.load.mean_torque if load_torque is None else load_torque
     if not math.isfinite(torque):
         raise DesignError(f"load torque = {torque!r}: expected a finite number [N m]")
     calibrated = m.pair_stiffness is None
-    contact: ContactLaw
     if calibrated:
-        contact = calibrate_pair_stiffness(table, mesh_stiffness=m.stiffness,
-                                       load_torque=abs(torque),
-                                       exponent=m.contact_exponent, damping_factor=beta)
-        notes.append(f"pair stiffness {contact.pair_stiffness:.4g} N/m: calibrated so that the"
+        k = calibrate_pair_stiffness(table, mesh_stiffness=m.stiffness,
+                                     load_torque=abs(torque), exponent=entry.exponent(m),
+                                     damping_factor=beta).pair_stiffness
+        e = entry.exponent(m)
+        unit = "N/m" if e == 1.0 else f"N/m^{e:g}"
+        notes.append(f"pair stiffness {k:.4g} {unit}: calibrated so that the"
                      f" cycle-mean mesh stiffness at {abs(torque):g} N m"
                      f"{' (the coast load, on the drive flanks)' if torque < 0 else ''}"
                      f" equals K_m = {m.stiffness:.4g} N/m")
+        law = pair_law(design, k)
     else:
-        assert m.pair_stiffness is not None
-        contact = ContactLaw(pair_stiffness=m.pair_stiffness,
-                             pair_damping=beta * m.pair_stiffness, exponent=m.contact_exponent)
+        law = pair_law(design)
     notes.extend(_no_excitation_note(design))
-    return DesignMesh(table=table, law=contact, backlash=m.backlash,
+    return DesignMesh(table=table, law=law, backlash=m.backlash,
                       pair_stiffness_calibrated=calibrated, notes=tuple(notes))

@@ -8,19 +8,34 @@ both flanks and applies each at its contact point (docs/nonlinear.md).
 
 Laws are called with plain floats, once per pair and flank, inside the time integration:
 keep them to arithmetic.  Any object with the methods of :class:`MeshForceLaw` is a law
-(structural typing); :class:`LinearMeshLaw` and :class:`ContactLaw` are the two shipped.
+(structural typing); :class:`LinearMeshLaw` and :class:`ContactLaw` are shipped here,
+:class:`~hypoid_exu.mesh.hertz_law.HertzLaw` in its own module, and
+:mod:`hypoid_exu.mesh.laws` maps the design file's ``[mesh] law`` to them.
+
+A law declares where it is zero (:meth:`MeshForceLaw.zero_below`): the kernels skip a
+pair whose approach lies below that bound and evaluate every other pair, so a law that
+pushes at c <= 0 keeps its force.  A law may also offer a compiled form
+(:class:`CompiledMeshLaw`): a numba-compiled pair loop and its parameters, which the
+spinning kernel then runs instead of its Python loop (:mod:`hypoid_exu.mesh.compiled`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import DesignError
 
-__all__ = ["DEFAULT_DAMPING_DEPTH", "DEFAULT_SMOOTHING", "ContactLaw", "LinearMeshLaw",
-           "MeshForceLaw", "contact_force"]
+__all__ = ["DEFAULT_DAMPING_DEPTH", "DEFAULT_SMOOTHING", "SKIP_FACTOR", "CompiledMeshLaw",
+           "ContactLaw", "LinearMeshLaw", "MeshForceLaw", "contact_force"]
+
+#: a smoothed one-sided law is skipped this many smoothing widths s below contact: its
+#: force there is below 1e-4·k·s (0.1 mN for k = 1e9 N/m, s = 0.01 µm)
+SKIP_FACTOR = 50.0
 
 
 @runtime_checkable
@@ -48,6 +63,29 @@ class MeshForceLaw(Protocol):
     def tangent(self, approach: float, approach_rate: float, time: float,
                 pinion_roll: float) -> tuple[float, float]:
         """(∂F/∂c [N/m], ∂F/∂ċ [N s/m]) at the same arguments."""
+        ...
+
+    def zero_below(self) -> float:
+        """Approach c [m] below which the law's force and tangent are zero, whatever ċ,
+        the time and the roll: the kernels skip such a pair.  −inf for a law that pushes
+        (or pulls) at every approach; a law whose force only becomes negligible (a
+        smoothed kink) returns where it is below round-off of the mesh loads."""
+        ...
+
+
+@runtime_checkable
+class CompiledMeshLaw(Protocol):
+    """A law that the spinning kernel can evaluate in its compiled pair loop."""
+
+    def compiled_form(self) -> tuple[Any, NDArray[np.float64]] | None:
+        """(entry, parameters) or None (then the kernel runs its Python loop).
+
+        ``entry(blob, mode) -> int`` is a numba-compiled function of the packed kernel
+        that calls :func:`hypoid_exu.mesh.compiled.evaluate` with the law's scalar
+        function ``pair(p, c, ċ) -> (F, ∂F/∂c, ∂F/∂ċ)`` (see
+        :mod:`hypoid_exu.mesh.compiled_laws`); ``parameters`` (at most
+        :data:`hypoid_exu.mesh.compiled.LAW_SLOTS` numbers) is the ``p`` it receives.
+        """
         ...
 
 
@@ -92,6 +130,18 @@ class LinearMeshLaw:
     def tangent(self, approach: float, approach_rate: float, time: float,
                 pinion_roll: float) -> tuple[float, float]:
         return self.stiffness, self.damping
+
+    def zero_below(self) -> float:
+        """−inf: the spring pushes and pulls at every approach."""
+        return -math.inf
+
+    def compiled_form(self) -> tuple[Any, NDArray[np.float64]] | None:
+        """The compiled pair loop of this exact class (a subclass runs the Python loop)."""
+        if type(self) is not LinearMeshLaw:
+            return None
+        from .compiled_laws import evaluate_linear
+
+        return evaluate_linear, np.array([self.stiffness, self.damping])
 
 
 def contact_force(k: float, cp: float, e: float, s: float, d: float, c: float, cd: float
@@ -209,3 +259,17 @@ class ContactLaw:
                 pinion_roll: float) -> tuple[float, float]:
         _, k, d = self._parts(approach, approach_rate)
         return k, d
+
+    def zero_below(self) -> float:
+        """0 for the sharp law (s = 0: exactly zero for c <= 0); −:data:`SKIP_FACTOR`·s
+        for the smoothed law, whose force decays as (s/c)² away from contact."""
+        return -SKIP_FACTOR * self.smoothing
+
+    def compiled_form(self) -> tuple[Any, NDArray[np.float64]] | None:
+        """The compiled pair loop of this exact class (a subclass runs the Python loop)."""
+        if type(self) is not ContactLaw:
+            return None
+        from .compiled_laws import evaluate_contact
+
+        return evaluate_contact, np.array([self.pair_stiffness, self.pair_damping,
+                                           self.exponent, self.smoothing, self.damping_depth])

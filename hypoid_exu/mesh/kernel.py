@@ -38,7 +38,8 @@ from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
 from ..errors import DesignError
-from .force_law import MeshForceLaw
+from .force_law import CompiledMeshLaw, MeshForceLaw
+from .laws import as_law
 from .table import FlankTable, MeshTable
 
 __all__ = ["EDGE_RELIEF_MAX", "EDGE_RELIEF_RATE", "EDGE_RELIEF_ROLL", "edge_relief",
@@ -70,8 +71,6 @@ def edge_relief(x: float, lo: float, hi: float) -> tuple[float, float]:
 
 _PUT12 = struct.Struct("12d").pack_into  # 12 floats into a float64 buffer at a byte offset
 _NO_MATRIX = np.zeros((0, 0))  # placeholder of the tangent outside the tangent mode
-#: a one-sided pair further than this many smoothing widths from contact is skipped
-_SKIP_FACTOR = 50.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -345,8 +344,7 @@ class SpinningMeshKernel(MeshKernel):
     def __init__(self, table: MeshTable, law: MeshForceLaw, *, pinion: BodyCoordinates,
                  gear: BodyCoordinates, backlash: float = 0.0, excitation: Any = None
                  ) -> None:
-        if not isinstance(law, MeshForceLaw):
-            raise DesignError(f"mesh kernel: law={law!r} lacks force()/tangent()/two_sided")
+        law = as_law(law, "mesh kernel")
         if not (math.isfinite(backlash) and backlash >= 0.0):
             raise DesignError(f"mesh kernel: backlash={backlash!r}, expected >= 0 [m]")
         if law.two_sided and not table.drive.periodic:
@@ -371,30 +369,34 @@ class SpinningMeshKernel(MeshKernel):
         self._w1 = tuple(float(v) for v in pinion.spin_mixing)
         self._w2 = tuple(float(v) for v in gear.spin_mixing)
         self._mix = any(self._w1) or any(self._w2)
+        self._zero_below = float(law.zero_below())
         self._compiled = self._compile()
         if self._compiled is not None:
             self._closures()
 
     def _compile(self) -> dict[str, Any] | None:
         """Packed data and preallocated buffers of the compiled pair loop
-        (:mod:`hypoid_exu.mesh.compiled`); None when the law is not a shipped one."""
+        (:mod:`hypoid_exu.mesh.compiled`); None when the law has no compiled form."""
+        form = self.law.compiled_form() if isinstance(self.law, CompiledMeshLaw) else None
+        if form is None:
+            return None
         from . import compiled
 
-        law = compiled.law_parameters(self.law)
-        if law is None or any(len(f.pairs) > compiled.MAX_PAIRS for f in self._flanks):
+        entry, law = form
+        if any(len(f.pairs) > compiled.MAX_PAIRS for f in self._flanks):
             return None
-        smoothing = float(getattr(self.law, "smoothing", 0.0))
         data, cells = compiled.pack(
             signs=(self._s1, self._s2), speed_ratio=self.speed_ratio, pitch=self.pitch,
-            mixing=(*self._w1, *self._w2), skip_below=-_SKIP_FACTOR * smoothing, law=law,
+            mixing=(*self._w1, *self._w2), skip_below=self._zero_below,
+            law=np.asarray(law, float),
             flanks=[{"x0": f.x0, "step": f.step, "lo": f.lo, "hi": f.hi, "offset": f.offset,
                      "pairs": f.pairs, "cells": f.array} for f in self._flanks])
         packed, views = compiled.blob(data, cells, len(self.rows),
                                       (EDGE_RELIEF_RATE, EDGE_RELIEF_MAX))
         # load (or compile) the machine code now, in plain Python: inside an Exudyn user
         # function a Ctrl-C during the first call would become an Exudyn error
-        compiled.evaluate_blob(packed, compiled.MODE_ROWS)
-        return {"evaluate": compiled.evaluate_blob, "blob": packed,
+        entry(packed, compiled.MODE_ROWS)
+        return {"evaluate": entry, "blob": packed,
                 "raw": memoryview(packed.data).cast("B"), "inp_byte": 8 * views["inp_offset"],
                 **views, "data": data, "cells": cells}
 
@@ -497,8 +499,7 @@ class SpinningMeshKernel(MeshKernel):
         xw = phi1 - k * pitch
         u0, u1, u2 = q[0], q[1], q[2]
         law = self.law
-        one_sided = not law.two_sided
-        skip_below = -_SKIP_FACTOR * float(getattr(law, "smoothing", 0.0))
+        skip_below = self._zero_below
         f = [0.0] * _N_COORD
         kmat = dmat = _NO_MATRIX
         if mode == 1:
@@ -523,8 +524,8 @@ class SpinningMeshKernel(MeshKernel):
                          - v[5] * q[6] - v[6] * q[7] - v[7] * q[8] - v[8] * q[9]
                          - v[9] * q[10])
                 c_app = lam2 * (te + te_angle - d) + small - fc.offset - relief
-                if one_sided and c_app < skip_below and mode != 2:
-                    continue  # far from contact: the law's force is zero to round-off
+                if c_app < skip_below and mode != 2:
+                    continue  # below the law's zero bound: no force, no tangent
                 dv = [(3.0 * a * h + 2.0 * b) * h + c for a, b, c, _ in cell]
                 dsmall = (dv[0] * u0 + dv[1] * u1 + dv[2] * u2 + dv[3] * q[3] + dv[4] * q[4]
                           - dv[5] * q[6] - dv[6] * q[7] - dv[7] * q[8] - dv[8] * q[9]
@@ -646,8 +647,7 @@ class FixedMeshKernel(MeshKernel):
     def __init__(self, law: MeshForceLaw, *, drive_vector: Any, coast_vector: Any = None,
                  backlash: float = 0.0, coast_te_factor: float = 1.0,
                  excitation: Any = None) -> None:
-        if not isinstance(law, MeshForceLaw):
-            raise DesignError(f"mesh kernel: law={law!r} lacks force()/tangent()/two_sided")
+        law = as_law(law, "mesh kernel")
         if not (math.isfinite(backlash) and backlash >= 0.0):
             raise DesignError(f"mesh kernel: backlash={backlash!r}, expected >= 0 [m]")
         self.law = law

@@ -219,11 +219,16 @@ def calibrate_pair_stiffness(table: MeshTable, *, mesh_stiffness: float, load_to
     # for e = 1 the mean stiffness is k_p times the mean (weighted) pair count, between 1
     # and the number of pairs; for e != 1 it scales as k_p^(1/e): bracket generously
     k0 = math.log(mesh_stiffness)
-    lo, hi = k0 - 12.0, k0 + 12.0
-    if exponent == 1.0:
-        n_pairs = max(len(table.pairs(f)) for f in table.flanks())
-        lo, hi = k0 - math.log(n_pairs + 1.0), k0 + 0.1
     try:
+        if exponent == 1.0:
+            n_pairs = max(len(table.pairs(f)) for f in table.flanks())
+            lo, hi = k0 - math.log(n_pairs + 1.0), k0 + 0.1
+        else:
+            # march up from k_p = K_m in steps of e: a far too stiff pair carries the load
+            # at approaches the loaded cycle cannot resolve, so the bracket stays close
+            lo, hi = k0 - 12.0, k0
+            while mismatch(hi) < 0.0 and hi < k0 + 12.0:
+                lo, hi = hi, hi + 1.0
         root = brentq(mismatch, lo, hi, xtol=1e-10)
     except ValueError:
         raise ConvergenceError(

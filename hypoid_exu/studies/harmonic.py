@@ -248,9 +248,9 @@ def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult
     comp = compare_harmonic(time=resp.time[sl], te=resp.te[sl], signals=signals, frf=frf,
                             freq_hz=freq_hz)
     contact, tension = None, 0.0
-    if design.mesh.law == "linear":
+    if model.kernel.law.two_sided:
         tension = tension_fraction(resp.mesh_force[sl])
-    if design.mesh.law == "contact":
+    else:
         # harmonics of a separating mesh are physics, not an unsettled transient
         contact = contact_summary(resp, sl, freq_hz)
         check_steady = False

@@ -5,6 +5,7 @@ Q·S_f with Q = R_y(−π/2), each body's local z along its axis; the maps are b
 with :func:`hypoid_exu.mesh.kernel.body_coordinates` from the reference angles.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,6 +16,7 @@ from hypoid_exu.errors import DesignError
 from hypoid_exu.geometry.frames import rot_x, rot_y, rot_z
 from hypoid_exu.mesh import mesh_vectors, resolve_mesh_point
 from hypoid_exu.mesh.force_law import ContactLaw, LinearMeshLaw
+from hypoid_exu.mesh.hertz_law import HertzLaw
 from hypoid_exu.mesh.kernel import (
     FixedMeshKernel,
     SpinningMeshKernel,
@@ -293,7 +295,7 @@ def test_compiled_table_evaluation_takes_extra_columns(tca_setup):
     """A table with more columns than the 12 of the kinematics (e.g. a loaded stiffness
     against roll) evaluates the same mesh, and the extra columns come out interpolated in
     the work buffer (a copy of the λ₂ column gives λ₂ there)."""
-    from hypoid_exu.mesh import compiled
+    from hypoid_exu.mesh import compiled, compiled_laws
 
     ker = _contact_kernel(tca_setup, pair_stiffness=5.3e8)
     cp = ker._compiled
@@ -302,8 +304,76 @@ def test_compiled_table_evaluation_takes_extra_columns(tca_setup):
     assert views["work"].shape == (3, 13)
     q, qd = next(_random_states(ker, 1, 11))
     views["inp"][:12], views["inp"][12:24] = q, qd
-    compiled.evaluate_blob(packed, compiled.MODE_FORCE)
+    compiled_laws.evaluate_contact(packed, compiled.MODE_FORCE)
     np.testing.assert_allclose(views["force"], ker.generalized_force(q, qd, 0.0), rtol=0,
                                atol=1e-12 * np.abs(views["force"]).max())
     work = views["work"]
     assert work[0, 12] == work[0, 10] and work[1, 12] == work[1, 10]
+
+
+def test_hertz_law_in_the_compiled_loop(tca_setup):
+    """The Hertz law's compiled form is the Python loop (1e-12 of the largest entry, as
+    for the shipped laws: the same formulas, another summation order)."""
+    ref = _contact_kernel(tca_setup, pair_stiffness=2e10)
+    ker = SpinningMeshKernel(ref.table, HertzLaw(stiffness=6.5e10, damping_factor=1e-5),
+                             pinion=ref.pinion, gear=ref.gear, backlash=20e-6)
+    assert ker.compiled
+    law = ker.law
+    # the random states are loaded: some pairs in contact at every state
+    assert any(ker.states(q, qd, np.array([0.0])).force.any()
+               for q, qd in _random_states(ker, 30, 5))
+    ker_py = SpinningMeshKernel(ref.table, law, pinion=ref.pinion, gear=ref.gear,
+                                backlash=20e-6)
+    ker_py._compiled = None  # the same kernel on its Python loop
+    for q, qd in _random_states(ker, 30, 5):
+        np.testing.assert_allclose(ker.generalized_force(q.tolist(), qd.tolist(), 0.0),
+                                   ker_py.generalized_force(q.tolist(), qd.tolist(), 0.0),
+                                   rtol=0, atol=1e-12 * 1e5)  # forces ~1e4 N
+        k, d = ker.tangent(q.tolist(), qd.tolist(), 0.0)
+        k_py, d_py = ker_py.tangent(q.tolist(), qd.tolist(), 0.0)
+        np.testing.assert_allclose(k, k_py, rtol=0, atol=1e-12 * max(1.0, np.abs(k_py).max()))
+        np.testing.assert_allclose(d, d_py, rtol=0, atol=1e-12 * max(1.0, np.abs(d_py).max()))
+
+
+@dataclasses.dataclass(frozen=True)
+class _Pushing:
+    """A one-sided law of one's own that still pushes at c <= 0: a preloaded spring
+    F = k (c + c0) for c > −c0, declared zero below −c0."""
+
+    k: float = 1e8
+    c0: float = 5e-6
+    two_sided: bool = False
+
+    def force(self, approach, approach_rate, time, pinion_roll):
+        return self.k * max(0.0, approach + self.c0)
+
+    def tangent(self, approach, approach_rate, time, pinion_roll):
+        return (self.k if approach + self.c0 > 0.0 else 0.0), 0.0
+
+    def zero_below(self):
+        return -self.c0
+
+
+def test_a_law_that_pushes_below_contact_keeps_its_force(tca_setup):
+    """The kernel skips a pair only below the law's own bound: a pair at c = −2 µm
+    (apart, but inside the law's −5 µm reach) carries k·3 µm, as the law says."""
+    design, mv, bodies, _ = tca_setup
+    table = mean_point_table(point=mv.mesh_point.position, normal=mv.mesh_point.normal,
+                             coast_normal=None, offset=design.offset, pinion_teeth=10,
+                             gear_teeth=43)
+    law = _Pushing()
+    ker = SpinningMeshKernel(table, law, pinion=bodies["pinion"], gear=bodies["gear"])
+    assert not ker.compiled
+    zeros = [0.0] * 12
+    # open the mesh by 2 µm with the gear spin: c = −λ₂·d, d the gear lead
+    lam2 = ker.reference_lever_arm2
+    q = list(zeros)
+    q[11] = ker.gear.spin_sign * 2e-6 / lam2
+    rows = ker.states(np.array(q), np.zeros(12), np.array([0.0]))
+    assert rows.approach[0, 0] == pytest.approx(-2e-6, rel=1e-6)
+    f = np.asarray(ker.generalized_force(q, zeros, 0.0))
+    # the force on the gear spin is F·λ₂ with F = k·3 µm (1e-6: the approach above)
+    assert abs(f[11]) == pytest.approx(law.k * 3e-6 * abs(lam2), rel=1e-5)
+    assert rows.force[0, 0] == pytest.approx(law.k * 3e-6, rel=1e-5)
+    q[11] = ker.gear.spin_sign * 6e-6 / lam2  # beyond the bound: skipped, and zero
+    assert not np.any(ker.generalized_force(q, zeros, 0.0))
