@@ -27,7 +27,7 @@ Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn >= 1.13).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import exudyn as exu
 import numpy as np
@@ -62,6 +62,7 @@ from .frames import GLOBAL_FROM_SF
 __all__ = [
     "CONNECTOR_KINDS",
     "KINEMATICS",
+    "Kinematics",
     "CreateHypoidGearMesh",
     "JACOBIAN_UPDATES",
     "MAX_BACKLASH",
@@ -79,11 +80,11 @@ __all__ = [
 #: user-function forms: "symbolic" only for the linear fixed mesh, "python" always
 CONNECTOR_KINDS = ("symbolic", "python", "auto")
 #: "spinning": the mesh follows the teeth; "fixed": the paper's time-invariant mesh
-KINEMATICS = ("spinning", "fixed")
+Kinematics = Literal["spinning", "fixed"]
+KINEMATICS: tuple[str, ...] = get_args(Kinematics)
 #: when the kernel adapter's Jacobian is renewed: as modified Newton decides, or also
 #: after every change of the contact state
 JACOBIAN_UPDATES = ("solver", "contact")
-Kinematics = Literal["spinning", "fixed"]
 
 
 

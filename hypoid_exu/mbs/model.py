@@ -18,10 +18,9 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import exudyn as exu
 import numpy as np
@@ -41,7 +40,7 @@ from exudyn.rigidBodyUtilities import RigidBodyInertia
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
-from ..errors import ConvergenceError, DesignError
+from ..errors import DesignError
 from ..mesh.design_mesh import DesignMesh, design_mesh, mesh_damping_factor, refuse_cell_mesh
 from ..mesh.excitation import TEExcitation
 from ..mesh.kernel import FixedMeshKernel, MeshKernel, SpinningMeshKernel
@@ -59,154 +58,13 @@ from .frames import (
     body_rotation_matrix,
     paper_from_model_matrix,
 )
-from .governor import GovernorState, SpeedGovernor, SpeedRamp, add_speed_governor
+from .governor import add_speed_governor
+from .handles import OperatingPoint, SensorHandles, TransmissionHandles
+from .static import quasi_static_state
 
 __all__ = ["SensorHandles", "TransmissionHandles", "ExudynModel", "BodyHandles",
            "MeshBuilder", "OperatingPoint", "create_hypoid_transmission", "build_model",
            "quasi_static_state"]
-
-Kinematics = Literal["fixed", "spinning"]
-
-
-@dataclass(frozen=True, kw_only=True)
-class OperatingPoint:
-    """Where the driveline runs: pinion speed and load torque.
-
-    Parameters
-    ----------
-    pinion_speed : float
-        Pinion speed Ω₁ in its drive sense [rad/s], >= 0 (0: a standing driveline, e.g. a
-        preloaded harmonic TE run).
-    load_torque : float
-        Load torque T_L [N m] resisting the motion on the load inertia (> 0 loads the drive
-        flanks, < 0 the coast flanks); the engine carries the torque that balances it
-        through the mesh kinematics, so the rigid mode carries no net torque.
-    governor : SpeedGovernor, optional
-        Hold the mean pinion speed with a PI correction of the engine torque
-        (:mod:`hypoid_exu.mbs.governor`), as a test rig's drive motor does; without it the
-        torques stay constant and the driveline slows down as its vibration dissipates
-        power.  Needs a spinning driveline.
-    ramp : SpeedRamp, optional
-        A run-up of the governor's set point from ``pinion_speed`` (needs ``governor``).
-    """
-
-    pinion_speed: float = 0.0
-    load_torque: float = 0.0
-    governor: SpeedGovernor | None = None
-    ramp: SpeedRamp | None = None
-
-    def __post_init__(self) -> None:
-        if not (isinstance(self.pinion_speed, (int, float)) and math.isfinite(self.pinion_speed)
-                and self.pinion_speed >= 0.0):
-            raise DesignError(f"operating point: pinion_speed={self.pinion_speed!r}, expected a"
-                              " finite number >= 0 [rad/s]")
-        if not (isinstance(self.load_torque, (int, float)) and math.isfinite(self.load_torque)):
-            raise DesignError(f"operating point: load_torque={self.load_torque!r}, expected a"
-                              " finite number [N m]")
-        if self.governor is not None:
-            if not isinstance(self.governor, SpeedGovernor):
-                raise DesignError(f"operating point: governor={self.governor!r}, expected a"
-                                  " SpeedGovernor or None")
-            if self.pinion_speed <= 0.0:
-                raise DesignError("operating point: a speed governor needs pinion_speed > 0"
-                                  " [rad/s]")
-
-
-@dataclass(frozen=True, kw_only=True)
-class SensorHandles:
-    """Sensor indices (all ``storeInternal``; columns [t, values...]).
-
-    Parameters
-    ----------
-    pinion_coordinates, pinion_velocities, gear_coordinates, gear_velocities
-        The 6 node coordinates [m, rad] and their rates [m/s, rad/s].
-    engine, engine_velocity, load, load_velocity
-        The Node1D rotation [rad] and rate [rad/s] of the engine and load inertias.
-    pinion_bearing_force, gear_bearing_force
-        Bearing connector ``ForceLocal`` in its joint frame x′, y′, z′ [N].
-    pinion_displacement, gear_displacement
-        Body centroid displacement, Exudyn global components [m].
-    """
-
-    pinion_coordinates: Any
-    pinion_velocities: Any
-    gear_coordinates: Any
-    gear_velocities: Any
-    engine: Any
-    engine_velocity: Any
-    load: Any
-    load_velocity: Any
-    pinion_bearing_force: Any
-    gear_bearing_force: Any
-    pinion_displacement: Any
-    gear_displacement: Any
-
-
-@dataclass(frozen=True, kw_only=True)
-class TransmissionHandles:
-    """Every index of the built transmission (nodes, objects, markers, sensors).
-
-    Parameters
-    ----------
-    ground, pinion_body, gear_body, engine_mass, load_mass : exudyn.ObjectIndex
-        Ground, the two rigid bodies and the engine/load ``ObjectRotationalMass1D``.
-    pinion_node, gear_node, engine_node, load_node : exudyn.NodeIndex
-        Their nodes.
-    pinion_bearing, gear_bearing, engine_shaft, load_shaft : exudyn.ObjectIndex
-        The bearing and torsional-shaft connectors.
-    markers : dict of str to exudyn.MarkerIndex
-        Every marker, by role (``"pinion_bearing_ground"``, ``"gear_spin"``, ...).
-    mesh : MeshConnectorHandles
-        The mesh connector.
-    sensors : SensorHandles or None
-        The sensors (None when built without).
-    mesh_vectors : MeshVectors
-        The mesh geometry (physical, SI).
-    paper_from_model : numpy.ndarray
-        T (14×14): q_paper = T q_model [-].
-    pinion_rotation, gear_rotation : numpy.ndarray
-        A_l (3×3): Exudyn local axes of the body in global components [-].
-    beta : float
-        Stiffness-proportional damping factor β [s].
-    torque_loads : tuple
-        The engine and load ``LoadCoordinate`` of the operating torques.
-    model_torques : tuple of float
-        Their values on the engine and load coordinates [N m].
-    operating : OperatingPoint
-        Pinion speed and load torque.
-    body_coordinates : dict
-        ``"pinion"``/``"gear"`` -> :class:`~hypoid_exu.mesh.kernel.BodyCoordinates` of
-        the nodes (spin signs, maps to S_f).
-    governor : GovernorState or None
-        The running speed governor (``operating.governor``), with its torque history.
-    """
-
-    ground: Any
-    pinion_body: Any
-    pinion_node: Any
-    gear_body: Any
-    gear_node: Any
-    engine_node: Any
-    engine_mass: Any
-    load_node: Any
-    load_mass: Any
-    pinion_bearing: Any
-    gear_bearing: Any
-    engine_shaft: Any
-    load_shaft: Any
-    markers: dict[str, Any]
-    mesh: MeshConnectorHandles
-    sensors: SensorHandles | None
-    mesh_vectors: MeshVectors
-    paper_from_model: np.ndarray
-    pinion_rotation: np.ndarray
-    gear_rotation: np.ndarray
-    beta: float
-    torque_loads: tuple[Any, Any] = ()  # type: ignore[assignment]
-    model_torques: tuple[float, float] = (0.0, 0.0)
-    operating: OperatingPoint = field(default_factory=OperatingPoint)
-    body_coordinates: dict[str, Any] = field(default_factory=dict)
-    governor: GovernorState | None = None
 
 
 def _cone(radius: float, length: float, color: list[float]) -> list:
@@ -567,152 +425,6 @@ class ExudynModel:
             cached.setflags(write=False)  # handed out on every call: read-only
             self._cache["idx"] = cached
         return self._cache["idx"]
-
-
-#: model coordinates of the two nodes in the 14-vector (the mesh acts on these 12)
-_NODE_COORDINATES = np.r_[1:7, 8:14]
-_PINION_SPIN = 6  # model index of the pinion node's spin angle (fixed in the static solve)
-_LOAD_COORDINATE, _GEAR_SPIN = 7, 13  # model indices of the load rotation and the gear spin
-_STATIC_TOL = 1e-10  # residual / external force scale at convergence
-_STATIC_MAX_ITER = 60
-
-
-def _support_stiffness(mbs: Any, idx: NDArray[np.int_], kernel: MeshKernel) -> NDArray:
-    """K of bearings and shafts on the 14 model coordinates: Exudyn's linearization at
-    the reference state minus the mesh's own tangent there."""
-    _, k_all, _ = mbs.ComputeLinearizedSystem()
-    k = np.asarray(k_all)[np.ix_(idx, idx)]
-    k_mesh, _ = kernel.tangent([0.0] * 12, [0.0] * 12, 0.0)
-    k[np.ix_(_NODE_COORDINATES, _NODE_COORDINATES)] -= k_mesh
-    return k
-
-
-def quasi_static_state(model: ExudynModel, *, pinion_speed: float | None = None
-                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The loaded equilibrium at the mean position and the rigid spin at the pinion speed.
-
-    Solves K_s q − f_mesh(q) = f_ext on the 14 model coordinates by Newton's method with
-    the pinion spin held at the mean position (the rigid mode is free), starting from the
-    linear solution with K_m along the mean-point mesh vector; then sets every spin
-    coordinate to its rigid speed (N₁/N₂ for the gear side).
-
-    Parameters
-    ----------
-    model : ExudynModel
-        An assembled model; its operating torques are the external load.
-    pinion_speed : float, optional
-        Ω₁ [rad/s]; default the model's operating point.
-
-    Returns
-    -------
-    (q0, qd0) : tuple of ndarray, shape (14,)
-        Model coordinates [m, rad] and rates [m/s, rad/s].
-    """
-    h = model.handles
-    kernel = model.kernel
-    idx = model.model_coordinate_indices()
-    f_ext = np.zeros(14)
-    f_ext[0], f_ext[7] = h.model_torques
-    omega = h.operating.pinion_speed if pinion_speed is None else pinion_speed
-    q = np.zeros(14)
-    if np.any(f_ext != 0.0):
-        q = _static_solve(model, kernel, _support_stiffness(model.mbs, idx, kernel), f_ext)
-    qd = np.zeros(14)
-    if omega > 0.0:
-        s1, s2 = h.body_coordinates["pinion"].spin_sign, h.body_coordinates["gear"].spin_sign
-        ratio = kernel.speed_ratio if isinstance(kernel, SpinningMeshKernel) else 0.0
-        qd[[0, _PINION_SPIN]] = s1 * omega
-        qd[[7, 13]] = s2 * omega * ratio
-    return q, qd
-
-
-def _static_solve(model: ExudynModel, kernel: MeshKernel, k_support: NDArray,
-                  f_ext: NDArray) -> NDArray[np.float64]:
-    free = np.array([i for i in range(14) if i != _PINION_SPIN])
-    zeros12 = [0.0] * 12
-    b = -np.asarray(fixed_kernel(point=model.handles.mesh_vectors.mesh_point.position,
-                                 normal=model.handles.mesh_vectors.mesh_point.normal,
-                                 pinion=model.handles.body_coordinates["pinion"],
-                                 gear=model.handles.body_coordinates["gear"],
-                                 offset=model.design.offset,
-                                 law=fixed_law_linear(model.design)).gradients[0])
-    b14 = np.zeros(14)
-    b14[_NODE_COORDINATES] = b
-    k_lin = k_support + model.design.mesh.stiffness * np.outer(b14, b14)
-    q = np.zeros(14)
-    q[free] = np.linalg.solve(k_lin[np.ix_(free, free)], f_ext[free])
-    if model.handles.operating.load_torque < 0.0:
-        q = _close_coast_gap(kernel, q)
-    scale = float(np.max(np.abs(f_ext)))
-
-    def residual(qq: NDArray) -> NDArray:
-        f = np.zeros(14)
-        f[_NODE_COORDINATES] = kernel.generalized_force(qq[_NODE_COORDINATES].tolist(),
-                                                        zeros12, 0.0)
-        return k_support @ qq - f - f_ext
-
-    r = residual(q)
-    for _ in range(_STATIC_MAX_ITER):
-        if np.max(np.abs(r[free])) <= _STATIC_TOL * scale:
-            return q
-        k_mesh, _ = kernel.tangent(q[_NODE_COORDINATES].tolist(), zeros12, 0.0)
-        jac = k_support.copy()
-        jac[np.ix_(_NODE_COORDINATES, _NODE_COORDINATES)] += k_mesh
-        try:
-            dq = np.linalg.solve(jac[np.ix_(free, free)], -r[free])
-        except np.linalg.LinAlgError:
-            break
-        step = 1.0
-        for _ in range(30):  # backtracking: contact-set changes make the residual kinked
-            trial = q.copy()
-            trial[free] += step * dq
-            r_trial = residual(trial)
-            if np.linalg.norm(r_trial[free]) < np.linalg.norm(r[free]):
-                break
-            step *= 0.5
-        q, r = trial, r_trial
-    raise ConvergenceError(
-        f"quasi-static loaded state at load torque {model.handles.operating.load_torque:g}"
-        f" N m: Newton did not converge (residual {np.max(np.abs(r[free])):.3g} N against"
-        f" model loads of {scale:.3g} N m); the mesh may not carry the load torque (no pair"
-        " in contact at the mean position?)")
-
-
-def _close_coast_gap(kernel: MeshKernel, q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """First guess of a coast-loaded state: the gear side turned through the backlash.
-
-    The linear guess loads the drive flank in tension; a one-sided law with backlash has
-    no pair in contact there and a singular tangent.  Turning the gear and load shafts
-    forward until the nearest coast pair just touches gives Newton a contact to start
-    from.
-    """
-    coast = [i for i, (flank, _) in enumerate(kernel.rows) if flank == "coast"]
-    if not coast:
-        return q
-    zeros = np.zeros((12, 1))
-
-    def coast_approach(qq: NDArray) -> NDArray:
-        rows = kernel.states(qq[_NODE_COORDINATES][:, None], zeros, np.zeros(1))
-        c = rows.approach[coast, 0]
-        return np.where(rows.in_range[coast, 0], c, -np.inf)
-
-    c0 = coast_approach(q)
-    j = int(np.argmax(c0))
-    if not math.isfinite(c0[j]) or c0[j] > 0.0:
-        return q
-    turn = np.zeros(14)
-    turn[[_LOAD_COORDINATE, _GEAR_SPIN]] = 1e-6  # [rad]
-    slope = (coast_approach(q + turn)[j] - c0[j]) / 1e-6
-    if not (math.isfinite(slope) and slope != 0.0):
-        return q
-    return q + turn * (-c0[j] / slope / 1e-6)
-
-
-def fixed_law_linear(design: GearSetDesign) -> Any:
-    """The two-sided K_m law used for the linear first guess of the static solve."""
-    from ..mesh.force_law import LinearMeshLaw
-
-    return LinearMeshLaw(stiffness=design.mesh.stiffness)
 
 
 def build_model(design: GearSetDesign, *, excitation: TEExcitation | None = None,

@@ -124,7 +124,7 @@ def test_energy_is_conserved_through_contact_loss():
     v0[13] = 0.05  # [rad/s] gear spin kick
     model = dataclasses.replace(model, initial_state=(q0, v0))
     resp = simulate(model, step=2e-6, end_time=0.05)
-    from hypoid_exu.mbs.model import _support_stiffness
+    from hypoid_exu.mbs.static import _support_stiffness
 
     mbs = model.mbs
     idx = model.model_coordinate_indices()
