@@ -71,7 +71,7 @@ def reference_mesh_connector(mbs: Any, bodies: BodyHandles, kernel: FixedMeshKer
     mbs.SetPreStepUserFunction(pre_step)
     return MeshConnectorHandles(object_number=obj,
                                 node_numbers=(bodies.pinion_node, bodies.gear_node),
-                                kind=KIND, kernel=kernel, excitation=excitation,
+                                form=KIND, kernel=kernel, excitation=excitation,
                                 keep_alive=[pre_step],
                                 marker_numbers=tuple(markers))
 

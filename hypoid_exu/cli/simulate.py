@@ -26,7 +26,7 @@ from .progress_bar import progress_bar
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs
 FLAGS = {"step": "--step", "duration": "--duration", "max_steps": "--max-steps",
-         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "kind": "--connector",
+         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "form": "--connector",
          "speed_rpm": "--speed-rpm", "load_torque": "--load-torque-Nm", "cycles": "--cycles",
          "settle_s": "--settle-s"}
 #: default of --amplitude-um [um] (harmonic and broadband runs)

@@ -11,9 +11,8 @@ from __future__ import annotations
 import exudyn
 
 from .connector import (
-    CONNECTOR_KINDS,
+    FORMS,
     KINEMATICS,
-    CreateHypoidGearMesh,
     MeshConnectorHandles,
     create_hypoid_gear_mesh,
     fixed_kernel,
@@ -21,6 +20,7 @@ from .connector import (
     node_body_coordinates,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
+from .gear_mesh import CreateHypoidGearMesh
 from .governor import GovernorState, SpeedGovernor, SpeedRamp, add_speed_governor
 from .linearize import LinearizedModel, linearize
 from .model import (
@@ -42,7 +42,7 @@ __all__ = [
     "SpeedGovernor",
     "add_speed_governor",
     "SpeedRamp",
-    "CONNECTOR_KINDS",
+    "FORMS",
     "KINEMATICS",
     "OperatingPoint",
     "CreateHypoidGearMesh",

@@ -11,8 +11,9 @@ module adapts it:
   so that Newton and Exudyn's linearization see the mesh;
 * the paper's linear fixed mesh (the exact linear special case, F = K_m(−b·q − ε)): the
   constant matrices K_m bbᵀ, C_m bbᵀ in the object and the TE ε(t) as coordinate loads,
-  either recorded as ``exudyn.symbolic`` expressions (C++, ``kind="symbolic"``) or as one
-  Python user function (``kind="python"``).
+  either recorded as ``exudyn.symbolic`` expressions (C++, ``form="symbolic"``) or as one
+  Python user function (``form="python"``); the form is chosen in
+  :mod:`hypoid_exu.mesh.forms`.
 
 Why the geometric mesh has no symbolic form: in exudyn 1.13.6 a symbolic user function
 of an ``ObjectGenericODE2`` receives its coordinates in a symbolic vector whose storage
@@ -20,8 +21,10 @@ holds 7 numbers; the connector's 12 coordinates overrun it (reproduced: invalid 
 under valgrind, aborts when the vector is read).  The TE loads of the linear mesh read no
 coordinates and are safe (docs/exudyn.md, pitfalls).
 
-:func:`CreateHypoidGearMesh` is also bound as ``mbs.CreateHypoidGearMesh`` through
-Exudyn's plugin hook (``exudyn.misc.extensionRegistry``, exudyn >= 1.13).
+:func:`~hypoid_exu.mbs.gear_mesh.CreateHypoidGearMesh` (its own module, with its argument
+checks) is also bound as ``mbs.CreateHypoidGearMesh`` through Exudyn's plugin hook
+(``exudyn.misc.extensionRegistry``, exudyn >= 1.13).  The kernel factories are in
+``mesh/`` (:mod:`~hypoid_exu.mesh.fixed_kernel`, :mod:`~hypoid_exu.mesh.design_kernel`).
 """
 
 from __future__ import annotations
@@ -45,47 +48,39 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError, SimulationError
-from ..mesh.excitation import SampledTE, TEExcitation
+from ..mesh.coordinates import BodyCoordinates, body_coordinates
+from ..mesh.design_kernel import MeshDesignNote
+from ..mesh.excitation import TEExcitation
+from ..mesh.fixed_kernel import FixedMeshKernel, fixed_kernel
 from ..mesh.force_law import LinearMeshLaw, MeshForceLaw
-from ..mesh.kernel import (
-    BodyCoordinates,
-    FixedMeshKernel,
-    MeshKernel,
-    SpinningMeshKernel,
-    body_coordinates,
-    fixed_mesh_vector,
-)
-from ..mesh.laws import DEFAULT_LAW, as_law, from_design, law_entry
-from ..mesh.table import MeshTable
+from ..mesh.forms import FORMS, is_linear_fixed, resolve_form, symbolic_form_unavailable
+from ..mesh.kernel import SpinningMeshKernel
+from ..mesh.kernel_base import MeshKernel
+from ..mesh.laws import from_design
 from .frames import GLOBAL_FROM_SF
 
+# FORMS, MeshDesignNote, fixed_kernel and symbolic_form_unavailable live in mesh/ and
+# stay importable from here
 __all__ = [
-    "CONNECTOR_KINDS",
+    "FORMS",
     "KINEMATICS",
     "Kinematics",
-    "CreateHypoidGearMesh",
     "JACOBIAN_UPDATES",
-    "MAX_BACKLASH",
     "MeshConnectorHandles",
     "MeshDesignNote",
-    "STIFFNESS_RANGE",
     "create_hypoid_gear_mesh",
     "fixed_kernel",
     "fixed_law",
     "node_body_coordinates",
-    "resolve_connector_kind",
     "symbolic_form_unavailable",
 ]
 
-#: user-function forms: "symbolic" only for the linear fixed mesh, "python" always
-CONNECTOR_KINDS = ("symbolic", "python", "auto")
 #: "spinning": the mesh follows the teeth; "fixed": the paper's time-invariant mesh
 Kinematics = Literal["spinning", "fixed"]
 KINEMATICS: tuple[str, ...] = get_args(Kinematics)
 #: when the kernel adapter's Jacobian is renewed: as modified Newton decides, or also
 #: after every change of the contact state
 JACOBIAN_UPDATES = ("solver", "contact")
-
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -98,8 +93,9 @@ class MeshConnectorHandles:
         The ``ObjectGenericODE2``.
     node_numbers : tuple
         Pinion and gear node indices.
-    kind : str
-        "symbolic" or "python" (a custom ``MeshBuilder`` may name its own).
+    form : str
+        The user-function form built: "symbolic" or "python" (a custom ``MeshBuilder``
+        may name its own; :data:`~hypoid_exu.mesh.forms.FORMS`).
     kernel : MeshKernel
         The mesh physics (approach of every pair, forces, tangent).
     excitation : TEExcitation or None
@@ -117,13 +113,13 @@ class MeshConnectorHandles:
         they must live as long as ``mbs``.
     marker_numbers : tuple
         Markers the connector added.
-    kind_reason : str
-        Why ``kind`` "auto" became "python" (:func:`symbolic_form_unavailable`), else "".
+    form_reason : str
+        Why the form "auto" became "python" (:func:`symbolic_form_unavailable`), else "".
     """
 
     object_number: Any
     node_numbers: tuple[Any, Any]
-    kind: str
+    form: str
     kernel: MeshKernel
     excitation: TEExcitation | None = None
     mesh_vector: NDArray[np.float64] | None = None
@@ -131,91 +127,12 @@ class MeshConnectorHandles:
     sensor_number: Any = None
     keep_alive: list[Any] = field(default_factory=list, repr=False)
     marker_numbers: tuple[Any, ...] = ()
-    kind_reason: str = ""
+    form_reason: str = ""
 
     @property
     def kinematics(self) -> str:
         """"spinning" or "fixed"."""
         return "spinning" if isinstance(self.kernel, SpinningMeshKernel) else "fixed"
-
-
-def resolve_connector_kind(kind: str, kernel: MeshKernel, excitation: TEExcitation | None,
-                           *, argument: str = "kind", caller: str = "mesh connector") -> str:
-    """The form to build: "symbolic" only for the linear fixed mesh with a recordable TE.
-
-    Parameters
-    ----------
-    kind : str
-        One of :data:`CONNECTOR_KINDS`.
-    kernel : MeshKernel
-        The mesh physics.
-    excitation : TEExcitation or None
-        The TE ε(t) [m].
-    argument, caller : str
-        The name under which the caller took ``kind`` and the caller's name, for the
-        messages (``CreateHypoidGearMesh`` takes it as ``userFunction=``).
-
-    Returns
-    -------
-    str
-        "symbolic" or "python".
-    """
-    _check_kind(kind, argument=argument, caller=caller)
-    linear_fixed = _is_linear_fixed(kernel)
-    recordable = excitation is None or excitation.symbolic
-    if kind == "auto":
-        return "symbolic" if linear_fixed and recordable else "python"
-    if kind == "symbolic" and not linear_fixed:
-        raise DesignError(_no_symbolic_mesh(argument, caller))
-    if kind == "symbolic" and not recordable:
-        raise DesignError(f"{caller}: {type(excitation).__name__} has no symbolic form;"
-                          f" use {argument}='python' (or 'auto')")
-    return kind
-
-
-def symbolic_form_unavailable(kernel: MeshKernel, excitation: TEExcitation | None
-                              ) -> str | None:
-    """Why the faster symbolic form cannot be built for this mesh (None when it can).
-
-    Parameters
-    ----------
-    kernel : MeshKernel
-        The mesh physics.
-    excitation : TEExcitation or None
-        The TE ε(t) [m].
-
-    Returns
-    -------
-    str or None
-        The reason in words, for the note of a run whose ``"auto"`` form became
-        ``"python"``.
-    """
-    if not _is_linear_fixed(kernel):
-        return ("the mesh reads all 12 node coordinates (contact law or spinning mesh), which"
-                " exudyn's symbolic user functions cannot hold")
-    if excitation is not None and not excitation.symbolic:
-        what = ("a table sampled on the time-step grid" if isinstance(excitation, SampledTE)
-                else f"a {type(excitation).__name__}")
-        return f"the TE is {what}, which has no symbolic form"
-    return None
-
-
-def _check_kind(kind: Any, *, argument: str, caller: str) -> None:
-    if not isinstance(kind, str) or kind not in CONNECTOR_KINDS:
-        raise DesignError(f"{caller}: {argument}={kind!r}, expected one of"
-                          f" {', '.join(CONNECTOR_KINDS)}")
-
-
-def _no_symbolic_mesh(argument: str, caller: str) -> str:
-    return (f"{caller}: {argument}='symbolic' exists for the paper's linear fixed mesh"
-            " only; the geometric and contact meshes read all 12 node coordinates, which"
-            " exudyn 1.13.6's symbolic user functions cannot hold (docs/exudyn.md); use"
-            f" {argument}='python' or 'auto'")
-
-
-def _is_linear_fixed(kernel: MeshKernel) -> bool:
-    return (isinstance(kernel, FixedMeshKernel) and isinstance(kernel.law, LinearMeshLaw)
-            and len(kernel.rows) == 1)
 
 
 # ------------------------------------------------------------------------------------------
@@ -274,7 +191,7 @@ def _te_load_function(excitation: TEExcitation, c_value: float, c_rate: float) -
     return load_uf
 
 
-def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, kind: str,
+def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, form: str,
                          excitation: TEExcitation | None, name: str, keep: list[Any]
                          ) -> tuple[Any, tuple[Any, ...], tuple[Any, ...], NDArray]:
     """K_m bbᵀ, C_m bbᵀ in the object; ε(t) as loads (symbolic) or one Python UF."""
@@ -283,7 +200,7 @@ def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, ki
     b = -np.asarray(kernel.gradients[0], float)  # c = −(b·q + ε): ∇c = −b
     bb = np.outer(b, b)
     uf: Any = 0
-    if excitation is not None and kind == "python":
+    if excitation is not None and form == "python":
         nb = -b
 
         def uf_mesh_te(mbs: Any, t: float, itemNumber: int, q: Any, q_t: Any  # noqa: N803
@@ -298,7 +215,7 @@ def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, ki
         forceVector=np.zeros(12), forceUserFunction=uf))
     markers: list[Any] = []
     loads: list[Any] = []
-    if excitation is not None and kind == "symbolic":
+    if excitation is not None and form == "symbolic":
         for i, bi in enumerate(b):
             if bi == 0.0:
                 continue
@@ -312,7 +229,7 @@ def _linear_fixed_object(mbs: Any, nodes: list[Any], kernel: FixedMeshKernel, ki
                                                  itemTypeName="LoadCoordinate")
             except (TypeError, ValueError, RuntimeError) as exc:
                 raise SimulationError(f"mesh connector: recording the symbolic TE failed ({exc});"
-                                      " use kind='python'") from None
+                                      " use form='python'") from None
             keep.extend([load_uf, sym])
             markers.append(m)
             loads.append(mbs.AddLoad(LoadCoordinate(markerNumber=m, load=0.0,
@@ -430,7 +347,7 @@ def _drawing(kernel: MeshKernel, nodes: list[Any], global_from_sf: NDArray[np.fl
 
 def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
                             kernel: MeshKernel, excitation: TEExcitation | None = None,
-                            kind: str = "auto", name: str = "hypoidMesh",
+                            form: str = "auto", name: str = "hypoidMesh",
                             sensor: bool = False, drawing: bool = False,
                             global_from_sf: NDArray[np.float64] = GLOBAL_FROM_SF,
                             origin: NDArray[np.float64] | None = None,
@@ -449,8 +366,8 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
         :class:`~hypoid_exu.mesh.kernel.FixedMeshKernel`).
     excitation : TEExcitation, optional
         TE ε(t) [m]; must be the kernel's own excitation (it is passed to the kernel).
-    kind : str
-        "symbolic", "python" or "auto" (:func:`resolve_connector_kind`).
+    form : str
+        "symbolic", "python" or "auto" (:func:`hypoid_exu.mesh.forms.resolve_form`).
     name : str
         Object name.
     sensor : bool
@@ -477,7 +394,7 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
     if excitation is not None and getattr(kernel, "excitation", None) is not excitation:
         raise DesignError("hypoid mesh: the excitation must be the kernel's own (give it to"
                           " the kernel)")
-    form = resolve_connector_kind(kind, kernel, excitation)
+    built = resolve_form(form, kernel, excitation)
     if jacobian_update not in JACOBIAN_UPDATES:
         raise DesignError(f"hypoid mesh: jacobianUpdate={jacobian_update!r}, expected one of"
                           f" {', '.join(JACOBIAN_UPDATES)}")
@@ -486,9 +403,9 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
     b: NDArray[np.float64] | None = None
     markers: tuple[Any, ...] = ()
     loads: tuple[Any, ...] = ()
-    if _is_linear_fixed(kernel):
+    if is_linear_fixed(kernel):
         assert isinstance(kernel, FixedMeshKernel)
-        obj, markers, loads, b = _linear_fixed_object(mbs, nodes, kernel, form, excitation,
+        obj, markers, loads, b = _linear_fixed_object(mbs, nodes, kernel, built, excitation,
                                                       name, keep)
     else:
         o = np.zeros(3) if origin is None else np.asarray(origin, float)
@@ -497,388 +414,14 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
         obj = _kernel_object(mbs, nodes, kernel, name, keep, vis, jacobian_update)
     sensor_number = _state_sensor(mbs, nodes, kernel, keep, sensor_file) if sensor else None
     reason = (symbolic_form_unavailable(kernel, excitation) or ""
-              if kind == "auto" and form == "python" else "")
+              if form == "auto" and built == "python" else "")
     return MeshConnectorHandles(object_number=obj, node_numbers=(pinion_node, gear_node),
-                                kind=form, kernel=kernel, excitation=excitation,
+                                form=built, kernel=kernel, excitation=excitation,
                                 mesh_vector=b, load_numbers=loads, sensor_number=sensor_number,
-                                keep_alive=keep, marker_numbers=markers, kind_reason=reason)
-
-
-def fixed_kernel(*, point: NDArray[np.float64], normal: NDArray[np.float64],
-                 pinion: BodyCoordinates, gear: BodyCoordinates, offset: float,
-                 law: MeshForceLaw, backlash: float = 0.0,
-                 excitation: TEExcitation | None = None) -> FixedMeshKernel:
-    """The paper's fixed mesh at a mean point, with the mirrored coast flank for a
-    one-sided law (docs/nonlinear.md).
-
-    Parameters
-    ----------
-    point, normal : ndarray, shape (3,)
-        Mean point [m] and drive normal [-] in S_f.
-    pinion, gear : BodyCoordinates
-        Node coordinate maps.
-    offset : float
-        Hypoid offset E [m].
-    law : MeshForceLaw
-        Force of the pair.
-    backlash : float
-        Normal backlash [m] on the coast flank.
-    excitation : TEExcitation, optional
-        TE ε(t) [m].
-
-    Returns
-    -------
-    FixedMeshKernel
-    """
-    from ..mesh.table import lever_arms
-    from ..mesh.vectors import mirrored_coast_normal
-
-    b_drive = fixed_mesh_vector(point, normal, pinion=pinion, gear=gear, offset=offset)
-    coast_vector = None
-    factor = 1.0
-    if not law.two_sided:
-        nc = mirrored_coast_normal(point, normal, offset)
-        coast_vector = fixed_mesh_vector(point, nc, pinion=pinion, gear=gear, offset=offset)
-        factor = abs(float(lever_arms(point, nc, offset)[1])
-                     / float(lever_arms(point, normal, offset)[1]))
-    return FixedMeshKernel(law, drive_vector=b_drive, coast_vector=coast_vector,
-                           backlash=backlash, coast_te_factor=factor, excitation=excitation)
+                                keep_alive=keep, marker_numbers=markers, form_reason=reason)
 
 
 def fixed_law(design: GearSetDesign) -> MeshForceLaw:
     """Force law of the paper's fixed mesh: :func:`hypoid_exu.mesh.laws.from_design`
     (kept here for the callers of the Exudyn stage)."""
     return from_design(design)
-
-
-def _nodes_of(mbs: Any, body_numbers: Any, node_numbers: Any) -> tuple[Any, Any]:
-    if (body_numbers is None) == (node_numbers is None):
-        raise DesignError("CreateHypoidGearMesh: give bodyNumbers=[pinion, gear] or"
-                          " nodeNumbers=[pinion, gear], one of them")
-    items = body_numbers if body_numbers is not None else node_numbers
-    arg, what = (("bodyNumbers", "rigid-body object indices") if body_numbers is not None
-                 else ("nodeNumbers", "RotationRxyz node indices"))
-    if not isinstance(items, (list, tuple)) or len(items) != 2:
-        raise DesignError(f"CreateHypoidGearMesh: {arg}={items!r}, expected [pinion, gear],"
-                          f" two {what}")
-    for role, item in zip(("pinion", "gear"), items, strict=True):
-        if not _is_index(item):
-            raise DesignError(f"CreateHypoidGearMesh: {arg}={list(items)!r}: the {role}"
-                              f" {item!r} is not an index; expected [pinion, gear], two"
-                              f" {what}")
-    if node_numbers is not None:
-        return items[0], items[1]
-    nodes = []
-    for role, body in zip(("pinion", "gear"), items, strict=True):
-        try:
-            obj = mbs.GetObject(body)
-        except (exu.ExudynError, RuntimeError, IndexError, TypeError) as exc:
-            raise DesignError(f"CreateHypoidGearMesh: {role} body {body!r} does not exist"
-                              f" ({exc})") from None
-        if "nodeNumber" not in obj:
-            raise DesignError(f"CreateHypoidGearMesh: {role} body {int(body)} is a"
-                              f" {obj.get('objectType')!r} with no single node; expected a"
-                              " rigid body")
-        nodes.append(obj["nodeNumber"])
-    return nodes[0], nodes[1]
-
-
-def _is_index(item: Any) -> bool:
-    """An Exudyn item index or a plain whole number (not a string, bool or float)."""
-    if isinstance(item, (str, bytes, bool, float)):
-        return False
-    try:
-        int(item)
-    except (TypeError, ValueError):
-        return False
-    return True
-
-
-def _design_argument(design: Any) -> GearSetDesign | None:
-    """``design=``: a GearSetDesign, a preset name or a design file (``.toml``)."""
-    import os
-    from pathlib import Path
-
-    if design is None or isinstance(design, GearSetDesign):
-        return design
-    if isinstance(design, os.PathLike) or (isinstance(design, str)
-                                           and design.endswith(".toml")):
-        from ..design import load_design
-
-        return load_design(Path(design))
-    if isinstance(design, str):
-        from ..design import load_preset, preset_names
-
-        if design not in preset_names():
-            raise DesignError(f"CreateHypoidGearMesh: design={design!r} is not a shipped"
-                              f" preset (expected one of: {', '.join(preset_names())}), nor a"
-                              " design file .toml")
-        return load_preset(design)
-    raise DesignError(f"CreateHypoidGearMesh: design={design!r} ({type(design).__name__}),"
-                      " expected a GearSetDesign (hypoid_exu.load_preset or load_design), a"
-                      " preset name such as 'cheng-lim-2001-tca' or a design file .toml")
-
-
-def _check_placement(global_from_sf: Any, origin: Any
-                     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
-    """``globalFromSf=`` (a 3×3 rotation) and ``originSf=`` (3 finite numbers [m])."""
-    q_mat = GLOBAL_FROM_SF if global_from_sf is None else _float_array(
-        "globalFromSf", global_from_sf, (3, 3), "a 3x3 rotation matrix")
-    if not (np.allclose(q_mat @ q_mat.T, np.eye(3), atol=1e-9)
-            and np.linalg.det(q_mat) > 0.0):
-        raise DesignError(f"CreateHypoidGearMesh: globalFromSf={q_mat.tolist()!r}, expected a"
-                          " 3x3 rotation matrix (orthonormal, determinant +1)")
-    o = None if origin is None else _float_array("originSf", origin, (3,),
-                                                 "3 finite numbers [m]")
-    return q_mat, o
-
-
-def _float_array(name: str, value: Any, shape: tuple[int, ...], expected: str
-                 ) -> NDArray[np.float64]:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        a = np.zeros(0)
-    if a.shape != shape or not np.all(np.isfinite(a)):
-        shown = value.tolist() if isinstance(value, np.ndarray) else value
-        raise DesignError(f"CreateHypoidGearMesh: {name}={shown!r}, expected {expected}")
-    return a
-
-
-def _check_mesh_arguments(table: Any, backlash: Any, excitation: Any) -> None:
-    """``meshTable=``, ``backlash=`` and ``excitation=`` of the right kind."""
-    if table is not None and not isinstance(table, MeshTable):
-        raise DesignError(f"CreateHypoidGearMesh: meshTable={table!r}, expected a"
-                          " hypoid_exu.mesh.MeshTable")
-    if backlash is not None and (isinstance(backlash, bool)
-                                 or not isinstance(backlash, (int, float))
-                                 or not (np.isfinite(backlash) and backlash >= 0.0)):
-        raise DesignError(f"CreateHypoidGearMesh: backlash={backlash!r}, expected a finite"
-                          " number >= 0 [m]")
-    if backlash is not None and backlash > MAX_BACKLASH:
-        raise DesignError(f"CreateHypoidGearMesh: backlash={backlash!r} m is not a plausible"
-                          f" normal backlash (expected 0 to {MAX_BACKLASH:g} m = 1 mm); the"
-                          " value is in metres, e.g. 50e-6 for 50 um")
-    if excitation is not None and not all(callable(getattr(excitation, f, None))
-                                          for f in ("value", "rate")):
-        raise DesignError(f"CreateHypoidGearMesh: excitation={excitation!r}, expected a TE"
-                          " in time with value(t) and rate(t) [m, m/s], e.g."
-                          " hypoid_exu.mesh.HarmonicTE")
-
-
-#: largest normal backlash [m] accepted by CreateHypoidGearMesh (1 mm: a value above it is
-#: a number in mm or µm given as metres)
-MAX_BACKLASH = 1e-3
-#: plausible stiffness of one tooth pair or of the mesh [N/m]: a value outside is a number
-#: in N/mm or N/µm, or a typo
-STIFFNESS_RANGE = (1e6, 1e11)
-
-
-class MeshDesignNote(UserWarning):
-    """A default that ``CreateHypoidGearMesh`` took from the design (e.g. the torque at
-    which the contact law's pair stiffness is calibrated)."""
-
-
-def _check_law_stiffness(law: MeshForceLaw) -> None:
-    """A shipped law's stiffness in the plausible range of :data:`STIFFNESS_RANGE` [N/m]."""
-    from ..mesh.force_law import ContactLaw
-
-    if isinstance(law, LinearMeshLaw):
-        name, k = "stiffness", law.stiffness
-    elif isinstance(law, ContactLaw) and law.exponent == 1.0:
-        name, k = "pair_stiffness", law.pair_stiffness
-    else:
-        return
-    lo, hi = STIFFNESS_RANGE
-    if not lo <= k <= hi:
-        raise DesignError(f"CreateHypoidGearMesh: law {name}={k:g} N/m is outside the"
-                          f" plausible range {lo:g} to {hi:g} N/m of a gear mesh (SI units:"
-                          " N/m, not N/mm or N/um)")
-
-
-def _swapped_bodies(mbs: Any, pinion_node: Any, gear_node: Any, *, offset: float,
-                    q_mat: NDArray[np.float64], origin: NDArray[np.float64] | None) -> bool:
-    """True when the two nodes fit the mesh with the roles exchanged."""
-    try:
-        node_body_coordinates(mbs, gear_node, body="pinion", offset=offset,
-                              global_from_sf=q_mat, origin=origin)
-        node_body_coordinates(mbs, pinion_node, body="gear", offset=offset,
-                              global_from_sf=q_mat, origin=origin)
-    except DesignError:
-        return False
-    return True
-
-
-def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
-        mbs: Any, bodyNumbers: Any = None, nodeNumbers: Any = None, *,  # noqa: N803
-        design: GearSetDesign | str | None = None,
-        meshTable: MeshTable | None = None,  # noqa: N803
-        law: MeshForceLaw | None = None, backlash: float | None = None,
-        excitation: TEExcitation | None = None, kinematics: str = "spinning",
-        userFunction: str = "auto", globalFromSf: Any = None,  # noqa: N803
-        originSf: Any = None, sensor: bool = True, drawing: bool = False,  # noqa: N803
-        name: str = "hypoidMesh", returnDict: bool = False,  # noqa: N803
-        loadTorque: float | None = None, sensorFile: str | None = None,  # noqa: N803
-        jacobianUpdate: str = "solver") -> Any:  # noqa: N803
-    """Exudyn-style builder of the hypoid mesh (also ``mbs.CreateHypoidGearMesh``).
-
-    The mesh acts between a pinion and a gear rigid body whose nodes are ``RotationRxyz``
-    nodes spinning about their local z axis (create them with
-    ``mbs.CreateRigidBody(..., nodeType=exu.NodeType.RotationRxyz)``), placed on the body
-    axes of the design's frame S_f (pinion axis y_f, gear axis ∥ x_f at z = E).
-
-    Args:
-        mbs: the MainSystem.
-        bodyNumbers: [pinion, gear] rigid bodies (or give nodeNumbers).
-        nodeNumbers: [pinion, gear] Rxyz nodes.
-        design: a GearSetDesign, a preset name (``"cheng-lim-2001-tca"``, loaded with
-            ``hypoid_exu.load_preset``) or a design file ``.toml``; its mesh table, force
-            law and backlash are used unless meshTable / law / backlash are given
-            (``hypoid_exu.mesh.design_mesh``).
-        meshTable: the tooth-pair paths (``hypoid_exu.mesh.table.MeshTable``).
-        law: force of one pair (``LinearMeshLaw``, ``ContactLaw`` or your own object with
-            ``force``, ``tangent`` and ``two_sided``).  With a design, a one-sided law gets
-            the design's tooth-pair paths (as ``[mesh] law = "contact"``: the TCA paths of
-            a ``source = "tca"`` design), a two-sided law its one effective mesh.
-        backlash: normal backlash [m] (coast flank), at most 1 mm.
-        excitation: TE ε(t) [m] in time (``hypoid_exu.mesh.excitation.HarmonicTE`` ...).
-        kinematics: "spinning" (the mesh follows the teeth, any speed) or "fixed" (the
-            paper's time-invariant mesh at the mean point, small motions only).
-        userFunction: "auto", "python" or "symbolic" (linear fixed mesh only).
-        globalFromSf: 3×3 rotation from S_f to global (default: the package's frame, pinion
-            axis global y, gear axis global z).
-        originSf: global position of the S_f origin [m] (default 0).
-        sensor: add the mesh-state sensor [ΣF, pairs in contact, coast pairs, max approach].
-        drawing: draw the contact points and force arrows.
-        name: object name.
-        returnDict: return the MeshConnectorHandles instead of the object index.
-        loadTorque: the load torque [N m] at which a calibrated pair stiffness of the
-            contact law gives the design's mean mesh stiffness K_m (default: the
-            design's ``[load] mean_torque_Nm``, with a ``MeshDesignNote`` warning that
-            says so).
-        sensorFile: also write the mesh-state sensor to this file (Exudyn's sensor file
-            format: time and the sensor's columns, every ``solution.sensors.writePeriod``),
-            next to the solution file, e.g. for ``mbs.PlotSensor``.
-        jacobianUpdate: "solver" (default: the Jacobian is renewed when modified Newton
-            stops contracting) or "contact" (also after a pair entered or left contact).
-
-    Returns:
-        The ObjectIndex of the mesh (``returnDict=True``: the MeshConnectorHandles with the
-        kernel, sensor, loads and the live user functions).
-
-    Example:
-        >>> import hypoid_exu as hx, hypoid_exu.mbs  # binds mbs.CreateHypoidGearMesh
-        >>> design = hx.load_preset("cheng-lim-2001-tca")
-        >>> oMesh = mbs.CreateHypoidGearMesh(bodyNumbers=[bPinion, bGear], design=design)
-    """
-    if kinematics not in KINEMATICS:
-        raise DesignError(f"CreateHypoidGearMesh: kinematics={kinematics!r}, expected one of"
-                          f" {', '.join(KINEMATICS)}")
-    where = "CreateHypoidGearMesh"
-    _check_kind(userFunction, argument="userFunction", caller=where)
-    if kinematics == "spinning" and userFunction == "symbolic":  # before the mesh table
-        raise DesignError(_no_symbolic_mesh("userFunction", where))
-    pinion_node, gear_node = _nodes_of(mbs, bodyNumbers, nodeNumbers)
-    if int(pinion_node) == int(gear_node):
-        raise DesignError(f"CreateHypoidGearMesh: pinion and gear are the same node"
-                          f" ({int(pinion_node)}); expected two different rigid-body nodes")
-    design = _design_argument(design)
-    if design is None and meshTable is None:
-        raise DesignError("CreateHypoidGearMesh: give design= or meshTable= (with law=)")
-    _check_mesh_arguments(meshTable, backlash, excitation)
-    q_mat, origin = _check_placement(globalFromSf, originSf)
-    if loadTorque is not None and (isinstance(loadTorque, bool)
-                                   or not isinstance(loadTorque, (int, float))
-                                   or not np.isfinite(loadTorque)):
-        raise DesignError(f"CreateHypoidGearMesh: loadTorque={loadTorque!r}, expected a"
-                          " finite number [N m]")
-    if drawing and kinematics != "spinning":
-        raise DesignError("CreateHypoidGearMesh: drawing=True needs kinematics='spinning';"
-                          " the fixed mesh acts at one mean point and has no tooth contacts"
-                          " to draw")
-    offset = _offset_of(design, meshTable)
-    try:
-        bodies = {role: node_body_coordinates(mbs, n, body=role, offset=offset,
-                                              global_from_sf=q_mat, origin=origin)
-                  for role, n in (("pinion", pinion_node), ("gear", gear_node))}
-    except DesignError:
-        if _swapped_bodies(mbs, pinion_node, gear_node, offset=offset, q_mat=q_mat,
-                           origin=origin):
-            arg = "bodyNumbers" if bodyNumbers is not None else "nodeNumbers"
-            given = bodyNumbers if bodyNumbers is not None else nodeNumbers
-            raise DesignError(
-                f"CreateHypoidGearMesh: pinion and gear are swapped: {arg}="
-                f"{[int(i) for i in given]!r} puts the pinion first, but node"
-                f" {int(gear_node)} sits on the pinion axis and node {int(pinion_node)} on"
-                f" the gear axis; expected {arg}={[int(i) for i in given][::-1]!r}"
-            ) from None
-        raise
-    kernel = _kernel_for(design=design, table=meshTable, law=law, backlash=backlash,
-                         excitation=excitation, kinematics=kinematics, offset=offset,
-                         pinion=bodies["pinion"], gear=bodies["gear"],
-                         load_torque=loadTorque)
-    _check_law_stiffness(kernel.law)
-    form = resolve_connector_kind(userFunction, kernel, excitation, argument="userFunction",
-                                  caller=where)
-    handles = create_hypoid_gear_mesh(mbs, pinion_node=pinion_node, gear_node=gear_node,
-                                      kernel=kernel, excitation=excitation, kind=form,
-                                      name=name, sensor=sensor or sensorFile is not None,
-                                      drawing=drawing, global_from_sf=q_mat, origin=origin,
-                                      sensor_file=sensorFile,
-                                      jacobian_update=jacobianUpdate)
-    return handles if returnDict else handles.object_number
-
-
-def _offset_of(design: GearSetDesign | None, table: MeshTable | None) -> float:
-    if design is not None:
-        return design.offset
-    assert table is not None
-    return table.drive.offset
-
-
-def _kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
-                law: MeshForceLaw | None, backlash: float | None,
-                excitation: TEExcitation | None, kinematics: str, offset: float,
-                pinion: BodyCoordinates, gear: BodyCoordinates,
-                load_torque: float | None = None) -> MeshKernel:
-    """The kernel of a design or of an explicit table and law (``load_torque`` [N m]: the
-    calibration torque of a calibrated pair stiffness, default the design's)."""
-    if design is not None and kinematics == "fixed" and law is None:
-        law = fixed_law(design)
-    if design is not None and (table is None or law is None):
-        import dataclasses
-
-        from ..mesh.design_mesh import design_mesh
-
-        if law is not None:
-            # the table follows the law given: tooth-pair paths for a one-sided law, the
-            # one effective mesh for a two-sided one (the registry's sidedness)
-            law = as_law(law, "CreateHypoidGearMesh")
-            if law_entry(design.mesh.law).two_sided != law.two_sided:
-                design = dataclasses.replace(design, mesh=dataclasses.replace(
-                    design.mesh, law=DEFAULT_LAW[law.two_sided]))
-        dm = design_mesh(design, load_torque=load_torque)
-        if dm.pair_stiffness_calibrated and load_torque is None and law is None:
-            import warnings
-
-            torque = design.load.mean_torque
-            note = next((n for n in dm.notes if n.startswith("pair stiffness")), "")
-            warnings.warn(
-                f"CreateHypoidGearMesh: {note}; the torque is the design's [load]"
-                f" mean_torque_Nm = {torque:g} N m"
-                + (" (the key is absent or 0)" if torque == 0.0 else "")
-                + ": give loadTorque= for your operating load", MeshDesignNote, stacklevel=3)
-        table = dm.table if table is None else table
-        law = dm.law if law is None else law
-        backlash = dm.backlash if backlash is None else backlash
-    if table is None or law is None:
-        raise DesignError("CreateHypoidGearMesh: a meshTable needs a law")
-    b = 0.0 if backlash is None else float(backlash)
-    if kinematics == "spinning":
-        return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=b,
-                                  excitation=excitation)
-    i0 = int(np.argmin(np.abs(table.drive.roll)))
-    return fixed_kernel(point=table.drive.point[i0], normal=table.drive.normal[i0],
-                        pinion=pinion, gear=gear, offset=offset, law=law, backlash=b,
-                        excitation=excitation)
-

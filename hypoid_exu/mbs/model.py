@@ -334,7 +334,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
     else:
         mesh_handles = create_hypoid_gear_mesh(mbs, pinion_node=bodies.pinion_node,
                                                gear_node=bodies.gear_node, kernel=kernel,
-                                               excitation=excitation, kind=connector,
+                                               excitation=excitation, form=connector,
                                                drawing=graphics and isinstance(
                                                    kernel, SpinningMeshKernel),
                                                jacobian_update=jacobian_update)
@@ -453,8 +453,8 @@ def build_model(design: GearSetDesign, *, excitation: TEExcitation | None = None
                                          jacobian_update=jacobian_update)
     mbs.Assemble()
     model = ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
-                        excitation=excitation, connector=handles.mesh.kind, graphics=graphics)
+                        excitation=excitation, connector=handles.mesh.form, graphics=graphics)
     state = quasi_static_state(model)
     return ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
-                       excitation=excitation, connector=handles.mesh.kind, graphics=graphics,
+                       excitation=excitation, connector=handles.mesh.form, graphics=graphics,
                        initial_state=state)

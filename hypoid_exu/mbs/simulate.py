@@ -597,5 +597,5 @@ def _collect(model: ExudynModel, sh: SensorHandles, *, step: float, steps: int,
         connector=model.connector, solver=solver, mesh_rows=rows, pinion_roll=phi1,
         gear_roll=phi2, kinematics=model.kinematics, model_coordinates=q_model,
         speed_ratio=float(speed_ratio), final_state=final_state,
-        connector_reason=model.handles.mesh.kind_reason,
+        connector_reason=model.handles.mesh.form_reason,
     )

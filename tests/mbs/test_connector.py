@@ -80,9 +80,9 @@ def test_linear_fixed_mesh_is_minus_f_delta_b(kind):
     for _ in range(2):
         sc, mbs, bodies, _ = _user_model(design)
         h = mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=design, kinematics="fixed",
-                                     excitation=EXC, userFunction=kind, sensor=False,
+                                     excitation=EXC, form=kind, sensor=False,
                                      returnDict=True)
-        assert h.kind == kind and h.kinematics == "fixed"
+        assert h.form == kind and h.kinematics == "fixed"
         b = h.mesh_vector
         q, q_t = rng.normal(size=12) * 1e-6, rng.normal(size=12) * 1e-3
         t = float(rng.uniform(0.0, 0.01))
@@ -101,7 +101,7 @@ def test_spinning_mesh_forces_and_jacobian_are_the_kernels():
     sc, mbs, bodies, _ = _user_model(design)
     h = mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=design, sensor=False,
                                  returnDict=True, loadTorque=design.load.mean_torque)
-    assert h.kind == "python" and h.kinematics == "spinning"
+    assert h.form == "python" and h.kinematics == "spinning"
     ker = h.kernel
     s1, s2 = ker.pinion.spin_sign, ker.gear.spin_sign
     q = np.random.default_rng(8).normal(size=12) * 1e-6
@@ -141,7 +141,7 @@ def test_node_checks_name_the_node():
     with pytest.raises(DesignError, match="kinematics"):
         mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=design, kinematics="rigid")
     with pytest.raises(DesignError, match="symbolic"):
-        mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=design, userFunction="symbolic")
+        mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=design, form="symbolic")
 
 
 def test_object_index_sensor_and_drawing():

@@ -72,9 +72,10 @@ def test_design_by_file(base, tmp_path):
                            " node indices"),
     ({"nodeNumbers": [0, "gear"]}, "nodeNumbers=[0, 'gear']: the gear 'gear' is not an"
                                    " index"),
-    ({"userFunction": "symbolic"}, "CreateHypoidGearMesh: userFunction='symbolic' exists"
+    ({"form": "symbolic"}, "CreateHypoidGearMesh: form='symbolic' exists"
                                    " for the paper's linear fixed mesh only"),
-    ({"userFunction": "cpp"}, "userFunction='cpp', expected one of symbolic, python, auto"),
+    ({"form": "cpp"}, "form='cpp', expected one of symbolic, python, auto"),
+    ({"userFunction": "python"}, "userFunction='python' is now form='python'"),
     ({"design": "cheng-lim-2002"}, "design='cheng-lim-2002' is not a shipped preset"
                                    " (expected one of: cheng-lim-2001,"),
     ({"design": 2001}, "design=2001 (int), expected a GearSetDesign"),
@@ -104,15 +105,15 @@ def test_bad_arguments_one_line_naming_the_argument(base, kwargs, message):
 
 def test_symbolic_on_the_fixed_contact_mesh_names_user_function(base):
     """The refusal found only once the kernel is built (a one-sided law on the fixed
-    mesh) names userFunction= as well, not the internal kind=."""
+    mesh) names form= as well."""
     import dataclasses
 
     contact = dataclasses.replace(base, mesh=dataclasses.replace(base.mesh, law="contact"))
     sc, mbs, bodies = _bodies(base)
-    with pytest.raises(DesignError, match=r"userFunction='symbolic' exists .* use"
-                                          r" userFunction='python' or 'auto'") as info:
+    with pytest.raises(DesignError, match=r"form='symbolic' exists .* use"
+                                          r" form='python' or 'auto'") as info:
         mbs.CreateHypoidGearMesh(bodyNumbers=bodies, design=contact, kinematics="fixed",
-                                 userFunction="symbolic")
+                                 form="symbolic")
     assert "kind=" not in str(info.value)
 
 
@@ -143,16 +144,16 @@ def test_auto_connector_says_why_it_is_not_symbolic(base):
 
     harmonic = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
     model = build_model(base, excitation=harmonic, connector="auto")
-    assert (model.connector, model.handles.mesh.kind_reason) == ("symbolic", "")
+    assert (model.connector, model.handles.mesh.form_reason) == ("symbolic", "")
     table = sampled_on_grid(multisine_te(200.0, 400.0, resolution_hz=10.0, rms_m=1e-6),
                             time_step=1e-4, period=0.1)
     model = build_model(base, excitation=table, connector="auto")
     assert model.connector == "python"
-    assert model.handles.mesh.kind_reason == ("the TE is a table sampled on the time-step grid,"
+    assert model.handles.mesh.form_reason == ("the TE is a table sampled on the time-step grid,"
                                               " which has no symbolic form")
     model = build_model(base, excitation=table, connector="python")  # asked for: no reason
-    assert model.handles.mesh.kind_reason == ""
+    assert model.handles.mesh.form_reason == ""
     contact = dataclasses.replace(base, mesh=dataclasses.replace(base.mesh, law="contact"))
     model = build_model(contact, excitation=harmonic, connector="auto")
     assert model.connector == "python"
-    assert model.handles.mesh.kind_reason.startswith("the mesh reads all 12 node coordinates")
+    assert model.handles.mesh.form_reason.startswith("the mesh reads all 12 node coordinates")

@@ -103,9 +103,9 @@ def test_plugin_hook_and_handles(design):
         referenceCoordinates=model.mbs.GetNode(n)["referenceCoordinates"]))
         for n in (h.pinion_node, h.gear_node)]
     mh = mbs.CreateHypoidGearMesh(nodeNumbers=nodes, design=design, kinematics="fixed",
-                                  excitation=EXC, userFunction="python", sensor=False,
+                                  excitation=EXC, form="python", sensor=False,
                                   returnDict=True)
-    assert mh.kind == "python" and mh.keep_alive
+    assert mh.form == "python" and mh.keep_alive
     np.testing.assert_array_equal(mh.mesh_vector, h.mesh.mesh_vector)
     for idx in (h.pinion_body, h.gear_body, h.pinion_bearing, h.gear_bearing,
                 h.engine_shaft, h.load_shaft, h.mesh.object_number):

@@ -200,10 +200,10 @@ def test_unknown_connector_kind_refused():
     benchmark's spring-damper speed reference lives in benchmarks/)."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.errors import DesignError
-    from hypoid_exu.mbs import CONNECTOR_KINDS, build_model
+    from hypoid_exu.mbs import FORMS, build_model
     from hypoid_exu.mesh.excitation import HarmonicTE
 
-    assert set(CONNECTOR_KINDS) == {"symbolic", "python", "auto"}
+    assert set(FORMS) == {"symbolic", "python", "auto"}
     with pytest.raises(DesignError, match="expected one of symbolic, python, auto"):
         build_model(load_preset("cheng-lim-2001"), connector="builtin",
                     excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
