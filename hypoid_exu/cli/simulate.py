@@ -29,7 +29,7 @@ if TYPE_CHECKING:  # the study imports exudyn: the CLI imports it only when it r
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs
 FLAGS = {"step": "--step", "duration": "--duration", "max_steps": "--max-steps",
-         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "kind": "--connector",
+         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "form": "--connector",
          "speed_rpm": "--speed-rpm", "load_torque": "--load-torque-Nm", "cycles": "--cycles",
          "settle_s": "--settle-s"}
 #: default of --amplitude-um [um] (harmonic and broadband runs)
@@ -319,7 +319,7 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
         _connector_note(args, study.connector, reason)
         print_json({**study.to_dict(), "files": files})
         return 0
-    contact = study.law == "contact"
+    contact = any(r.contact is not None for r in study.runs)  # a one-sided law's runs
     print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
           f" {study.law}, preload {study.load_torque:g} N m")
     _connector_note(args, study.connector, reason)
