@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..units import ARCSEC, DEG, MM, UM
+from .coupling import cell_matrix, cell_rows
 
 __all__ = ["LTCAResult", "LoadedPair", "LoadedRoll"]
 
@@ -157,10 +158,8 @@ class LoadedRoll:
         centre1, centre2 : ndarray (3,)
             Pinion and gear body centres in S_f [m].
         """
-        n = self.cell_normals
-        h = np.hstack([n, np.cross(self.cell_points - centre1, n), -n,
-                       -np.cross(self.cell_points - centre2, n)])
-        return np.asarray((h * self.cell_stiffness[:, None]).T @ h, float)
+        rows = cell_rows(self.cell_points, self.cell_normals, centre1, centre2)
+        return cell_matrix(rows, self.cell_stiffness)
 
 
 @dataclass(frozen=True, kw_only=True)

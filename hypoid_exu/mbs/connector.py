@@ -55,6 +55,7 @@ from ..mesh.kernel import (
     body_coordinates,
     fixed_mesh_vector,
 )
+from ..mesh.loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
 from ..mesh.table import MeshTable
 from .frames import GLOBAL_FROM_SF
 
@@ -873,6 +874,8 @@ def _kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
     if table is None or law is None:
         raise DesignError("CreateHypoidGearMesh: a meshTable needs a law")
     b = 0.0 if backlash is None else float(backlash)
+    if kinematics == "spinning" and isinstance(law, LoadedMeshLaw):  # the loaded teeth
+        return LoadedMeshKernel(law, pinion=pinion, gear=gear, excitation=excitation)
     if kinematics == "spinning":
         return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=b,
                                   excitation=excitation)

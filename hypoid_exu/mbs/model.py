@@ -45,6 +45,7 @@ from ..errors import ConvergenceError, DesignError
 from ..mesh.design_mesh import DesignMesh, design_mesh, mesh_damping_factor, refuse_cell_mesh
 from ..mesh.excitation import TEExcitation
 from ..mesh.kernel import FixedMeshKernel, MeshKernel, SpinningMeshKernel
+from ..mesh.loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
 from .connector import (
@@ -375,6 +376,9 @@ def _mesh_kernel(mbs: Any, design: GearSetDesign, bodies: BodyHandles, mv: MeshV
                             pinion=coords["pinion"], gear=coords["gear"], offset=design.offset,
                             law=law, backlash=backlash, excitation=excitation), coords
     dm = mesh if mesh is not None else design_mesh(design, load_torque=operating.load_torque)
+    if isinstance(dm.law, LoadedMeshLaw):  # stiffness_source = "ltca"
+        return LoadedMeshKernel(dm.law, pinion=coords["pinion"], gear=coords["gear"],
+                                excitation=excitation), coords
     return SpinningMeshKernel(dm.table, dm.law, pinion=coords["pinion"], gear=coords["gear"],
                               backlash=dm.backlash, excitation=excitation), coords
 
@@ -456,7 +460,8 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
     if kinematics == "fixed" and operating.pinion_speed != 0.0:
         raise DesignError("kinematics='fixed' is the paper's mesh about a standing driveline;"
                           " a spinning driveline needs kinematics='spinning'")
-    refuse_cell_mesh(design)
+    if kinematics == "fixed":
+        refuse_cell_mesh(design)  # the spinning model has the loaded teeth' mesh
     beta = mesh_damping_factor(design)
     if mesh_point is None:
         mesh_point = resolve_mesh_point(design)

@@ -342,7 +342,8 @@ def admissible_step(model: ExudynModel) -> float | None:
         return None
     h = SPINNING_MAX_STEP
     omega = abs(model.handles.operating.pinion_speed)
-    if not kernel.law.two_sided and not kernel.table.drive.periodic and omega > 0.0:
+    ramps = kernel.table.source == "ltca"  # the loaded mesh ramps its steps over the relief
+    if (ramps or not kernel.law.two_sided and not kernel.table.drive.periodic) and omega > 0.0:
         h = min(h, EDGE_RELIEF_ROLL / (STEPS_PER_EDGE * omega))
     return h
 

@@ -21,9 +21,10 @@ from numpy.typing import NDArray
 
 from ..errors import DesignError
 from ..geometry.mesh_point import MeshPoint
+from ..ltca.coupling import cell_matrix, cell_rows
 from .vectors import MeshVectors
 
-__all__ = ["CellCoupling", "cell_coupling", "cell_mesh_vectors"]
+__all__ = ["CellCoupling", "cell_coupling", "cell_mesh_vectors", "implied_point"]
 
 
 def cell_mesh_vectors(vectors: MeshVectors, points: NDArray[np.float64],
@@ -44,17 +45,15 @@ def cell_mesh_vectors(vectors: MeshVectors, points: NDArray[np.float64],
     numpy.ndarray
         (n, 14) [-, m].
     """
-    p = np.asarray(points, dtype=float).reshape(-1, 3)
-    n = np.asarray(normals, dtype=float).reshape(-1, 3)
-    out = np.zeros((p.shape[0], 14))
-    for body, (centroid, frame) in enumerate(
-            ((vectors.pinion_centroid_f, vectors.pinion_frame),
-             (vectors.gear_centroid_f, vectors.gear_frame))):
-        r = (p - centroid) @ frame  # R_l,s in S_l (rows)
-        nl = n @ frame
-        h = np.concatenate((nl, np.cross(r, nl)), axis=1)  # eq. 13, physical
-        cols = slice(1, 7) if body == 0 else slice(8, 14)
-        out[:, cols] = -h if body == 0 else h
+    rows = cell_rows(points, normals, vectors.pinion_centroid_f, vectors.gear_centroid_f)
+    out = np.zeros((rows.shape[0], 14))
+    # the S_f rows in each body's frame S_l (a rotation keeps the cross products);
+    # eq. 14: δ = h2·q2 − h1·q1, h_l = (n, R_l × n) in S_l
+    for cols, part, frame in ((slice(1, 7), rows[:, 0:6], vectors.pinion_frame),
+                              (slice(8, 14), rows[:, 6:12], vectors.gear_frame)):
+        out[:, cols] = np.hstack([part[:, :3] @ frame, part[:, 3:] @ frame])
+    out[:, 8:14] *= -1.0
+    out[:, 1:7] *= -1.0
     if tooth_ratio is not None:
         c1, c2 = vectors.drive_cosines()
         # δ = h2·q2 − h1·q1: pinion entry −h1_wy = −(c2/c1)(N1/N2) h2_wy (eq. 14 signs)
@@ -102,8 +101,12 @@ class CellCoupling:
     n_cells: int
 
 
-def _implied_point(points: NDArray[np.float64], normals: NDArray[np.float64],
+def implied_point(points: NDArray[np.float64], normals: NDArray[np.float64],
                    k: NDArray[np.float64]) -> MeshPoint:
+    """The one point and normal that cells (n, 3) with stiffnesses k (n,) imply: the
+    normal of the resultant Σ k_s n_s, the point on its line of action (the central axis
+    of the cells' force system per unit approach) nearest their stiffness-weighted
+    centroid."""
     force = k @ normals  # resultant per unit approach
     norm = float(np.linalg.norm(force))
     if norm < 1e-12 * float(k.sum()):
@@ -152,9 +155,9 @@ def cell_coupling(vectors: MeshVectors, points: NDArray[np.float64],
     if np.max(np.abs(np.linalg.norm(n, axis=1) - 1.0)) > 1e-6:
         raise DesignError("cell_coupling: expected unit normals")
     v = cell_mesh_vectors(vectors, p, n, tooth_ratio=tooth_ratio)
-    matrix = (v * k[:, None]).T @ v
+    matrix = cell_matrix(v, k)
     km = float(k.sum())
-    point = _implied_point(p, n, k)
+    point = implied_point(p, n, k)
     single = cell_mesh_vectors(vectors, point.position[None, :], point.normal[None, :],
                                tooth_ratio=tooth_ratio)[0]
     single_matrix = km * np.outer(single, single)

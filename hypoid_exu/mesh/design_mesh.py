@@ -90,13 +90,15 @@ def tooth_numbers(design: GearSetDesign, pinion_teeth: int | None = None,
 
 
 def refuse_cell_mesh(design: GearSetDesign) -> None:
-    """The time-domain model has no mesh of loaded contact cells: refuse such a design
-    rather than compare its one-point mesh with a linear module built on the cells."""
+    """The standing driveline's fixed mesh and the harmonic balance have no mesh of loaded
+    contact cells (the spinning model has, :mod:`.loaded_kernel`): refuse such a design
+    rather than compare their one-point mesh with a linear module built on the cells."""
     if design.mesh.stiffness_source == "ltca":
         raise DesignError('[mesh] stiffness_source = "ltca": the loaded contact\'s mesh is'
-                          " the linear module's (modal, frf, modes, campbell, study); the"
-                          " time-domain model and the harmonic balance take K_m at one point"
-                          ' or tooth-pair contacts: use stiffness_source = "given" for them')
+                          " the linear module's and the spinning run's (simulate"
+                          " --speed-rpm); the standing driveline's harmonic runs and the"
+                          " harmonic balance take K_m at one point or tooth-pair contacts:"
+                          ' use stiffness_source = "given" for them')
 
 
 def mesh_damping_factor(design: GearSetDesign) -> float:
@@ -277,7 +279,10 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
     -------
     DesignMesh
     """
-    refuse_cell_mesh(design)
+    if design.mesh.stiffness_source == "ltca":  # the loaded teeth (mesh/loaded_kernel.py)
+        from .loaded_kernel import loaded_design_mesh
+
+        return loaded_design_mesh(design, load_torque=load_torque)
     beta = mesh_damping_factor(design)
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
     m = design.mesh

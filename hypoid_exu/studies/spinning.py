@@ -378,7 +378,8 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                                                   load_torque=torque)
     h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
                                   cycles=cycles, max_steps=max_steps,
-                                  edges=not dm.law.two_sided and not dm.table.drive.periodic)
+                                  edges=(not dm.law.two_sided and not dm.table.drive.periodic)
+                                  or dm.table.source == "ltca")
     model = build_model(design, kinematics="spinning", mesh=dm,
                         operating=OperatingPoint(pinion_speed=omega, load_torque=torque,
                                                  governor=governor))

@@ -60,9 +60,11 @@ def test_single_point_effect_on_the_critical_modes(design, cells):
     assert d["point_shift_mm"] > 0.0 and len(d["single_point_error_pct"]) == 5
 
 
-def test_the_time_domain_model_refuses_the_cell_mesh(design):
-    with pytest.raises(DesignError, match=r'^\[mesh\] stiffness_source = "ltca": the loaded'):
-        design_mesh(design)
+def test_the_spinning_mesh_of_the_loaded_teeth_refuses_a_coast_load(design):
+    """The loaded mesh is of the drive flanks (mesh/loaded_kernel.py): a coast load is
+    refused with one line before any analysis runs."""
+    with pytest.raises(DesignError, match=r"^load torque = -500 N m: the loaded mesh"):
+        design_mesh(design, load_torque=-500.0)
 
 
 def test_a_changed_mesh_point_is_refused_with_the_cells(design):
