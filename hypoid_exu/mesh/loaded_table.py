@@ -35,7 +35,6 @@ conservative).  See docs/ltca.md.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -46,6 +45,7 @@ from scipy.interpolate import CubicSpline
 
 from ..design.spec import GearSetDesign
 from ..errors import ContactError, DesignError
+from ..progress import Progress, span
 from .cells import implied_point
 from .kernel import EDGE_RELIEF_ROLL
 from .table import FlankTable, MeshTable, lever_arms
@@ -316,21 +316,35 @@ def build_loaded_table(results: list[Any], tca: Any, *, offset: float,
                            compliance=results[0].compliance, limited_slopes=limited)
 
 
-@functools.lru_cache(maxsize=4)
+_CACHE: dict[tuple[Any, ...], LoadedMeshTable] = {}
+_CACHE_SIZE = 4
+
+
 def _cached(design: GearSetDesign, torques: tuple[float, ...], compliance: str,
-            design_torque: float) -> LoadedMeshTable:
+            design_torque: float, progress: Progress | None) -> LoadedMeshTable:
+    key = (design, torques, compliance, design_torque)
+    if key in _CACHE:
+        return _CACHE[key]
     from ..ltca.analysis import run_ltca  # seconds per torque: run once per design
     from ..tca import run_tca
 
-    results = [run_ltca(design, t, compliance=compliance) for t in torques]
-    return build_loaded_table(results, run_tca(design, side="drive"), offset=design.offset,
-                              design_torque=design_torque)
+    results = [run_ltca(design, t, compliance=compliance,
+                        progress=span(progress, k / len(torques), (k + 1) / len(torques)))
+               for k, t in enumerate(torques)]
+    table = build_loaded_table(results, run_tca(design, side="drive"), offset=design.offset,
+                               design_torque=design_torque)
+    while len(_CACHE) >= _CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))
+    _CACHE[key] = table
+    return table
 
 
 def loaded_mesh_table(design: GearSetDesign, *, torque: float | None = None,
                       factors: tuple[float, ...] = LOADED_TORQUE_FACTORS,
-                      compliance: str | None = None) -> LoadedMeshTable:
-    """The loaded mesh table of a design (cached per design, torques and tooth model).
+                      compliance: str | None = None,
+                      progress: Progress | None = None) -> LoadedMeshTable:
+    """The loaded mesh table of a design (cached per design, torques and tooth model;
+    the first call runs one loaded contact analysis per torque, minutes in all).
 
     Parameters
     ----------
@@ -343,6 +357,8 @@ def loaded_mesh_table(design: GearSetDesign, *, torque: float | None = None,
         Torques of the analyses as factors of ``torque`` (> 0, increasing).
     compliance : str, optional
         Tooth model (default :data:`~hypoid_exu.mesh.loaded_contact.LTCA_COMPLIANCE`).
+    progress : callable, optional
+        Called with the fraction of the analyses done.
 
     Returns
     -------
@@ -362,4 +378,4 @@ def loaded_mesh_table(design: GearSetDesign, *, torque: float | None = None,
         raise DesignError(f"loaded mesh: factors={factors!r}, expected at least two"
                           " increasing factors > 0")
     return _cached(design, tuple(float(t * k) for k in factors),
-                   LTCA_COMPLIANCE if compliance is None else compliance, t)
+                   LTCA_COMPLIANCE if compliance is None else compliance, t, progress)

@@ -44,7 +44,7 @@ from ..post.planning import (
     decay_settling_time,
 )
 from ..post.tension import tension_fraction, tension_note
-from ..progress import Progress, estimate
+from ..progress import Progress, estimate, stage
 from ..units import ARCSEC, UM
 from .prechecks import check_run
 
@@ -205,8 +205,10 @@ class SpinningRun:
             "pair_stiffness_N_per_m": self.pair_stiffness,
             "law": self.law,
             "mesh_table": t.to_dict(),
-            "formulation": ("spinning mesh: tooth-pair paths from the mesh table, spins exact,"
-                            " translations and tilts to first order"),
+            "formulation": ("spinning mesh: " + ("the loaded teeth as one effective contact"
+                                                 if t.source == "ltca" else
+                                                 "tooth-pair paths from the mesh table")
+                            + ", spins exact, translations and tilts to first order"),
             "tension_fraction": self.tension_fraction,
             "notes": self.notes,
             "step_s": self.step,
@@ -374,6 +376,12 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
         raise DesignError(f"load_torque={torque!r}: expected a finite number [N m]")
     check_run(design, load_torque=torque)
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
+    if mesh is None and design.mesh.stiffness_source == "ltca":  # minutes, once per design
+        from ..mesh.loaded_table import loaded_mesh_table
+
+        stage(progress, "loaded tooth contact")
+        loaded_mesh_table(design, torque=torque, progress=progress)
+        stage(progress, "Exudyn run")
     dm = mesh if mesh is not None else design_mesh(design, pinion_teeth=n1, gear_teeth=n2,
                                                   load_torque=torque)
     h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
