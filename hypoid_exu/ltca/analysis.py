@@ -48,6 +48,7 @@ from scipy.interpolate import CubicSpline
 
 from ..design.spec import GeometryDesign
 from ..errors import ContactError, ConvergenceError, DesignError
+from ..geometry.assembly import member_placement
 from ..geometry.blank import GearBlank
 from ..geometry.frames import gear_to_fixed, pinion_to_fixed
 from ..geometry.surfaces import tooth_surfaces
@@ -72,7 +73,7 @@ BLANK_RULE = "strict"
 DEFAULT_CELLS = (41, 21)
 #: uniform roll positions over one pinion pitch
 DEFAULT_ROLLS = 21
-_GEAR_AXIS = np.array([-1.0, 0.0, 0.0])  # drive sense about −x_f (docs/tca.md)
+_GEAR_AXIS = np.array([-1.0, 0.0, 0.0])  # drive sense about −x_f (docs/tca.md), nominal
 _STIFFNESS_GUESS = 3e8  # [N/m] a pair's stiffness for the first grid only
 _ENTER_EPS = 1e-7  # [rad] a roll just before a pair enters / after it leaves
 _MAX_WIDEN = 4
@@ -95,6 +96,8 @@ class _Context:
     span: tuple[float, float]  # on-tooth interval of pair 0 [rad]
     origin1: NDArray[np.float64]
     origin2: NDArray[np.float64]
+    gear_turn: NDArray[np.float64] | None  # Rot_z(ΔΣ) of the assembly errors
+    gear_axis: NDArray[np.float64]  # the gear's drive-sense axis in S_f
     blank: GearBlank | None
     lam_ref: float
     e0: CubicSpline
@@ -127,8 +130,22 @@ class _PairCells:
 
 
 def _lever(points: NDArray[np.float64], normals: NDArray[np.float64],
-           centre2: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.asarray(np.sum(normals * np.cross(_GEAR_AXIS, points - centre2), axis=-1), float)
+           centre2: NDArray[np.float64], axis: NDArray[np.float64] = _GEAR_AXIS
+           ) -> NDArray[np.float64]:
+    return np.asarray(np.sum(normals * np.cross(axis, points - centre2), axis=-1), float)
+
+
+def _gear_turn(design: GeometryDesign) -> NDArray[np.float64] | None:
+    """Rot_z(ΔΣ) by which the assembly errors turn the gear (None: not turned); ΔE, ΔP
+    and ΔG only shift the members, which the TCA's mean contact already carries."""
+    placement = member_placement(getattr(design, "assembly", None), design.offset)
+    return None if placement is None or placement.gear_turn is None else \
+        np.asarray(placement.gear_turn)
+
+
+def _gear_rotation(turn: NDArray[np.float64] | None, roll: float) -> NDArray[np.float64]:
+    """S_2 -> S_f of the gear at ``roll``, turned as the assembly errors place it."""
+    return gear_to_fixed(roll) if turn is None else turn @ gear_to_fixed(roll)
 
 
 def _pair_cells(ctx: _Context, pair: int, x: float) -> _PairCells:
@@ -150,7 +167,7 @@ def _pair_cells(ctx: _Context, pair: int, x: float) -> _PairCells:
         pair=pair, x=x, field=gf, step=(2.0 * half_a / (n_a - 1), 2.0 * half_b / (n_b - 1)),
         e0=float(gf.gear_roll - x * ctx.ratio), ia=ia - n_a // 2, ib=ib - n_b // 2,
         gap=np.asarray(gf.gap)[ia, ib], points=pts, normals=nrm,
-        lever=_lever(pts, nrm, ctx.origin2), edge_node=near_off,
+        lever=_lever(pts, nrm, ctx.origin2, ctx.gear_axis), edge_node=near_off,
         outer_a=(ia == 0) | (ia == n_a - 1), outer_b=(ib == 0) | (ib == n_b - 1),
         capped_a=half_a >= face)
 
@@ -161,7 +178,7 @@ def _block(ctx: _Context, pc: _PairCells, sel: NDArray[np.intp]) -> NDArray[np.f
     if ctx.tooth:
         pinion, gear = ctx.tooth
         r1 = pinion_to_fixed(ctx.tca.mean_pinion_roll + pc.x)
-        r2 = gear_to_fixed(ctx.tca.mean_gear_roll + pc.field.gear_roll)
+        r2 = _gear_rotation(ctx.gear_turn, ctx.tca.mean_gear_roll + pc.field.gear_roll)
         pts, nrm = pc.points[sel], pc.normals[sel]
         gear_pts = pts + pc.gap[sel, None] * np.asarray(pc.field.normal)
         c = c + pinion.matrix((pts - ctx.origin1) @ r1, nrm @ r1)
@@ -388,11 +405,6 @@ def run_ltca(design: GeometryDesign, torque: float, *, compliance: str = "plate"
     if paint > _MAX_PAINT:
         raise DesignError(f"LTCA: paint={paint!r} [m] is a layer of {paint * 1e3:g} mm;"
                           " expected micrometres given in metres (e.g. 6.35e-6)")
-    assembly = getattr(design, "assembly", None)
-    if assembly is not None and not assembly.is_zero:
-        raise DesignError(f"[assembly] {', '.join(assembly.nonzero_keys())}: the loaded"
-                          " contact turns the members in their nominal frames; it is"
-                          " computed for the nominal assembly only (set the errors to 0)")
     if method not in CONTACT_METHODS:
         raise DesignError(f"LTCA: method={method!r}, expected one of"
                           f" {', '.join(CONTACT_METHODS)}")
@@ -409,12 +421,14 @@ def run_ltca(design: GeometryDesign, torque: float, *, compliance: str = "plate"
     span = tca.on_tooth_intervals[0]
     mean = tca.mean
     origin1 = np.asarray(mean.point) - pinion_to_fixed(mean.pinion_roll) @ mean.point_pinion
-    origin2 = np.asarray(mean.point) - gear_to_fixed(mean.gear_roll) @ mean.point_gear
-    lam_ref = float(_lever(np.asarray(mean.point), np.asarray(mean.normal), origin2))
+    turn = _gear_turn(design)
+    axis = _GEAR_AXIS if turn is None else -turn[:, 0]
+    origin2 = np.asarray(mean.point) - _gear_rotation(turn, mean.gear_roll) @ mean.point_gear
+    lam_ref = float(_lever(np.asarray(mean.point), np.asarray(mean.normal), origin2, axis))
     ctx = _Context(design=design, tca=tca, torque=float(torque), compliance=compliance,
                    method=method, cells=(n_a, n_b), modulus=contact_modulus(),
                    ratio=tca.pinion_teeth / tca.gear_teeth, pitch=tca.pitch, span=span,
-                   origin1=origin1, origin2=origin2,
+                   origin1=origin1, origin2=origin2, gear_turn=turn, gear_axis=axis,
                    blank=tooth_surfaces(design, side="drive").blank, lam_ref=lam_ref,
                    e0=CubicSpline(tca.marched_roll, tca.marched_te),
                    tooth=_tooth_models(design, compliance), paint=float(paint),
@@ -476,8 +490,10 @@ def mean_point_hertz(design: GeometryDesign, torque: float, *,
         raise DesignError(f"Hertz check: torque={torque!r}, expected > 0 [N m]")
     tca = run_tca(design, side="drive")
     mean = tca.mean
-    origin2 = np.asarray(mean.point) - gear_to_fixed(mean.gear_roll) @ mean.point_gear
-    lam = float(_lever(np.asarray(mean.point), np.asarray(mean.normal), origin2))
+    turn = _gear_turn(design)
+    origin2 = np.asarray(mean.point) - _gear_rotation(turn, mean.gear_roll) @ mean.point_gear
+    lam = float(_lever(np.asarray(mean.point), np.asarray(mean.normal), origin2,
+                       _GEAR_AXIS if turn is None else -turn[:, 0]))
     curv = relative_curvature(design, 0.0)
     return hertz_check(torque / lam, curv.kappa_a, curv.kappa_b, contact_modulus(),
                        cells=cells)

@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
 from hypoid_exu.cli.main import main
 from hypoid_exu.design import load_preset
-from hypoid_exu.design.spec import AssemblySpec
 from hypoid_exu.errors import DesignError
 from hypoid_exu.ltca import run_ltca
 
@@ -21,12 +18,6 @@ def design():
 def test_a_paint_layer_in_the_wrong_unit_is_refused(design):
     with pytest.raises(DesignError, match=r"paint=6.35 \[m\] is a layer of 6350 mm"):
         run_ltca(design, 500.0, paint=6.35)
-
-
-def test_assembly_errors_are_refused(design):
-    moved = dataclasses.replace(design, assembly=AssemblySpec(offset_error=0.05e-3))
-    with pytest.raises(DesignError, match=r"^\[assembly\] offset_error_mm = 0.05: the loaded"):
-        run_ltca(moved, 500.0)
 
 
 def test_a_torque_no_elastic_contact_can_carry_is_refused(design):
