@@ -138,11 +138,8 @@ def _lever(points: NDArray[np.float64], normals: NDArray[np.float64],
 def _gear_turn(design: GeometryDesign) -> NDArray[np.float64] | None:
     """Rot_z(ΔΣ) by which the assembly errors turn the gear (None: not turned); ΔE, ΔP
     and ΔG only shift the members, which the TCA's mean contact already carries."""
-    # the turn does not depend on the offset; the TCA has refused a design without blank
-    offset = design.gearset.offset if design.gearset is not None else 0.0
-    placement = member_placement(getattr(design, "assembly", None), offset)
-    return None if placement is None or placement.gear_turn is None else \
-        np.asarray(placement.gear_turn)
+    placement = member_placement(getattr(design, "assembly", None), 0.0)  # turn: any E
+    return None if placement is None else placement.gear_turn
 
 
 def _gear_rotation(turn: NDArray[np.float64] | None, roll: float) -> NDArray[np.float64]:
