@@ -20,6 +20,7 @@ from .force_law import MeshForceLaw
 from .kernel import SpinningMeshKernel
 from .kernel_base import MeshKernel
 from .laws import DEFAULT_LAW, as_law, from_design, law_entry
+from .loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
 from .table import MeshTable
 
 __all__ = ["MeshDesignNote", "kernel_for"]
@@ -66,6 +67,8 @@ def kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
     if table is None or law is None:
         raise DesignError("CreateHypoidGearMesh: a meshTable needs a law")
     b = 0.0 if backlash is None else float(backlash)
+    if kinematics == "spinning" and isinstance(law, LoadedMeshLaw):  # the loaded teeth
+        return LoadedMeshKernel(law, pinion=pinion, gear=gear, excitation=excitation)
     if kinematics == "spinning":
         return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=b,
                                   excitation=excitation)
