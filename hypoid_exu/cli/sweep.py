@@ -8,6 +8,7 @@ Each point starts from the previous point's settled state, so a mesh that separa
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
 
 from ..errors import DesignError
@@ -24,7 +25,8 @@ from .ranges import parse_grid, parse_number
 
 #: library parameter -> flag
 FLAGS = {"load_torque": "--load-torque-Nm", "direction": "--direction",
-         "amplitude": "--amplitude-um", "harmonics": "--harmonics"}
+         "amplitude": "--amplitude-um", "harmonics": "--harmonics",
+         "subharmonic": "--subharmonic"}
 _DEFAULT_AMPLITUDE_UM = 1.0
 
 
@@ -54,12 +56,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=("time", "hb"), default="time",
                    help="time: time integration point by point from the previous point's"
                    " state (default); hb: harmonic balance with pseudo-arclength"
-                   " continuation and Floquet stability (--te-harmonic only): the whole"
+                   " continuation and Floquet stability (--te-harmonic): the whole"
                    " curve of periodic solutions, its folds and bifurcations, and the"
-                   " branches a stepped sweep on the grid follows")
+                   " branches a stepped sweep on the grid follows; with --rpm the periodic"
+                   " state in mesh orders at each held speed (no stability)")
     p.add_argument("--harmonics", metavar="H", default=None,
                    help="harmonics of --method hb (default: 16, doubled until doubling"
-                   " changes the AC RMS by less than 0.5 %%)")
+                   " changes the AC RMS by less than 0.5 %%; --rpm: enough mesh orders"
+                   " to pass the highest natural frequency by 60 %% at the lowest speed)")
+    p.add_argument("--subharmonic", metavar="NU", default=None,
+                   help="--method hb: periodic states of NU excitation (mesh) periods,"
+                   " harmonics of 1/NU of the excitation frequency (default 1)")
     add_output_arguments(p, "sweep.csv, sweep.png and sweep.json")
     p.set_defaults(func=run)
 
@@ -75,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
                                   " spinning driveline is excited by the design's own TE)")
         amp = parse_number("--amplitude-um", args.amplitude_um, unit="um", low=0.0)
         torque = parse_number("--load-torque-Nm", args.load_torque_Nm, unit="N m")
-        harmonics = _harmonics(args)
+        harmonics, subharmonic = _harmonics(args), _subharmonic(args)
         design = design_from_args(args)
         out = prepare_out_dir(args.out) if args.out is not None else None
         from ..studies.continuation import sweep_speed, sweep_te_harmonic
@@ -89,14 +96,20 @@ def run(args: argparse.Namespace) -> int:
         n = len(values) * (2 if args.direction == "both" else 1)
         sweep: Any
         with progress_bar(f"sweep {n} points", quiet=args.quiet) as bar:
-            if args.method == "hb":
+            if args.method == "hb" and args.rpm is not None:
+                from ..studies.hb_spinning_sweep import hb_speed_sweep
+
+                sweep = hb_speed_sweep(design, values, load_torque=torque,
+                                       direction=args.direction, harmonics=harmonics,
+                                       subharmonic=subharmonic, progress=bar)
+            elif args.method == "hb":
                 from ..studies.hb_sweep import hb_sweep
 
                 sweep = hb_sweep(
                     design, values,
                     amplitude=(_DEFAULT_AMPLITUDE_UM if amp is None else amp) * 1e-6,
                     load_torque=0.0 if torque is None else torque, direction=args.direction,
-                    harmonics=harmonics, progress=bar)
+                    harmonics=harmonics, subharmonic=subharmonic, progress=bar)
             elif args.te_harmonic is not None:
                 sweep = sweep_te_harmonic(
                     design, values,
@@ -123,17 +136,27 @@ def run(args: argparse.Namespace) -> int:
 
 def _harmonics(args: argparse.Namespace) -> int | None:
     """--harmonics as a whole number >= 1 (None: the convergence rule), for --method hb."""
-    if args.method == "hb" and args.rpm is not None:
-        raise DesignError("--method hb: the harmonic balance sweeps the standing driveline's"
-                          " TE frequency (--te-harmonic); --rpm sweeps need --method time")
-    if args.harmonics is None:
+    return _whole("--harmonics", args.harmonics, args.method)
+
+
+def _subharmonic(args: argparse.Namespace) -> int:
+    """--subharmonic as a whole number >= 1 (default 1), for --method hb."""
+    nu = _whole("--subharmonic", args.subharmonic, args.method)
+    return 1 if nu is None else nu
+
+
+def _whole(flag: str, text: str | None, method: str) -> int | None:
+    if text is None:
         return None
-    if args.method != "hb":
-        raise DesignError("--harmonics applies to --method hb only")
-    h = parse_number("--harmonics", args.harmonics, unit="-", low=0.0)
-    if h is None or h != int(h):
-        raise DesignError(f"--harmonics {args.harmonics!r}: expected a whole number >= 1")
-    return int(h)
+    if method != "hb":
+        raise DesignError(f"{flag} applies to --method hb only")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 1.0 and value == int(value)):
+        raise DesignError(f"{flag} {text!r}: expected a whole number >= 1")
+    return int(value)
 
 
 def summary_lines(result: Any) -> list[str]:
@@ -173,6 +196,14 @@ def summary_lines(result: Any) -> list[str]:
         lines.append(f"  up and down branches differ {where}")
     if curve is not None:
         lines.extend(_hb_lines(result, u))
+    elif hasattr(result, "harmonics_used"):  # harmonic balance of the spinning driveline
+        chk = result.harmonics_check
+        lines.append(f"  harmonic balance: {result.harmonics_used} harmonics of the mesh"
+                     f" frequency / {result.subharmonic}"
+                     + (f" (doubling changes the AC RMS by {chk['rms_change'] * 100:.2g} % at"
+                        f" {chk['speed_rpm']:g} {u})" if chk else "")
+                     + f", {result.wall_s:.3g} s")
+        lines += [f"  not converged at {v:g} {u}: {m}" for v, m in result.failures]
     return lines
 
 

@@ -396,12 +396,13 @@ def _on_run(run: list[CurvePoint], f: float) -> tuple[NDArray[np.float64], bool]
 
 def hb_sweep(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *, amplitude: float,
              load_torque: float, direction: str = "both", harmonics: int | None = None,
-             progress: Progress | None = None) -> HBSweep:
+             subharmonic: int = 1, progress: Progress | None = None) -> HBSweep:
     """The up/down sweep of :func:`~hypoid_exu.studies.continuation.sweep_te_harmonic` on
     the same grid, by harmonic balance and continuation.
 
     Parameters are those of :func:`~hypoid_exu.studies.continuation.sweep_te_harmonic`;
-    ``harmonics`` fixes H (default: the convergence rule of :func:`hb_frequency_curve`).
+    ``harmonics`` fixes H (default: the convergence rule of :func:`hb_frequency_curve`);
+    ``subharmonic`` ν looks for responses of period ν/f.
     A grid point whose corrector fails is left out of its branch and listed in
     ``failures`` with its frequency and the solver's message.
     """
@@ -415,7 +416,7 @@ def hb_sweep(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *, amplitud
     step = float(np.min(np.diff(f)))
     curve = hb_frequency_curve(design, float(f[0]), float(f[-1]), amplitude=amplitude,
                                load_torque=load_torque, f_scale=step, harmonics=harmonics,
-                               progress=progress)
+                               subharmonic=subharmonic, progress=progress)
     prob = curve.problem
     runs = _runs(curve)
     lin = np.abs(frequency_response(prob.system, f, modal=prob.modal).mesh_force_per_te)

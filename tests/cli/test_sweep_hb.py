@@ -47,12 +47,14 @@ def test_hb_sweep_writes_the_curve_and_the_branches(contact_file, tmp_path, caps
 
 @pytest.mark.parametrize("argv, message", [
     (["--te-harmonic", "1200:1300:10", "--method", "hb", "--harmonics", "0"],
-     "--harmonics '0': expected a finite number > 0"),
+     "--harmonics '0': expected a whole number >= 1"),
     (["--te-harmonic", "1200:1300:10", "--method", "hb", "--harmonics", "2.5"],
      "--harmonics '2.5': expected a whole number >= 1"),
     (["--te-harmonic", "1200:1300:10", "--harmonics", "8"], "--harmonics applies to"
      " --method hb only"),
-    (["--rpm", "1000:2000:100", "--method", "hb"], "--method hb: the harmonic balance"),
+    (["--rpm", "0:2000:100", "--method", "hb"], "expected 0 < A < B"),
+    (["--rpm", "1000:2000:100", "--method", "hb", "--harmonics", "-1"],
+     "--harmonics '-1': expected a whole number >= 1"),
     (["--te-harmonic", "0:1300:10", "--method", "hb"], "expected 0 < A < B"),
 ])
 def test_bad_hb_flags_are_one_line(argv, message, capsys, tmp_path):
