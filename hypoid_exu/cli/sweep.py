@@ -170,7 +170,8 @@ def summary_lines(result: Any) -> list[str]:
              f" {sweep.load_torque:g} N m"
              + (f", TE {sweep.amplitude * 1e6:g} um" if sweep.amplitude is not None else ""),
              f"  branch  {'value [' + u + ']':>12}  mean F [N]  AC RMS [N]  H1 [N]  linear H1 [N]"
-             "   loss" + ("  stable" if curve is not None else "")]
+             "   loss" + ("  stable" if curve is not None or hasattr(result, "harmonics_used")
+                          else "")]
     for b in sweep.branches:
         for p in b.points:
             lin = f"{p.linear_amplitude:13.4g}" if p.linear_amplitude == p.linear_amplitude \

@@ -69,7 +69,7 @@ def write_sweep_outputs(result: Any, out: Path, *, plots: bool = True,
         cols["contact_loss_fraction"] = np.array([p.contact_loss_fraction for _, p in rows])
         cols["coast_contact_fraction"] = np.array([p.coast_contact_fraction for _, p in rows])
         cols["linear_harmonic1_N"] = np.array([p.linear_amplitude for _, p in rows])
-        if curve is not None:
+        if curve is not None or any(p.stable is not None for _, p in rows):
             cols["stable"] = np.array([1.0 if p.stable else 0.0 for _, p in rows])
         write_csv(stage / csv_name, cols)
         files = [csv_name]

@@ -46,6 +46,7 @@ from ..mbs import OperatingPoint, build_model, linearize
 from ..mesh import DesignMesh, SpinningMeshKernel, design_mesh
 from ..mesh.design_mesh import tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL
+from ..post.orders import order_spectrum
 from .hb import _fourier_basis
 from .prechecks import check_run
 
@@ -209,7 +210,11 @@ class SpinningHBPoint:
     mesh_force_order_amplitudes : tuple of float
         Amplitudes at mesh orders 1, 2, 3 [N].
     mesh_force_orders : tuple of float
-        Amplitudes at mesh orders 1 … 12 (those the harmonics reach) [N].
+        Amplitudes at mesh orders 1 … 12 (those the harmonics reach) [N]; these and the
+        orders 1-3 by order tracking over the pinion roll, as ``simulate --speed-rpm``.
+    mesh_force_time_harmonics : tuple of float
+        The same orders as harmonics in time of the held speed [N] (they differ from
+        the tracked ones by the pinion's torsional vibration, which warps its roll).
     contact_loss_fraction, coast_contact_fraction : float
         Share of the period with no flank / a coast flank in contact [-].
     pairs_in_contact_mean : float
@@ -232,6 +237,7 @@ class SpinningHBPoint:
     mesh_force_rms_ac: float
     mesh_force_order_amplitudes: tuple[float, ...]
     mesh_force_orders: tuple[float, ...]
+    mesh_force_time_harmonics: tuple[float, ...]
     contact_loss_fraction: float
     coast_contact_fraction: float
     pairs_in_contact_mean: float
@@ -249,6 +255,7 @@ class SpinningHBPoint:
                 "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
                 "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
                 "mesh_force_orders_N": list(self.mesh_force_orders),
+                "mesh_force_time_harmonics_N": list(self.mesh_force_time_harmonics),
                 "governor_torque_Nm": self.governor_torque,
                 "contact_loss_fraction": self.contact_loss_fraction,
                 "coast_contact_fraction": self.coast_contact_fraction,
@@ -434,25 +441,37 @@ def solve_spinning_hb(system: SpinningHBSystem, speed_rpm: float, *,
 
 def _outputs(aft: _AFT, x: NDArray[np.float64], torque: float, *, speed_rpm: float,
              n_iter: int, residual: float, wall_s: float) -> SpinningHBPoint:
-    """Force statistics of the periodic state on a finer grid of the period."""
+    """Force statistics of the periodic state on a finer grid of two periods.
+
+    The mesh orders are tracked over the pinion roll as the time-domain runs track them
+    (:func:`~hypoid_exu.post.orders.order_spectrum`): the pinion's own torsional
+    vibration warps the roll against time, and where a pair takes its load at an edge
+    within a fraction of a degree that moves the orders (TCA preset, contact law,
+    2000 rpm: order 3 is 415 N over time and 284 N over the roll); the harmonics in time
+    are kept as well.
+    """
     nf = _OUTPUT_REFINE * aft.n
     e, de = _fourier_basis(nf, aft.h)
-    t = aft.period * np.arange(nf) / nf
+    t = aft.period * np.arange(2 * nf) / nf
+    e, de = np.vstack([e, e]), np.vstack([de, de])
     q, qd = aft.states(x, e, de * aft.w_b, t)
-    rows = aft.sys.kernel.states(q[:, _NODES].T, qd[:, _NODES].T, t)
+    kernel = aft.sys.kernel
+    rows = kernel.states(q[:nf, _NODES].T, qd[:nf, _NODES].T, t[:nf])
     force = rows.total_force()
     amp = np.abs(np.fft.rfft(force)) * 2.0 / nf
+    roll = np.array([kernel.rolls(qi)[0] for qi in q[:, _NODES]])
     nu = aft.nu
+    spec = order_spectrum(roll, np.concatenate([force, force]), period=kernel.pitch)
     top = min(SPECTRUM_ORDERS, aft.h // nu)
-    orders = tuple(float(amp[k * nu]) for k in range(1, top + 1))
     on = rows.in_contact
     coast = np.array([f == "coast" for f in rows.flank])[:, None]
     return SpinningHBPoint(
         speed_rpm=speed_rpm, mesh_frequency_hz=aft.sys.pinion_teeth * aft.omega / (2 * math.pi),
         coefficients=x, governor_torque=torque, mesh_force_mean=float(force.mean()),
         mesh_force_rms_ac=float(force.std()),
-        mesh_force_order_amplitudes=tuple(float(amp[k * nu]) for k in ORDERS),
-        mesh_force_orders=orders,
+        mesh_force_order_amplitudes=tuple(spec.at(k) for k in ORDERS),
+        mesh_force_orders=tuple(spec.at(k) for k in range(1, top + 1)),
+        mesh_force_time_harmonics=tuple(float(amp[k * nu]) for k in range(1, top + 1)),
         contact_loss_fraction=float(np.mean(~on.any(axis=0))),
         coast_contact_fraction=float(np.mean((on & coast).any(axis=0))),
         pairs_in_contact_mean=float(on.sum(axis=0).mean()), harmonics_used=aft.h,

@@ -5,8 +5,9 @@ Every speed of the grid is one periodic state of :mod:`hypoid_exu.studies.hb_spi
 started from the previous speed's (natural continuation, as a stepped sweep that carries
 its state over), up, down or both.  The result has the branches, jumps and hysteresis of
 the time-domain speed sweep (:func:`~hypoid_exu.studies.continuation.sweep_speed`), the
-mesh orders 1 … 12 of every point, the harmonics used and their check: the point with the
-largest AC RMS solved again with 2H.
+mesh orders 1 … 12 of every point with its Floquet stability
+(:mod:`hypoid_exu.studies.hb_spinning_stability`), the harmonics used and their check: the
+point with the largest AC RMS solved again with 2H.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from .hb_spinning import (
     solve_spinning_hb,
     spinning_hb_system,
 )
+from .hb_spinning_stability import spinning_floquet
 
 __all__ = ["HBSpeedSweep", "hb_speed_sweep"]
 
@@ -46,10 +48,12 @@ class HBSpeedSweep:
     Parameters
     ----------
     sweep : ContinuationSweep
-        Branches (points without "stable": the spinning HB does not compute stability),
-        jumps and hysteresis, as the time-domain speed sweep has them.
+        Branches (points with their Floquet stability, "stable"), jumps and hysteresis,
+        as the time-domain speed sweep has them.
     points : tuple of tuple of SpinningHBPoint
         The periodic states of every branch, in sweep order (spectra, governor torque).
+    multipliers : tuple of tuple of complex
+        The leading Floquet multiplier of every point, same layout.
     harmonics_used : int
         H [-].
     harmonics_check : dict
@@ -66,6 +70,7 @@ class HBSpeedSweep:
 
     sweep: ContinuationSweep
     points: tuple[tuple[SpinningHBPoint, ...], ...]
+    multipliers: tuple[tuple[complex, ...], ...]
     harmonics_used: int
     harmonics_check: dict[str, Any]
     subharmonic: int
@@ -77,10 +82,13 @@ class HBSpeedSweep:
         spectrum = [{"branch": b.direction, "pinion_speed_rpm": p.speed_rpm,
                      "mesh_frequency_hz": p.mesh_frequency_hz,
                      "mesh_force_orders_N": list(p.mesh_force_orders),
+                     "mesh_force_time_harmonics_N": list(p.mesh_force_time_harmonics),
                      "governor_torque_Nm": p.governor_torque,
-                     "pairs_in_contact_mean": p.pairs_in_contact_mean, "n_iter": p.n_iter}
-                    for b, pts in zip(self.sweep.branches, self.points, strict=True)
-                    for p in pts]
+                     "pairs_in_contact_mean": p.pairs_in_contact_mean,
+                     "leading_multiplier": [mu.real, mu.imag], "n_iter": p.n_iter}
+                    for b, pts, mus in zip(self.sweep.branches, self.points, self.multipliers,
+                                           strict=True)
+                    for p, mu in zip(pts, mus, strict=True)]
         return {**self.sweep.to_dict(), "method": "hb", "harmonics_used": self.harmonics_used,
                 "harmonics_check": self.harmonics_check, "subharmonic": self.subharmonic,
                 "spectrum": spectrum,
@@ -163,10 +171,12 @@ def hb_speed_sweep(design: GearSetDesign, rpm: Sequence[float] | Any, *,
     total = sum(len(x) for _, x in order)
     estimate(progress, total * _POINT_S)
     branches, states, failures, done = [], [], [], 0
+    mults: list[tuple[complex, ...]] = []
     with threadpool_limits(limits=1, user_api="blas"):
         for name, values in order:
             points: list[SweepPoint] = []
             solved: list[SpinningHBPoint] = []
+            leading: list[complex] = []
             for r in values:
                 try:
                     p = solve_spinning_hb(system, float(r), harmonics=h,
@@ -175,6 +185,8 @@ def hb_speed_sweep(design: GearSetDesign, rpm: Sequence[float] | Any, *,
                 except HypoidExuError as exc:
                     failures.append((float(r), str(exc)))
                 else:
+                    fl = spinning_floquet(system, p)
+                    leading.append(fl.leading)
                     points.append(SweepPoint(
                         value=float(r), excitation_hz=p.mesh_frequency_hz,
                         mean_force=p.mesh_force_mean, rms_ac=p.mesh_force_rms_ac,
@@ -183,12 +195,13 @@ def hb_speed_sweep(design: GearSetDesign, rpm: Sequence[float] | Any, *,
                         coast_contact_fraction=p.coast_contact_fraction,
                         linear_amplitude=_linear_amplitude(design, lin_system, p,
                                                            system.load_torque),
-                        continued=bool(solved)))
+                        continued=bool(solved), stable=fl.stable))
                     solved.append(p)
                 done += 1
                 report(progress, done / total)
             branches.append(SweepBranch(direction=name, points=tuple(points)))
             states.append(tuple(solved))
+            mults.append(tuple(leading))
         everything = [p for s in states for p in s]
         check: dict[str, Any] = {}
         if check_harmonics and everything:
@@ -198,6 +211,7 @@ def hb_speed_sweep(design: GearSetDesign, rpm: Sequence[float] | Any, *,
     sweep = ContinuationSweep(design_name=design.name, variable="rpm", branches=tuple(branches),
                               jumps=jumps, load_torque=system.load_torque, amplitude=None,
                               law=design.mesh.law, wall_s=wall)
-    return HBSpeedSweep(sweep=sweep, points=tuple(states), harmonics_used=h,
+    return HBSpeedSweep(sweep=sweep, points=tuple(states), multipliers=tuple(mults),
+                        harmonics_used=h,
                         harmonics_check=check, subharmonic=subharmonic,
                         failures=tuple(failures), wall_s=wall)

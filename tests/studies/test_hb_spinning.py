@@ -47,8 +47,8 @@ def test_bad_input_is_refused(tca_system):
 
 
 def test_tca_preset_at_2000_rpm_is_the_time_domain_run(tca_system):
-    """Mesh orders 1-3 within 2 % of the time-domain run (measured: −0.11 %, −0.11 %,
-    −0.09 %; the AFT's sampling of the TE table's kinks and the time integration's own
+    """Mesh orders 1-3 within 2 % of the time-domain run (measured: −0.12 %, −0.14 %,
+    −0.43 %; the AFT's sampling of the TE table's kinks and the time integration's own
     step error at 1e-5 s are of that size, see the 3000 rpm case), the mean force is
     T_L/λ₂ within 1e-4, and Newton converges in a few iterations (the mesh is nearly
     linear: the linear law on the TCA's TE)."""
@@ -103,6 +103,30 @@ def test_linear_limit_is_the_gyroscopic_frf():
     assert p.mesh_force_order_amplitudes[1] < 1e-3 * p.mesh_force_order_amplitudes[0]
 
 
+def test_floquet_multipliers_of_the_linear_mesh_are_its_modes():
+    """Explicit baseline without TE, linear law: the mesh is time-invariant, so the
+    multipliers are exp(λ_r T) of the driveline's modes at speed.  The largest |μ|
+    equals exp(max Re λ_r · T) of the linear module's modes at speed (spin-consistent
+    coupling, gyroscopic matrix; its own eigen-solver) within 1e-5 (the two differ by
+    Exudyn's against the linear module's gyroscopic terms, 6e-5 of G); the state is
+    stable."""
+    from hypoid_exu.linear.speed import modal_analysis_at_speed
+    from hypoid_exu.studies.hb_spinning_stability import spinning_floquet
+
+    base = load_preset("cheng-lim-2001")
+    system = spinning_hb_system(base, load_torque=0.1 * TL)
+    p = solve_spinning_hb(system, 1000.0)
+    fl = spinning_floquet(system, p)
+    omega = 1000.0 * math.pi / 30.0
+    modes = modal_analysis_at_speed(build_linear_system(base, spin_consistent=True), omega,
+                                    include_damping=True)
+    lam = modes.eigenvalues[np.abs(modes.eigenvalues) > 1.0]  # the elastic modes
+    period = 2.0 * math.pi / (system.pinion_teeth * omega)
+    assert abs(fl.leading) == pytest.approx(math.exp(float(np.max(lam.real)) * period),
+                                            abs=1e-5)
+    assert fl.stable and fl.multipliers.size == 26
+
+
 def test_sweep_reports_a_failed_speed_and_keeps_the_others(monkeypatch):
     """A speed whose Newton solve fails is listed with its speed and message; the other
     speeds are solved and kept in their branch."""
@@ -122,6 +146,7 @@ def test_sweep_reports_a_failed_speed_and_keeps_the_others(monkeypatch):
     d = res.to_dict()
     assert d["failures"][0]["value"] == 1500.0
     assert d["harmonics_used"] == res.harmonics_used == 30
+    assert all(p.stable for p in res.sweep.branches[0].points)
 
 
 def test_cli_rpm_sweep_by_harmonic_balance(tmp_path, capsys):
@@ -168,10 +193,10 @@ def test_cli_refuses_an_empty_speed_range_and_subharmonic_of_time_runs(capsys):
 @pytest.mark.parametrize("rpm", [1000.0, 2000.0, 3000.0])
 def test_agrees_with_the_time_domain_run(tca_system, rpm):
     """Mesh orders 1-3 within 2 % of ``run_spinning`` with its defaults (what ``simulate
-    --speed-rpm`` runs).  Measured: 1000 rpm −0.02 / −0.08 / −0.09 %, 2000 rpm −0.11 /
-    −0.11 / −0.09 %, 3000 rpm −0.10 / −0.30 / +1.04 % (order 3 at 1500 Hz, next to the
+    --speed-rpm`` runs).  Measured: 1000 rpm −0.01 / −0.10 / −0.18 %, 2000 rpm −0.12 /
+    −0.14 / −0.43 %, 3000 rpm −0.15 / −0.43 / +1.03 % (order 3 at 1500 Hz, next to the
     1.42 kHz mode, where the step of 1e-5 s is coarsest: against a run at 2.5e-6 s the
-    differences are +0.06 / +0.12 / +0.09 %)."""
+    differences are +0.01 / −0.01 / +0.08 %)."""
     from hypoid_exu.studies.spinning import run_spinning
 
     td = run_spinning(load_preset("cheng-lim-2001-tca"), speed_rpm=rpm)
