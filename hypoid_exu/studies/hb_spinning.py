@@ -27,7 +27,8 @@ N₁Ω/ν (mesh order k/ν).  The mesh force follows by the alternating frequenc
 x and ẋ on N samples of a period, the kernel at every sample, the DFT back; the Jacobian
 is the same transform of the kernel's tangent (∂f/∂q, ∂f/∂q̇ sampled in time; it leaves
 out the kernel's small geometric term, so Newton converges linearly at about 1e-4 per
-iteration).  Coefficient layout: X[l, i], l = 0 (mean), 2k − 1 (cos kω_b t), 2k (sin).
+iteration); its LU factors are kept while each iteration cuts the residual tenfold.
+Coefficient layout: X[l, i], l = 0 (mean), 2k − 1 (cos kω_b t), 2k (sin).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
@@ -55,6 +57,7 @@ __all__ = ["SpinningHBSystem", "SpinningHBPoint", "spinning_hb_system", "solve_s
 
 #: node coordinates of the 14 model coordinates (the mesh acts on these 12)
 _NODES = np.r_[1:7, 8:14]
+_BLOCKS = (slice(1, 7), slice(8, 14))
 _ENGINE, _PINION_SPIN = 0, 6  # model indices: engine rotation, pinion node's spin angle
 #: mesh orders of the reported amplitudes (those of ``simulate --speed-rpm``)
 ORDERS = (1, 2, 3)
@@ -62,6 +65,8 @@ SPECTRUM_ORDERS = 12
 #: Newton's tolerance on the residual, relative to the mean mesh force T_L/|λ₂| [-]
 NEWTON_TOL = 1e-9
 NEWTON_MAX_ITER = 60
+#: the Jacobian's factors are kept while each iteration cuts the residual below this share
+_REUSE = 0.1
 #: the harmonics reach this multiple of the highest elastic natural frequency
 _COVER = 1.6
 _MIN_HARMONICS = 12
@@ -335,7 +340,10 @@ class _AFT:
         w = kt[:, :, :, None] * e[:, None, None, :] + dt[:, :, :, None] * ed[:, None, None, :]
         dfc = (self.pj @ w.reshape(nj, -1)).reshape(nl, 12, 12, nl)
         blocks = self.linear.reshape(nl, 14, nl, 14).copy()
-        blocks[np.ix_(range(nl), _NODES, range(nl), _NODES)] += dfc.transpose(0, 1, 3, 2)
+        dfc = dfc.transpose(0, 1, 3, 2)  # (k, a, l, b)
+        for ia, sa in enumerate(_BLOCKS):  # the two nodes' contiguous coordinate ranges
+            for ib, sb in enumerate(_BLOCKS):
+                blocks[:, sa, :, sb] += dfc[:, 6 * ia:6 * ia + 6, :, 6 * ib:6 * ib + 6]
         jac = blocks.reshape(nl * 14, nl * 14)
         jac[:, _PINION_SPIN] = 0.0  # the unknown in this slot is ΔT_E, not the spin's mean
         jac[_ENGINE, _PINION_SPIN] = -1.0
@@ -407,18 +415,17 @@ def solve_spinning_hb(system: SpinningHBSystem, speed_rpm: float, *,
     r, jac = aft.residual(*_unpack(y, nl), jacobian=True)
     norm = float(np.linalg.norm(r))
     n_iter = 0
+    lu = None
     while float(np.max(np.abs(r))) > NEWTON_TOL * scale:
         if n_iter >= NEWTON_MAX_ITER:
             raise ConvergenceError(
                 f"spinning harmonic balance at {speed_rpm:g} rpm: Newton did not converge in"
                 f" {NEWTON_MAX_ITER} iterations (residual {np.max(np.abs(r)) / scale:.3g} of"
                 f" the mean mesh force, H = {h})")
-        assert jac is not None
-        try:
-            dy = np.linalg.solve(jac, -r)
-        except np.linalg.LinAlgError:
-            raise ConvergenceError(f"spinning harmonic balance at {speed_rpm:g} rpm: singular"
-                                   " Jacobian") from None
+        if lu is None:
+            assert jac is not None
+            lu = scipy.linalg.lu_factor(jac, check_finite=False)
+        dy = scipy.linalg.lu_solve(lu, -r, check_finite=False)
         step = 1.0
         for _ in range(20):  # backtracking: a pair entering contact kinks the residual
             trial = y + step * dy
@@ -427,11 +434,14 @@ def solve_spinning_hb(system: SpinningHBSystem, speed_rpm: float, *,
                 break
             step *= 0.5
         y, n_iter = trial, n_iter + 1
-        r, jac = aft.residual(*_unpack(y, nl), jacobian=True)
-        norm = float(np.linalg.norm(r))
+        slow = float(np.linalg.norm(r_t)) > _REUSE * norm
+        r, norm = r_t, float(np.linalg.norm(r_t))
         if not math.isfinite(norm):
             raise ConvergenceError(f"spinning harmonic balance at {speed_rpm:g} rpm: the"
                                    " residual is not finite")
+        if slow:  # the tangent has moved on: a new Jacobian at the new state
+            r, jac = aft.residual(*_unpack(y, nl), jacobian=True)
+            lu = None
     x, torque = _unpack(y, nl)
     torque *= math.copysign(1.0, system.rigid[_ENGINE])  # model sign -> drive sense
     return _outputs(aft, x, torque, speed_rpm=float(speed_rpm), n_iter=n_iter,

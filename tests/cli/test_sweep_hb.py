@@ -63,3 +63,14 @@ def test_bad_hb_flags_are_one_line(argv, message, capsys, tmp_path):
     err = capsys.readouterr().err
     assert rc == 2 and message in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_subharmonic_reaches_the_standing_harmonic_balance(capsys):
+    """``--subharmonic 2`` with ``--te-harmonic``: the curve's states have period 2/f
+    (``subharmonic`` 2 on every curve point) with the harmonics asked for."""
+    rc = main(["sweep", "--te-harmonic", "1250:1260:10", "--amplitude-um", "0.3",
+               "--method", "hb", "--harmonics", "16", "--subharmonic", "2", "--direction",
+               "up", "--json", "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert rc == 0 and d["harmonics_used"] == 16
+    assert d["curve"] and all(p["subharmonic"] == 2 for p in d["curve"])
