@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .force_law import DEFAULT_SMOOTHING
-from .kernel import BodyCoordinates, MeshRows, SpinningMeshKernel, _te_value
+from .kernel import _PUT12, BodyCoordinates, MeshRows, SpinningMeshKernel, _te_value
 from .loaded_table import LoadedMeshTable, hermite_force, loaded_mesh_table
 
 __all__ = ["LoadedMeshKernel", "LoadedMeshLaw", "loaded_design_mesh"]
@@ -238,6 +238,7 @@ class LoadedMeshKernel(SpinningMeshKernel):
                               self._s1, self._s2, *self._w1, *self._w2,
                               law.damping_factor, law.smoothing], float)
         self._inp = np.zeros(28)
+        self._raw = memoryview(self._inp.data).cast("B")  # q, q̇ packed in place
         self._force_out = np.zeros(_N)
         self._jac_flat = np.zeros(_N * _N)
         self._jac_out = self._jac_flat.reshape(_N, _N)
@@ -254,11 +255,16 @@ class LoadedMeshKernel(SpinningMeshKernel):
     def _call(self, q: Any, qd: Any, t: float, mode: int,
               out: NDArray[np.float64], fk: float = 0.0, fd: float = 0.0) -> int:
         inp = self._inp
-        inp[0:12] = q
-        inp[12:24] = qd
-        eps, eps_rate = _te_value(self.excitation, t)
-        lam_ref = self.reference_lever_arm2
-        inp[24], inp[25] = -eps / lam_ref, -eps_rate / lam_ref
+        if isinstance(q, list) and isinstance(qd, list):  # the connector's lists
+            _PUT12(self._raw, 0, *q)
+            _PUT12(self._raw, 96, *qd)
+        else:
+            inp[0:12] = q
+            inp[12:24] = qd
+        if self.excitation is not None:
+            eps, eps_rate = _te_value(self.excitation, t)
+            lam_ref = self.reference_lever_arm2
+            inp[24], inp[25] = -eps / lam_ref, -eps_rate / lam_ref
         inp[26], inp[27] = fk, fd
         return int(_evaluate(self._par, self._geo, self._nodes, inp, out, mode))
 
