@@ -3,7 +3,8 @@
 Implements Cheng & Lim, "Vibration analysis of hypoid transmissions applying an exact
 geometry-based gear mesh theory", J. Sound Vib. 240(3) (2001) 519-543, with a linear
 14-DOF modal module and an Exudyn multibody model.  Stages (one sub-package each):
-design -> geometry -> tca -> ltca -> mesh -> linear / mbs -> post -> studies -> plotting,
+design -> geometry -> tca -> ltca -> mesh -> linear / mbs -> planning -> post -> studies ->
+plotting,
 report, cli.
 """
 
@@ -47,7 +48,8 @@ __version__ = "0.1.0"
 #: every stage is imported on first use: ``import hypoid_exu`` (and the command line's
 #: start, which Ctrl-C may then interrupt cleanly) loads no numpy, scipy or exudyn;
 #: ``.mbs`` is the only stage that imports exudyn
-_LAZY_STAGES = ("design", "geometry", "tca", "ltca", "mesh", "linear", "mbs", "post", "studies")
+_LAZY_STAGES = ("design", "geometry", "tca", "ltca", "mesh", "linear", "mbs", "planning",
+                "post", "studies")
 #: names re-exported from the lazily imported stages
 _LAZY_NAMES = {
     "DEFAULT_PRESET": "design",
@@ -76,14 +78,23 @@ _LAZY_NAMES = {
     "simulate": "mbs",
     "linearize": "mbs",
     "OperatingPoint": "mbs",
-    "spiral_angle_study": "studies",
-    "drive_coast_study": "studies",
+    "run_study": "studies",
     "sweep_trends": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
     "campbell": "studies.campbell",
     "design_mesh": "mesh",
 }
+
+
+def _study_runner(name: str):
+    """The runner of a registered study by its function name (``spiral_angle_study``), or
+    None: every study of :data:`hypoid_exu.studies.registry.STUDIES` is public here."""
+    if not name.endswith("_study"):
+        return None
+    from .studies.registry import STUDIES
+
+    return next((e.runner for e in STUDIES.values() if e.runner.__name__ == name), None)
 
 
 def __getattr__(name: str):
@@ -93,6 +104,9 @@ def __getattr__(name: str):
         return importlib.import_module(f".{name}", __name__)
     if name in _LAZY_NAMES:
         return getattr(importlib.import_module(f".{_LAZY_NAMES[name]}", __name__), name)
+    runner = _study_runner(name)
+    if runner is not None:
+        return runner
     raise AttributeError(f"module 'hypoid_exu' has no attribute {name!r}")
 
 __all__ = [

@@ -1,8 +1,9 @@
 """Layout rules of the package (docs/conventions.md, house style):
 
-* stage order design -> geometry -> tca -> ltca -> mesh -> linear | mbs -> post -> studies ->
-  plotting -> report -> cli, with errors/units/progress as the base: a module imports only its
-  own stage or earlier ones, and linear and mbs (one rank) never import each other;
+* stage order design -> geometry -> tca -> ltca -> mesh -> linear | mbs -> planning -> post ->
+  studies -> plotting -> report -> cli, with errors/units/progress as the base: a module
+  imports only its own stage or earlier ones, and linear and mbs (one rank) never import
+  each other;
 * exudyn only in mbs/, matplotlib only in plotting/ (lazily).
 
 Imports are read with ``ast`` from every module, at any depth (lazy imports inside
@@ -29,11 +30,12 @@ STAGE_RANK: dict[str, int] = {
     "errors": 0, "units": 0, "progress": 0,
     "design": 1, "geometry": 2, "tca": 3, "ltca": 4, "mesh": 5,
     "linear": 6, "mbs": 6,
-    "post": 7, "studies": 8, "plotting": 9, "report": 10, "cli": 11,
+    "planning": 7, "post": 8, "studies": 9, "plotting": 10, "report": 11, "cli": 12,
 }
-#: stage -> earlier stages it must not import either: post analyses time data and the
-#: linear module with numpy/scipy and is used without exudyn
-FORBIDDEN: dict[str, set[str]] = {"post": {"mbs"}}
+#: stage -> earlier stages it must not import either: planning plans the Exudyn runs from
+#: the linear model before they happen, post analyses time data and the linear module with
+#: numpy/scipy; both are used without exudyn
+FORBIDDEN: dict[str, set[str]] = {"planning": {"mbs"}, "post": {"mbs"}}
 #: (module, imported module) pairs allowed to break the order: none
 KNOWN_EXCEPTIONS: set[tuple[str, str]] = set()
 #: the top-level package re-exports the public API of every stage: it may import any
@@ -49,6 +51,16 @@ def module_name(path: Path, root: Path = PACKAGE) -> str:
     return ".".join([ROOT, *parts])
 
 
+def from_target(node: ast.ImportFrom, package: str) -> str:
+    """Absolute name of the module of ``from X import ...`` in ``package`` (relative
+    ones resolved: one dot is the package itself)."""
+    if not node.level:
+        return node.module or ""
+    base = package.split(".")
+    base = base[:len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
 def imported_modules(source: str, module: str, *, is_package: bool = False) -> set[str]:
     """Absolute names of every module ``source`` (module ``module``) imports."""
     package = module if is_package else module.rpartition(".")[0]
@@ -57,12 +69,7 @@ def imported_modules(source: str, module: str, *, is_package: bool = False) -> s
         if isinstance(node, ast.Import):
             names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[:len(base) - (node.level - 1)]
-                target = ".".join(base + ([node.module] if node.module else []))
-            else:
-                target = node.module or ""
+            target = from_target(node, package)
             if target == ROOT:  # ``from .. import units``: the names are submodules
                 names |= {f"{ROOT}.{a.name}" for a in node.names}
             else:
@@ -182,7 +189,7 @@ def test_checker_on_a_temporary_package(tmp_path):
                       ("linear/__init__.py", ""),
                       ("linear/system.py", "def f():\n    from ..post import planning\n"),
                       ("post/__init__.py", ""),
-                      ("post/planning.py", "from ..linear import system\n")):
+                      ("planning/", "from ..linear import system\n")):
         path = tmp_path / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
@@ -236,3 +243,112 @@ def test_tests_do_not_skip_on_a_required_dependency():
             if name.split(".")[0] in required:
                 offenders.append(f"{path.name}: {name}")
     assert offenders == []
+
+
+def _type_checking_lines(tree: ast.AST) -> set[int]:
+    """Line numbers inside ``if TYPE_CHECKING:`` blocks: imports for annotations only,
+    which never run."""
+    lines: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and getattr(node.test, "id", getattr(
+                node.test, "attr", None)) == "TYPE_CHECKING":
+            for inner in node.body:
+                lines |= set(range(inner.lineno, (inner.end_lineno or inner.lineno) + 1))
+    return lines
+
+
+def runtime_imports(path: Path, root: Path = PACKAGE) -> set[str]:
+    """Modules of the package that ``path`` imports when it runs, at any depth (lazy
+    imports count), ``if TYPE_CHECKING:`` blocks left out; ``from P import name`` is the
+    module ``P.name`` where that is a module of the package, else ``P``."""
+    module = module_name(path, root)
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    tree = ast.parse(path.read_text())
+    skip = _type_checking_lines(tree)
+
+    def exists(name: str) -> bool:
+        rel = Path(*name.split(".")[1:]) if "." in name else Path()
+        return (root / rel).with_suffix(".py").is_file() or (root / rel / "__init__.py").is_file()
+
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if getattr(node, "lineno", 0) in skip:
+            continue
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            target = from_target(node, package)
+            for alias in node.names:
+                sub = f"{target}.{alias.name}"
+                found.add(sub if exists(sub) else target)
+    return {n for n in found if n == ROOT or n.startswith(ROOT + ".")}
+
+
+def import_cycles(root: Path = PACKAGE) -> list[list[str]]:
+    """Every cycle of the package's runtime import graph (one per strongly connected
+    component of more than one module, or a module that imports itself)."""
+    graph = {module_name(p, root): runtime_imports(p, root) for p in sorted(root.rglob("*.py"))}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in graph:
+                continue
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1 or v in graph[v]:
+                cycles.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return cycles
+
+
+#: import cycles tolerated, each with its reason (an entry must go once its cycle does):
+#: the tooth-model table of ltca.tooth lazily imports the two models, which take their
+#: base class from it (the table belongs in a module of its own)
+KNOWN_CYCLES = [["hypoid_exu.ltca.tooth", "hypoid_exu.ltca.tooth_fe",
+                 "hypoid_exu.ltca.tooth_plate"]]
+
+
+def test_no_import_cycles():
+    """No module of the package imports, directly or through others, a module that
+    imports it back (lazy imports count: a cycle is two modules that need each other),
+    beyond :data:`KNOWN_CYCLES`."""
+    assert import_cycles() == KNOWN_CYCLES
+
+
+def test_cycle_checker_finds_a_cycle(tmp_path):
+    for rel, text in (("__init__.py", ""), ("studies/__init__.py", ""),
+                      ("studies/a.py", "def f():\n    from .b import g\n"),
+                      ("studies/b.py", "from . import c\n"),
+                      ("studies/c.py", "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                                       "    from .a import f\nfrom .a import f\n"),
+                      ("studies/d.py", "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                                       "    from .e import x\n"),
+                      ("studies/e.py", "from .d import y\n")):
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    # a -> b -> c -> a is a cycle; d -> e only for annotations is none
+    assert import_cycles(tmp_path) == [["hypoid_exu.studies.a", "hypoid_exu.studies.b",
+                                        "hypoid_exu.studies.c"]]

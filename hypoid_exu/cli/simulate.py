@@ -21,7 +21,7 @@ from .common import add_design_arguments, design_from_args, prepare_out_dir, pri
 from .flags import flag_errors
 from .progress_bar import progress_bar
 
-#: default of --max-steps (hypoid_exu.post.planning.DEFAULT_MAX_STEPS, not imported here to
+#: default of --max-steps (hypoid_exu.planning.DEFAULT_MAX_STEPS, not imported here to
 #: keep ``hypoid-exu --help`` light)
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs

@@ -417,7 +417,7 @@ def simulate(model: ExudynModel, *, step: float | None = None, end_time: float,
         step = admissible_step(model)
         if step is None:
             raise SimulationError("simulate: step= is needed for the fixed mesh (its step"
-                                  " follows the excitation: hypoid_exu.post.planning)")
+                                  " follows the excitation: hypoid_exu.planning)")
     if not (math.isfinite(step) and step > 0.0):
         raise SimulationError(f"simulate: {step=}, expected > 0 [s]")
     if not (math.isfinite(end_time) and end_time > step):

@@ -38,7 +38,7 @@ from .tables import staged_outputs, write_csv
 from .time_domain_outputs import write_json
 
 __all__ = ["SWEEP_FILES", "RUNUP_FILES", "LOAD_BACKLASH_FILES", "write_sweep_outputs",
-           "write_runup_outputs", "write_load_backlash_outputs"]
+           "write_runup_outputs", "write_load_backlash_outputs", "load_backlash_text"]
 
 SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.json")
 RUNUP_FILES = ("runup.csv", "runup_orders.png", "runup_spectrogram.png", "runup.json")
@@ -174,3 +174,27 @@ def write_load_backlash_outputs(study: Any, out: Path, *, plots: bool = True) ->
         files.append(json_name)
         write_json(stage / json_name, {**study.to_dict(), "files": files})
         return files
+
+
+def load_backlash_text(study: Any, design_name: str) -> list[str]:
+    """What ``hypoid-exu study load-backlash`` prints for people: per cell the first
+    contact loss seen and predicted, the jumps and where the branches differ."""
+    freqs = study.freqs_hz
+    lines = [f"load-backlash on {design_name}: TE {study.amplitude * 1e6:g} um, up and down"
+             f" sweeps {freqs[0]:g}-{freqs[-1]:g} Hz"]
+    for c in study.cells:
+        pred = (f"{c.predicted_first_loss_hz:.1f} Hz" if c.predicted_first_loss_hz is not None
+                else "none in the band")
+        seen = f"{c.first_loss_hz:g} Hz" if c.first_loss_hz is not None else "none"
+        band = c.sweep.hysteresis()
+        loop = (f"branches differ {band[0]:g}-{band[1]:g} Hz" if band is not None
+                else "branches agree")
+        jumps = ", ".join(f"jump {j.kind} on the {j.direction} sweep between"
+                          f" {j.from_value:g} and {j.to_value:g} Hz"
+                          for j in c.sweep.jumps) or "no jumps"
+        if band is not None and band[0] == band[1]:
+            loop = f"branches differ at {band[0]:g} Hz"
+        lines.append(f"  {c.load_torque:g} N m, backlash {c.backlash * 1e6:g} um: first"
+                     f" contact loss on the up sweep {seen} (the linear FRF reaches the mean"
+                     f" force at {pred}); {jumps}; {loop}")
+    return lines

@@ -25,7 +25,7 @@ import numpy as np
 from ..design import load_preset
 from ..linear import build_linear_system, modal_analysis
 from ..progress import Progress, estimate, report, span, stage
-from ..studies import frequency_grid, frf_study, mode_shape_study, run_study
+from ..studies import frequency_grid, frf_study, mode_shape_study
 from ..studies.campbell import campbell, rpm_grid
 from ..studies.runner import CasePool
 from ..units import UM
@@ -37,14 +37,13 @@ from .linear_outputs import (
     write_modes_outputs,
 )
 from .paper import TABLE4, has_paper_reference
-from .sweep_outputs import write_sweep_outputs
+from .study_outputs import study_sections
 from .tables import write_text_atomic
-from .trend_text import trend_lines
 
-__all__ = ["reproduce", "linear_section", "campbell_section", "studies_section",
-           "OPTIONAL_SECTIONS"]
+__all__ = ["reproduce", "linear_section", "campbell_section", "OPTIONAL_SECTIONS"]
 
-#: sections contributed by other stages: (module, function), skipped if not installed
+#: sections contributed by other stages: (module, function), skipped if not installed; the
+#: registered studies' sections (:func:`.study_outputs.study_sections`) come before them
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
     ("hypoid_exu.report.tca_section", "tca_section"),
     ("hypoid_exu.report.time_domain_section", "time_domain_section"),
@@ -148,36 +147,6 @@ def campbell_section(out: Path, *, progress: Progress | None = None) -> str:
     return "\n".join(lines)
 
 
-def studies_section(out: Path, *, progress: Progress | None = None,
-                    cache_dir: str | Path | None = None) -> str:
-    """Figs 9-13: spiral-angle and drive/coast studies on the baseline.
-
-    Their five cases take a fraction of a second each: they run in this process, kept
-    in ``cache_dir`` if given.
-    """
-    design = load_preset("cheng-lim-2001")
-    freq = frequency_grid(20.0, 4000.0, 3981)
-    lines = ["## Parametric studies (Figs 9-13)", ""]
-    for which, title in (("spiral_angle", "Pinion spiral angle β₁ (Figs 9-12)"),
-                         ("drive_coast", "Drive vs coast (Fig. 13)")):
-        result = run_study(design, which, freq, cache_dir=cache_dir)
-        files = write_sweep_outputs(result, out)
-        lines += [f"### {title}", "", result.note + ".", "",
-                  "| case | critical modes | f [Hz] | T_r | peak F_δ per µm [N] |",
-                  "|---|---|---|---|---|"]
-        for c in result.cases:
-            lines.append(f"| {c.label} | {', '.join(map(str, c.critical_modes))} | "
-                         + " / ".join(f"{f:.1f}" for f in c.critical_freq_hz) + " | "
-                         + " / ".join(f"{t:.3f}" for t in c.critical_modal_index)
-                         + f" | {abs(c.mesh_force_per_te * UM).max():.0f} |")
-        lines += [""] + trend_lines(result, result.trends())
-        lines += [f"![{f}]({f})" for f in files if f.endswith(".png")] + [""]
-    lines += ["Figs 9-12 draw 41° dotted, 46° solid, 51° dashed and Fig. 13 drive solid,"
-              " coast dashed, as the paper's captions; the coast mesh is an approximation"
-              " (A9).", ""]
-    return "\n".join(lines)
-
-
 def _optional_sections() -> list[tuple[str, Callable[..., str]]]:
     found = []
     for module_name, func in OPTIONAL_SECTIONS:
@@ -245,7 +214,7 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None,
         parts = ["# hypoid-exu: reproduction of Cheng & Lim (J. Sound Vib. 2001)", "",
                  "Paper values beside ours. Assumptions: docs/assumptions.md. Figures carry"
                  " the paper's numbers; Figs S1-S9 are ours, not in the paper.", ""]
-        sections = ([linear_section, campbell_section, studies_section]
+        sections = ([linear_section, campbell_section, *study_sections()]
                     + [f for _, f in _optional_sections()])
         report(progress, 0.0)
         # each section's share of the progress is its share of the expected time
@@ -256,7 +225,9 @@ def reproduce(out_dir: str | Path, *, progress: Progress | None = None,
             stage(progress, "starting the worker processes")
             pool.start()
         for i, section in enumerate(sections):
-            stage(progress, SECTION_STAGES.get(section.__name__, section.__name__))
+            name = section.__name__
+            stage(progress, SECTION_STAGES.get(
+                name, name.removesuffix("_section").replace("_", " ")))
             parts.append(section(work, progress=span(progress, edges[i], edges[i + 1]),
                                  **_run_options(section, pool, cache_dir)))
             report(progress, edges[i + 1])

@@ -12,7 +12,7 @@ from ..units import DEG, UM
 from .tables import curves_to_columns, staged_outputs, write_csv
 
 __all__ = ["SWEEP_FIGURES", "PAPER_FIGURE", "ANGLE_STYLES", "SIDE_STYLES", "plain_note",
-           "case_legend", "write_sweep_outputs"]
+           "case_legend", "write_sweep_outputs", "parametric_text"]
 
 #: figure file -> (SweepCase field, factor to the shown unit, title, y label)
 SWEEP_FIGURES: dict[str, tuple[str, float | None, str, str]] = {
@@ -117,3 +117,12 @@ def _write_sweep(result: SweepResult, out: Path, *, plots: bool,
                             styles=styles, caption=plain_note(result.note))
             files.append(f"{stem}.png")
     return files
+
+
+def parametric_text(result: SweepResult, design_name: str) -> list[str]:
+    """What ``hypoid-exu study spiral-angle | drive-coast`` prints for people."""
+    lines = [f"{result.name} on {design_name} ({result.note})"]
+    for c in result.cases:
+        fr = " / ".join(f"{f:.1f}" for f in c.critical_freq_hz)
+        lines.append(f"  {c.label:>16}: critical modes {list(c.critical_modes)} at {fr} Hz")
+    return lines

@@ -1,4 +1,5 @@
-"""Studies built on the stages: the paper's FRF figure sets, mode shapes, parameter sweeps,
+"""Studies built on the stages: the paper's FRF figure sets, mode shapes, parametric studies
+(one registry, :data:`STUDIES` of :mod:`.registry`: runner, parameters, report functions),
 the Campbell diagram (:mod:`hypoid_exu.studies.campbell`, ``campbell``), and the
 time-domain checks of the Exudyn model against the linear module; the runner of their
 independent cases (:mod:`.runner`: local pool, cluster, case cache).
@@ -20,14 +21,14 @@ from .frf_figures import (
     paper_frf_curves,
 )
 from .mode_shapes import ModeShapeStudy, mode_shape_study
+from .params import StudyParam
+from .registry import STUDIES, StudyEntry, run_study, study_entry
 from .runner import Case, CasePool, run_cases
 from .sweeps import (
     DEFAULT_ANGLES_DEG,
-    STUDIES,
     SweepCase,
     SweepResult,
     drive_coast_study,
-    run_study,
     spiral_angle_study,
 )
 from .trends import Trend, TrendValue, sweep_trends
@@ -36,4 +37,5 @@ __all__ = ["DEFAULT_ANGLES_DEG", "FIGURE_SETS", "MAX_POINTS", "MESH_FORCE_SET", 
            "Case", "CasePool", "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase",
            "SweepResult", "drive_coast_study", "frequency_grid", "frf_study",
            "mode_shape_study", "paper_frf_curves", "run_cases", "run_study",
-           "spiral_angle_study", "Trend", "TrendValue", "sweep_trends"]
+           "spiral_angle_study", "Trend", "TrendValue", "sweep_trends", "StudyEntry",
+           "StudyParam", "study_entry"]

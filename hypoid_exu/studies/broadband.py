@@ -3,7 +3,7 @@
 The multi-sine (Schroeder phases, equal lines on a grid of ``resolution_hz``) is
 periodic with T = 1/resolution.  The run waits until every elastic mode has decayed by
 ``transient_tol`` (ln(1/tol)/min σ̃_r at the trapezoidal rule's decay rates for the
-step, rounded up to whole periods; :func:`hypoid_exu.post.planning.plan_broadband`), then
+step, rounded up to whole periods; :func:`hypoid_exu.planning.plan_broadband`), then
 records ``periods`` periods; H1 = P_xy/P_xx (scipy ``csd``/``welch``, one-period boxcar
 segments) estimates F_δ/ε, which is compared with the linear module's modal FRF at the
 lines nearest the resonance peaks.  The estimate exists only on the lines: each peak also
@@ -30,14 +30,14 @@ from ..mbs.connector import fixed_law
 from ..mbs.model import build_model
 from ..mbs.simulate import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
-from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
-from ..post.peaks import refine_peaks
-from ..post.planning import (
+from ..planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_TRANSIENT_TOL,
     STEPS_PER_SECOND_PYTHON,
     plan_broadband,
 )
+from ..post.frf_estimate import FRFEstimate, estimate_frf, peak_comparison
+from ..post.peaks import refine_peaks
 from ..progress import Progress, estimate, report, span, stage
 from .prechecks import check_run
 
@@ -106,7 +106,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                   verbose: bool = False, progress: Progress | None = None) -> BroadbandRun:
     """Multi-sine TE of RMS ``rms`` [m] over ``band_hz``; H1 estimate vs modal FRF.
 
-    The run is planned by :func:`hypoid_exu.post.planning.plan_broadband` (which refuses
+    The run is planned by :func:`hypoid_exu.planning.plan_broadband` (which refuses
     runs above ``max_steps`` steps) before the signal is built or anything integrated.
 
     Parameters

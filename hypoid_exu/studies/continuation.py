@@ -54,7 +54,7 @@ from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..mesh.design_mesh import tooth_numbers
 from ..mesh.excitation import HarmonicTE
-from ..post.planning import DEFAULT_MAX_STEPS, discrete_decay_rate, plan_harmonic
+from ..planning import DEFAULT_MAX_STEPS, discrete_decay_rate, plan_harmonic
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate, span
 from .prechecks import check_run
@@ -367,7 +367,7 @@ def continued_settle_time(modal: ModalResult, freq_hz: float, *, periods: int,
                           step: float | None = None,
                           tol: float = CONTINUED_SETTLE_TOL) -> float:
     """Settling of a continued point [s]: the elastic mode nearest ``freq_hz`` decays to
-    ``tol`` (its rate under the time step, :func:`~hypoid_exu.post.planning.discrete_decay_rate`),
+    ``tol`` (its rate under the time step, :func:`~hypoid_exu.planning.discrete_decay_rate`),
     and at least ``periods`` periods of ``freq_hz`` pass."""
     sigma = discrete_decay_rate(modal, step)
     f_el = modal.frequencies_hz[modal.n_rigid:]
@@ -421,7 +421,7 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
     """Sweep a harmonic TE over ``freqs_hz`` on the preloaded standing driveline.
 
     The first point of each branch starts from the static preloaded state and settles as
-    long as :func:`~hypoid_exu.post.planning.plan_harmonic` plans; every later point starts
+    long as :func:`~hypoid_exu.planning.plan_harmonic` plans; every later point starts
     from the previous point's end state and settles until the mode nearest the excitation
     has decayed to 1 % (:func:`continued_settle_time`).
 

@@ -2,7 +2,7 @@
 
 Each frequency is its own run from the static (preloaded) state: the step, settling
 time and coherent window
-come from :func:`hypoid_exu.post.planning.plan_harmonic` (modal damping based), the
+come from :func:`hypoid_exu.planning.plan_harmonic` (modal damping based), the
 steady state is analysed by :func:`hypoid_exu.post.compare.compare_harmonic`.  Imports
 exudyn (through :mod:`hypoid_exu.mbs`).
 
@@ -32,14 +32,14 @@ from ..mbs.connector import fixed_law
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
-from ..post.compare import HarmonicComparison, compare_harmonic
-from ..post.planning import (
+from ..planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_STEP_TOL,
     DEFAULT_TRANSIENT_TOL,
     HarmonicPlan,
     plan_harmonic,
 )
+from ..post.compare import HarmonicComparison, compare_harmonic
 from ..post.spectrum import harmonic_phasor
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress
@@ -274,7 +274,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
                  progress: Progress | None = None) -> HarmonicRun:
     """One harmonic TE run ε = amplitude·sin(2πft) and its FRF comparison.
 
-    The plan (:func:`hypoid_exu.post.planning.plan_harmonic`) refuses runs longer than
+    The plan (:func:`hypoid_exu.planning.plan_harmonic`) refuses runs longer than
     ``max_steps`` steps before the model is built.
 
     Parameters
@@ -290,7 +290,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     step, duration : float, optional
         Time step [s] and simulated time [s]; default from the plan.
     step_tol, transient_tol : float
-        Planning tolerances [-] (:func:`~hypoid_exu.post.planning.plan_harmonic`).
+        Planning tolerances [-] (:func:`~hypoid_exu.planning.plan_harmonic`).
     max_steps : int
         Largest admissible number of steps of the run.
     system : LinearSystem, optional
@@ -332,7 +332,7 @@ def harmonic_case(design: GearSetDesign, plan: HarmonicPlan, *, amplitude: float
     design : GearSetDesign
         The design.
     plan : HarmonicPlan
-        Its plan (:func:`hypoid_exu.post.planning.plan_harmonic`).
+        Its plan (:func:`hypoid_exu.planning.plan_harmonic`).
     amplitude, connector, load_torque, verbose, progress
         As for :func:`run_harmonic`.
 

@@ -25,8 +25,7 @@ from ..errors import DesignError
 from ..progress import Progress
 from .arclength import ArclengthResult, continue_curve
 from .hb import HBProblem, HBSolution, build_hb_problem, solve_hb
-from .hb_stability import FloquetResult, floquet, multiplier_kind
-from .hb_sweep import Bifurcation
+from .hb_stability import Bifurcation, FloquetResult, floquet, multiplier_kind
 
 __all__ = ["ParameterPoint", "ParameterCurve", "hb_parameter_curve", "follow_parameter",
            "PARAMETERS"]

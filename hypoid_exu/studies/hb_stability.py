@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from .hb import HBProblem, HBSolution
 
-__all__ = ["FloquetResult", "floquet", "multiplier_kind", "STABILITY_TOL"]
+__all__ = ["FloquetResult", "Bifurcation", "floquet", "multiplier_kind", "STABILITY_TOL"]
 
 #: a multiplier with |μ| above 1 + this is unstable
 STABILITY_TOL = 1e-6
@@ -146,3 +146,19 @@ def floquet(problem: HBProblem, solution: HBSolution) -> FloquetResult:
     mu = mu[np.argsort(-np.abs(mu))]
     return FloquetResult(multipliers=mu.astype(np.complex128),
                          stable=bool(np.abs(mu[0]) <= 1.0 + STABILITY_TOL))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Bifurcation:
+    """An event on the curve: kind, frequency [Hz], the multiplier that shows it."""
+
+    kind: str
+    value: float
+    multiplier: complex | None
+    segment: int
+
+    def to_dict(self) -> dict[str, Any]:
+        m = self.multiplier
+        return {"kind": self.kind, "value": self.value, "segment": self.segment,
+                "multiplier": None if m is None else [m.real, m.imag],
+                "multiplier_abs": None if m is None else abs(m)}

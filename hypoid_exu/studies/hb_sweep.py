@@ -45,7 +45,7 @@ from ..progress import Progress
 from .arclength import ArclengthResult, continue_curve
 from .continuation import ContinuationSweep, Jump, SweepBranch, SweepPoint
 from .hb import HBProblem, HBSolution, build_hb_problem, solve_hb
-from .hb_stability import FloquetResult, floquet, multiplier_kind
+from .hb_stability import Bifurcation, FloquetResult, floquet, multiplier_kind
 
 __all__ = ["CurvePoint", "Bifurcation", "HBCurve", "HBSweep", "hb_frequency_curve",
            "hb_sweep", "HARMONICS_TOL", "MAX_HARMONICS"]
@@ -76,22 +76,6 @@ class CurvePoint:
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""
         return {**self.solution.to_dict(), **self.floquet.to_dict(), "segment": self.segment}
-
-
-@dataclass(frozen=True, kw_only=True)
-class Bifurcation:
-    """An event on the curve: kind, frequency [Hz], the multiplier that shows it."""
-
-    kind: str
-    value: float
-    multiplier: complex | None
-    segment: int
-
-    def to_dict(self) -> dict[str, Any]:
-        m = self.multiplier
-        return {"kind": self.kind, "value": self.value, "segment": self.segment,
-                "multiplier": None if m is None else [m.real, m.imag],
-                "multiplier_abs": None if m is None else abs(m)}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -33,11 +33,12 @@ from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..progress import Progress
 from .continuation import ContinuationSweep, join_sweeps, sweep_te_harmonic
+from .params import StudyParam
 from .runner import Case, CasePool, run_cases
 
 __all__ = ["LoadBacklashCell", "LoadBacklashStudy", "load_backlash_study", "branch_case",
            "predicted_first_loss", "DEFAULT_LOADS_NM", "DEFAULT_BACKLASH_UM",
-           "DEFAULT_BAND_HZ", "DEFAULT_AMPLITUDE"]
+           "DEFAULT_BAND_HZ", "DEFAULT_AMPLITUDE", "LOAD_BACKLASH_PARAMS"]
 
 #: load torques of the default grid [N m] (the design load is 1355.8 N m): at a TE of
 #: 0.3 um the linear FRF's peak force reaches the mean force up to 178 N m, so the two
@@ -56,6 +57,25 @@ DEFAULT_BAND_HZ = (1150.0, 1450.0, 25.0)
 DEFAULT_AMPLITUDE = 0.3e-6
 #: the result format of a case (change it when old cached cases would be wrong)
 CASE_VERSION = "1"
+#: the parameters of the study (the study registry, :mod:`.registry`)
+LOAD_BACKLASH_PARAMS = (
+    StudyParam(name="loads", flag="--loads-Nm", unit="N m", default=DEFAULT_LOADS_NM,
+               kind="list", metavar="T,T,...",
+               help="load torques [N m], > 0 (the drive flanks)"),
+    StudyParam(name="backlash", flag="--backlash-um", unit="um", default=DEFAULT_BACKLASH,
+               kind="list", scale=1e-6, low=0.0, metavar="B,B,...",
+               help="normal backlash values [um]"),
+    StudyParam(name="freqs_hz", flag="--te-harmonic", unit="Hz", default=None, kind="grid",
+               example="1150:1450:25", metavar="A:B:STEP",
+               default_text=":".join(f"{v:g}" for v in DEFAULT_BAND_HZ),
+               help="TE frequencies [Hz]"),
+    StudyParam(name="amplitude", flag="--amplitude-um", unit="um", default=DEFAULT_AMPLITUDE,
+               kind="number", scale=1e-6, low=0.0, metavar="A", help="TE amplitude [um]"),
+    StudyParam(name="method", flag="--method", unit="", default="time", kind="choice",
+               choices=("time", "hb"),
+               help="time-domain sweeps or harmonic balance with continuation and"
+                    " stability (seconds per cell)"),
+)
 
 
 def branch_case(design: GearSetDesign, load_torque: float, backlash: float, direction: str,

@@ -44,13 +44,13 @@ from ..mbs.governor import FILTER_FACTOR, SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import simulate
 from ..mesh.design_mesh import design_mesh, tooth_numbers
-from ..post.orders import order_spectrum
-from ..post.planning import (
+from ..planning import (
     DEFAULT_MAX_STEPS,
     STEPS_PER_SECOND_PYTHON,
     check_run_length,
     decay_settling_time,
 )
+from ..post.orders import order_spectrum
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate, report, span, stage
 from .campbell import campbell

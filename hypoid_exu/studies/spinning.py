@@ -36,13 +36,13 @@ from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulate import SPINNING_MAX_STEP, STEPS_PER_EDGE, TimeResponse, simulate
 from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
-from ..post.orders import order_spectrum
-from ..post.planning import (
+from ..planning import (
     DEFAULT_MAX_STEPS,
     STEPS_PER_SECOND_PYTHON,
     check_run_length,
     decay_settling_time,
 )
+from ..post.orders import order_spectrum
 from ..post.tension import tension_fraction, tension_note
 from ..progress import Progress, estimate
 from ..units import ARCSEC, UM

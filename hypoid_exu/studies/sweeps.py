@@ -15,7 +15,7 @@ or on a pool of processes or a cluster, with an optional case cache.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -24,7 +24,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
-from ..design.validators import SPIRAL_ANGLE_EXPECTED, in_spiral_angle_range
+from ..design.validators import (
+    SPIRAL_ANGLE_EXPECTED,
+    SPIRAL_ANGLE_RANGE_DEG,
+    in_spiral_angle_range,
+)
 from ..errors import DesignError
 from ..linear.frf import frequency_response, transfer_matrices
 from ..linear.modal import critical_modes, modal_analysis
@@ -33,10 +37,13 @@ from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, mirrored_coast_normal
 from ..progress import Progress
 from ..units import UM
+from .frf_figures import frequency_grid
+from .params import StudyParam
 from .runner import Case, CasePool, run_cases
 
 __all__ = ["SweepCase", "SweepResult", "spiral_angle_study", "drive_coast_study",
-           "STUDIES", "run_study", "sweep_case", "DEFAULT_ANGLES_DEG", "CASE_VERSION"]
+           "sweep_case", "DEFAULT_ANGLES_DEG", "DEFAULT_GRID", "CASE_VERSION",
+           "SPIRAL_ANGLE_PARAMS", "DRIVE_COAST_PARAMS", "frequency_inputs"]
 
 #: pinion mean spiral angles of Figs 9-12 [deg]
 DEFAULT_ANGLES_DEG = (41.0, 46.0, 51.0)
@@ -280,41 +287,41 @@ def drive_coast_study(design: GearSetDesign, freq_hz: Any, *,
     return SweepResult(name="drive_coast", freq_hz=freq, cases=cases, note=note)
 
 
-#: the studies by name (:attr:`SweepResult.name`)
-STUDIES: dict[str, Callable[..., SweepResult]] = {
-    "spiral_angle": spiral_angle_study,
-    "drive_coast": drive_coast_study,
-}
+def _check_angles(flag: str, text: str, angles: Sequence[float]) -> None:
+    """Every angle of ``--angles`` in the spiral-angle range, named in the flag's words."""
+    outside = [f"{a:g}" for a in angles if not in_spiral_angle_range(a)]
+    if outside:
+        verb = "is" if len(outside) == 1 else "are"
+        raise DesignError(f"{flag} {text}: {' and '.join(outside)} {verb} outside the"
+                          f" range, expected each {SPIRAL_ANGLE_EXPECTED}")
 
 
-def run_study(design: GearSetDesign, name: str, freq_hz: Any, *,
-              angles_deg: Sequence[float] = DEFAULT_ANGLES_DEG,
-              scheduler: str | CasePool | None = "serial",
-              cache_dir: str | Path | None = None,
-              progress: Progress | None = None) -> SweepResult:
-    """Run the study ``name`` of :data:`STUDIES` on ``design``.
+#: the frequency grid of Figs 9-13 (the ``frf`` command's): fmin, fmax [Hz], points
+DEFAULT_GRID = (20.0, 4000.0, 3981)
+_GRID_PARAMS = (
+    StudyParam(name="fmin", flag="--fmin", unit="Hz", default=DEFAULT_GRID[0],
+               help="lowest frequency [Hz]"),
+    StudyParam(name="fmax", flag="--fmax", unit="Hz", default=DEFAULT_GRID[1],
+               help="highest frequency [Hz]"),
+    StudyParam(name="points", flag="--points", unit="", default=DEFAULT_GRID[2], kind="int",
+               help="number of frequencies"),
+)
+#: the parameters of the spiral-angle study (the study registry, :mod:`.registry`)
+SPIRAL_ANGLE_PARAMS = (
+    StudyParam(name="angles_deg", flag="--angles", unit="deg", default=DEFAULT_ANGLES_DEG,
+               kind="list", metavar="DEG,DEG,...", check=_check_angles,
+               help=f"pinion mean spiral angles [deg], each > {SPIRAL_ANGLE_RANGE_DEG[0]:g}"
+                    f" and < {SPIRAL_ANGLE_RANGE_DEG[1]:g} (a leading minus is read as part"
+                    " of the value)"),
+    *_GRID_PARAMS,
+)
+#: the parameters of the drive/coast study
+DRIVE_COAST_PARAMS = _GRID_PARAMS
 
-    Parameters
-    ----------
-    design : GearSetDesign
-        The design.
-    name : str
-        "spiral_angle" (Figs 9-12) or "drive_coast" (Fig. 13).
-    freq_hz : array_like
-        Frequencies [Hz].
-    angles_deg : sequence of float
-        Pinion mean spiral angles [deg] of the spiral-angle study.
-    scheduler, cache_dir, progress
-        As for :func:`spiral_angle_study`.
 
-    Returns
-    -------
-    SweepResult
-    """
-    if name not in STUDIES:
-        raise DesignError(f"study={name!r}: expected one of {', '.join(STUDIES)}")
-    if name == "spiral_angle":
-        return spiral_angle_study(design, freq_hz, angles_deg=angles_deg,
-                                  scheduler=scheduler, cache_dir=cache_dir, progress=progress)
-    return drive_coast_study(design, freq_hz, scheduler=scheduler, cache_dir=cache_dir,
-                             progress=progress)
+def frequency_inputs(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The studies' keywords from their parameters: ``fmin``, ``fmax``, ``points`` become
+    the frequency grid ``freq_hz`` [Hz] (:func:`~.frf_figures.frequency_grid`)."""
+    rest = {k: v for k, v in values.items() if k not in ("fmin", "fmax", "points")}
+    return {"freq_hz": frequency_grid(values["fmin"], values["fmax"], values["points"]),
+            **rest}

@@ -42,14 +42,18 @@ frequencies a value lowered by another amount than about 10 % counts towards "pa
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import DesignError
 from ..units import DEG
-from .sweeps import SweepCase, SweepResult
+
+if TYPE_CHECKING:  # the study's result offers its trends (SweepResult.trends), so its
+    # module imports this one when asked; this one needs the result's types only
+    from .sweeps import SweepCase, SweepResult
 
 __all__ = ["TrendValue", "Trend", "sweep_trends", "peak_near", "rate_per_step",
            "PEAK_BAND", "ABOUT", "BROAD", "NARROW", "STEP", "CLAIMED_FREQUENCY_CHANGE",
@@ -261,8 +265,7 @@ def _spiral_trends(result: SweepResult) -> tuple[Trend, ...]:
     beta = [float(cases[i].pinion_spiral_angle or 0.0) for i in range(len(cases))]
     if len(cases) < 2 or beta[-1] <= beta[0]:
         return ()
-    ordered = SweepResult(name=result.name, freq_hz=result.freq_hz, cases=cases,
-                          note=result.note)
+    ordered = replace(result, cases=cases)
     modes = _common_modes(cases)
     trends = []
     freq_values = tuple(_angle_value(f"mode {r}", tuple(_freq(c, r) for c in cases), beta,

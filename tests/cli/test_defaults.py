@@ -27,7 +27,7 @@ def _ints(text: str) -> tuple[int, ...]:
 
 
 def test_step_budget_is_the_planning_default():
-    from hypoid_exu.post.planning import DEFAULT_MAX_STEPS
+    from hypoid_exu.planning import DEFAULT_MAX_STEPS
     from hypoid_exu.studies.broadband import run_broadband
     from hypoid_exu.studies.harmonic import run_harmonic
     from hypoid_exu.studies.runup import run_runup
@@ -59,7 +59,7 @@ def test_mesh_orders_are_the_library_default(command, func_path):
 
 
 def test_linear_frequency_grid_is_one_grid():
-    from hypoid_exu.cli import study
+    from hypoid_exu.studies.sweeps import DEFAULT_GRID
 
     grid = (_default("frf", "fmin"), _default("frf", "fmax"), _default("frf", "points"))
-    assert grid == study._LINEAR_GRID
+    assert grid == DEFAULT_GRID

@@ -93,8 +93,8 @@ def test_study_positional_is_named_study(capsys):
     assert "spiral-angle: the pitch-cone mesh at each of --angles" in " ".join(text.split())
     err = _one_line_error(["study", "spiral", "--out", "x"], capsys)
     assert err == ("hypoid-exu study: error: argument STUDY: invalid choice: 'spiral' (choose"
-                   " from 'spiral-angle', 'drive-coast', 'load-backlash') (see hypoid-exu study"
-                   " --help)")
+                   " from 'spiral-angle', 'drive-coast', 'load-backlash', 'bearing-stiffness')"
+                   " (see hypoid-exu study --help)")
 
 
 def test_design_file_may_follow_the_flags():

@@ -13,9 +13,7 @@ import pytest
 
 from hypoid_exu.errors import DesignError, SimulationError
 from hypoid_exu.linear import build_linear_system, frequency_response, modal_analysis
-from hypoid_exu.post import amplitude_spectrum, harmonic_phasor, plan_harmonic, steady_residual
-from hypoid_exu.post.frf_estimate import estimate_frf, peak_comparison
-from hypoid_exu.post.planning import (
+from hypoid_exu.planning import (
     DEFAULT_MAX_STEPS,
     STEPS_PER_SECOND_PYTHON,
     check_run_length,
@@ -23,9 +21,12 @@ from hypoid_exu.post.planning import (
     discrete_decay_rate,
     output_log_slope,
     plan_broadband,
+    plan_harmonic,
     run_time_estimate,
     settling_time,
 )
+from hypoid_exu.post import amplitude_spectrum, harmonic_phasor, steady_residual
+from hypoid_exu.post.frf_estimate import estimate_frf, peak_comparison
 
 REF = json.loads((Path(__file__).parents[1] / "data" / "exudyn_reference.json").read_text())
 

@@ -20,6 +20,7 @@ import pytest
 from hypoid_exu.design import load_preset  # noqa: E402
 from hypoid_exu.linear import build_linear_system, frequency_response  # noqa: E402
 from hypoid_exu.plotting.figure import FIGURE_NUMBERS  # noqa: E402
+from hypoid_exu.report import parametric_section  # noqa: E402
 from hypoid_exu.report import reproduce as rep  # noqa: E402
 
 TITLE = re.compile(r"^Fig\. (\d+[a-z]?|S\d+[a-z]?): \S")
@@ -64,7 +65,8 @@ def reproduced(tmp_path_factory, figure_recorder):
         for module in (figure, linear, tca, time_domain, campbell, nvh):
             mp.setattr(module, "save_figure", record_then_save)
         real_grid = rep.frequency_grid
-        mp.setattr(rep, "frequency_grid", lambda lo, hi, n: real_grid(lo, hi, 400))
+        for module in (rep, parametric_section):
+            mp.setattr(module, "frequency_grid", lambda lo, hi, n: real_grid(lo, hi, 400))
         mp.setattr(harmonic, "run_harmonic_study",
                    lambda design, freqs, **kw: _fake_harmonic_study(design.name, freqs, **kw))
         # the nonlinear sweep's figure is checked on its own (tests/plotting/test_nvh.py)

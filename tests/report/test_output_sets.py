@@ -53,7 +53,7 @@ def test_modes_set_is_all_or_none(design, tmp_path, monkeypatch):
 
 
 def test_sweep_set_is_all_or_none(design, tmp_path, monkeypatch):
-    result = run_study(design, "spiral_angle", frequency_grid(20.0, 4000.0, 100),
+    result = run_study(design, "spiral_angle", freq_hz=frequency_grid(20.0, 4000.0, 100),
                        angles_deg=(41.0, 46.0))
     _interrupt_after(monkeypatch, "plot_frf_curves", calls=2)
     with pytest.raises(KeyboardInterrupt):

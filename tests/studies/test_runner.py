@@ -324,7 +324,7 @@ def test_ctrl_c_closes_the_local_pool(tmp_path):
 def test_an_unreachable_scheduler_is_one_clear_error(monkeypatch):
     import socket
 
-    monkeypatch.setattr(runner, "_CONNECT_TIMEOUT_S", 1)
+    monkeypatch.setattr(runner.pool, "_CONNECT_TIMEOUT_S", 1)
     with socket.socket() as s:  # a free port: nothing listens there
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
