@@ -79,7 +79,7 @@ _LAZY_NAMES = {
     "linearize": "mbs",
     "OperatingPoint": "mbs",
     "run_study": "studies",
-    "sweep_trends": "studies",
+    "parametric_trends": "studies",
     "run_spinning": "studies.spinning",
     "run_harmonic": "studies.harmonic",
     "campbell": "studies.campbell",

@@ -26,11 +26,13 @@ PACKAGE = Path(__file__).resolve().parents[1] / "hypoid_exu"
 ROOT = "hypoid_exu"
 
 #: stage -> rank; equal ranks are siblings that must not import each other
-STAGE_RANK: dict[str, int] = {
+STAGE_RANK: dict[str, float] = {
     "errors": 0, "units": 0, "progress": 0,
     "design": 1, "geometry": 2, "tca": 3, "ltca": 4, "mesh": 5,
     "linear": 6, "mbs": 6,
-    "planning": 7, "post": 8, "studies": 9, "plotting": 10, "report": 11, "cli": 12,
+    # run planning from the linear model, before the runs (the studies) happen
+    "planning": 6.5,
+    "post": 7, "studies": 8, "plotting": 9, "report": 10, "cli": 11,
 }
 #: stage -> earlier stages it must not import either: planning plans the Exudyn runs from
 #: the linear model before they happen, post analyses time data and the linear module with
@@ -352,3 +354,18 @@ def test_cycle_checker_finds_a_cycle(tmp_path):
     # a -> b -> c -> a is a cycle; d -> e only for annotations is none
     assert import_cycles(tmp_path) == [["hypoid_exu.studies.a", "hypoid_exu.studies.b",
                                         "hypoid_exu.studies.c"]]
+
+
+#: the longest a module may be [lines] (house style: one concept, readable in one sitting)
+MAX_MODULE_LINES = 500
+#: modules still longer, each to be split (an entry must go once its module is short):
+#: the design specs, the pitch cone, the TCA solve, the mesh kernel and the Exudyn stage's
+#: model, connector and simulation
+KNOWN_LONG = {"design/spec.py", "geometry/pitch_cone.py", "tca/solve.py", "mesh/kernel.py",
+              "mbs/model.py", "mbs/connector.py", "mbs/simulate.py"}
+
+
+def test_modules_stay_short():
+    long = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
+            if len(p.read_text().splitlines()) > MAX_MODULE_LINES}
+    assert long <= KNOWN_LONG, sorted(long - KNOWN_LONG)

@@ -108,9 +108,9 @@ def run(args: argparse.Namespace) -> int:
                                     direction=args.direction, progress=bar)
     files: list[str] = []
     if out is not None:
-        from ..report.nvh_outputs import write_sweep_outputs
+        from ..report.nvh_outputs import write_updown_sweep_outputs
 
-        files = write_sweep_outputs(sweep, out, plots=not args.no_plots)
+        files = write_updown_sweep_outputs(sweep, out, plots=not args.no_plots)
     if args.json:
         print_json({**sweep.to_dict(), "files": files})
         return 0

@@ -1,6 +1,6 @@
 """Files of the speed studies: up/down sweeps and run-ups, each set all or none.
 
-``write_sweep_outputs``:
+``write_updown_sweep_outputs``:
 
 * ``sweep.csv`` — one row per point and branch: ``branch`` (0 up, 1 down), the sweep value
   (``te_frequency_Hz`` or ``pinion_speed_rpm``), excitation frequency, mean and AC RMS of
@@ -37,7 +37,7 @@ import numpy as np
 from .tables import staged_outputs, write_csv
 from .time_domain_outputs import write_json
 
-__all__ = ["SWEEP_FILES", "RUNUP_FILES", "LOAD_BACKLASH_FILES", "write_sweep_outputs",
+__all__ = ["SWEEP_FILES", "RUNUP_FILES", "LOAD_BACKLASH_FILES", "write_updown_sweep_outputs",
            "write_runup_outputs", "write_load_backlash_outputs", "load_backlash_text"]
 
 SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.json")
@@ -45,7 +45,7 @@ RUNUP_FILES = ("runup.csv", "runup_orders.png", "runup_spectrogram.png", "runup.
 LOAD_BACKLASH_FILES = ("load_backlash.csv", "load_backlash.png", "load_backlash.json")
 
 
-def write_sweep_outputs(result: Any, out: Path, *, plots: bool = True,
+def write_updown_sweep_outputs(result: Any, out: Path, *, plots: bool = True,
                         time_points: Any = None) -> list[str]:
     """Write the CSV, PNG and JSON of a :class:`~hypoid_exu.studies.continuation.ContinuationSweep`
     or of a harmonic-balance :class:`~hypoid_exu.studies.hb_sweep.HBSweep` (its points'

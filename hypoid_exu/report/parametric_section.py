@@ -10,7 +10,7 @@ from ..design import load_preset
 from ..progress import Progress
 from ..studies import frequency_grid, run_study
 from ..units import UM
-from .sweep_outputs import write_sweep_outputs
+from .parametric_outputs import write_parametric_outputs
 from .trend_text import trend_lines
 
 __all__ = ["studies_section"]
@@ -29,7 +29,7 @@ def studies_section(out: Path, *, progress: Progress | None = None,
     for which, title in (("spiral_angle", "Pinion spiral angle β₁ (Figs 9-12)"),
                          ("drive_coast", "Drive vs coast (Fig. 13)")):
         result = run_study(design, which, freq_hz=freq, cache_dir=cache_dir)
-        files = write_sweep_outputs(result, out)
+        files = write_parametric_outputs(result, out)
         lines += [f"### {title}", "", result.note + ".", "",
                   "| case | critical modes | f [Hz] | T_r | peak F_δ per µm [N] |",
                   "|---|---|---|---|---|"]

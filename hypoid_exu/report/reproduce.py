@@ -47,7 +47,7 @@ __all__ = ["reproduce", "linear_section", "campbell_section", "OPTIONAL_SECTIONS
 OPTIONAL_SECTIONS: tuple[tuple[str, str], ...] = (
     ("hypoid_exu.report.tca_section", "tca_section"),
     ("hypoid_exu.report.time_domain_section", "time_domain_section"),
-    ("hypoid_exu.report.sweep_section", "sweep_section"),
+    ("hypoid_exu.report.updown_sweep_section", "updown_sweep_section"),
 )
 
 
@@ -175,11 +175,11 @@ def _run_options(section: Callable[..., str], pool: CasePool,
 #: ``reproduce``, case cache empty, 509 s in all): the sections' shares of the progress bar
 SECTION_ESTIMATE_S = {"linear_section": 75.0, "campbell_section": 5.0,
                       "studies_section": 35.0, "tca_section": 7.0,
-                      "time_domain_section": 110.0, "sweep_section": 270.0}
+                      "time_domain_section": 110.0, "updown_sweep_section": 270.0}
 #: what the progress bar says while a section runs
 SECTION_STAGES = {"linear_section": "Table 4, Figs 4-8", "campbell_section": "Campbell diagram",
                   "studies_section": "Figs 9-13", "tca_section": "tooth contact analysis",
-                  "time_domain_section": "Exudyn runs", "sweep_section": "up/down sweep"}
+                  "time_domain_section": "Exudyn runs", "updown_sweep_section": "up/down sweep"}
 
 
 def reproduce(out_dir: str | Path, *, progress: Progress | None = None,

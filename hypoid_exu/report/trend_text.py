@@ -1,6 +1,6 @@
 """The paper's claims on its parametric studies against ours, as Markdown for the report.
 
-The numbers and verdicts come from :func:`hypoid_exu.studies.trends.sweep_trends`; this
+The numbers and verdicts come from :func:`hypoid_exu.studies.trends.parametric_trends`; this
 module only words them.  Forces per unit TE are shown per µm of TE, as the paper plots
 them.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from itertools import pairwise
 
-from ..studies.sweeps import SweepResult
+from ..studies.parametric import SweepResult
 from ..studies.trends import ABOUT, BROAD, CLAIMED_FREQUENCY_CHANGE, PEAK_BAND, Trend, TrendValue
 from ..units import DEG, UM
 
@@ -134,7 +134,7 @@ def trend_lines(result: SweepResult, trends: Sequence[Trend]) -> list[str]:
     result : SweepResult
         The study the trends were computed on.
     trends : sequence of Trend
-        :func:`hypoid_exu.studies.trends.sweep_trends` of ``result``.
+        :func:`hypoid_exu.studies.trends.parametric_trends` of ``result``.
 
     Returns
     -------

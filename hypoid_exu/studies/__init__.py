@@ -21,21 +21,21 @@ from .frf_figures import (
     paper_frf_curves,
 )
 from .mode_shapes import ModeShapeStudy, mode_shape_study
-from .params import StudyParam
-from .registry import STUDIES, StudyEntry, run_study, study_entry
-from .runner import Case, CasePool, run_cases
-from .sweeps import (
+from .parametric import (
     DEFAULT_ANGLES_DEG,
     SweepCase,
     SweepResult,
     drive_coast_study,
     spiral_angle_study,
 )
-from .trends import Trend, TrendValue, sweep_trends
+from .params import StudyParam
+from .registry import STUDIES, StudyEntry, run_study, study_entry
+from .runner import Case, CasePool, run_cases
+from .trends import Trend, TrendValue, parametric_trends
 
 __all__ = ["DEFAULT_ANGLES_DEG", "FIGURE_SETS", "MAX_POINTS", "MESH_FORCE_SET", "STUDIES",
            "Case", "CasePool", "FRFStudy", "FigureCurves", "ModeShapeStudy", "SweepCase",
            "SweepResult", "drive_coast_study", "frequency_grid", "frf_study",
            "mode_shape_study", "paper_frf_curves", "run_cases", "run_study",
-           "spiral_angle_study", "Trend", "TrendValue", "sweep_trends", "StudyEntry",
+           "spiral_angle_study", "Trend", "TrendValue", "parametric_trends", "StudyEntry",
            "StudyParam", "study_entry"]

@@ -43,9 +43,9 @@ from ..errors import ConvergenceError, DesignError, HypoidExuError
 from ..linear.frf import frequency_response
 from ..progress import Progress
 from .arclength import ArclengthResult, continue_curve
-from .continuation import ContinuationSweep, Jump, SweepBranch, SweepPoint
 from .hb import HBProblem, HBSolution, build_hb_problem, solve_hb
 from .hb_stability import Bifurcation, FloquetResult, floquet, multiplier_kind
+from .sweep_branches import ContinuationSweep, Jump, SweepBranch, SweepPoint
 
 __all__ = ["CurvePoint", "Bifurcation", "HBCurve", "HBSweep", "hb_frequency_curve",
            "hb_sweep", "HARMONICS_TOL", "MAX_HARMONICS"]

@@ -32,9 +32,10 @@ from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..progress import Progress
-from .continuation import ContinuationSweep, join_sweeps, sweep_te_harmonic
+from .continuation import sweep_te_harmonic
 from .params import StudyParam
 from .runner import Case, CasePool, run_cases
+from .sweep_branches import ContinuationSweep, join_sweeps
 
 __all__ = ["LoadBacklashCell", "LoadBacklashStudy", "load_backlash_study", "branch_case",
            "predicted_first_loss", "DEFAULT_LOADS_NM", "DEFAULT_BACKLASH_UM",

@@ -33,14 +33,14 @@ from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .bearing_stiffness import BEARING_STIFFNESS_PARAMS, bearing_stiffness_study
 from .load_backlash import LOAD_BACKLASH_PARAMS, load_backlash_study
-from .params import StudyParam
-from .sweeps import (
+from .parametric import (
     DRIVE_COAST_PARAMS,
     SPIRAL_ANGLE_PARAMS,
     drive_coast_study,
     frequency_inputs,
     spiral_angle_study,
 )
+from .params import StudyParam
 
 __all__ = ["StudyEntry", "StudyParam", "STUDIES", "study_entry", "run_study", "RUN_OPTIONS"]
 
@@ -115,13 +115,13 @@ class StudyEntry:
 STUDIES: dict[str, StudyEntry] = {e.name: e for e in (
     StudyEntry(name="spiral-angle", help="the pitch-cone mesh at each of --angles (Figs 9-12)",
                runner=spiral_angle_study, params=SPIRAL_ANGLE_PARAMS, inputs=frequency_inputs,
-               writer="hypoid_exu.report.sweep_outputs:write_sweep_outputs",
-               text="hypoid_exu.report.sweep_outputs:parametric_text",
+               writer="hypoid_exu.report.parametric_outputs:write_parametric_outputs",
+               text="hypoid_exu.report.parametric_outputs:parametric_text",
                section="hypoid_exu.report.parametric_section:studies_section"),
     StudyEntry(name="drive-coast", help="the drive mesh and its coast counterpart (Fig. 13)",
                runner=drive_coast_study, params=DRIVE_COAST_PARAMS, inputs=frequency_inputs,
-               writer="hypoid_exu.report.sweep_outputs:write_sweep_outputs",
-               text="hypoid_exu.report.sweep_outputs:parametric_text",
+               writer="hypoid_exu.report.parametric_outputs:write_parametric_outputs",
+               text="hypoid_exu.report.parametric_outputs:parametric_text",
                section="hypoid_exu.report.parametric_section:studies_section"),
     StudyEntry(name="load-backlash",
                help="up/down sweeps of a harmonic TE with the contact law at each of"
@@ -159,7 +159,7 @@ def run_study(design: GearSetDesign, name: str, /, **inputs: Any) -> Any:
         A study of :data:`STUDIES` (``spiral_angle`` or ``spiral-angle``).
     **inputs
         The runner's keywords (e.g. ``freq_hz``, ``angles_deg`` of
-        :func:`~.sweeps.spiral_angle_study`), including the run options it takes
+        :func:`~.parametric.spiral_angle_study`), including the run options it takes
         (``scheduler``, ``cache_dir``, ``progress``).
 
     Returns

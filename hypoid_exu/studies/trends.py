@@ -53,9 +53,9 @@ from ..units import DEG
 
 if TYPE_CHECKING:  # the study's result offers its trends (SweepResult.trends), so its
     # module imports this one when asked; this one needs the result's types only
-    from .sweeps import SweepCase, SweepResult
+    from .parametric import SweepCase, SweepResult
 
-__all__ = ["TrendValue", "Trend", "sweep_trends", "peak_near", "rate_per_step",
+__all__ = ["TrendValue", "Trend", "parametric_trends", "peak_near", "rate_per_step",
            "PEAK_BAND", "ABOUT", "BROAD", "NARROW", "STEP", "CLAIMED_FREQUENCY_CHANGE",
            "REPRODUCED", "PARTLY", "NOT_REPRODUCED"]
 
@@ -346,13 +346,13 @@ def _drive_coast_trends(result: SweepResult) -> tuple[Trend, ...]:
         values=tuple(values), share=None, verdict=_verdict(values)),)
 
 
-def sweep_trends(result: SweepResult) -> tuple[Trend, ...]:
+def parametric_trends(result: SweepResult) -> tuple[Trend, ...]:
     """The paper's claims on a study, checked on its numbers (module docstring).
 
     Parameters
     ----------
     result : SweepResult
-        A spiral-angle study (:func:`~hypoid_exu.studies.sweeps.spiral_angle_study`)
+        A spiral-angle study (:func:`~hypoid_exu.studies.parametric.spiral_angle_study`)
         or a drive-vs-coast study.
 
     Returns

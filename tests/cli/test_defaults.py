@@ -59,7 +59,7 @@ def test_mesh_orders_are_the_library_default(command, func_path):
 
 
 def test_linear_frequency_grid_is_one_grid():
-    from hypoid_exu.studies.sweeps import DEFAULT_GRID
+    from hypoid_exu.studies.parametric import DEFAULT_GRID
 
     grid = (_default("frf", "fmin"), _default("frf", "fmax"), _default("frf", "points"))
     assert grid == DEFAULT_GRID

@@ -71,7 +71,7 @@ def reproduced(tmp_path_factory, figure_recorder):
                    lambda design, freqs, **kw: _fake_harmonic_study(design.name, freqs, **kw))
         # the nonlinear sweep's figure is checked on its own (tests/plotting/test_nvh.py)
         mp.setattr(rep, "OPTIONAL_SECTIONS", tuple(
-            s for s in rep.OPTIONAL_SECTIONS if s[1] != "sweep_section"))
+            s for s in rep.OPTIONAL_SECTIONS if s[1] != "updown_sweep_section"))
         rep.reproduce(out)
     return records, out
 

@@ -7,7 +7,7 @@ import pytest
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.report.linear_outputs import write_frf_outputs, write_modes_outputs
-from hypoid_exu.report.sweep_outputs import write_sweep_outputs
+from hypoid_exu.report.parametric_outputs import write_parametric_outputs
 from hypoid_exu.studies import frequency_grid, frf_study, mode_shape_study, run_study
 
 
@@ -57,7 +57,7 @@ def test_sweep_set_is_all_or_none(design, tmp_path, monkeypatch):
                        angles_deg=(41.0, 46.0))
     _interrupt_after(monkeypatch, "plot_frf_curves", calls=2)
     with pytest.raises(KeyboardInterrupt):
-        write_sweep_outputs(result, tmp_path)
+        write_parametric_outputs(result, tmp_path)
     assert list(tmp_path.iterdir()) == []
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hypoid_exu.report.sweep_outputs import case_legend, plain_note
+from hypoid_exu.report.parametric_outputs import case_legend, plain_note
 from hypoid_exu.studies import drive_coast_study, spiral_angle_study
 
 FREQ = np.linspace(20.0, 4000.0, 50)

@@ -16,8 +16,8 @@ from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError, HypoidExuError
 from hypoid_exu.report.study_outputs import resolve, study_sections
 from hypoid_exu.studies import registry
+from hypoid_exu.studies.parametric import DEFAULT_GRID
 from hypoid_exu.studies.registry import RUN_OPTIONS, STUDIES, run_study, study_entry
-from hypoid_exu.studies.sweeps import DEFAULT_GRID
 
 
 def test_the_studies():
@@ -44,9 +44,9 @@ def test_report_functions_resolve_in_the_report_layer(name):
 
 def test_a_reference_outside_the_report_is_refused():
     with pytest.raises(HypoidExuError, match="expected 'hypoid_exu.report.<module>"):
-        resolve("hypoid_exu.studies.sweeps:spiral_angle_study")
+        resolve("hypoid_exu.studies.parametric:spiral_angle_study")
     with pytest.raises(HypoidExuError, match="has no function nothing"):
-        resolve("hypoid_exu.report.sweep_outputs:nothing")
+        resolve("hypoid_exu.report.parametric_outputs:nothing")
 
 
 @pytest.mark.parametrize("name", list(STUDIES))

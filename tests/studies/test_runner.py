@@ -21,8 +21,8 @@ import pytest
 from hypoid_exu.cli.main import main
 from hypoid_exu.errors import ClusterError, DesignError
 from hypoid_exu.studies import runner
+from hypoid_exu.studies.parametric import parametric_case
 from hypoid_exu.studies.runner import Case, CasePool, case_key, run_cases
-from hypoid_exu.studies.sweeps import sweep_case
 
 # the workers of a cluster cannot import this test module by its name: its functions
 # travel by value
@@ -66,14 +66,14 @@ def _sweep_inputs(design, **changes):
 # -- keys -----------------------------------------------------------------------------
 
 def test_same_inputs_give_the_same_key_in_another_process(baseline):
-    key = Case(sweep_case, _sweep_inputs(baseline)).key
+    key = Case(parametric_case, _sweep_inputs(baseline)).key
     code = ("import numpy as np\n"
             "from hypoid_exu.design import load_preset\n"
             "from hypoid_exu.mesh.resolve import resolve_mesh_point\n"
             "from hypoid_exu.studies.runner import Case\n"
-            "from hypoid_exu.studies.sweeps import sweep_case\n"
+            "from hypoid_exu.studies.parametric import parametric_case\n"
             "d = load_preset('cheng-lim-2001')\n"
-            "print(Case(sweep_case, {'freq_hz': np.linspace(20.0, 4000.0, 50),"
+            "print(Case(parametric_case, {'freq_hz': np.linspace(20.0, 4000.0, 50),"
             " 'mesh_point': resolve_mesh_point(d), 'label': 'drive', 'design': d}).key)\n")
     other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                            check=True, env={**os.environ, "PYTHONHASHSEED": "12345"})
@@ -82,22 +82,22 @@ def test_same_inputs_give_the_same_key_in_another_process(baseline):
 
 
 def test_a_changed_input_gives_a_new_key(baseline):
-    base = Case(sweep_case, _sweep_inputs(baseline)).key
+    base = Case(parametric_case, _sweep_inputs(baseline)).key
     nudged = FREQ.copy()
     nudged[7] = np.nextafter(nudged[7], np.inf)  # one unit in the last place
     heavier = replace(baseline, pinion=replace(baseline.pinion, mass=baseline.pinion.mass + 1e-9))
     changed = [
-        Case(sweep_case, _sweep_inputs(baseline, freq_hz=nudged)).key,
-        Case(sweep_case, _sweep_inputs(baseline, freq_hz=FREQ[:-1])).key,
-        Case(sweep_case, _sweep_inputs(baseline, freq_hz=FREQ.astype(np.float32))).key,
-        Case(sweep_case, _sweep_inputs(baseline, label="coast")).key,
-        Case(sweep_case, _sweep_inputs(heavier)).key,
-        Case(sweep_case, _sweep_inputs(baseline), version="2").key,
+        Case(parametric_case, _sweep_inputs(baseline, freq_hz=nudged)).key,
+        Case(parametric_case, _sweep_inputs(baseline, freq_hz=FREQ[:-1])).key,
+        Case(parametric_case, _sweep_inputs(baseline, freq_hz=FREQ.astype(np.float32))).key,
+        Case(parametric_case, _sweep_inputs(baseline, label="coast")).key,
+        Case(parametric_case, _sweep_inputs(heavier)).key,
+        Case(parametric_case, _sweep_inputs(baseline), version="2").key,
         Case(counted, _sweep_inputs(baseline)).key,
     ]
     assert base not in changed and len(set(changed)) == len(changed)
     # equal values built anew, and a tuple for a list, keep the key; an int is not a float
-    assert Case(sweep_case, _sweep_inputs(baseline, freq_hz=FREQ.copy())).key == base
+    assert Case(parametric_case, _sweep_inputs(baseline, freq_hz=FREQ.copy())).key == base
     assert case_key(counted, {"folder": "a", "x": [1.0, 2.0]}) == case_key(
         counted, {"folder": "a", "x": (1.0, 2.0)})
     assert case_key(counted, {"folder": "a", "x": 1}) != case_key(counted, {"folder": "a",
@@ -201,9 +201,9 @@ def test_a_cluster_gives_the_serial_results_exactly(cluster, baseline):
     mp = drive["mesh_point"]
     coast = MeshPoint.from_values(mp.position, mirrored_coast_normal(mp.position, mp.normal,
                                                                      baseline.offset))
-    cases = [Case(sweep_case, drive),
-             Case(sweep_case, _sweep_inputs(baseline, label="coast", mesh_point=coast)),
-             Case(sweep_case, _sweep_inputs(replace(baseline, offset=0.03,
+    cases = [Case(parametric_case, drive),
+             Case(parametric_case, _sweep_inputs(baseline, label="coast", mesh_point=coast)),
+             Case(parametric_case, _sweep_inputs(replace(baseline, offset=0.03,
                                                     gearset=None), label="E 30 mm"))]
     serial = run_cases(cases, scheduler="serial")
     remote = run_cases(cases, scheduler=cluster.scheduler_address)
@@ -370,9 +370,9 @@ def test_study_flags_of_the_runner(tmp_path, capsys, monkeypatch):
     assert main(["study", "drive-coast", "--out", str(tmp_path), "--points", "50",
                  "--no-cache", "--workers", "1"]) == 0
     assert not (tmp_path / "cases").exists()
-    from hypoid_exu.studies import sweeps
+    from hypoid_exu.studies import parametric
 
-    monkeypatch.setattr(sweeps, "sweep_case", interrupted)
+    monkeypatch.setattr(parametric, "parametric_case", interrupted)
     capsys.readouterr()
     assert main(["study", "drive-coast", "--out", str(tmp_path), "--points", "50"]) == 130
     assert capsys.readouterr().err == "hypoid-exu study: interrupted\n"

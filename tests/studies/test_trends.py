@@ -17,8 +17,14 @@ from hypoid_exu.errors import DesignError
 from hypoid_exu.mesh.vectors import MeshPoint
 from hypoid_exu.report.trend_text import trend_lines
 from hypoid_exu.studies import drive_coast_study, spiral_angle_study
-from hypoid_exu.studies.sweeps import SweepCase, SweepResult
-from hypoid_exu.studies.trends import NOT_REPRODUCED, PARTLY, REPRODUCED, peak_near, sweep_trends
+from hypoid_exu.studies.parametric import SweepCase, SweepResult
+from hypoid_exu.studies.trends import (
+    NOT_REPRODUCED,
+    PARTLY,
+    REPRODUCED,
+    parametric_trends,
+    peak_near,
+)
 
 FREQ = np.linspace(20.0, 4000.0, 3981)  # the grid of reproduce
 FIELDS = {"9": "mesh_force_per_te", "10": "pinion_axial_bearing_force_per_te",
@@ -32,7 +38,7 @@ def spiral(baseline):
 
 @pytest.fixture(scope="module")
 def spiral_trends(spiral):
-    return {(t.figure, t.kind): t for t in sweep_trends(spiral)}
+    return {(t.figure, t.kind): t for t in parametric_trends(spiral)}
 
 
 @pytest.fixture(scope="module")
@@ -141,7 +147,7 @@ def test_fig12_follows_our_mesh_force(spiral_trends, dense_peaks):
 
 def test_fig13_drive_against_coast(baseline):
     r = drive_coast_study(baseline, FREQ)
-    (t,) = sweep_trends(r)
+    (t,) = parametric_trends(r)
     drive, coast = r.cases
     assert [v.label for v in t.values] == ["mode 4", "mode 8", "mode 12", "mode 14"]
     for v in t.values:
@@ -224,7 +230,7 @@ def test_peak_refinement_on_a_single_resonance():
     ((+0.01, +0.02), NOT_REPRODUCED),  # none lowered
 ])
 def test_frequency_verdict_follows_the_rates(freq_rates, verdict):
-    (t, *_) = sweep_trends(_synthetic_spiral(freq_rates, (0.0, 0.0)))
+    (t, *_) = parametric_trends(_synthetic_spiral(freq_rates, (0.0, 0.0)))
     assert [v.change for v in t.values] == pytest.approx(list(freq_rates), rel=1e-12)
     assert t.verdict == verdict
 
@@ -236,7 +242,7 @@ def test_frequency_verdict_follows_the_rates(freq_rates, verdict):
     ((-0.05, -0.05), PARTLY, REPRODUCED),  # Fig. 11: every peak and nearly all the grid
 ])
 def test_peak_verdicts_follow_the_peaks(peak_rates, verdict, fig11):
-    trends = {(t.figure, t.kind): t for t in sweep_trends(_synthetic_spiral((0.0, 0.0),
+    trends = {(t.figure, t.kind): t for t in parametric_trends(_synthetic_spiral((0.0, 0.0),
                                                                             peak_rates))}
     t = trends["9", "opposing_peaks"]
     # the refined peaks carry the synthetic rates (to the 0.1 % of the refinement)
@@ -248,11 +254,11 @@ def test_peak_verdicts_follow_the_peaks(peak_rates, verdict, fig11):
 
 
 def test_fewer_than_two_angles_no_claims(baseline):
-    assert sweep_trends(spiral_angle_study(baseline, FREQ[:200], angles_deg=(46.0,))) == ()
+    assert parametric_trends(spiral_angle_study(baseline, FREQ[:200], angles_deg=(46.0,))) == ()
 
 
 def test_report_words_carry_the_numbers(spiral, spiral_trends):
-    text = "\n".join(trend_lines(spiral, sweep_trends(spiral)))
+    text = "\n".join(trend_lines(spiral, parametric_trends(spiral)))
     t = spiral_trends["9", "frequencies"]
     assert f"**Fig. 9, critical natural frequencies: {t.verdict}.**" in text
     for v in t.values:
@@ -260,6 +266,6 @@ def test_report_words_carry_the_numbers(spiral, spiral_trends):
     assert "-5.4 % (mode 12)" in text and "+3.3 % (mode 14)" in text
     assert "at 48 % of the frequencies" in text
     synthetic = _synthetic_spiral((-0.10, -0.09), (0.0, 0.0))
-    words = "\n".join(trend_lines(synthetic, sweep_trends(synthetic)))
+    words = "\n".join(trend_lines(synthetic, parametric_trends(synthetic)))
     assert "**Fig. 9, critical natural frequencies: reproduced.**" in words
     assert "-10.0 % (mode 2), -9.0 % (mode 4)" in words

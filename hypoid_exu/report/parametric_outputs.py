@@ -7,15 +7,15 @@ import re
 from pathlib import Path
 
 from ..progress import Progress, report
-from ..studies.sweeps import SweepResult
+from ..studies.parametric import SweepResult
 from ..units import DEG, UM
 from .tables import curves_to_columns, staged_outputs, write_csv
 
-__all__ = ["SWEEP_FIGURES", "PAPER_FIGURE", "ANGLE_STYLES", "SIDE_STYLES", "plain_note",
-           "case_legend", "write_sweep_outputs", "parametric_text"]
+__all__ = ["PARAMETRIC_FIGURES", "PAPER_FIGURE", "ANGLE_STYLES", "SIDE_STYLES", "plain_note",
+           "case_legend", "write_parametric_outputs", "parametric_text"]
 
 #: figure file -> (SweepCase field, factor to the shown unit, title, y label)
-SWEEP_FIGURES: dict[str, tuple[str, float | None, str, str]] = {
+PARAMETRIC_FIGURES: dict[str, tuple[str, float | None, str, str]] = {
     "mesh_force": ("mesh_force_per_te", UM, "dynamic mesh force along the line of action"
                    " per µm TE", "$|F_\\delta|$ per µm TE [N]"),
     "pinion_axial_bearing_force": ("pinion_axial_bearing_force_per_te", UM,
@@ -67,14 +67,14 @@ def case_legend(result: SweepResult) -> tuple[list[str], list[str] | None]:
     return labels, [st for st in styles if st is not None]
 
 
-def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True,
+def write_parametric_outputs(result: SweepResult, out: Path, *, plots: bool = True,
                         progress: Progress | None = None) -> list[str]:
     """CSV per figure (all cases as columns) and PNG, all or none.
 
     Parameters
     ----------
     result : SweepResult
-        A study of :mod:`hypoid_exu.studies.sweeps`.
+        A study of :mod:`hypoid_exu.studies.parametric`.
     out : Path
         Output folder (exists).
     plots : bool
@@ -88,14 +88,14 @@ def write_sweep_outputs(result: SweepResult, out: Path, *, plots: bool = True,
         The written file names, in order.
     """
     with staged_outputs(out) as stage:
-        return _write_sweep(result, stage, plots=plots, progress=progress)
+        return _write_parametric(result, stage, plots=plots, progress=progress)
 
 
-def _write_sweep(result: SweepResult, out: Path, *, plots: bool,
+def _write_parametric(result: SweepResult, out: Path, *, plots: bool,
                  progress: Progress | None) -> list[str]:
     files = []
-    for i, (key, (field, factor, title, ylabel)) in enumerate(SWEEP_FIGURES.items()):
-        report(progress, i / len(SWEEP_FIGURES))
+    for i, (key, (field, factor, title, ylabel)) in enumerate(PARAMETRIC_FIGURES.items()):
+        report(progress, i / len(PARAMETRIC_FIGURES))
         if result.name == "drive_coast" and key != "mesh_force":
             continue
         prefix = PAPER_FIGURE.get((result.name, key), "")

@@ -9,7 +9,7 @@
   cone's; otherwise the drive normal mirrored about the pitch plane at the same point
   (assumption A9) — an approximation, labelled as such in every output.
 
-Each mesh is one case of :mod:`.runner` (:func:`sweep_case`): in this process by default,
+Each mesh is one case of :mod:`.runner` (:func:`parametric_case`): in this process by default,
 or on a pool of processes or a cluster, with an optional case cache.
 """
 
@@ -42,7 +42,7 @@ from .params import StudyParam
 from .runner import Case, CasePool, run_cases
 
 __all__ = ["SweepCase", "SweepResult", "spiral_angle_study", "drive_coast_study",
-           "sweep_case", "DEFAULT_ANGLES_DEG", "DEFAULT_GRID", "CASE_VERSION",
+           "parametric_case", "DEFAULT_ANGLES_DEG", "DEFAULT_GRID", "CASE_VERSION",
            "SPIRAL_ANGLE_PARAMS", "DRIVE_COAST_PARAMS", "frequency_inputs"]
 
 #: pinion mean spiral angles of Figs 9-12 [deg]
@@ -133,13 +133,13 @@ class SweepResult:
     def trends(self) -> tuple[Any, ...]:
         """The paper's claims on this study checked on its numbers: a tuple of
         :class:`~hypoid_exu.studies.trends.Trend` (:func:`~hypoid_exu.studies.trends.
-        sweep_trends`)."""
-        from .trends import sweep_trends
+        parametric_trends`)."""
+        from .trends import parametric_trends
 
-        return sweep_trends(self)
+        return parametric_trends(self)
 
 
-def sweep_case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
+def parametric_case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
                freq_hz: NDArray[np.float64], *, pinion_spiral_angle: float | None = None
                ) -> SweepCase:
     """One case of a study: the linear model of ``design`` on ``mesh_point``.
@@ -188,10 +188,10 @@ def sweep_case(design: GearSetDesign, label: str, mesh_point: MeshPoint,
 def _run(design: GearSetDesign, meshes: Sequence[tuple[str, MeshPoint, float | None]],
          freq: NDArray[np.float64], *, scheduler: str | CasePool | None,
          cache_dir: str | Path | None, progress: Progress | None) -> tuple[SweepCase, ...]:
-    """:func:`sweep_case` of each (label, mesh point, spiral angle or None), through
+    """:func:`parametric_case` of each (label, mesh point, spiral angle or None), through
     :func:`~.runner.run_cases`."""
     estimate = _CASE_S + _CASE_S_PER_FREQ * freq.size
-    cases = [Case(sweep_case, {"design": design, "label": label, "mesh_point": mp,
+    cases = [Case(parametric_case, {"design": design, "label": label, "mesh_point": mp,
                                "freq_hz": freq, "pinion_spiral_angle": beta}, label=label,
                   version=CASE_VERSION, estimate_s=estimate) for label, mp, beta in meshes]
     return tuple(run_cases(cases, scheduler=scheduler, cache_dir=cache_dir,

@@ -20,7 +20,7 @@ from ..design import DEFAULT_PRESET, load_preset
 from ..progress import Progress, span
 from ..studies.runner import Case, CasePool, run_cases
 
-__all__ = ["sweep_section", "SWEEP_FREQUENCIES_HZ", "SWEEP_LOAD_NM", "SWEEP_TE_M",
+__all__ = ["updown_sweep_section", "SWEEP_FREQUENCIES_HZ", "SWEEP_LOAD_NM", "SWEEP_TE_M",
            "CHECK_FREQUENCIES_HZ"]
 
 #: the report's sweep grid [Hz]: 1150-1450 Hz in 10 Hz steps, through the hysteresis loop
@@ -37,7 +37,7 @@ SWEEP_TE_M = 0.3e-6
 SWEEP_BACKLASH_M = 50e-6
 
 
-def sweep_section(out_dir: Path, *, progress: Progress | None = None,
+def updown_sweep_section(out_dir: Path, *, progress: Progress | None = None,
                   scheduler: str | CasePool | None = "serial",
                   cache_dir: str | Path | None = None) -> str:
     """Markdown section with the up/down sweep; its CSV, PNG and JSON in ``out_dir``."""
@@ -45,7 +45,7 @@ def sweep_section(out_dir: Path, *, progress: Progress | None = None,
 
     from ..studies.hb_sweep import hb_sweep
     from ..studies.load_backlash import branch_case, predicted_first_loss
-    from .nvh_outputs import write_sweep_outputs
+    from .nvh_outputs import write_updown_sweep_outputs
 
     design = load_preset(DEFAULT_PRESET)
     freqs = np.asarray(SWEEP_FREQUENCIES_HZ)
@@ -65,7 +65,7 @@ def sweep_section(out_dir: Path, *, progress: Progress | None = None,
     td_points = td.branches[0].points
     branches = sweep.branches
     out = Path(out_dir) / "sweep"
-    files = write_sweep_outputs(result, out, time_points=(
+    files = write_updown_sweep_outputs(result, out, time_points=(
         np.array([p.value for p in td_points]), np.array([p.rms_ac for p in td_points])))
     ub, db = branches
     mean = ub.points[0].mean_force
