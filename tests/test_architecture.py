@@ -1,9 +1,9 @@
 """Layout rules of the package (docs/conventions.md, house style):
 
-* stage order design -> geometry -> tca -> ltca -> mesh -> response -> linear | mbs -> post ->
-  studies -> plotting -> report -> cli, with errors/units/progress (and results above them)
-  as the base: a module imports only its
-  own stage or earlier ones, and linear and mbs (one rank) never import each other;
+* stage order design -> geometry -> tca -> ltca -> mesh -> response -> linear | mbs ->
+  planning -> post -> studies -> plotting -> report -> cli, with errors/units/progress (and
+  results above them) as the base: a module imports only its own stage or earlier ones,
+  and linear and mbs (one rank) never import each other;
 * exudyn only in mbs/, matplotlib only in plotting/ (lazily);
 * one exception to the order: a result's ``plot(ax=None)`` method may import
   ``hypoid_exu.plotting`` lazily, in its own body (every result plots itself).
@@ -35,11 +35,14 @@ STAGE_RANK: dict[str, float] = {
     # the recorded time response: data written by mbs, read by post and later, no exudyn
     "response": 5.5,
     "linear": 6, "mbs": 6,
+    # run planning from the linear model, before the runs (the studies) happen
+    "planning": 6.5,
     "post": 7, "studies": 8, "plotting": 9, "report": 10, "cli": 11,
 }
-#: stage -> earlier stages it must not import either: post analyses time data and the
-#: linear module with numpy/scipy and is used without exudyn
-FORBIDDEN: dict[str, set[str]] = {"post": {"mbs"}}
+#: stage -> earlier stages it must not import either: planning plans the Exudyn runs from
+#: the linear model before they happen, post analyses time data and the linear module with
+#: numpy/scipy; both are used without exudyn
+FORBIDDEN: dict[str, set[str]] = {"planning": {"mbs"}, "post": {"mbs"}}
 #: (module, imported module) pairs allowed to break the order: none
 KNOWN_EXCEPTIONS: set[tuple[str, str]] = set()
 #: the top-level package re-exports the public API of every stage: it may import any
@@ -53,6 +56,17 @@ def module_name(path: Path, root: Path = PACKAGE) -> str:
     if parts[-1] == "__init__":
         parts = parts[:-1]
     return ".".join([ROOT, *parts])
+
+
+def from_target(node: ast.ImportFrom, package: str) -> str:
+    """Absolute name of the module of ``from X import ...`` in ``package`` (relative
+    ones resolved: one dot is the package itself)."""
+    if not node.level:
+        return node.module or ""
+    base = package.split(".")
+    base = base[:len(base) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
 
 
 def _targets(node: ast.AST, package: str) -> set[str]:
@@ -236,7 +250,7 @@ def test_checker_on_a_temporary_package(tmp_path):
                       ("linear/__init__.py", ""),
                       ("linear/system.py", "def f():\n    from ..post import planning\n"),
                       ("post/__init__.py", ""),
-                      ("post/planning.py", "from ..linear import system\n")):
+                      ("planning/", "from ..linear import system\n")):
         path = tmp_path / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
@@ -333,3 +347,127 @@ def test_shadow_checker_on_a_temporary_package(tmp_path):
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
     assert shadowed_modules(tmp_path) == ["hypoid_exu.mbs.simulate"]
+
+
+def _type_checking_lines(tree: ast.AST) -> set[int]:
+    """Line numbers inside ``if TYPE_CHECKING:`` blocks: imports for annotations only,
+    which never run."""
+    lines: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and getattr(node.test, "id", getattr(
+                node.test, "attr", None)) == "TYPE_CHECKING":
+            for inner in node.body:
+                lines |= set(range(inner.lineno, (inner.end_lineno or inner.lineno) + 1))
+    return lines
+
+
+def runtime_imports(path: Path, root: Path = PACKAGE) -> set[str]:
+    """Modules of the package that ``path`` imports when it runs, at any depth (lazy
+    imports count), ``if TYPE_CHECKING:`` blocks left out; ``from P import name`` is the
+    module ``P.name`` where that is a module of the package, else ``P``."""
+    module = module_name(path, root)
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    tree = ast.parse(path.read_text())
+    skip = _type_checking_lines(tree)
+
+    def exists(name: str) -> bool:
+        rel = Path(*name.split(".")[1:]) if "." in name else Path()
+        return (root / rel).with_suffix(".py").is_file() or (root / rel / "__init__.py").is_file()
+
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if getattr(node, "lineno", 0) in skip:
+            continue
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            target = from_target(node, package)
+            for alias in node.names:
+                sub = f"{target}.{alias.name}"
+                found.add(sub if exists(sub) else target)
+    return {n for n in found if n == ROOT or n.startswith(ROOT + ".")}
+
+
+def import_cycles(root: Path = PACKAGE) -> list[list[str]]:
+    """Every cycle of the package's runtime import graph (one per strongly connected
+    component of more than one module, or a module that imports itself)."""
+    graph = {module_name(p, root): runtime_imports(p, root) for p in sorted(root.rglob("*.py"))}
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in graph:
+                continue
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1 or v in graph[v]:
+                cycles.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return cycles
+
+
+#: import cycles tolerated, each with its reason (an entry must go once its cycle does):
+#: the tooth-model table of ltca.tooth lazily imports the two models, which take their
+#: base class from it (the table belongs in a module of its own)
+KNOWN_CYCLES = [["hypoid_exu.ltca.tooth", "hypoid_exu.ltca.tooth_fe",
+                 "hypoid_exu.ltca.tooth_plate"]]
+
+
+def test_no_import_cycles():
+    """No module of the package imports, directly or through others, a module that
+    imports it back (lazy imports count: a cycle is two modules that need each other),
+    beyond :data:`KNOWN_CYCLES`."""
+    assert import_cycles() == KNOWN_CYCLES
+
+
+def test_cycle_checker_finds_a_cycle(tmp_path):
+    for rel, text in (("__init__.py", ""), ("studies/__init__.py", ""),
+                      ("studies/a.py", "def f():\n    from .b import g\n"),
+                      ("studies/b.py", "from . import c\n"),
+                      ("studies/c.py", "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                                       "    from .a import f\nfrom .a import f\n"),
+                      ("studies/d.py", "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                                       "    from .e import x\n"),
+                      ("studies/e.py", "from .d import y\n")):
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    # a -> b -> c -> a is a cycle; d -> e only for annotations is none
+    assert import_cycles(tmp_path) == [["hypoid_exu.studies.a", "hypoid_exu.studies.b",
+                                        "hypoid_exu.studies.c"]]
+
+
+#: the longest a module may be [lines] (house style: one concept, readable in one sitting)
+MAX_MODULE_LINES = 500
+#: modules still longer, each to be split (an entry must go once its module is short):
+#: the design specs, the pitch cone, the TCA solve, the mesh kernel and the Exudyn stage's
+#: model, connector and simulation
+KNOWN_LONG = {"design/spec.py", "geometry/pitch_cone.py", "tca/solve.py", "mesh/kernel.py",
+              "mbs/model.py", "mbs/connector.py", "mbs/simulate.py"}
+
+
+def test_modules_stay_short():
+    long = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
+            if len(p.read_text().splitlines()) > MAX_MODULE_LINES}
+    assert long <= KNOWN_LONG, sorted(long - KNOWN_LONG)

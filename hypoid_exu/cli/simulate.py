@@ -24,7 +24,7 @@ from .progress_bar import progress_bar
 if TYPE_CHECKING:  # the study imports exudyn: the CLI imports it only when it runs
     from ..studies.spinning import SpinningRun
 
-#: default of --max-steps (hypoid_exu.post.planning.DEFAULT_MAX_STEPS, not imported here to
+#: default of --max-steps (hypoid_exu.planning.DEFAULT_MAX_STEPS, not imported here to
 #: keep ``hypoid-exu --help`` light)
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs

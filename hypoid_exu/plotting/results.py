@@ -35,7 +35,7 @@ if TYPE_CHECKING:  # the types only; the time-domain studies import exudyn
     from ..studies.load_backlash import LoadBacklashStudy
     from ..studies.runup import RunUp
     from ..studies.spinning import SpinningRun
-    from ..studies.sweeps import SweepResult
+    from ..studies.parametric import SweepResult
     from ..tca.pattern import ContactPattern
     from ..tca.result import TCAResult
 

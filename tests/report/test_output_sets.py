@@ -7,7 +7,7 @@ import pytest
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.report.linear_outputs import write_frf_outputs, write_modes_outputs
-from hypoid_exu.report.sweep_outputs import write_sweep_outputs
+from hypoid_exu.report.parametric_outputs import write_parametric_outputs
 from hypoid_exu.studies import frequency_grid, frf_study, mode_shape_study, run_study
 
 
@@ -53,11 +53,11 @@ def test_modes_set_is_all_or_none(design, tmp_path, monkeypatch):
 
 
 def test_sweep_set_is_all_or_none(design, tmp_path, monkeypatch):
-    result = run_study(design, "spiral_angle", frequency_grid(20.0, 4000.0, 100),
+    result = run_study(design, "spiral_angle", freq_hz=frequency_grid(20.0, 4000.0, 100),
                        angles_deg=(41.0, 46.0))
     _interrupt_after(monkeypatch, "plot_frf_curves", calls=2)
     with pytest.raises(KeyboardInterrupt):
-        write_sweep_outputs(result, tmp_path)
+        write_parametric_outputs(result, tmp_path)
     assert list(tmp_path.iterdir()) == []
 
 
