@@ -73,6 +73,11 @@ class LoadedMeshLaw:
     def two_sided(self) -> bool:
         return False
 
+    def zero_below(self) -> float:
+        """0: for c <= 0 the table's force and slope are zero, so the rounded total is
+        exactly zero, whatever the approach rate."""
+        return 0.0
+
     def _elastic(self, phi1: float, c: float) -> tuple[float, float, float, float, float]:
         t = self.table
         x = np.asarray(t.roll)
