@@ -363,12 +363,14 @@ def _type_checking_lines(tree: ast.AST) -> set[int]:
 
 def runtime_imports(path: Path, root: Path = PACKAGE) -> set[str]:
     """Modules of the package that ``path`` imports when it runs, at any depth (lazy
-    imports count), ``if TYPE_CHECKING:`` blocks left out; ``from P import name`` is the
+    imports count), ``if TYPE_CHECKING:`` blocks and the plot hooks of results left out; ``from P import name`` is the
     module ``P.name`` where that is a module of the package, else ``P``."""
     module = module_name(path, root)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     tree = ast.parse(path.read_text())
     skip = _type_checking_lines(tree)
+    # a result's plot(ax=None) hook imports the plots only when a picture is asked for
+    hooks = _plot_hook_imports(tree, package)
 
     def exists(name: str) -> bool:
         rel = Path(*name.split(".")[1:]) if "." in name else Path()
@@ -376,7 +378,7 @@ def runtime_imports(path: Path, root: Path = PACKAGE) -> set[str]:
 
     found: set[str] = set()
     for node in ast.walk(tree):
-        if getattr(node, "lineno", 0) in skip:
+        if getattr(node, "lineno", 0) in skip or id(node) in hooks:
             continue
         if isinstance(node, ast.Import):
             found |= {a.name for a in node.names}
