@@ -3,8 +3,8 @@
 Implements Cheng & Lim, "Vibration analysis of hypoid transmissions applying an exact
 geometry-based gear mesh theory", J. Sound Vib. 240(3) (2001) 519-543, with a linear
 14-DOF modal module and an Exudyn multibody model.  Stages (one sub-package each):
-design -> geometry -> tca -> ltca -> mesh -> linear / mbs -> post -> studies -> plotting,
-report, cli.
+design -> geometry -> tca -> ltca -> mesh -> response -> linear / mbs -> post -> studies ->
+plotting, report, cli; every result saves, loads and plots itself (:mod:`.results`).
 """
 
 from typing import TYPE_CHECKING
@@ -47,7 +47,8 @@ __version__ = "0.1.0"
 #: every stage is imported on first use: ``import hypoid_exu`` (and the command line's
 #: start, which Ctrl-C may then interrupt cleanly) loads no numpy, scipy or exudyn;
 #: ``.mbs`` is the only stage that imports exudyn
-_LAZY_STAGES = ("design", "geometry", "tca", "ltca", "mesh", "linear", "mbs", "post", "studies")
+_LAZY_STAGES = ("design", "geometry", "tca", "ltca", "mesh", "response", "linear", "mbs", "post",
+                "studies")
 #: names re-exported from the lazily imported stages
 _LAZY_NAMES = {
     "DEFAULT_PRESET": "design",
