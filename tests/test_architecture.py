@@ -363,8 +363,9 @@ def _type_checking_lines(tree: ast.AST) -> set[int]:
 
 def runtime_imports(path: Path, root: Path = PACKAGE) -> set[str]:
     """Modules of the package that ``path`` imports when it runs, at any depth (lazy
-    imports count), ``if TYPE_CHECKING:`` blocks and the plot hooks of results left out; ``from P import name`` is the
-    module ``P.name`` where that is a module of the package, else ``P``."""
+    imports count), ``if TYPE_CHECKING:`` blocks and the plot hooks of results left out;
+    ``from P import name`` is the module ``P.name`` where that is a module of the package,
+    else ``P``."""
     module = module_name(path, root)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     tree = ast.parse(path.read_text())

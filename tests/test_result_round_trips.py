@@ -170,6 +170,18 @@ def _hb():
     return hb_sweep(_contact(), [1200.0, 1220.0], amplitude=TE, load_torque=LOAD)
 
 
+def _hb_speed():
+    from hypoid_exu.studies.hb_spinning_sweep import hb_speed_sweep
+
+    return hb_speed_sweep(_tca_design(), [2000.0], direction="up", check_harmonics=False)
+
+
+def _bearing_stiffness():
+    from hypoid_exu.studies.bearing_stiffness import bearing_stiffness_study
+
+    return bearing_stiffness_study(_design(), scales=(0.5, 1.0, 2.0))
+
+
 def _continuation():
     """The up/down sweep of the harmonic balance (the time-domain one writes the same
     class, with runs of a minute each)."""
@@ -205,14 +217,17 @@ RESULTS = {
     "TimeResponse": _time_response, "LinearizedModel": _linearized, "SpinningRun": _spinning,
     "HarmonicStudy": _harmonic,
     "BroadbandRun": _broadband, "ContinuationSweep": _continuation, "HBSweep": _hb,
+    "HBSpeedSweep": _hb_speed, "BearingStiffnessStudy": _bearing_stiffness,
     "RunUp": _runup, "AssemblySensitivity": _assembly, "LoadBacklashStudy": _load_backlash,
 }
 
 
 #: results whose shortest run takes tens of seconds: their own modules' tests save and
 #: load the result they compute anyway (tests/tca/test_pattern.py,
-#: tests/ltca/test_analysis.py, tests/studies/test_assembly_sensitivity.py)
-SLOW = {"ContactPattern", "LTCAResult", "AssemblySensitivity"}
+#: tests/ltca/test_analysis.py, tests/studies/test_assembly_sensitivity.py); the speed
+#: sweep by harmonic balance builds the spinning model's equations first
+#: (tests/studies/test_hb_spinning.py)
+SLOW = {"ContactPattern", "LTCAResult", "AssemblySensitivity", "HBSpeedSweep"}
 
 
 @pytest.fixture(scope="module", params=[

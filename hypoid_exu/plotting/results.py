@@ -26,6 +26,7 @@ if TYPE_CHECKING:  # the types only; the time-domain studies import exudyn
     from ..post.spectrum import Spectrum
     from ..response.time_response import TimeResponse
     from ..studies.assembly_sensitivity import AssemblySensitivity
+    from ..studies.bearing_stiffness import BearingStiffnessStudy
     from ..studies.broadband import BroadbandRun
     from ..studies.campbell_diagram import CampbellResult
     from ..studies.continuation import ContinuationSweep
@@ -33,15 +34,16 @@ if TYPE_CHECKING:  # the types only; the time-domain studies import exudyn
     from ..studies.harmonic import HarmonicStudy
     from ..studies.hb_sweep import HBSweep
     from ..studies.load_backlash import LoadBacklashStudy
+    from ..studies.parametric import SweepResult
     from ..studies.runup import RunUp
     from ..studies.spinning import SpinningRun
-    from ..studies.parametric import SweepResult
     from ..tca.pattern import ContactPattern
     from ..tca.result import TCAResult
 
 __all__ = ["plot_modal", "plot_frf", "plot_speed_modal", "plot_tca", "plot_pattern",
            "plot_ltca", "plot_time_response", "plot_spinning", "plot_harmonic_study",
            "plot_broadband", "plot_campbell_result", "plot_parametric_sweep",
+           "plot_bearing_stiffness",
            "plot_frf_study", "plot_continuation", "plot_hb_sweep", "plot_runup",
            "plot_assembly_sensitivity", "plot_load_backlash_study", "plot_spectrum",
            "plot_order_spectrum", "plot_frf_estimate_result", "plot_linearized"]
@@ -187,6 +189,17 @@ def plot_parametric_sweep(result: SweepResult, ax: Any = None) -> Any:
         ax.semilogy(result.freq_hz, np.abs(case.mesh_force_per_te) * UM, label=case.label)
     return _finish(ax, "frequency [Hz]", "$|F_\\delta|$ per µm TE [N]",
                    f"Parametric study {result.name}", legend=True)
+
+
+def plot_bearing_stiffness(result: BearingStiffnessStudy, ax: Any = None) -> Any:
+    """Natural frequency of every followed mode against the bearing's stiffness scale."""
+    ax = _axes(ax)
+    table = result.frequency_table()
+    for j, mode in enumerate(result.modes):
+        ax.semilogx(result.scales, table[:, j], "o-", label=f"mode {mode}")
+    return _finish(ax, f"{result.bearing} radial bearing stiffness / design's [-]",
+                   "natural frequency [Hz]",
+                   f"Critical modes against the {result.bearing} bearing stiffness", legend=True)
 
 
 def plot_frf_study(result: FRFStudy, ax: Any = None) -> Any:

@@ -30,6 +30,7 @@ from ..errors import DesignError
 from ..linear.modal import critical_modes, modal_analysis
 from ..linear.system import build_linear_system
 from ..progress import Progress, report
+from ..results import Axes, Result
 from .params import StudyParam
 
 __all__ = ["BearingStiffnessCase", "BearingStiffnessStudy", "bearing_stiffness_study",
@@ -71,7 +72,7 @@ class BearingStiffnessCase:
 
 
 @dataclass(frozen=True, kw_only=True)
-class BearingStiffnessStudy:
+class BearingStiffnessStudy(Result):
     """A radial bearing stiffness scaled: the followed modes at each scale.
 
     Parameters
@@ -116,6 +117,12 @@ class BearingStiffnessStudy:
                        "bearing_energy": c.bearing_energy.tolist(),
                        "critical_modes": list(c.critical_modes)} for c in self.cases],
         }
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """The followed modes' frequencies against the stiffness scale."""
+        from ..plotting.results import plot_bearing_stiffness
+
+        return plot_bearing_stiffness(self, ax=ax)
 
 
 def _scales(scales: Sequence[float]) -> list[float]:

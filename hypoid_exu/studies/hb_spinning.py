@@ -210,7 +210,7 @@ class SpinningHBPoint:
     governor_torque : float
         ΔT_E, the engine torque beyond the balanced one that holds the speed, drive sense
         [N m] (times Ω: the power the driveline dissipates).
-    mesh_force_mean, mesh_force_rms_ac : float
+    tooth_force_mean, mesh_force_rms_ac : float
         Mean and AC RMS of the net normal tooth force [N].
     mesh_force_order_amplitudes : tuple of float
         Amplitudes at mesh orders 1, 2, 3 [N].
@@ -238,7 +238,7 @@ class SpinningHBPoint:
     mesh_frequency_hz: float
     coefficients: NDArray[np.float64] = field(repr=False)
     governor_torque: float
-    mesh_force_mean: float
+    tooth_force_mean: float
     mesh_force_rms_ac: float
     mesh_force_order_amplitudes: tuple[float, ...]
     mesh_force_orders: tuple[float, ...]
@@ -256,7 +256,7 @@ class SpinningHBPoint:
     def to_dict(self) -> dict[str, Any]:
         """JSON form (N, N m, rpm, Hz)."""
         return {"pinion_speed_rpm": self.speed_rpm, "mesh_frequency_hz": self.mesh_frequency_hz,
-                "mesh_force_mean_N": self.mesh_force_mean,
+                "mesh_force_mean_N": self.tooth_force_mean,
                 "mesh_force_rms_ac_N": self.mesh_force_rms_ac,
                 "mesh_force_order_amplitudes_N": list(self.mesh_force_order_amplitudes),
                 "mesh_force_orders_N": list(self.mesh_force_orders),
@@ -477,7 +477,7 @@ def _outputs(aft: _AFT, x: NDArray[np.float64], torque: float, *, speed_rpm: flo
     coast = np.array([f == "coast" for f in rows.flank])[:, None]
     return SpinningHBPoint(
         speed_rpm=speed_rpm, mesh_frequency_hz=aft.sys.pinion_teeth * aft.omega / (2 * math.pi),
-        coefficients=x, governor_torque=torque, mesh_force_mean=float(force.mean()),
+        coefficients=x, governor_torque=torque, tooth_force_mean=float(force.mean()),
         mesh_force_rms_ac=float(force.std()),
         mesh_force_order_amplitudes=tuple(spec.at(k) for k in ORDERS),
         mesh_force_orders=tuple(spec.at(k) for k in range(1, top + 1)),

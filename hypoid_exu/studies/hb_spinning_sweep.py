@@ -25,6 +25,7 @@ from ..errors import DesignError, HypoidExuError
 from ..linear.frf import frequency_response
 from ..linear.system import build_linear_system
 from ..progress import Progress, estimate, report
+from ..results import Axes, Result
 from .continuation import ContinuationSweep, SweepBranch, SweepPoint, find_jumps
 from .hb_spinning import (
     SpinningHBPoint,
@@ -42,7 +43,7 @@ _POINT_S = 1.5
 
 
 @dataclass(frozen=True, kw_only=True)
-class HBSpeedSweep:
+class HBSpeedSweep(Result):
     """A speed sweep by harmonic balance.
 
     Parameters
@@ -96,6 +97,12 @@ class HBSpeedSweep:
                                 " spinning mesh from the mesh table, rigid spin prescribed,"
                                 " engine torque holding the speed"),
                 "failures": [{"value": v, "message": m} for v, m in self.failures]}
+
+    def plot(self, ax: Axes | None = None) -> Axes:
+        """AC RMS of the mesh force against speed along the branches."""
+        from ..plotting.results import plot_continuation
+
+        return plot_continuation(self.sweep, ax=ax)
 
 
 def _linear_amplitude(design: GearSetDesign, system: Any, point: SpinningHBPoint,
@@ -189,7 +196,7 @@ def hb_speed_sweep(design: GearSetDesign, rpm: Sequence[float] | Any, *,
                     leading.append(fl.leading)
                     points.append(SweepPoint(
                         value=float(r), excitation_hz=p.mesh_frequency_hz,
-                        mean_force=p.mesh_force_mean, rms_ac=p.mesh_force_rms_ac,
+                        mean_force=p.tooth_force_mean, rms_ac=p.mesh_force_rms_ac,
                         harmonics=p.mesh_force_order_amplitudes,
                         contact_loss_fraction=p.contact_loss_fraction,
                         coast_contact_fraction=p.coast_contact_fraction,

@@ -59,5 +59,5 @@ def test_at_2000_rpm_the_kinematic_checks_hold_and_the_force_ripple_is_below_the
     assert abs(run.tooth_drift_pitches) < 0.01
     assert run.torque_balance == pytest.approx(1.0, abs=5e-3)
     assert len(run.mesh_force_orders) == 12
-    assert run.mesh_force_rms_ac / run.mesh_force_mean < 0.35
+    assert run.mesh_force_rms_ac / run.tooth_force_mean < 0.35
     assert run.to_dict()["mesh_table"]["source"] == "ltca"

@@ -56,7 +56,7 @@ def test_tca_preset_at_2000_rpm_is_the_time_domain_run(tca_system):
     for hb, td in zip(p.mesh_force_order_amplitudes, TIME_DOMAIN_2000, strict=True):
         assert hb == pytest.approx(td, rel=0.02)
     assert p.mesh_force_order_amplitudes[0] == pytest.approx(TIME_DOMAIN_2000[0], rel=2e-3)
-    assert p.mesh_force_mean == pytest.approx(TL / abs(tca_system.kernel.reference_lever_arm2),
+    assert p.tooth_force_mean == pytest.approx(TL / abs(tca_system.kernel.reference_lever_arm2),
                                               rel=1e-4)
     assert p.n_iter <= 5
     assert p.contact_loss_fraction == 0.0
@@ -204,4 +204,4 @@ def test_agrees_with_the_time_domain_run(tca_system, rpm):
     for a, b in zip(hb.mesh_force_order_amplitudes, td.mesh_force_order_amplitudes,
                     strict=True):
         assert a == pytest.approx(b, rel=0.02)
-    assert hb.mesh_force_mean == pytest.approx(td.mesh_force_mean, rel=1e-4)
+    assert hb.tooth_force_mean == pytest.approx(td.tooth_force_mean, rel=1e-4)
