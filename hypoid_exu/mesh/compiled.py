@@ -90,7 +90,7 @@ _LAYOUT = 16  # slots of the blob's layout header (offsets and sizes)
 
 def blob(data: NDArray[np.float64], cells: NDArray[np.float64], n_rows: int,
          relief: tuple[float, float]) -> tuple[NDArray[np.float64], dict[str, Any]]:
-    """Everything of one kernel in one float array, for :func:`evaluate_blob`.
+    """Everything of one kernel in one float array, for a law's compiled entry (:func:`unpack`).
 
     numba checks the type of every argument at every call (about 0.5 µs an array); one
     array instead of nine saves a few µs per call.  Returns the blob and views into it:
