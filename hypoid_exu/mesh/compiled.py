@@ -119,7 +119,7 @@ def blob(data: NDArray[np.float64], cells: NDArray[np.float64], n_rows: int,
     return out, views
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def unpack(b: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64],
                                             NDArray[np.float64], NDArray[np.float64],
                                             NDArray[np.float64], NDArray[np.float64],
