@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .compiled import evaluate, unpack
-from .force_law import contact_force
+from .contact_force import contact_force
 
 __all__ = ["contact_pair", "evaluate_contact", "evaluate_linear", "linear_pair"]
 

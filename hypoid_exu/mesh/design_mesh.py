@@ -246,9 +246,7 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
     DesignMesh
     """
     if design.mesh.stiffness_source == "ltca":  # the loaded teeth (mesh/loaded_kernel.py)
-        from .loaded_kernel import loaded_design_mesh
-
-        return loaded_design_mesh(design, load_torque=load_torque)
+        return _loaded_design_mesh(design, load_torque=load_torque)
     beta = mesh_damping_factor(design)
     n1, n2 = tooth_numbers(design, pinion_teeth, gear_teeth)
     m = design.mesh
@@ -286,3 +284,32 @@ def design_mesh(design: GearSetDesign, *, pinion_teeth: int | None = None,
     notes.extend(_no_excitation_note(design))
     return DesignMesh(table=table, law=law, backlash=m.backlash,
                       pair_stiffness_calibrated=calibrated, notes=tuple(notes))
+
+
+def _loaded_design_mesh(design: GearSetDesign, *, load_torque: float | None = None
+                        ) -> DesignMesh:
+    """The spinning mesh of a design with ``[mesh] stiffness_source = "ltca"``: the loaded
+    mesh table around the load torque and its law (:mod:`.loaded_table`,
+    :mod:`.loaded_kernel`).
+
+    Parameters
+    ----------
+    design : GearSetDesign
+        A TCA design with stiffness-proportional damping.
+    load_torque : float, optional
+        The run's gear torque [N m] > 0 the analyses are placed around; default ``[load]
+        mean_torque_Nm``.
+    """
+    from .loaded_kernel import LoadedMeshLaw
+    from .loaded_table import loaded_mesh_table
+
+    beta = mesh_damping_factor(design)
+    torque = design.load.mean_torque if load_torque is None else float(load_torque)
+    if not (math.isfinite(torque) and torque > 0.0):
+        raise DesignError(f'load torque = {torque:g} N m: the loaded mesh (stiffness_source ='
+                          ' "ltca") is of the drive flanks and needs a drive torque > 0;'
+                          ' use stiffness_source = "given" for coast loads')
+    table = loaded_mesh_table(design, torque=torque)
+    return DesignMesh(table=table.table, law=LoadedMeshLaw(table=table, damping_factor=beta),
+                      backlash=0.0, pair_stiffness_calibrated=False,
+                      notes=tuple(table.notes()))

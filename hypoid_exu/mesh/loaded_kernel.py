@@ -29,13 +29,12 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .force_law import DEFAULT_SMOOTHING
 from .kernel import _PUT12, BodyCoordinates, MeshRows, SpinningMeshKernel, _te_value
-from .loaded_table import LoadedMeshTable, hermite_force, loaded_mesh_table
+from .loaded_table import LoadedMeshTable, hermite_force
 
-__all__ = ["LoadedMeshKernel", "LoadedMeshLaw", "loaded_design_mesh"]
+__all__ = ["LoadedMeshKernel", "LoadedMeshLaw"]
 
 _N = 12
 # parameter slots of the packed array
@@ -322,30 +321,3 @@ class LoadedMeshKernel(SpinningMeshKernel):
         r = np.array([np.interp(x, ft.roll, ft.point[:, i]) for i in range(3)])
         n = np.array([np.interp(x, ft.roll, ft.normal[:, i]) for i in range(3)])
         return [("drive", 0, r, n / np.linalg.norm(n))]
-
-
-def loaded_design_mesh(design: GearSetDesign, *, load_torque: float | None = None) -> Any:
-    """The spinning mesh of a design with ``[mesh] stiffness_source = "ltca"``: the loaded
-    mesh table around the load torque and its law (a
-    :class:`~hypoid_exu.mesh.design_mesh.DesignMesh`).
-
-    Parameters
-    ----------
-    design : GearSetDesign
-        A TCA design with stiffness-proportional damping.
-    load_torque : float, optional
-        The run's gear torque [N m] > 0 the analyses are placed around; default ``[load]
-        mean_torque_Nm``.
-    """
-    from .design_mesh import DesignMesh, mesh_damping_factor
-
-    beta = mesh_damping_factor(design)
-    torque = design.load.mean_torque if load_torque is None else float(load_torque)
-    if not (math.isfinite(torque) and torque > 0.0):
-        raise DesignError(f'load torque = {torque:g} N m: the loaded mesh (stiffness_source ='
-                          ' "ltca") is of the drive flanks and needs a drive torque > 0;'
-                          ' use stiffness_source = "given" for coast loads')
-    table = loaded_mesh_table(design, torque=torque)
-    return DesignMesh(table=table.table, law=LoadedMeshLaw(table=table, damping_factor=beta),
-                      backlash=0.0, pair_stiffness_calibrated=False,
-                      notes=tuple(table.notes()))
