@@ -30,10 +30,10 @@ import numpy as np
 from hypoid_exu.design import load_preset
 from hypoid_exu.ltca import run_ltca
 from hypoid_exu.mbs import build_model
-from hypoid_exu.mesh.design_mesh import design_mesh
 from hypoid_exu.mesh.kernel import SpinningMeshKernel
 from hypoid_exu.mesh.loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
 from hypoid_exu.mesh.loaded_table import LOADED_TORQUE_FACTORS, build_loaded_table
+from hypoid_exu.mesh.mesh_of_design import design_mesh
 from hypoid_exu.tca import run_tca
 
 

@@ -55,8 +55,8 @@ from reference_connector import build_reference_model
 from hypoid_exu.design import load_preset
 from hypoid_exu.mbs import ExudynModel, OperatingPoint, build_model
 from hypoid_exu.mbs.simulation import newton_relative_tolerance, solver_settings
-from hypoid_exu.mesh.design_mesh import design_mesh
 from hypoid_exu.mesh.excitation import HarmonicTE
+from hypoid_exu.mesh.mesh_of_design import design_mesh
 
 STEP = 1e-5  # [s]
 GEOMETRIC_PRESET = "cheng-lim-2001-tca"

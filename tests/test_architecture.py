@@ -327,7 +327,7 @@ def shadowed_modules(root: Path = PACKAGE) -> list[str]:
 
 
 #: modules whose package still re-exports a function of the same name
-KNOWN_SHADOWS = {"hypoid_exu.geometry.pitch_cone", "hypoid_exu.mesh.design_mesh"}
+KNOWN_SHADOWS = {"hypoid_exu.geometry.pitch_cone"}
 
 
 def test_no_function_shadows_its_module():

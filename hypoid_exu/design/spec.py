@@ -84,6 +84,8 @@ MeshSide = Literal["drive", "coast"]
 DampingModel = Literal["stiffness_proportional", "modal"]
 PinionHand = Literal["left", "right"]
 MeshLaw = Literal["linear", "contact", "hertz"]  # one entry each in mesh/laws.py
+#: what a pair does past the tooth blank: "strict" carries no load there (edge contact is
+#: not modelled); "extend" lets the flank surfaces continue (what the unloaded TCA assumes)
 BlankRule = Literal["strict", "extend"]
 StiffnessSource = Literal["given", "ltca"]
 

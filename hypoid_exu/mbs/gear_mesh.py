@@ -204,7 +204,7 @@ def CreateHypoidGearMesh(  # noqa: N802 (Exudyn naming)
         design: a GearSetDesign, a preset name (``"cheng-lim-2001-tca"``, loaded with
             ``hypoid_exu.load_preset``) or a design file ``.toml``; its mesh table, force
             law and backlash are used unless meshTable / law / backlash are given
-            (``hypoid_exu.mesh.design_mesh``).
+            (``hypoid_exu.mesh.mesh_of_design``).
         meshTable: the tooth-pair paths (``hypoid_exu.mesh.table.MeshTable``).
         law: force of one pair (``LinearMeshLaw``, ``ContactLaw`` or your own object with
             ``force``, ``tangent`` and ``two_sided``).  With a design, a one-sided law gets

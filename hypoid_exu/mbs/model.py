@@ -41,10 +41,10 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
-from ..mesh.design_mesh import DesignMesh, design_mesh, mesh_damping_factor, refuse_cell_mesh
 from ..mesh.excitation import TEExcitation
 from ..mesh.kernel import FixedMeshKernel, MeshKernel, SpinningMeshKernel
 from ..mesh.loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
+from ..mesh.mesh_of_design import DesignMesh, design_mesh, mesh_damping_factor, refuse_cell_mesh
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
 from .connector import (
@@ -297,7 +297,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         Mesh point [m] and normal in S_f; default from the design's ``[mesh] source``.
     mesh : DesignMesh, optional
         Mesh table and law of the spinning mesh; default
-        :func:`~hypoid_exu.mesh.design_mesh.design_mesh` at the operating load.
+        :func:`~hypoid_exu.mesh.mesh_of_design.design_mesh` at the operating load.
     sensors : bool
         Add the sensors that :func:`~hypoid_exu.mbs.simulation.simulate` reads.
     graphics : bool

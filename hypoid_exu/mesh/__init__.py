@@ -3,7 +3,6 @@ tooth-pair path tables, the mesh force laws, the mesh kernel (approach of every 
 the forces on the bodies) and the transmission-error excitation."""
 
 from .cells import CellCoupling, cell_coupling, cell_mesh_vectors
-from .design_mesh import DesignMesh, design_mesh
 from .excitation import (
     HarmonicTE,
     MeshOrderTE,
@@ -19,6 +18,7 @@ from .kernel import BodyCoordinates, FixedMeshKernel, MeshRows, SpinningMeshKern
 from .laws import LAWS, LawEntry, as_law, from_design, law_entry
 from .loaded import LoadedMeshCycle, calibrate_pair_stiffness, loaded_mesh_cycle
 from .loaded_contact import LTCA_COMPLIANCE, ltca_cell_coupling, uses_ltca_stiffness
+from .mesh_of_design import DesignMesh, design_mesh
 from .resolve import resolve_mesh_point
 from .table import FlankTable, MeshTable, flank_table_from_tca, mean_point_table
 from .vectors import (

@@ -1,7 +1,7 @@
 """The mesh kernel of a design or of an explicit table and law, for the mesh builders.
 
 :func:`kernel_for` is what ``CreateHypoidGearMesh`` builds on: the design's mesh table,
-law and backlash (:mod:`hypoid_exu.mesh.design_mesh`) unless given, on the spinning or
+law and backlash (:mod:`hypoid_exu.mesh.mesh_of_design`) unless given, on the spinning or
 the fixed kinematics.  Pure numerics; the Exudyn items are in
 :mod:`hypoid_exu.mbs.connector`.
 """
@@ -13,7 +13,6 @@ import numpy as np
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .coordinates import BodyCoordinates
-from .design_mesh import design_mesh
 from .excitation import TEExcitation
 from .fixed_kernel import fixed_kernel
 from .force_law import MeshForceLaw
@@ -21,6 +20,7 @@ from .kernel import SpinningMeshKernel
 from .kernel_base import MeshKernel
 from .laws import DEFAULT_LAW, as_law, from_design, law_entry
 from .loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
+from .mesh_of_design import design_mesh
 from .table import MeshTable
 
 __all__ = ["MeshDesignNote", "kernel_for"]

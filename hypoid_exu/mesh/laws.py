@@ -2,7 +2,7 @@
 
 Every caller that turns a design into a law goes through :func:`from_design` (the fixed
 mesh) or :func:`pair_law` (a given or calibrated pair stiffness, the spinning mesh of
-:mod:`hypoid_exu.mesh.design_mesh`); every caller that takes a law object checks it
+:mod:`hypoid_exu.mesh.mesh_of_design`); every caller that takes a law object checks it
 with :func:`as_law`, so any object with the methods of
 :class:`~hypoid_exu.mesh.force_law.MeshForceLaw` is accepted where a law is taken.
 

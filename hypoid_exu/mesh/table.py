@@ -28,6 +28,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ..design.spec import BLANK_RULES, BlankRule
 from ..errors import DesignError
 from .excitation import MeshOrderTE
 
@@ -42,12 +43,8 @@ __all__ = [
 ]
 
 FLANKS = ("drive", "coast")
-#: what a pair does past the tooth blank: "strict" carries no load there (edge contact is
-#: not modelled); "extend" lets the flank surfaces continue (what the unloaded TCA assumes)
-BLANK_RULES = ("strict", "extend")
 
 Flank = Literal["drive", "coast"]
-BlankRule = Literal["strict", "extend"]
 
 _UNIT_TOL = 1e-6  # |n| − 1 allowed in a table (normals come from the TCA, unit to round-off)
 _GRID_TOL = 1e-9  # relative spread of the roll steps of a "uniform" grid

@@ -23,7 +23,7 @@ DEFAULT_TRANSIENT_TOL = 1e-3  # residual transient / steady amplitude at the win
 #: fewest steps per period of the excitation (a harmonic TE, or the top line of a
 #: multi-sine), whatever the slope: resolves the waveform the fixed-mesh runs compare with
 #: the FRF.  Not the spinning runs' bound, which counts steps per mesh (tooth-pass) period
-#: for the order spectrum (:data:`hypoid_exu.studies.spinning.MIN_STEPS_PER_PERIOD`).
+#: for the order spectrum (:data:`hypoid_exu.studies.spinning.MIN_STEPS_PER_MESH_PERIOD`).
 MIN_STEPS_PER_EXCITATION_PERIOD = 20
 
 

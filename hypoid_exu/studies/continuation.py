@@ -42,8 +42,8 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
-from ..mesh.design_mesh import tooth_numbers
 from ..mesh.excitation import HarmonicTE
+from ..mesh.mesh_of_design import tooth_numbers
 from ..planning import DEFAULT_MAX_STEPS, discrete_decay_rate, plan_harmonic
 from ..post.tension import tension_fraction
 from ..progress import Progress, estimate, span

@@ -46,8 +46,8 @@ from ..errors import ConvergenceError, DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
-from ..mesh.design_mesh import fixed_mesh_law, refuse_cell_mesh
 from ..mesh.force_law import MeshForceLaw
+from ..mesh.mesh_of_design import fixed_mesh_law, refuse_cell_mesh
 from ..mesh.vectors import MeshPoint, mesh_vectors, mirrored_coast_normal
 from .hb_basis import _fourier_basis, law_arrays, samples_for
 

@@ -46,8 +46,8 @@ from ..design.spec import GearSetDesign
 from ..errors import ConvergenceError, DesignError
 from ..mbs import OperatingPoint, build_model, linearize
 from ..mesh import DesignMesh, SpinningMeshKernel, design_mesh
-from ..mesh.design_mesh import tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL
+from ..mesh.mesh_of_design import tooth_numbers
 from ..post.orders import order_spectrum
 from .hb import _fourier_basis
 from .prechecks import check_run

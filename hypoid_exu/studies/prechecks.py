@@ -102,11 +102,11 @@ def check_run(design: GearSetDesign, *, load_torque: float | None = None,
               amplitude: float | None = None, load_label: str = "load_torque",
               amplitude_label: str = "TE amplitude") -> None:
     """The checks of a time-domain run before it starts: the flank pair of the contact law
-    (:func:`~hypoid_exu.mesh.design_mesh.check_contact_side`), ``[load] mean_torque_Nm``
+    (:func:`~hypoid_exu.mesh.mesh_of_design.check_contact_side`), ``[load] mean_torque_Nm``
     and the run's load torque [N m] against the mesh stiffness, and the TE amplitude [m]
     against the static deflection.  ``load_label``, ``amplitude_label`` name the inputs
     in the messages (the command line passes its flags)."""
-    from ..mesh.design_mesh import check_contact_side
+    from ..mesh.mesh_of_design import check_contact_side
 
     check_contact_side(design)
     check_load_torque(design, design.load.mean_torque, label="[load] mean_torque_Nm")

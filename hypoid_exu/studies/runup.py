@@ -43,7 +43,7 @@ from ..linear.system import build_linear_system
 from ..mbs.governor import FILTER_FACTOR, SpeedGovernor, SpeedRamp
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulation import simulate
-from ..mesh.design_mesh import design_mesh, tooth_numbers
+from ..mesh.mesh_of_design import design_mesh, tooth_numbers
 from ..planning import (
     DEFAULT_MAX_STEPS,
     STEPS_PER_SECOND_PYTHON,
@@ -56,7 +56,7 @@ from ..progress import Progress, estimate, report, span, stage
 from ..results import Axes, Result
 from .campbell_diagram import campbell
 from .prechecks import check_run
-from .spinning import MIN_STEPS_PER_PERIOD, largest_step
+from .spinning import MIN_STEPS_PER_MESH_PERIOD, largest_step
 
 __all__ = ["segment_rpm", "RunUp", "run_runup", "sweep_rate_ratio", "BLOCK_PERIODS", "ORDERS"]
 
@@ -139,7 +139,7 @@ class RunUp(Result):
     wall_s : float
         Solver wall time [s].
     notes : tuple of str
-        What the mesh table assumes (:class:`~hypoid_exu.mesh.design_mesh.DesignMesh`).
+        What the mesh table assumes (:class:`~hypoid_exu.mesh.mesh_of_design.DesignMesh`).
     """
 
     design_name: str
@@ -340,7 +340,7 @@ def run_runup(design: GearSetDesign, *, rpm_start: float, rpm_end: float, durati
     period_top = 2.0 * math.pi / (n1 * w_top)
     h = largest_step(n1, w_top, step=step, edges=edges)
     if step is None:
-        h = min(h, period_top / MIN_STEPS_PER_PERIOD)
+        h = min(h, period_top / MIN_STEPS_PER_MESH_PERIOD)
     modal = modal_analysis(build_linear_system(design))
     if settle_s is None:
         settle_s = max(decay_settling_time(modal, step=h, transient_tol=_SETTLE_TOL),

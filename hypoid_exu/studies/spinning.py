@@ -34,8 +34,8 @@ from ..linear.system import build_linear_system
 from ..mbs.governor import GovernorState, SpeedGovernor
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulation import SPINNING_MAX_STEP, STEPS_PER_EDGE, TimeResponse, simulate
-from ..mesh.design_mesh import DesignMesh, design_mesh, tooth_numbers
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
+from ..mesh.mesh_of_design import DesignMesh, design_mesh, tooth_numbers
 from ..planning import (
     DEFAULT_MAX_STEPS,
     STEPS_PER_SECOND_PYTHON,
@@ -61,7 +61,7 @@ ORDERS = (1, 2, 3)
 #: pass rings the elastic modes at their own orders)
 SPECTRUM_ORDERS = 12
 #: the analysed orders need a few samples per period each
-MIN_STEPS_PER_PERIOD = 8
+MIN_STEPS_PER_MESH_PERIOD = 8
 #: the default speed control: hold the asked speed like a test rig's drive motor
 HOLD_SPEED = SpeedGovernor()
 
@@ -248,7 +248,7 @@ def largest_step(n1: int, omega: float, *, step: float | None, edges: bool) -> f
     a table whose pairs engage or leave at an edge) also a quarter of the time the pinion
     rolls through the edge relief, within which a pair takes its load (at 6000 rpm
     3.5 µs).  A given step must resolve that too, and give at least
-    :data:`MIN_STEPS_PER_PERIOD` steps per mesh period.
+    :data:`MIN_STEPS_PER_MESH_PERIOD` steps per mesh period.
     """
     period = 2.0 * math.pi / (n1 * omega)
     if step is None:
@@ -267,12 +267,12 @@ def largest_step(n1: int, omega: float, *, step: float | None, edges: bool) -> f
             f" takes its load within the 0.5° edge relief, {EDGE_RELIEF_ROLL / omega:.3g} s"
             f" at {omega * 30.0 / math.pi:.6g} rpm, which {STEPS_PER_EDGE} steps must"
             f" resolve; expected step <= {edge_step:.3g} s")
-    if step is not None and max(1, math.ceil(period / h_max)) < MIN_STEPS_PER_PERIOD:
+    if step is not None and max(1, math.ceil(period / h_max)) < MIN_STEPS_PER_MESH_PERIOD:
         raise DesignError(
             f"step={h_max:.3g} s: a mesh period at {omega * 30.0 / math.pi:.6g} rpm lasts"
-            f" {period:.3g} s and needs at least {MIN_STEPS_PER_PERIOD} steps (mesh order"
+            f" {period:.3g} s and needs at least {MIN_STEPS_PER_MESH_PERIOD} steps (mesh order"
             f" {max(ORDERS)} and its neighbours); expected step <="
-            f" {period / MIN_STEPS_PER_PERIOD:.3g} s")
+            f" {period / MIN_STEPS_PER_MESH_PERIOD:.3g} s")
     return float(h_max)
 
 
@@ -303,7 +303,7 @@ def _plan(design: GearSetDesign, n1: int, omega: float, *, step: float | None,
     h_max = largest_step(n1, omega, step=step, edges=edges)
     per_period = max(1, math.ceil(period / h_max))
     if step is None:
-        per_period = max(per_period, MIN_STEPS_PER_PERIOD)
+        per_period = max(per_period, MIN_STEPS_PER_MESH_PERIOD)
     h = period / per_period
     if settle_s is None:
         modal = modal_analysis(build_linear_system(design))
@@ -349,14 +349,14 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
         periods.
     step : float, optional
         Largest time step [s]; rounded down to a whole number of steps per mesh period,
-        at least :data:`MIN_STEPS_PER_PERIOD`.  Default 1e-5 s, and for the contact law
+        at least :data:`MIN_STEPS_PER_MESH_PERIOD`.  Default 1e-5 s, and for the contact law
         on a table with flank edges also a quarter of the time the pinion takes to roll
         through the edge relief (0.5°), so that a pair that takes or sheds its load at
         an edge is followed (3.5 µs at 6000 rpm).
     max_steps : int
         Refuse runs longer than this before they start.
     mesh : DesignMesh, optional
-        Mesh table and law (default :func:`~hypoid_exu.mesh.design_mesh.design_mesh`).
+        Mesh table and law (default :func:`~hypoid_exu.mesh.mesh_of_design.design_mesh`).
     pinion_teeth, gear_teeth : int, optional
         Tooth numbers of a design without ``[gearset]``.
     governor : SpeedGovernor or None

@@ -7,8 +7,8 @@ import pytest
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError
-from hypoid_exu.mesh.design_mesh import design_mesh, tooth_numbers
 from hypoid_exu.mesh.force_law import ContactLaw, LinearMeshLaw
+from hypoid_exu.mesh.mesh_of_design import design_mesh, tooth_numbers
 
 
 def _with(design, **mesh):

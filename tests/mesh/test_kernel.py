@@ -223,7 +223,7 @@ def _contact_kernel(tca_setup, **law):
     """The contact law on the design's TCA table with both flanks (2 drive, 2 coast rows)."""
     import dataclasses
 
-    from hypoid_exu.mesh.design_mesh import design_mesh
+    from hypoid_exu.mesh.mesh_of_design import design_mesh
 
     design, mv, bodies, _ = tca_setup
     contact = dataclasses.replace(design, mesh=dataclasses.replace(design.mesh, law="contact"))

@@ -8,10 +8,10 @@ import pytest
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError
 from hypoid_exu.mesh import LAWS, from_design, law_entry
-from hypoid_exu.mesh.design_mesh import check_contact_side, design_mesh
 from hypoid_exu.mesh.force_law import ContactLaw, LinearMeshLaw, MeshForceLaw
 from hypoid_exu.mesh.hertz_law import HertzLaw, hertz_force
 from hypoid_exu.mesh.laws import LAW_KEYS, unused_key_notes, unused_keys
+from hypoid_exu.mesh.mesh_of_design import check_contact_side, design_mesh
 
 
 def _with(design, **mesh):

@@ -8,9 +8,9 @@ import pytest
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError
-from hypoid_exu.mesh.design_mesh import design_mesh
 from hypoid_exu.mesh.force_law import ContactLaw
 from hypoid_exu.mesh.loaded import calibrate_pair_stiffness, loaded_mesh_cycle
+from hypoid_exu.mesh.mesh_of_design import design_mesh
 from hypoid_exu.mesh.table import MeshTable, flank_table_from_tca
 from hypoid_exu.tca import run_tca
 from hypoid_exu.units import ARCSEC

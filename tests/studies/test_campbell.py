@@ -185,7 +185,7 @@ def test_against_exudyn_linearization_at_speed(baseline, rpm):
     from hypoid_exu.linear import gyroscopic_matrix
     from hypoid_exu.mbs import build_model, linearize
     from hypoid_exu.mbs.model import OperatingPoint
-    from hypoid_exu.mesh.design_mesh import design_mesh
+    from hypoid_exu.mesh.mesh_of_design import design_mesh
 
     undamped = replace(baseline, damping=DampingSpec(model="stiffness_proportional", beta=0.0))
     omega = rpm * np.pi / 30.0
