@@ -90,7 +90,7 @@ def _solve(model: ExudynModel, *, steps: int) -> tuple[float, float, int]:
     finally:
         exu.config.printToConsole = previous
     if ok is False:
-        raise RuntimeError(f"{model.connector} connector: SolveDynamic failed")
+        raise RuntimeError(f"{model.form} connector: SolveDynamic failed")
     it = model.mbs.sys["dynamicSolver"].it
     return wall, it.newtonStepsCount / steps, int(it.newtonJacobiCount)
 
@@ -100,17 +100,17 @@ def _best(runs: list[tuple[float, float, int]], steps: int) -> Timing:
     return Timing(steps_per_s=steps / wall, newton_iterations_per_step=iters, jacobians=jac)
 
 
-def linear_model(design: Any, connector: str) -> ExudynModel:
+def linear_model(design: Any, form: str) -> ExudynModel:
     """(a)-(c): the linear fixed mesh under a 1 µm TE at 800 Hz, standing driveline."""
     exc = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
-    if connector == "builtin":
+    if form == "builtin":
         return build_reference_model(design, excitation=exc, sensors=False)
-    return build_model(design, excitation=exc, connector=connector, sensors=False)
+    return build_model(design, excitation=exc, form=form, sensors=False)
 
 
-def run_linear(design: Any, connector: str, *, steps: int) -> tuple[float, float, int]:
+def run_linear(design: Any, form: str, *, steps: int) -> tuple[float, float, int]:
     """Timing of (a)-(c)."""
-    return _solve(linear_model(design, connector), steps=steps)
+    return _solve(linear_model(design, form), steps=steps)
 
 
 def user_function_calls(model: ExudynModel, *, steps: int) -> float:
@@ -201,7 +201,7 @@ class GeometricCase:
         model = self.model()
         rpm = self.speed_rpm
         return {"design": self.design.name, "law": self.design.mesh.law,
-                "connector": model.connector,
+                "connector": model.form,
                 "speed_rpm": rpm, "load_torque_Nm": self.operating.load_torque,
                 "mesh_frequency_hz": self.mesh.table.pinion_teeth * rpm / 60.0,
                 "pair_stiffness_N_per_m": self.mesh.pair_stiffness,

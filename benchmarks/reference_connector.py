@@ -31,7 +31,7 @@ from hypoid_exu.mesh.vectors import MeshVectors
 
 __all__ = ["KIND", "reference_mesh_connector", "build_reference_model"]
 
-#: ``MeshConnectorHandles.kind`` (and ``ExudynModel.connector``) of the reference
+#: ``MeshConnectorHandles.kind`` (and ``ExudynModel.form``) of the reference
 KIND = "builtin"
 
 

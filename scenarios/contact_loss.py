@@ -43,7 +43,7 @@ import json
 import sys
 
 DEFAULTS: dict = {"preset": "cheng-lim-2001", "freq_hz": 1419.7, "amplitude_um": 1.0,
-                  "backlash_um": 50.0, "connector": "auto"}
+                  "backlash_um": 50.0, "form": "auto"}
 LIGHT_NM, HEAVY_NM = 50.0, 5000.0
 #: criterion preloads as fractions of the threshold T*: far enough from it that the
 #: linear prediction decides (the nonlinear response near T* may have two branches)
@@ -101,7 +101,7 @@ def run(params: dict) -> dict:
     design = _design(p)
     torque = float(p["load_torque_Nm"])
     r = run_harmonic(design, float(p["freq_hz"]), amplitude=float(p["amplitude_um"]) * 1e-6,
-                     connector=p["connector"], load_torque=torque, progress=p.get("progress"))
+                     form=p["form"], load_torque=torque, progress=p.get("progress"))
     pred = predict(p)
     return {**r.to_dict(), **pred,
             "static_mean_force_N": abs(torque) / pred["lever_arm2_m"]}

@@ -8,7 +8,7 @@ Expected outcome: the 13 elastic frequencies agree to < 1e-6 relative (measured 
 the rigid driveline mode is ~1e-4 Hz.
 Reference: hypoid_exu.linear (the independent numpy model of docs/linear.md).
 
-Run: python scenarios/free_vibration.py [--connector symbolic|python]
+Run: python scenarios/free_vibration.py [--form symbolic|python]
 Exit code 0 if the self-check passes, 1 otherwise.
 """
 
@@ -24,7 +24,7 @@ TOLERANCE = 1e-6  # relative, 13 elastic modes: far above round-off, below any m
 
 
 def run(params: dict) -> dict:
-    """Pure: params {"preset": str, "connector": str} -> frequencies and errors."""
+    """Pure: params {"preset": str, "form": str} -> frequencies and errors."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.linear import build_linear_system, modal_analysis
     from hypoid_exu.mbs import build_model, linearize
@@ -35,12 +35,12 @@ def run(params: dict) -> dict:
     f_lin = modal_analysis(system).frequencies_hz
     te = HarmonicTE(frequencies_hz=(100.0,), amplitudes_m=(1e-6,))
     model = build_model(design, excitation=te,
-                        connector=params.get("connector", "symbolic"), sensors=False)
+                        form=params.get("form", "symbolic"), sensors=False)
     lin = linearize(model)
     rel = np.abs(lin.frequencies_hz[1:] / f_lin[1:] - 1.0)
     return {
         "design": design.name,
-        "connector": model.connector,
+        "form": model.form,
         "frequencies_exudyn_hz": lin.frequencies_hz.tolist(),
         "frequencies_linear_hz": f_lin.tolist(),
         "max_relative_error": float(rel.max()),
@@ -54,15 +54,16 @@ def run(params: dict) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Exudyn eigenfrequencies vs linear module")
     ap.add_argument("--preset", default="cheng-lim-2001")
-    ap.add_argument("--connector", default="symbolic", choices=("symbolic", "python"))
+    ap.add_argument("--form", "--connector", dest="form",
+                    default="symbolic", choices=("symbolic", "python"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    res = run({"preset": args.preset, "connector": args.connector})
+    res = run({"preset": args.preset, "form": args.form})
     ok = res["max_relative_error"] < TOLERANCE
     if args.json:
         print(json.dumps({**res, "passed": ok}))
     else:
-        print(f"{res['design']} ({res['connector']}): mode  linear [Hz]  Exudyn [Hz]")
+        print(f"{res['design']} ({res['form']}): mode  linear [Hz]  Exudyn [Hz]")
         for i, (a, b) in enumerate(zip(res["frequencies_linear_hz"],
                                        res["frequencies_exudyn_hz"], strict=True)):
             print(f"  {i + 1:2d}  {a:11.4f}  {b:11.4f}")

@@ -32,14 +32,14 @@ PHASE_TOL_DEG = 2.0
 
 
 def run(params: dict) -> dict:
-    """Pure: one harmonic run; params {"freq_hz", "amplitude_um"=1, "preset", "connector"}."""
+    """Pure: one harmonic run; params {"freq_hz", "amplitude_um"=1, "preset", "form"}."""
     from hypoid_exu.design import load_preset
     from hypoid_exu.studies.harmonic import run_harmonic
 
     design = load_preset(params.get("preset", "cheng-lim-2001"))
     r = run_harmonic(design, float(params["freq_hz"]),
                      amplitude=float(params.get("amplitude_um", 1.0)) * 1e-6,
-                     connector=params.get("connector", "auto"),
+                     form=params.get("form", "auto"),
                      progress=params.get("progress"))
     return r.to_dict()
 
@@ -48,7 +48,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="harmonic TE: time domain vs linear FRF")
     ap.add_argument("--parallel", action="store_true",
                     help="exudyn ParameterVariation with multiprocessing (2 workers)")
-    ap.add_argument("--connector", default="auto", choices=("auto", "symbolic", "python"))
+    ap.add_argument("--form", "--connector", dest="form",
+                    default="auto", choices=("auto", "symbolic", "python"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     from hypoid_exu.cli.progress_bar import progress_bar, run_each
@@ -64,7 +65,7 @@ def main(argv=None) -> int:
                                             parameterFunctionData={}, useMultiProcessing=True,
                                             numberOfThreads=2, showProgress=False)
         else:
-            results = run_each(run, "freq_hz", freqs, bar, connector=args.connector)
+            results = run_each(run, "freq_hz", freqs, bar, form=args.form)
     ok = all(abs(r["relative_error"]) <= AMPLITUDE_TOL
              and abs(r["phase_error_deg"]) <= PHASE_TOL_DEG for r in results)
     if args.json:

@@ -430,18 +430,11 @@ def import_cycles(root: Path = PACKAGE) -> list[list[str]]:
     return cycles
 
 
-#: import cycles tolerated, each with its reason (an entry must go once its cycle does):
-#: the tooth-model table of ltca.tooth lazily imports the two models, which take their
-#: base class from it (the table belongs in a module of its own)
-KNOWN_CYCLES = [["hypoid_exu.ltca.tooth", "hypoid_exu.ltca.tooth_fe",
-                 "hypoid_exu.ltca.tooth_plate"]]
-
-
 def test_no_import_cycles():
     """No module of the package imports, directly or through others, a module that
     imports it back (lazy imports count: a cycle is two modules that need each other),
-    beyond :data:`KNOWN_CYCLES`."""
-    assert import_cycles() == KNOWN_CYCLES
+    none at all."""
+    assert import_cycles() == []
 
 
 def test_cycle_checker_finds_a_cycle(tmp_path):

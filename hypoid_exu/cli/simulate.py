@@ -29,7 +29,7 @@ if TYPE_CHECKING:  # the study imports exudyn: the CLI imports it only when it r
 _DEFAULT_MAX_STEPS = 5_000_000
 #: library parameter -> flag, for the messages of the planning and the runs
 FLAGS = {"step": "--step", "duration": "--duration", "max_steps": "--max-steps",
-         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "form": "--connector",
+         "resolution_hz": "--resolution-hz", "verbose": "--verbose", "form": "--form",
          "speed_rpm": "--speed-rpm", "load_torque": "--load-torque-Nm", "cycles": "--cycles",
          "settle_s": "--settle-s"}
 #: default of --amplitude-um [um] (harmonic and broadband runs)
@@ -65,7 +65,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--amplitude-um", type=float, default=None,
                    help="TE amplitude per line (harmonic) or RMS (broadband) [um]; default"
                    f" {_DEFAULT_AMPLITUDE_UM:g}")
-    p.add_argument("--connector", choices=("auto", "symbolic", "python"), default="auto",
+    p.add_argument("--form", "--connector", dest="form",
+                   choices=("auto", "symbolic", "python"), default="auto",
                    help="mesh user-function form of harmonic and broadband runs (default"
                    " auto: symbolic when possible; spinning runs are always python)")
     p.add_argument("--step", type=float, metavar="S",
@@ -195,7 +196,7 @@ def _refuse_other_modes(args: argparse.Namespace, *, amp: float | None,
     if args.speed_rpm is not None:
         _refuse("--speed-rpm (spinning)", {
             "--amplitude-um": amp is not None, "--duration": args.duration is not None,
-            "--connector": args.connector != "auto", "--resolution-hz": resolution})
+            "--form": args.form != "auto", "--resolution-hz": resolution})
     elif args.te_harmonic is not None:
         _refuse("--te-harmonic", {
             "--cycles": cycles is not None, "--settle-s": settle_s is not None,
@@ -250,10 +251,10 @@ def run(args: argparse.Namespace) -> int:
 def _connector_note(args: argparse.Namespace, used: str, reason: str) -> None:
     """One line when the connector asked for ("auto": symbolic when possible) is not the
     one built, and why: on stdout, or on stderr beside --json."""
-    if args.connector == used or not reason:
+    if args.form == used or not reason:
         return
-    line = (f"note: mesh connector {used}, not the faster symbolic one that --connector"
-            f" {args.connector} prefers: {reason}")
+    line = (f"note: mesh connector {used}, not the faster symbolic one that --form"
+            f" {args.form} prefers: {reason}")
     if args.json:
         print(f"hypoid-exu simulate: {line}", file=sys.stderr)
     else:
@@ -269,19 +270,19 @@ def _broadband(args: argparse.Namespace, design: Any, out: Path | None, amp: flo
                   else args.resolution_hz)
     with progress_bar(f"simulate {band[0]:g}-{band[1]:g} Hz", quiet=args.quiet) as bar:
         res = run_broadband(design, band, rms=amp * 1e-6, resolution_hz=resolution,
-                            connector=args.connector, step=args.step, max_steps=max_steps,
+                            form=args.form, step=args.step, max_steps=max_steps,
                             verbose=args.verbose, progress=span(bar, 0.0, 0.95 if out else 1))
         stage(bar, "writing the files")
         files = (write_broadband_outputs(res, design.name, out, plots=not args.no_plots)
                  if out else [])
     if args.json:
-        _connector_note(args, res.response.connector, res.response.connector_reason)
+        _connector_note(args, res.response.form, res.response.form_reason)
         print_json({"design": design.name, **res.to_dict(), "files": files})
         return 0
     print(f"design {design.name}: broadband {band[0]:g}-{band[1]:g} Hz,"
           f" {res.response.steps} steps of {res.response.step:.3g} s,"
-          f" {res.response.wall_s:.1f} s wall, connector {res.response.connector}")
-    _connector_note(args, res.response.connector, res.response.connector_reason)
+          f" {res.response.wall_s:.1f} s wall, connector {res.response.form}")
+    _connector_note(args, res.response.form, res.response.form_reason)
     print(f"  H1 exists on lines {res.resolution_hz:g} Hz apart; each mode is compared at the"
           " line nearest to it, with the modal FRF there, and the resonance's own top is"
           " given beside it")
@@ -305,7 +306,7 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
 
     with progress_bar(f"simulate {len(freqs)} frequencies", quiet=args.quiet) as bar:
         study = run_harmonic_study(design, freqs, amplitude=amp * 1e-6,
-                                   connector=args.connector, step=args.step,
+                                   form=args.form, step=args.step,
                                    duration=args.duration, max_steps=max_steps,
                                    load_torque=load_torque, verbose=args.verbose,
                                    progress=span(bar, 0.0, 0.95 if out else 1))
@@ -314,15 +315,15 @@ def _harmonic(args: argparse.Namespace, design: Any, out: Path | None, amp: floa
             stage(bar, "writing the files")
             files = write_harmonic_outputs(study, build_linear_system(design), out,
                                            plots=not args.no_plots)
-    reason = study.runs[0].response.connector_reason if study.runs else ""
+    reason = study.runs[0].response.form_reason if study.runs else ""
     if args.json:
-        _connector_note(args, study.connector, reason)
+        _connector_note(args, study.form, reason)
         print_json({**study.to_dict(), "files": files})
         return 0
     contact = any(r.contact is not None for r in study.runs)  # a one-sided law's runs
-    print(f"design {design.name}: TE {amp:g} um, connector {study.connector}, law"
+    print(f"design {design.name}: TE {amp:g} um, connector {study.form}, law"
           f" {study.law}, preload {study.load_torque:g} N m")
-    _connector_note(args, study.connector, reason)
+    _connector_note(args, study.form, reason)
     # the linear law must match the FRF (a verification error); the contact law differs
     # from it by the nonlinear effect
     print("   f [Hz]   |F_d| Exudyn [N]  |F_d| FRF [N]"

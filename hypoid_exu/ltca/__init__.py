@@ -59,8 +59,8 @@ __all__ = [
     "tooth_compliance",
 ]
 # the tooth bending and shear compliance of each member (tooth*.py)
-from .tooth import TOOTH_MODELS as TOOTH_MODELS
 from .tooth import ToothCompliance as ToothCompliance
-from .tooth import tooth_compliance as tooth_compliance
+from .tooth_models import TOOTH_MODELS as TOOTH_MODELS
+from .tooth_models import tooth_compliance as tooth_compliance
 from .tooth_points import FlankGrid as FlankGrid
 from .tooth_points import flank_grid as flank_grid

@@ -343,7 +343,7 @@ def _tooth_models(design: GeometryDesign, compliance: str) -> tuple[Any, ...]:
     if compliance == "halfspace":
         return ()
     try:
-        from .tooth import tooth_compliance
+        from .tooth_models import tooth_compliance
     except ImportError:  # pragma: no cover - a build without the tooth models
         raise DesignError(f"LTCA: compliance={compliance!r} needs the tooth models, which"
                           " this build does not have; use 'halfspace'") from None

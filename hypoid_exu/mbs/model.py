@@ -264,7 +264,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
                                excitation: TEExcitation | None = None,
                                kinematics: str = "fixed",
                                operating: OperatingPoint | None = None,
-                               connector: str = "auto",
+                               form: str = "auto",
                                mesh_point: MeshPoint | None = None,
                                mesh: DesignMesh | None = None,
                                sensors: bool = True,
@@ -290,7 +290,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
         teeth (:mod:`hypoid_exu.mesh.kernel`).
     operating : OperatingPoint, optional
         Pinion speed and load torque (default: standing, unloaded).
-    connector : str
+    form : str
         User-function form: "symbolic", "python" or "auto" (symbolic only for the fixed
         linear mesh).
     mesh_point : MeshPoint, optional
@@ -339,7 +339,7 @@ def create_hypoid_transmission(mbs: Any, design: GearSetDesign, *,
     else:
         mesh_handles = create_hypoid_gear_mesh(mbs, pinion_node=bodies.pinion_node,
                                                gear_node=bodies.gear_node, kernel=kernel,
-                                               excitation=excitation, form=connector,
+                                               excitation=excitation, form=form,
                                                drawing=graphics and isinstance(
                                                    kernel, SpinningMeshKernel),
                                                jacobian_update=jacobian_update)
@@ -388,7 +388,7 @@ class ExudynModel:
         The design it was built from.
     excitation : TEExcitation or None
         The TE ε(t) [m] in time.
-    connector : str
+    form : str
         Mesh user-function form that was built.
     graphics : bool
         True when the bodies carry graphics.
@@ -403,7 +403,7 @@ class ExudynModel:
     handles: TransmissionHandles
     design: GearSetDesign
     excitation: TEExcitation | None
-    connector: str
+    form: str
     graphics: bool = False
     initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] = field(
         default_factory=lambda: (np.zeros(14), np.zeros(14)))
@@ -434,7 +434,7 @@ class ExudynModel:
 
 def build_model(design: GearSetDesign, *, excitation: TEExcitation | None = None,
                 kinematics: str = "fixed", operating: OperatingPoint | None = None,
-                connector: str = "auto", mesh_point: MeshPoint | None = None,
+                form: str = "auto", mesh_point: MeshPoint | None = None,
                 mesh: DesignMesh | None = None, sensors: bool = True,
                 graphics: bool = False,
                 mesh_builder: MeshBuilder | None = None,
@@ -452,14 +452,14 @@ def build_model(design: GearSetDesign, *, excitation: TEExcitation | None = None
     mbs = sc.AddSystem()
     handles = create_hypoid_transmission(mbs, design, excitation=excitation,
                                          kinematics=kinematics, operating=operating,
-                                         connector=connector, mesh_point=mesh_point,
+                                         form=form, mesh_point=mesh_point,
                                          mesh=mesh, sensors=sensors, graphics=graphics,
                                          mesh_builder=mesh_builder,
                                          jacobian_update=jacobian_update)
     mbs.Assemble()
     model = ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
-                        excitation=excitation, connector=handles.mesh.form, graphics=graphics)
+                        excitation=excitation, form=handles.mesh.form, graphics=graphics)
     state = quasi_static_state(model)
     return ExudynModel(system_container=sc, mbs=mbs, handles=handles, design=design,
-                       excitation=excitation, connector=handles.mesh.form, graphics=graphics,
+                       excitation=excitation, form=handles.mesh.form, graphics=graphics,
                        initial_state=state)

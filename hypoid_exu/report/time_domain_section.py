@@ -70,7 +70,7 @@ def time_domain_section(out_dir: Path, *, progress: Progress | None = None,
     lines = [
         "## Exudyn time domain",
         "",
-        f"Exudyn {model.connector} mesh connector on `{design.name}`; linearization by Exudyn"
+        f"Exudyn {model.form} mesh connector on `{design.name}`; linearization by Exudyn"
         " (`ComputeODE2Eigenvalues`) vs the linear module, and harmonic TE of 1 µm in the"
         " time domain (generalized-α, ρ∞ = 1, coherent FFT) vs the linear FRF.",
         "",

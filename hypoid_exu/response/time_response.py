@@ -54,7 +54,7 @@ class TimeResponse(Result):
         Start of the recording [s].
     wall_s : float
         Solver wall time, both phases [s].
-    connector : str
+    form : str
         Mesh user-function form.
     solver : str
         Time integrator.
@@ -72,7 +72,7 @@ class TimeResponse(Result):
     final_state : tuple of numpy.ndarray or None
         (q, q̇) of the 14 model coordinates at the end of the run [m, rad], [m/s, rad/s]
         (the order of the model's ``initial_state``): the start of a continued run.
-    connector_reason : str
+    form_reason : str
         Why the connector asked as "auto" is the Python one, in words ("" otherwise).
     """
 
@@ -91,7 +91,7 @@ class TimeResponse(Result):
     steps: int
     record_from: float
     wall_s: float
-    connector: str
+    form: str
     solver: str
     mesh_rows: MeshRows
     pinion_roll: NDArray[np.float64]
@@ -100,7 +100,7 @@ class TimeResponse(Result):
     model_coordinates: NDArray[np.float64]
     speed_ratio: float = 0.0
     final_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
-    connector_reason: str = ""
+    form_reason: str = ""
 
     @property
     def tooth_force(self) -> NDArray[np.float64]:
@@ -130,7 +130,7 @@ class TimeResponse(Result):
         """The run's settings and the range of its histories (SI units in the keys)."""
         return {
             "kinematics": self.kinematics,
-            "connector": self.connector,
+            "connector": self.form,
             "solver": self.solver,
             "step_s": self.step,
             "steps": self.steps,

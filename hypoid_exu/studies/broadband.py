@@ -96,7 +96,7 @@ class BroadbandRun(Result):
                 "segments": self.estimate.n_segments, "peaks": self.peaks,
                 "max_peak_relative_error": self.max_peak_error(),
                 "steps": self.response.steps, "step_s": self.response.step,
-                "wall_s": self.response.wall_s, "connector": self.response.connector}
+                "wall_s": self.response.wall_s, "connector": self.response.form}
 
     def plot(self, ax: Axes | None = None) -> Axes:
         """The H1 estimate over the modal FRF."""
@@ -107,7 +107,7 @@ class BroadbandRun(Result):
 
 def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
                   rms: float = 1e-6, resolution_hz: float = 1.0, periods: int = 2,
-                  connector: str = "auto", step: float | None = None,
+                  form: str = "auto", step: float | None = None,
                   transient_tol: float = DEFAULT_TRANSIENT_TOL,
                   max_steps: int = DEFAULT_MAX_STEPS,
                   verbose: bool = False, progress: Progress | None = None) -> BroadbandRun:
@@ -128,7 +128,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
         Line spacing [Hz] (period 1/resolution).
     periods : int
         Recorded periods.
-    connector : str
+    form : str
         Mesh user-function form ("auto" gives the Python table look-up).
     step : float, optional
         Time step [s]; default from the plan.
@@ -159,7 +159,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     # where GA evaluates the force) and use the Python connector's table look-up
     stage(progress, "tabulating the multi-sine")
     table = sampled_on_grid(exc, time_step=h, period=period)
-    model = build_model(design, excitation=table, connector=connector)
+    model = build_model(design, excitation=table, form=form)
     stage(progress, "Exudyn time integration")
     estimate(progress, (settle + periods * period) / h / STEPS_PER_SECOND_PYTHON
              / _INTEGRATION_SHARE)  # the table look-up runs in the Python connector

@@ -118,7 +118,7 @@ def continued_settle_time(modal: ModalResult, freq_hz: float, *, periods: int,
 
 
 def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
-                    freq: float, *, amplitude: float, load_torque: float, connector: str,
+                    freq: float, *, amplitude: float, load_torque: float, form: str,
                     start: Any, settle_periods: int, window_periods: int, max_steps: int,
                     progress: Progress | None, resume: Any = None
                     ) -> tuple[SweepPoint, Any, float]:
@@ -136,7 +136,7 @@ def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalRes
     settle = math.ceil(settle_s / period - 1e-9)
     n_settle, n_window = settle * spp, window_periods * spp
     exc = HarmonicTE(frequencies_hz=(freq,), amplitudes_m=(amplitude,))
-    model = build_model(design, excitation=exc, connector=connector,
+    model = build_model(design, excitation=exc, form=form,
                         operating=OperatingPoint(load_torque=load_torque))
     resp = simulate(model, step=h, end_time=(n_settle + n_window) * h,
                     record_from=n_settle * h,
@@ -157,7 +157,7 @@ def _harmonic_point(design: GearSetDesign, system: LinearSystem, modal: ModalRes
 def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
                       amplitude: float, load_torque: float, direction: str = "both",
                       settle_periods: int = SETTLE_PERIODS,
-                      window_periods: int = WINDOW_PERIODS, connector: str = "auto",
+                      window_periods: int = WINDOW_PERIODS, form: str = "auto",
                       max_steps: int = DEFAULT_MAX_STEPS,
                       progress: Progress | None = None) -> ContinuationSweep:
     """Sweep a harmonic TE over ``freqs_hz`` on the preloaded standing driveline.
@@ -185,7 +185,7 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
         Excitation periods a continued point settles at least (until the mode nearest the
         excitation has decayed to 1 %, :func:`continued_settle_time`), and of each
         analysis window.
-    connector : str
+    form : str
         Mesh user-function form ("auto", "symbolic", "python").
     max_steps : int
         Largest admissible number of steps of one point.
@@ -225,7 +225,7 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
         start = None
         for fr in values:
             kw: dict[str, Any] = dict(amplitude=float(amplitude),
-                                      load_torque=float(load_torque), connector=connector,
+                                      load_torque=float(load_torque), form=form,
                                       settle_periods=settle_periods,
                                       window_periods=window_periods, max_steps=max_steps)
             bar = clock.part(done)

@@ -161,7 +161,7 @@ class HarmonicStudy(Result):
         Name of the design.
     amplitude_m : float
         TE amplitude of every run [m].
-    connector : str
+    form : str
         Mesh user-function form that was used ("symbolic" or "python").
     runs : tuple of HarmonicRun
         One run per frequency, in the order given.
@@ -169,7 +169,7 @@ class HarmonicStudy(Result):
 
     design_name: str
     amplitude_m: float
-    connector: str
+    form: str
     runs: tuple[HarmonicRun, ...]
     load_torque: float = 0.0
     law: str = "linear"
@@ -185,7 +185,7 @@ class HarmonicStudy(Result):
         return {
             "design": self.design_name,
             "te_amplitude_um": self.amplitude_m * 1e6,
-            "connector": self.connector,
+            "connector": self.form,
             "mode": "harmonic",
             "law": self.law,
             "load_torque_Nm": self.load_torque,
@@ -236,13 +236,13 @@ def _not_steady_reason(comp: HarmonicComparison, resolution: float) -> str:
 
 
 def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult,
-                 plan: HarmonicPlan, *, amplitude: float, connector: str,
+                 plan: HarmonicPlan, *, amplitude: float, form: str,
                  check_steady: bool, verbose: bool, load_torque: float = 0.0,
                  progress: Progress | None = None) -> HarmonicRun:
     """Integrate one planned run and compare its steady window with the FRF."""
     freq_hz = plan.freq_hz
     exc = HarmonicTE(frequencies_hz=(freq_hz,), amplitudes_m=(amplitude,))
-    model = build_model(design, excitation=exc, connector=connector,
+    model = build_model(design, excitation=exc, form=form,
                         operating=OperatingPoint(load_torque=load_torque))
     resp = simulate(model, step=plan.step, end_time=plan.duration_s,
                     record_from=plan.settle_s, verbose=verbose, progress=progress)
@@ -272,7 +272,7 @@ def _run_planned(design: GearSetDesign, system: LinearSystem, modal: ModalResult
 
 
 def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
-                 connector: str = "auto", step: float | None = None,
+                 form: str = "auto", step: float | None = None,
                  duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                  transient_tol: float = DEFAULT_TRANSIENT_TOL,
                  max_steps: int = DEFAULT_MAX_STEPS,
@@ -292,7 +292,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
         Excitation frequency [Hz].
     amplitude : float
         TE amplitude [m].
-    connector : str
+    form : str
         Mesh user-function form: "symbolic", "python" or "auto".
     step, duration : float, optional
         Time step [s] and simulated time [s]; default from the plan.
@@ -325,12 +325,12 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     plan = plan_harmonic(system, freq_hz, step=step, duration=duration, step_tol=step_tol,
                          transient_tol=transient_tol, max_steps=max_steps, modal=modal)
     return _run_planned(design, system, modal, plan, amplitude=amplitude,
-                        connector=connector, check_steady=check_steady, verbose=verbose,
+                        form=form, check_steady=check_steady, verbose=verbose,
                         load_torque=load_torque, progress=progress)
 
 
 def harmonic_case(design: GearSetDesign, plan: HarmonicPlan, *, amplitude: float,
-                  connector: str, load_torque: float, verbose: bool = False,
+                  form: str, load_torque: float, verbose: bool = False,
                   progress: Progress | None = None) -> HarmonicRun:
     """One planned run of :func:`run_harmonic_study`: a case of :mod:`.runner`.
 
@@ -349,12 +349,12 @@ def harmonic_case(design: GearSetDesign, plan: HarmonicPlan, *, amplitude: float
     """
     system = build_linear_system(design)
     return _run_planned(design, system, modal_analysis(system), plan, amplitude=amplitude,
-                        connector=connector, check_steady=True, verbose=verbose,
+                        form=form, check_steady=True, verbose=verbose,
                         load_torque=load_torque, progress=progress)
 
 
 def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float,
-                       connector: str = "auto", step: float | None = None,
+                       form: str = "auto", step: float | None = None,
                        duration: float | None = None, step_tol: float = DEFAULT_STEP_TOL,
                        transient_tol: float = DEFAULT_TRANSIENT_TOL,
                        max_steps: int = DEFAULT_MAX_STEPS, load_torque: float = 0.0,
@@ -404,7 +404,7 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     plans = [plan_harmonic(system, float(fi), step=step, duration=duration,
                            step_tol=step_tol, transient_tol=transient_tol,
                            max_steps=max_steps, modal=modal) for fi in f]
-    inputs = {"design": design, "amplitude": float(amplitude), "connector": connector,
+    inputs = {"design": design, "amplitude": float(amplitude), "form": form,
               "load_torque": float(load_torque), "verbose": verbose}
     cases = [Case(harmonic_case, {**inputs, "plan": plan}, label=f"{plan.freq_hz:g} Hz",
                   version=CASE_VERSION, progress_keyword="progress",
@@ -415,5 +415,5 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
                      progress=progress)
     runs = tuple(done[order.index(i)] for i in range(len(cases)))
     return HarmonicStudy(design_name=design.name, amplitude_m=amplitude,
-                         connector=runs[0].response.connector, runs=runs,
+                         form=runs[0].response.form, runs=runs,
                          load_torque=float(load_torque), law=design.mesh.law)

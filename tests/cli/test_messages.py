@@ -259,8 +259,8 @@ def test_simulate_says_when_auto_is_not_symbolic(monkeypatch, capsys):
     (its TE is a sampled table): one line says so and why."""
     import hypoid_exu.studies.broadband as bb
 
-    response = SimpleNamespace(connector="python", steps=10, step=1e-5, wall_s=0.1,
-                               connector_reason="the TE is a table sampled on the time-step"
+    response = SimpleNamespace(form="python", steps=10, step=1e-5, wall_s=0.1,
+                               form_reason="the TE is a table sampled on the time-step"
                                " grid, which has no symbolic form")
     peak = {"peak_hz": 206.517, "line_hz": 207.0, "estimate_abs": 1.5778e9,
             "reference_abs": 1.5777e9, "relative_error": 6e-5, "resonance_hz": 206.513,
@@ -275,7 +275,7 @@ def test_simulate_says_when_auto_is_not_symbolic(monkeypatch, capsys):
                          "  1577.700 N/um (+0.006 %); the resonance tops 2034.800 N/um at"
                          " 206.51 Hz, the line is 22.5 % below it")
     assert lines[1] == ("  note: mesh connector python, not the faster symbolic one that"
-                        " --connector auto prefers: the TE is a table sampled on the time-step"
+                        " --form auto prefers: the TE is a table sampled on the time-step"
                         " grid, which has no symbolic form")
     assert main(["simulate", "--te-broadband", "200:400", "--quiet", "--json"]) == 0
     captured = capsys.readouterr()

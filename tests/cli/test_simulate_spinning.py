@@ -78,7 +78,7 @@ def _contact_design(tmp_path, capsys, preset="cheng-lim-2001", backlash_um=50.0)
     (["--speed-rpm", "2000", "--amplitude-um", "1"], "--amplitude-um does not apply to"
      " --speed-rpm"),
     (["--speed-rpm", "2000", "--duration", "1"], "--duration does not apply to --speed-rpm"),
-    (["--speed-rpm", "2000", "--connector", "symbolic"], "--connector does not apply to"
+    (["--speed-rpm", "2000", "--connector", "symbolic"], "--form does not apply to"
      " --speed-rpm"),
     (["--speed-rpm", "2000", "--resolution-hz", "3"], "--resolution-hz does not apply to"
      " --speed-rpm (spinning) runs"),

@@ -10,7 +10,7 @@ import skfem
 
 from hypoid_exu.design import load_preset
 from hypoid_exu.errors import DesignError
-from hypoid_exu.ltca.tooth import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS, tooth_compliance
+from hypoid_exu.ltca.tooth import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS
 from hypoid_exu.ltca.tooth_fe import (
     COARSE_TOOTH_MESH,
     FEToothCompliance,
@@ -19,6 +19,7 @@ from hypoid_exu.ltca.tooth_fe import (
     fe_tooth_compliance,
 )
 from hypoid_exu.ltca.tooth_fe_solver import elastic_solver
+from hypoid_exu.ltca.tooth_models import tooth_compliance
 from hypoid_exu.ltca.tooth_points import flank_grid
 from hypoid_exu.tca import run_tca
 

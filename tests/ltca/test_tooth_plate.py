@@ -11,7 +11,8 @@ from scipy.integrate import quad
 from hypoid_exu.design import load_preset
 from hypoid_exu.design.spec import GeometryDesign
 from hypoid_exu.errors import DesignError
-from hypoid_exu.ltca.tooth import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS, tooth_compliance
+from hypoid_exu.ltca.tooth import STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS
+from hypoid_exu.ltca.tooth_models import tooth_compliance
 from hypoid_exu.ltca.tooth_plate import PlateToothCompliance, section_compliance
 from hypoid_exu.ltca.tooth_points import flank_grid
 from hypoid_exu.tca import run_tca

@@ -143,17 +143,17 @@ def test_auto_connector_says_why_it_is_not_symbolic(base):
     from hypoid_exu.mesh.excitation import HarmonicTE, multisine_te, sampled_on_grid
 
     harmonic = HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,))
-    model = build_model(base, excitation=harmonic, connector="auto")
-    assert (model.connector, model.handles.mesh.form_reason) == ("symbolic", "")
+    model = build_model(base, excitation=harmonic, form="auto")
+    assert (model.form, model.handles.mesh.form_reason) == ("symbolic", "")
     table = sampled_on_grid(multisine_te(200.0, 400.0, resolution_hz=10.0, rms_m=1e-6),
                             time_step=1e-4, period=0.1)
-    model = build_model(base, excitation=table, connector="auto")
-    assert model.connector == "python"
+    model = build_model(base, excitation=table, form="auto")
+    assert model.form == "python"
     assert model.handles.mesh.form_reason == ("the TE is a table sampled on the time-step grid,"
                                               " which has no symbolic form")
-    model = build_model(base, excitation=table, connector="python")  # asked for: no reason
+    model = build_model(base, excitation=table, form="python")  # asked for: no reason
     assert model.handles.mesh.form_reason == ""
     contact = dataclasses.replace(base, mesh=dataclasses.replace(base.mesh, law="contact"))
-    model = build_model(contact, excitation=harmonic, connector="auto")
-    assert model.connector == "python"
+    model = build_model(contact, excitation=harmonic, form="auto")
+    assert model.form == "python"
     assert model.handles.mesh.form_reason.startswith("the mesh reads all 12 node coordinates")

@@ -61,7 +61,7 @@ def test_matrices_and_eigenfrequencies(design, linear, connector):
     if connector == "reference":
         model = _reference_connector().build_reference_model(design, excitation=EXC)
     else:
-        model = build_model(design, excitation=EXC, connector=connector, sensors=False)
+        model = build_model(design, excitation=EXC, form=connector, sensors=False)
     lin = linearize(model)
     # M: both sides hold the same diagonal inertias; only round-off of the mapping T
     np.testing.assert_allclose(lin.mass, system.mass, rtol=0, atol=1e-12 * system.mass.max())
@@ -117,9 +117,9 @@ def test_sampled_te_needs_python(design):
 
     exc = SampledTE(time_step=1e-4, values=np.zeros(10))
     with pytest.raises(DesignError, match="no symbolic form"):
-        build_model(design, excitation=exc, connector="symbolic", sensors=False)
-    model = build_model(design, excitation=exc, connector="auto", sensors=False)
-    assert model.connector == "python"
+        build_model(design, excitation=exc, form="symbolic", sensors=False)
+    model = build_model(design, excitation=exc, form="auto", sensors=False)
+    assert model.form == "python"
 
 
 def test_cached_coordinate_indices_are_read_only(design):

@@ -88,7 +88,7 @@ def test_connector_message_names_the_flag(capsys):
     """A sampled (broadband) TE has no symbolic form: the message names --connector."""
     assert main(["simulate", "--te-broadband", "50:4000", "--connector", "symbolic"]) == 2
     err = capsys.readouterr().err
-    assert "use --connector 'python' (or 'auto')" in err and "kind=" not in err
+    assert "use --form 'python' (or 'auto')" in err and "kind=" not in err
 
 
 def _forbid_integration(monkeypatch):
@@ -205,7 +205,7 @@ def test_unknown_connector_kind_refused():
 
     assert set(FORMS) == {"symbolic", "python", "auto"}
     with pytest.raises(DesignError, match="expected one of symbolic, python, auto"):
-        build_model(load_preset("cheng-lim-2001"), connector="builtin",
+        build_model(load_preset("cheng-lim-2001"), form="builtin",
                     excitation=HarmonicTE(frequencies_hz=(800.0,), amplitudes_m=(1e-6,)))
 
 
