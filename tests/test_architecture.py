@@ -464,9 +464,9 @@ def test_cycle_checker_finds_a_cycle(tmp_path):
 #: the longest a module may be [lines] (house style: one concept, readable in one sitting)
 MAX_MODULE_LINES = 500
 #: modules still longer, each to be split (an entry must go once its module is short):
-#: the design specs, the pitch cone, the TCA solve, the mesh kernel and the Exudyn stage's
+#: the pitch cone, the TCA solve, the mesh kernel and the Exudyn stage's
 #: model, connector and simulation
-KNOWN_LONG = {"design/spec.py", "geometry/pitch_cone.py", "tca/solve.py", "mesh/kernel.py",
+KNOWN_LONG = {"geometry/pitch_cone.py", "tca/solve.py", "mesh/kernel.py",
               "mbs/model.py", "mbs/connector.py", "mbs/simulate.py"}
 
 
