@@ -326,15 +326,9 @@ def shadowed_modules(root: Path = PACKAGE) -> list[str]:
     return out
 
 
-#: modules whose package still re-exports a function of the same name
-KNOWN_SHADOWS = {"hypoid_exu.geometry.pitch_cone"}
-
-
 def test_no_function_shadows_its_module():
     """``hypoid_exu.mbs.simulate`` is the function; its module has another name."""
-    found = shadowed_modules()
-    assert set(found) - KNOWN_SHADOWS == set()
-    assert KNOWN_SHADOWS <= set(found)  # a renamed one leaves the list
+    assert shadowed_modules() == []
 
 
 def test_shadow_checker_on_a_temporary_package(tmp_path):
@@ -466,7 +460,7 @@ MAX_MODULE_LINES = 500
 #: modules still longer, each to be split (an entry must go once its module is short):
 #: the design specs, the pitch cone, the TCA solve, the mesh kernel and the Exudyn stage's
 #: model, connector and simulation
-KNOWN_LONG = {"design/spec.py", "geometry/pitch_cone.py", "tca/solve.py", "mesh/kernel.py",
+KNOWN_LONG = {"design/spec.py", "mesh/kernel.py",
               "mbs/model.py", "mbs/connector.py", "mbs/simulate.py"}
 
 

@@ -29,7 +29,7 @@ from .progress_bar import progress_bar
 
 if TYPE_CHECKING:
     from ..design.spec import GeometryDesign
-    from ..geometry.pitch_cone import PitchCone
+    from ..geometry.cone_geometry import PitchCone
     from ..studies.assembly_sensitivity import AssemblySensitivity
     from ..tca.analysis import TCAResult
     from ..tca.pattern import ContactPattern

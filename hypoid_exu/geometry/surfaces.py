@@ -29,6 +29,7 @@ from ..errors import DesignError
 from ..units import MM
 from .assembly import MemberPlacement, member_placement
 from .blank import GearBlank, gear_blank
+from .cone_geometry import PitchCone
 from .gear_surface import FormateGear, formate_gear
 from .pinion_surface import (
     GeneratedPinion,
@@ -36,7 +37,7 @@ from .pinion_surface import (
     generated_pinion,
     mating_pinion_flank,
 )
-from .pitch_cone import PitchCone, pitch_cone_from_blank, pitch_cone_from_design
+from .pitch_point import pitch_cone_from_blank, pitch_cone_from_design
 from .tables import _require_tables
 
 __all__ = [

@@ -13,7 +13,7 @@ from ..units import ARCSEC, DEG, MM
 from .paper import TABLE2
 
 if TYPE_CHECKING:
-    from ..geometry.pitch_cone import PitchCone
+    from ..geometry.cone_geometry import PitchCone
     from ..tca import ConjugateCheck, TCAResult
 
 __all__ = ["tca_section"]

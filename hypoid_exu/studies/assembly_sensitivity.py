@@ -36,7 +36,7 @@ from ..design.spec import AssemblySpec, GearSetDesign, GeometryDesign
 from ..errors import DesignError
 from ..geometry.assembly import member_placement
 from ..geometry.mesh_point import MeshPoint
-from ..geometry.pitch_cone import pitch_cone_from_design
+from ..geometry.pitch_point import pitch_cone_from_design
 from ..progress import Progress, report, span
 from ..results import Axes, Result
 from ..tca.api import run_tca

@@ -233,7 +233,7 @@ def spiral_angle_study(design: GearSetDesign, freq_hz: Any, *,
     -------
     SweepResult
     """
-    from ..geometry.pitch_cone import pitch_cone_from_design
+    from ..geometry.pitch_point import pitch_cone_from_design
     from ..units import DEG
 
     freq = np.asarray(freq_hz, dtype=float)

@@ -11,6 +11,8 @@ from .analysis import (
 from .api import run_tca, tca_mesh_point
 from .coast import CoastPath, conjugate_coast_path
 from .conjugate import ConjugateCheck, conjugate_self_test
+from .contact_point import ContactPoint, SolvedContact
+from .corrector import FTOL, RESIDUAL_TOL, XTOL, CorrectorResult
 from .gap import (
     GapField,
     RelativeCurvature,
@@ -19,15 +21,7 @@ from .gap import (
     relative_curvature_from_gap,
 )
 from .on_tooth import OnToothBoundary, OnToothRange, on_tooth_intervals
-from .solve import (
-    FTOL,
-    RESIDUAL_TOL,
-    XTOL,
-    ContactPoint,
-    ContactSolver,
-    CorrectorResult,
-    SolvedContact,
-)
+from .solve import ContactSolver
 from .system import ContactSystem
 from .transmission_error import (
     SIDE_SENSE,

@@ -36,9 +36,12 @@ from ..errors import ContactError, ConvergenceError
 from ..geometry.arrays import read_only
 from ..geometry.surfaces import ToothSurfaces
 from ..units import DEG
+from .contact_point import SolvedContact
+from .corrector import CorrectorResult
 from .on_tooth import OnToothRange, on_tooth_intervals
+from .predictor import hermite_predict
 from .result import OffToothPoint, TCAResult
-from .solve import ContactSolver, CorrectorResult, SolvedContact, hermite_predict
+from .solve import ContactSolver
 from .system import ContactSystem
 from .transmission_error import (
     SIDE_SENSE,

@@ -29,7 +29,7 @@ from ..design.spec import GeometryDesign
 from ..errors import ConvergenceError, DesignError
 from ..geometry.blank import gear_blank
 from ..geometry.gear_surface import FormateGear, formate_gear
-from ..geometry.pitch_cone import pitch_cone_from_design
+from ..geometry.pitch_point import pitch_cone_from_design
 from .analysis import TCAResult
 
 __all__ = ["CoastPath", "conjugate_coast_path"]

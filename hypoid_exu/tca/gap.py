@@ -42,9 +42,10 @@ from ..geometry.surfaces import ToothSurfaces, pinion_settings_of_side, tooth_su
 from ..units import DEG, MM, UM
 from .analysis import TCAResult
 from .api import run_tca
+from .contact_point import SolvedContact
 from .flank_lines import pinion_batch
 from .gap_grid import exact_gap
-from .solve import ContactSolver, SolvedContact
+from .solve import ContactSolver
 from .system import ContactSystem
 
 __all__ = ["GapField", "RelativeCurvature", "gap_field", "relative_curvature",

@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..units import MM
+from .contact_point import SolvedContact
 from .flank_lines import gear_on_lines, pinion_batch, pinion_on_lines
-from .solve import SolvedContact
 from .system import ContactSystem
 
 __all__ = ["SPINE_STEP", "exact_gap"]

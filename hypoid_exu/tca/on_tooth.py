@@ -17,7 +17,9 @@ from dataclasses import dataclass
 from scipy.optimize import brentq
 
 from ..geometry.blank import OffToothReason
-from .solve import ContactPoint, ContactSolver, SolvedContact, hermite_predict
+from .contact_point import ContactPoint, SolvedContact
+from .predictor import hermite_predict
+from .solve import ContactSolver
 
 __all__ = ["BOUNDARY_ROLL_TOL", "OnToothBoundary", "OnToothRange", "on_tooth_intervals"]
 

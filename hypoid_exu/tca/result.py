@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 from ..geometry.blank import OffTooth
 from ..results import Axes, Result
 from ..units import ARCSEC, DEG, MM
+from .contact_point import ContactPoint
 from .on_tooth import OnToothBoundary
-from .solve import ContactPoint
 from .transmission_error import SIDE_SENSE
 
 __all__ = ["OffToothPoint", "TCAResult"]

@@ -20,7 +20,7 @@ from hypoid_exu.design.spec import GearSetDesign, PinionMachineSettings
 from hypoid_exu.geometry.frames import P_AT
 from hypoid_exu.geometry.gear_surface import formate_gear
 from hypoid_exu.geometry.pinion_surface import complementary_pinion_settings, generated_pinion
-from hypoid_exu.geometry.pitch_cone import pitch_cone_from_design
+from hypoid_exu.geometry.pitch_point import pitch_cone_from_design
 from hypoid_exu.tca import run_tca
 from hypoid_exu.units import MM
 
