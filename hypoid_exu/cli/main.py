@@ -178,13 +178,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     first = next((w for w in words if not w.startswith("-")), "")
     if first in SUBCOMMANDS and not {"-h", "--help", "--quiet", "--version"} & set(words):
         start_startup(f"hypoid-exu {first}")  # drawn from 1 s on, while the imports run
+    from .interrupt import interrupt_guard, interrupt_requested
+
     try:
-        return _run(argv)
+        with interrupt_guard():
+            return _run(argv)
+    except KeyboardInterrupt:  # repeated while the command was ending its own way
+        interrupt_requested()
+        print("hypoid-exu: interrupted", file=sys.stderr)
+        return 130
     finally:
         finish_startup()
 
 
 def _run(argv: Sequence[str] | None) -> int:
+    from .interrupt import interrupt_requested
     from .progress_bar import finish_startup
 
     try:  # the subcommands import numpy, scipy and matplotlib: Ctrl-C may come now
@@ -193,6 +201,7 @@ def _run(argv: Sequence[str] | None) -> int:
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code or 0)
     except KeyboardInterrupt:
+        interrupt_requested()
         finish_startup()
         print("hypoid-exu: interrupted", file=sys.stderr)
         return 130
@@ -203,12 +212,19 @@ def _run(argv: Sequence[str] | None) -> int:
         return 2
     _warnings_in_one_line(args.command)
     try:
-        return int(args.func(args))
+        code = int(args.func(args))
+        if interrupt_requested():  # Ctrl-C that a library callback swallowed
+            raise KeyboardInterrupt
+        return code
     except HypoidExuError as exc:
         finish_startup()  # the error line on a line of its own
+        if interrupt_requested():  # an error raised while Ctrl-C was stopping the run
+            print(f"hypoid-exu {args.command}: interrupted", file=sys.stderr)
+            return 130
         print(f"hypoid-exu {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # Ctrl-C: one line, the conventional exit code
+        interrupt_requested()
         finish_startup()
         print(f"hypoid-exu {args.command}: interrupted", file=sys.stderr)
         return 130
