@@ -16,7 +16,6 @@ from .connector import (
     MeshConnectorHandles,
     create_hypoid_gear_mesh,
     fixed_kernel,
-    fixed_law,
     node_body_coordinates,
 )
 from .frames import MODEL_COORDINATE_LABELS, mesh_vector_model, paper_from_model_matrix
@@ -58,7 +57,6 @@ __all__ = [
     "create_hypoid_gear_mesh",
     "create_hypoid_transmission",
     "fixed_kernel",
-    "fixed_law",
     "linearize",
     "node_body_coordinates",
     "quasi_static_state",

@@ -46,17 +46,15 @@ from exudyn.itemInterface import (
 )
 from numpy.typing import NDArray
 
-from ..design.spec import GearSetDesign
 from ..errors import DesignError, SimulationError
 from ..mesh.coordinates import BodyCoordinates, body_coordinates
 from ..mesh.design_kernel import MeshDesignNote
 from ..mesh.excitation import TEExcitation
 from ..mesh.fixed_kernel import FixedMeshKernel, fixed_kernel
-from ..mesh.force_law import LinearMeshLaw, MeshForceLaw
+from ..mesh.force_law import LinearMeshLaw
 from ..mesh.forms import FORMS, is_linear_fixed, resolve_form, symbolic_form_unavailable
 from ..mesh.kernel import SpinningMeshKernel
 from ..mesh.kernel_base import MeshKernel
-from ..mesh.laws import from_design
 from .frames import GLOBAL_FROM_SF
 
 # FORMS, MeshDesignNote, fixed_kernel and symbolic_form_unavailable live in mesh/ and
@@ -70,7 +68,6 @@ __all__ = [
     "MeshDesignNote",
     "create_hypoid_gear_mesh",
     "fixed_kernel",
-    "fixed_law",
     "node_body_coordinates",
     "symbolic_form_unavailable",
 ]
@@ -421,7 +418,3 @@ def create_hypoid_gear_mesh(mbs: Any, *, pinion_node: Any, gear_node: Any,
                                 keep_alive=keep, marker_numbers=markers, form_reason=reason)
 
 
-def fixed_law(design: GearSetDesign) -> MeshForceLaw:
-    """Force law of the paper's fixed mesh: :func:`hypoid_exu.mesh.laws.from_design`
-    (kept here for the callers of the Exudyn stage)."""
-    return from_design(design)

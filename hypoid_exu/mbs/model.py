@@ -41,9 +41,10 @@ from numpy.typing import NDArray
 
 from ..design.spec import GearSetDesign
 from ..errors import DesignError
+from ..mesh.design_kernel import spinning_kernel
 from ..mesh.excitation import TEExcitation
 from ..mesh.kernel import FixedMeshKernel, MeshKernel, SpinningMeshKernel
-from ..mesh.loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
+from ..mesh.laws import from_design
 from ..mesh.mesh_of_design import DesignMesh, design_mesh, mesh_damping_factor, refuse_cell_mesh
 from ..mesh.resolve import resolve_mesh_point
 from ..mesh.vectors import MeshPoint, MeshVectors, mesh_vectors
@@ -51,7 +52,6 @@ from .connector import (
     MeshConnectorHandles,
     create_hypoid_gear_mesh,
     fixed_kernel,
-    fixed_law,
     node_body_coordinates,
 )
 from .frames import (
@@ -228,17 +228,14 @@ def _mesh_kernel(mbs: Any, design: GearSetDesign, bodies: BodyHandles, mv: MeshV
     coords = {role: node_body_coordinates(mbs, node, body=role, offset=design.offset)
               for role, node in (("pinion", bodies.pinion_node), ("gear", bodies.gear_node))}
     if kinematics == "fixed":
-        law = fixed_law(design)
+        law = from_design(design)
         backlash = design.mesh.backlash if not law.two_sided else 0.0
         return fixed_kernel(point=mv.mesh_point.position, normal=mv.mesh_point.normal,
                             pinion=coords["pinion"], gear=coords["gear"], offset=design.offset,
                             law=law, backlash=backlash, excitation=excitation), coords
     dm = mesh if mesh is not None else design_mesh(design, load_torque=operating.load_torque)
-    if isinstance(dm.law, LoadedMeshLaw):  # stiffness_source = "ltca"
-        return LoadedMeshKernel(dm.law, pinion=coords["pinion"], gear=coords["gear"],
-                                excitation=excitation), coords
-    return SpinningMeshKernel(dm.table, dm.law, pinion=coords["pinion"], gear=coords["gear"],
-                              backlash=dm.backlash, excitation=excitation), coords
+    return spinning_kernel(dm.table, dm.law, pinion=coords["pinion"], gear=coords["gear"],
+                           backlash=dm.backlash, excitation=excitation), coords
 
 
 def _balancing_torques(kernel: MeshKernel, mv: MeshVectors, load_torque: float,

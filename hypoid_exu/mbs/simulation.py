@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import SimulationError
+from ..mesh.design_kernel import steps_over_edges
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
 from ..progress import Progress, report
 from ..response.time_response import TimeResponse
@@ -236,8 +237,7 @@ def admissible_step(model: ExudynModel) -> float | None:
         return None
     h = SPINNING_MAX_STEP
     omega = abs(model.handles.operating.pinion_speed)
-    ramps = kernel.table.source == "ltca"  # the loaded mesh ramps its steps over the relief
-    if (ramps or not kernel.law.two_sided and not kernel.table.drive.periodic) and omega > 0.0:
+    if steps_over_edges(kernel.table, kernel.law) and omega > 0.0:
         h = min(h, EDGE_RELIEF_ROLL / (STEPS_PER_EDGE * omega))
     return h
 

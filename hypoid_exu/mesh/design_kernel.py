@@ -23,7 +23,7 @@ from .loaded_kernel import LoadedMeshKernel, LoadedMeshLaw
 from .mesh_of_design import design_mesh
 from .table import MeshTable
 
-__all__ = ["MeshDesignNote", "kernel_for"]
+__all__ = ["MeshDesignNote", "kernel_for", "spinning_kernel", "steps_over_edges"]
 
 
 class MeshDesignNote(UserWarning):
@@ -67,12 +67,28 @@ def kernel_for(*, design: GearSetDesign | None, table: MeshTable | None,
     if table is None or law is None:
         raise DesignError("CreateHypoidGearMesh: a meshTable needs a law")
     b = 0.0 if backlash is None else float(backlash)
-    if kinematics == "spinning" and isinstance(law, LoadedMeshLaw):  # the loaded teeth
-        return LoadedMeshKernel(law, pinion=pinion, gear=gear, excitation=excitation)
     if kinematics == "spinning":
-        return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=b,
-                                  excitation=excitation)
+        return spinning_kernel(table, law, pinion=pinion, gear=gear, backlash=b,
+                               excitation=excitation)
     i0 = int(np.argmin(np.abs(table.drive.roll)))
     return fixed_kernel(point=table.drive.point[i0], normal=table.drive.normal[i0],
                         pinion=pinion, gear=gear, offset=offset, law=law, backlash=b,
                         excitation=excitation)
+
+
+def spinning_kernel(table: MeshTable, law: MeshForceLaw, *, pinion: BodyCoordinates,
+                    gear: BodyCoordinates, backlash: float = 0.0,
+                    excitation: TEExcitation | None = None) -> SpinningMeshKernel:
+    """The mesh that follows the teeth: the loaded teeth's one effective contact for the
+    law of a ``stiffness_source = "ltca"`` design, the tooth-pair paths otherwise."""
+    if isinstance(law, LoadedMeshLaw):
+        return LoadedMeshKernel(law, pinion=pinion, gear=gear, excitation=excitation)
+    return SpinningMeshKernel(table, law, pinion=pinion, gear=gear, backlash=backlash,
+                              excitation=excitation)
+
+
+def steps_over_edges(table: MeshTable, law: MeshForceLaw) -> bool:
+    """True when the spinning mesh takes or sheds load within the 0.5° edge relief, so
+    that the time step must resolve that roll: a one-sided law on tooth-pair paths that
+    end at the blank, or the loaded teeth, whose TE steps are ramped over the same roll."""
+    return table.source == "ltca" or (not law.two_sided and not table.drive.periodic)

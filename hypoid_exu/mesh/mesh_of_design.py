@@ -27,14 +27,14 @@ from ..design.spec import GearSetDesign
 from ..errors import DesignError
 from .excitation import MeshOrderTE
 from .force_law import MeshForceLaw
-from .laws import from_design, law_entry, mesh_damping_factor, pair_law, unused_key_notes
+from .laws import law_entry, mesh_damping_factor, pair_law, unused_key_notes
 from .loaded import calibrate_pair_stiffness
 from .resolve import resolve_mesh_point
 from .table import FlankTable, MeshTable, flank_table_from_tca, mean_point_table
 from .vectors import mirrored_coast_normal
 
-__all__ = ["check_contact_side", "DesignMesh", "design_mesh", "fixed_mesh_law",
-           "mesh_damping_factor", "refuse_cell_mesh", "tooth_numbers"]
+__all__ = ["check_contact_side", "DesignMesh", "design_mesh", "mesh_damping_factor",
+           "refuse_cell_mesh", "tooth_numbers"]
 
 _TE_SAMPLES_PER_PITCH = 720  # the TCA's unloaded TE resampled for the one-row table
 #: pinion pitches each way the TCA marches for extended flanks: at the design load of the
@@ -106,12 +106,6 @@ def refuse_cell_mesh(design: GearSetDesign) -> None:
                           " --speed-rpm); the standing driveline's harmonic runs and the"
                           " harmonic balance take K_m at one point or tooth-pair contacts:"
                           ' use stiffness_source = "given" for them')
-
-
-def fixed_mesh_law(design: GearSetDesign) -> MeshForceLaw:
-    """Force law of the paper's fixed mesh (one pair): :func:`hypoid_exu.mesh.laws.from_design`.
-    """
-    return from_design(design)
 
 
 def _tca_envelope_te(result, pitch: float) -> tuple[np.ndarray, np.ndarray]:

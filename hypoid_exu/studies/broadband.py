@@ -26,10 +26,10 @@ from ..errors import DesignError
 from ..linear.frf import frequency_response
 from ..linear.modal import modal_analysis
 from ..linear.system import build_linear_system
-from ..mbs.connector import fixed_law
 from ..mbs.model import build_model
 from ..mbs.simulation import TimeResponse, simulate
 from ..mesh.excitation import multisine_te, sampled_on_grid
+from ..mesh.laws import from_design
 from ..planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_TRANSIENT_TOL,
@@ -148,7 +148,7 @@ def run_broadband(design: GearSetDesign, band_hz: tuple[float, float], *,
     if not (math.isfinite(rms) and rms > 0):
         raise DesignError(f"TE RMS = {rms!r}: expected a finite number > 0 [m]")
     check_run(design, amplitude=rms, amplitude_label="TE RMS")
-    fixed_law(design)
+    from_design(design)
     system = build_linear_system(design)
     modal = modal_analysis(system)
     plan = plan_broadband(modal, band_hz, resolution_hz=resolution_hz, periods=periods,

@@ -211,9 +211,9 @@ def sweep_te_harmonic(design: GearSetDesign, freqs_hz: Sequence[float] | Any, *,
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise DesignError(f"{name}={n!r}: expected a whole number >= 1 [periods]")
     check_run(design, load_torque=load_torque, amplitude=amplitude)
-    from ..mbs.connector import fixed_law
+    from ..mesh.laws import from_design
 
-    fixed_law(design)
+    from_design(design)
     system = build_linear_system(design)
     modal = modal_analysis(system)
     order = _orders(direction, f)

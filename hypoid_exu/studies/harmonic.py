@@ -28,10 +28,10 @@ from ..errors import DesignError, SimulationError
 from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
-from ..mbs.connector import fixed_law
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulation import TimeResponse, newton_absolute_tolerance, simulate
 from ..mesh.excitation import HarmonicTE
+from ..mesh.laws import from_design
 from ..planning import (
     DEFAULT_MAX_STEPS,
     DEFAULT_STEP_TOL,
@@ -318,7 +318,7 @@ def run_harmonic(design: GearSetDesign, freq_hz: float, *, amplitude: float,
     _check_amplitude(amplitude)
     _check_torque(load_torque)
     check_run(design, load_torque=load_torque, amplitude=amplitude)
-    fixed_law(design)  # refuses modal damping with a clear message
+    from_design(design)  # refuses modal damping with a clear message
     if system is None:
         system = build_linear_system(design)
     modal = modal_analysis(system)
@@ -397,7 +397,7 @@ def run_harmonic_study(design: GearSetDesign, freqs_hz: Any, *, amplitude: float
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise DesignError(f"TE harmonic frequencies = {freqs_hz!r}: expected numbers > 0 [Hz]")
     check_run(design, load_torque=load_torque, amplitude=amplitude)
-    fixed_law(design)
+    from_design(design)
     system = build_linear_system(design)
     modal = modal_analysis(system)
     # every plan first: a bad step/duration/length is reported before any time is spent

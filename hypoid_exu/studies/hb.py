@@ -47,7 +47,8 @@ from ..linear.frf import frequency_response
 from ..linear.modal import ModalResult, modal_analysis
 from ..linear.system import LinearSystem, build_linear_system
 from ..mesh.force_law import MeshForceLaw
-from ..mesh.mesh_of_design import fixed_mesh_law, refuse_cell_mesh
+from ..mesh.laws import from_design
+from ..mesh.mesh_of_design import refuse_cell_mesh
 from ..mesh.vectors import MeshPoint, mesh_vectors, mirrored_coast_normal
 from .hb_basis import _fourier_basis, law_arrays, samples_for
 
@@ -407,7 +408,7 @@ def build_hb_problem(design: GearSetDesign, *, amplitude: float, load_torque: fl
         raise DesignError(f"load torque = {load_torque!r}: expected a finite number >= 0"
                           " [N m] (the drive flank)")
     refuse_cell_mesh(design)  # the rows are single-point meshes, like the time domain's
-    law = fixed_mesh_law(design) if law is None else law
+    law = from_design(design) if law is None else law
     sys_ = build_linear_system(design) if system is None else system
     modal = modal_analysis(sys_)
     mv = sys_.mesh

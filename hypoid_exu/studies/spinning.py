@@ -34,6 +34,7 @@ from ..linear.system import build_linear_system
 from ..mbs.governor import GovernorState, SpeedGovernor
 from ..mbs.model import OperatingPoint, build_model
 from ..mbs.simulation import SPINNING_MAX_STEP, STEPS_PER_EDGE, TimeResponse, simulate
+from ..mesh.design_kernel import steps_over_edges
 from ..mesh.kernel import EDGE_RELIEF_ROLL, SpinningMeshKernel
 from ..mesh.mesh_of_design import DesignMesh, design_mesh, tooth_numbers
 from ..planning import (
@@ -395,8 +396,7 @@ def run_spinning(design: GearSetDesign, *, speed_rpm: float,
                                                   load_torque=torque)
     h, n_settle, n_window = _plan(design, n1, omega, step=step, settle_s=settle_s,
                                   cycles=cycles, max_steps=max_steps,
-                                  edges=(not dm.law.two_sided and not dm.table.drive.periodic)
-                                  or dm.table.source == "ltca")
+                                  edges=steps_over_edges(dm.table, dm.law))
     model = build_model(design, kinematics="spinning", mesh=dm,
                         operating=OperatingPoint(pinion_speed=omega, load_torque=torque,
                                                  governor=governor))
